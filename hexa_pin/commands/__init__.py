@@ -1,0 +1,1 @@
+"""One module per `hexa-pin` subcommand; shared argument handling in `_common`."""

@@ -1,0 +1,39 @@
+"""One exception family for everything hexa-pin refuses.
+
+Every message names the offending value and what is allowed, so that the CLI can print it
+as a single line (exit status 2) and an API user can catch one base class.
+"""
+
+from __future__ import annotations
+
+
+class HexaPinError(Exception):
+    """Base class of every error hexa-pin raises on purpose."""
+
+
+class InvalidDesignError(HexaPinError, ValueError):
+    """A design vector or physical parameter outside what the mechanism allows."""
+
+
+class InvalidInputError(HexaPinError, ValueError):
+    """A malformed argument: wrong shape, not finite, not a rotation, unknown option."""
+
+
+class UnreachablePoseError(HexaPinError):
+    """A platform pose that the legs of the design cannot reach."""
+
+
+class SingularPoseError(HexaPinError):
+    """A pose at (or numerically at) a serial or parallel singularity."""
+
+
+class ConvergenceError(HexaPinError):
+    """An iterative solver (forward kinematics, projection) did not converge."""
+
+
+class ModelFileError(HexaPinError):
+    """A model, closure, run or checkpoint file that is missing, malformed or inconsistent."""
+
+
+class VerificationError(HexaPinError):
+    """A cross-check between two independent methods exceeded its tolerance."""
