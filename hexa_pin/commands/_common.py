@@ -13,7 +13,7 @@ import numpy as np
 from hexa_pin.design import LAYOUTS, MODES, PAPER_DESIGN_60, Design, parse_gamma
 from hexa_pin.errors import InvalidInputError
 
-DEFAULT_GAMMA = ",".join(f"{v:g}" for v in PAPER_DESIGN_60)
+DEFAULT_GAMMA = ",".join(repr(v) for v in PAPER_DESIGN_60)
 
 
 def add_design_args(parser: argparse.ArgumentParser, gamma_required: bool = False) -> None:
@@ -22,7 +22,6 @@ def add_design_args(parser: argparse.ArgumentParser, gamma_required: bool = Fals
     g.add_argument(
         "--gamma",
         required=gamma_required,
-        default=None if gamma_required else None,
         metavar="rB,rP,thetaP,l1,l2",
         help="design vector: lengths [m], theta_P [deg] (default: the paper's design 60, "
         f"{DEFAULT_GAMMA})",

@@ -1,0 +1,138 @@
+"""Design constraints at each pose (the paper's eqs. 62-64), as signed margins (>= 0 holds).
+
+Angles in radians, distances in metres. The joint-angle limits and link clearance are the
+paper's; what the paper leaves open (which link pairs it checked for interference) is a
+parameter: `all` checks every rod pair and every arm pair; `paper` checks the rod pairs the
+paper evidently checked — not the pairs (2,3), (4,5), (6,1) whose platform joints nearly
+coincide at its optimum θ_P ≈ 120°, and no arms.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from itertools import combinations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hexa_pin.errors import InvalidInputError
+from hexa_pin.geometry import Geometry
+from hexa_pin.kinematics import LegState
+
+Array = NDArray[np.float64]
+
+INTERFERENCE_MODES: tuple[str, ...] = ("all", "paper")
+ALL_PAIRS: tuple[tuple[int, int], ...] = tuple(combinations(range(6), 2))
+#: Rod pairs whose platform joints meet at θ_P = 120° (legs 2-3, 4-5, 6-1, zero-based).
+_MEETING_PAIRS = {(1, 2), (3, 4), (0, 5)}
+PAPER_ROD_PAIRS: tuple[tuple[int, int], ...] = tuple(
+    p for p in ALL_PAIRS if p not in _MEETING_PAIRS
+)
+
+
+@dataclass(frozen=True)
+class ConstraintLimits:
+    """Limits of eqs. 62-64. Angles [deg] at this edge, as the paper states them."""
+
+    universal_min_deg: float = 30.0
+    spherical_min_deg: float = 90.0
+    min_inv_kJ: float = 0.2
+    min_inv_kM: float = 0.04
+    interference: str = "all"
+
+    def __post_init__(self) -> None:
+        if self.interference not in INTERFERENCE_MODES:
+            raise InvalidInputError(
+                f"interference={self.interference!r} is not one of {INTERFERENCE_MODES}"
+            )
+        for name in ("universal_min_deg", "spherical_min_deg"):
+            v = getattr(self, name)
+            if not 0.0 <= v <= 180.0:
+                raise InvalidInputError(f"{name}={v} is outside [0, 180] deg")
+        for name in ("min_inv_kJ", "min_inv_kM"):
+            v = getattr(self, name)
+            if not 0.0 <= v <= 1.0:
+                raise InvalidInputError(f"{name}={v} is outside [0, 1]")
+
+    @property
+    def rod_pairs(self) -> tuple[tuple[int, int], ...]:
+        return ALL_PAIRS if self.interference == "all" else PAPER_ROD_PAIRS
+
+    @property
+    def check_arms(self) -> bool:
+        return self.interference == "all"
+
+
+def _unit(v: Array) -> Array:
+    return v / np.linalg.norm(v, axis=-1, keepdims=True)
+
+
+def _angle(u: Array, v: Array) -> Array:
+    """Angle [rad] between unit vectors, accurate near 0 and π (atan2 form)."""
+    return np.arctan2(np.linalg.norm(np.cross(u, v), axis=-1), np.sum(u * v, axis=-1))
+
+
+def _point_segment(p: Array, a: Array, d: Array) -> Array:
+    """Distance from points p to segments a + s d, s in [0, 1]."""
+    s = np.clip(np.sum((p - a) * d, -1) / np.sum(d * d, -1), 0.0, 1.0)
+    return np.linalg.norm(p - a - s[..., None] * d, axis=-1)
+
+
+def segment_distance(a1: Array, b1: Array, a2: Array, b2: Array) -> Array:
+    """Minimum distance between segments [a1, b1] and [a2, b2] (batched, exact).
+
+    The minimum is either at an interior stationary point of both parameters, or on a
+    boundary, where it is a point-to-segment distance; take the least of the five.
+    """
+    d1, d2, r = b1 - a1, b2 - a2, a1 - a2
+    a = np.sum(d1 * d1, -1)
+    e = np.sum(d2 * d2, -1)
+    b = np.sum(d1 * d2, -1)
+    c = np.sum(d1 * r, -1)
+    f = np.sum(d2 * r, -1)
+    den = a * e - b * b
+    ok = den > 1e-12 * a * e  # not parallel
+    safe = np.where(ok, den, 1.0)
+    s = (b * f - c * e) / safe
+    t = (a * f - b * c) / safe
+    inside = ok & (s >= 0) & (s <= 1) & (t >= 0) & (t <= 1)
+    interior = np.linalg.norm(r + s[..., None] * d1 - t[..., None] * d2, axis=-1)
+    best = np.minimum.reduce([
+        _point_segment(a1, a2, d2),
+        _point_segment(b1, a2, d2),
+        _point_segment(a2, a1, d1),
+        _point_segment(b2, a1, d1),
+    ])
+    return np.where(inside, np.minimum(best, interior), best)
+
+
+def _pair_clearance(start: Array, end: Array, pairs: tuple[tuple[int, int], ...]) -> Array:
+    i = np.array([p[0] for p in pairs])
+    j = np.array([p[1] for p in pairs])
+    dist = segment_distance(start[..., i, :], end[..., i, :], start[..., j, :], end[..., j, :])
+    return np.min(dist, axis=-1)
+
+
+def pose_margins(geom: Geometry, state: LegState, limits: ConstraintLimits) -> dict[str, Array]:
+    """Geometric margins at each pose (...,), worst over the legs or link pairs.
+
+    `reach` is dimensionless (1 - |c|/sqrt(a²+b²)), angles are [rad], clearances [m].
+    The index margins (singularity avoidance) are added by `hexa_pin.indices`.
+    """
+    n_arm = _unit(state.U - geom.base)
+    n_rod = _unit(state.lam)
+    n_plate = -state.rotation[..., :, 2]  # platform normal facing the base
+    universal = _angle(n_arm, n_rod) - math.radians(limits.universal_min_deg)
+    spherical = _angle(n_rod, n_plate[..., None, :]) - math.radians(limits.spherical_min_deg)
+    diameter = 2.0 * geom.link_radius
+    out = {
+        "reach": np.min(state.reach_margin, axis=-1),
+        "universal_joint": np.min(universal, axis=-1),
+        "spherical_joint": np.min(spherical, axis=-1),
+        "rod_clearance": _pair_clearance(state.U, state.P, limits.rod_pairs) - diameter,
+    }
+    if limits.check_arms:
+        arm = _pair_clearance(np.broadcast_to(geom.base, state.U.shape), state.U, ALL_PAIRS)
+        out["arm_clearance"] = arm - diameter
+    return out

@@ -1,0 +1,429 @@
+"""The compiled inner loop: indices and constraints of many designs × many poses.
+
+This is `hexa_pin.indices.local_indices` written pose by pose for numba, because the numpy
+version spends most of its time in temporaries and per-matrix LAPACK calls (README,
+"Performance"). It computes the same quantities by the same formulas — IK (eq. 13), J_X and
+J_q, K = J⁻¹, the `exact` or `paper` mass matrix, the two inverse condition numbers (by a
+one-sided Jacobi SVD, accurate to rounding) and the margins — and the test suite checks it
+against the numpy reference to 1e-10. The numpy modules remain the specification.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba as nb
+import numpy as np
+from numpy.typing import NDArray
+
+from hexa_pin.constraints import ALL_PAIRS
+from hexa_pin.kinematics import SINGULAR_TOL
+
+Array = NDArray[np.float64]
+
+#: One-sided Jacobi stops rotating a column pair when |a_p·a_q| <= JACOBI_EPS |a_p||a_q|;
+#: at 1e-15 the singular values are exact to a few ulps, far inside the 1e-10 test tolerance.
+JACOBI_EPS = 1e-15
+JACOBI_MAX_SWEEPS = 40
+
+_ARM_PAIRS = np.array(ALL_PAIRS, dtype=np.int64)
+
+#: Reassociation and contraction (FMA) only: ~15 % faster here, results still within 1e-12
+#: of the numpy reference; no `nnan`/`ninf`, since the kernel relies on inf as a start value.
+_FASTMATH = {"reassoc", "contract", "arcp", "nsz"}
+
+
+@nb.njit(cache=True, fastmath=_FASTMATH)
+def _inverse_condition(a: Array, work: Array) -> float:
+    """σ_min/σ_max of a 6×6 matrix (one-sided Jacobi on its columns)."""
+    for r in range(6):
+        for c in range(6):
+            work[r, c] = a[r, c]
+    for _ in range(JACOBI_MAX_SWEEPS):
+        rotated = False
+        for p in range(5):
+            for q in range(p + 1, 6):
+                alpha = 0.0
+                beta = 0.0
+                gamma = 0.0
+                for r in range(6):
+                    alpha += work[r, p] * work[r, p]
+                    beta += work[r, q] * work[r, q]
+                    gamma += work[r, p] * work[r, q]
+                if abs(gamma) <= JACOBI_EPS * math.sqrt(alpha * beta) or gamma == 0.0:
+                    continue
+                rotated = True
+                zeta = (beta - alpha) / (2.0 * gamma)
+                t = math.copysign(1.0, zeta) / (abs(zeta) + math.sqrt(1.0 + zeta * zeta))
+                cs = 1.0 / math.sqrt(1.0 + t * t)
+                sn = cs * t
+                for r in range(6):
+                    wp = work[r, p]
+                    wq = work[r, q]
+                    work[r, p] = cs * wp - sn * wq
+                    work[r, q] = sn * wp + cs * wq
+        if not rotated:
+            break
+    smin = np.inf
+    smax = 0.0
+    for c in range(6):
+        s = 0.0
+        for r in range(6):
+            s += work[r, c] * work[r, c]
+        s = math.sqrt(s)
+        smin = min(smin, s)
+        smax = max(smax, s)
+    return smin / smax if smax > 0.0 else 0.0
+
+
+@nb.njit(cache=True, inline="always")
+def _point_segment(px: float, py: float, pz: float, ax: float, ay: float, az: float,
+                   dx: float, dy: float, dz: float) -> float:
+    s = ((px - ax) * dx + (py - ay) * dy + (pz - az) * dz) / (dx * dx + dy * dy + dz * dz)
+    s = min(max(s, 0.0), 1.0)
+    vx = px - ax - s * dx
+    vy = py - ay - s * dy
+    vz = pz - az - s * dz
+    return math.sqrt(vx * vx + vy * vy + vz * vz)
+
+
+@nb.njit(cache=True)
+def _segment_distance(S: Array, E: Array, i: int, j: int) -> float:
+    """Distance between segments S[i]-E[i] and S[j]-E[j], by the five-candidate rule of
+    `hexa_pin.constraints.segment_distance`."""
+    a1 = S[i]
+    b1 = E[i]
+    a2 = S[j]
+    b2 = E[j]
+    d1x, d1y, d1z = b1[0] - a1[0], b1[1] - a1[1], b1[2] - a1[2]
+    d2x, d2y, d2z = b2[0] - a2[0], b2[1] - a2[1], b2[2] - a2[2]
+    rx, ry, rz = a1[0] - a2[0], a1[1] - a2[1], a1[2] - a2[2]
+    a = d1x * d1x + d1y * d1y + d1z * d1z
+    e = d2x * d2x + d2y * d2y + d2z * d2z
+    b = d1x * d2x + d1y * d2y + d1z * d2z
+    c = d1x * rx + d1y * ry + d1z * rz
+    f = d2x * rx + d2y * ry + d2z * rz
+    best = min(
+        _point_segment(a1[0], a1[1], a1[2], a2[0], a2[1], a2[2], d2x, d2y, d2z),
+        _point_segment(b1[0], b1[1], b1[2], a2[0], a2[1], a2[2], d2x, d2y, d2z),
+        _point_segment(a2[0], a2[1], a2[2], a1[0], a1[1], a1[2], d1x, d1y, d1z),
+        _point_segment(b2[0], b2[1], b2[2], a1[0], a1[1], a1[2], d1x, d1y, d1z),
+    )
+    den = a * e - b * b
+    if den > 1e-12 * a * e:
+        s = (b * f - c * e) / den
+        t = (a * f - b * c) / den
+        if 0.0 <= s <= 1.0 and 0.0 <= t <= 1.0:
+            vx = rx + s * d1x - t * d2x
+            vy = ry + s * d1y - t * d2y
+            vz = rz + s * d1z - t * d2z
+            best = min(best, math.sqrt(vx * vx + vy * vy + vz * vz))
+    return best
+
+
+@nb.njit(cache=True)
+def _angle(u: Array, v: Array) -> float:
+    cx = u[1] * v[2] - u[2] * v[1]
+    cy = u[2] * v[0] - u[0] * v[2]
+    cz = u[0] * v[1] - u[1] * v[0]
+    return math.atan2(math.sqrt(cx * cx + cy * cy + cz * cz), u[0] * v[0] + u[1] * v[1] + u[2] * v[2])
+
+
+@nb.njit(cache=True)
+def _cross(a: Array, b: Array, out: Array) -> None:
+    out[0] = a[1] * b[2] - a[2] * b[1]
+    out[1] = a[2] * b[0] - a[0] * b[2]
+    out[2] = a[0] * b[1] - a[1] * b[0]
+
+
+@nb.njit(cache=True)
+def _lu_solve_columns(A: Array, jq: Array, K: Array, piv: Array, y: Array) -> float:
+    """K = A⁻¹ diag(jq) by LU with partial pivoting; returns det(A). A is overwritten."""
+    n = 6
+    for r in range(n):
+        piv[r] = r
+    det = 1.0
+    for k in range(n):
+        p = k
+        for r in range(k + 1, n):
+            if abs(A[r, k]) > abs(A[p, k]):
+                p = r
+        if A[p, k] == 0.0:
+            return 0.0
+        if p != k:
+            for c in range(n):
+                tmp = A[k, c]
+                A[k, c] = A[p, c]
+                A[p, c] = tmp
+            tmp2 = piv[k]
+            piv[k] = piv[p]
+            piv[p] = tmp2
+            det = -det
+        det *= A[k, k]
+        for r in range(k + 1, n):
+            A[r, k] /= A[k, k]
+            for c in range(k + 1, n):
+                A[r, c] -= A[r, k] * A[k, c]
+    for j in range(n):
+        for r in range(n):
+            y[r] = jq[j] if piv[r] == j else 0.0
+            for c in range(r):
+                y[r] -= A[r, c] * y[c]
+        for r in range(n - 1, -1, -1):
+            for c in range(r + 1, n):
+                y[r] -= A[r, c] * y[c]
+            y[r] /= A[r, r]
+        for r in range(n):
+            K[r, j] = y[r]
+    return det
+
+
+@nb.njit(cache=True, fastmath=_FASTMATH)
+def pose_kernel(
+    base: Array, plat: Array, arm_dir: Array, hinge: Array, scalars: Array, inertia_p: Array,
+    positions: Array, rotations: Array, rod_pairs: Array, options: Array,
+    out_kJ: Array, out_kM: Array, out_margins: Array,
+) -> None:
+    """Fill per-pose outputs for designs (D) × poses (N).
+
+    scalars (D, 11): l1, l2, r_P, branch, m_platform, I_arm_hinge, m_rod, I_rod_transverse,
+    I_rod_axial, link_radius, length (homogenising L). options (7,): exact mass model (1/0),
+    dynamic length (0: none), universal min [rad], spherical min [rad], min 1/kJ, min 1/kM,
+    check arms (1/0). out_margins (D, N, 7): reach, universal, spherical, rods, arms, kJ, kM.
+    """
+    n_designs = base.shape[0]
+    n_poses = positions.shape[0]
+    exact = options[0] > 0.5
+    dyn_len = options[1]
+    check_arms = options[6] > 0.5
+    JX = np.empty((6, 6))
+    A = np.empty((6, 6))
+    K = np.empty((6, 6))
+    J = np.empty((6, 6))
+    Jd = np.empty((6, 6))
+    M = np.empty((6, 6))
+    MJ = np.empty((6, 6))
+    work = np.empty((6, 6))
+    Rp = np.empty((6, 3))
+    P = np.empty((6, 3))
+    U = np.empty((6, 3))
+    dU = np.empty((6, 3))
+    lam = np.empty((6, 3))
+    jq = np.empty(6)
+    cr = np.empty(3)
+    vP = np.empty((3, 6))
+    u = np.empty((3, 6))
+    w = np.empty((3, 6))
+    Qu = np.empty((3, 6))
+    Q = np.empty((3, 3))
+    Iw = np.empty((3, 3))
+    tmp36 = np.empty((3, 6))
+    nvec = np.empty(3)
+    hn = np.empty(3)
+    piv = np.empty(6, dtype=np.int64)
+    yv = np.empty(6)
+    for d in range(n_designs):
+        l1 = scalars[d, 0]
+        l2 = scalars[d, 1]
+        r_P = scalars[d, 2]
+        branch = scalars[d, 3]
+        m_p = scalars[d, 4]
+        i_arm = scalars[d, 5]
+        m_r = scalars[d, 6]
+        i_t = scalars[d, 7]
+        i_ax = scalars[d, 8]
+        diameter = 2.0 * scalars[d, 9]
+        length = scalars[d, 10]
+        for k in range(n_poses):
+            R = rotations[k]
+            reach = np.inf
+            uj = np.inf
+            sj = np.inf
+            serial = np.inf
+            for i in range(6):
+                for r in range(3):
+                    Rp[i, r] = R[r, 0] * plat[d, i, 0] + R[r, 1] * plat[d, i, 1] + R[r, 2] * plat[d, i, 2]
+                    P[i, r] = positions[k, r] + Rp[i, r]
+                D0 = P[i, 0] - base[d, i, 0]
+                D1 = P[i, 1] - base[d, i, 1]
+                D2 = P[i, 2] - base[d, i, 2]
+                a = D0 * arm_dir[d, i, 0] + D1 * arm_dir[d, i, 1] + D2 * arm_dir[d, i, 2]
+                b = D2
+                c = (D0 * D0 + D1 * D1 + D2 * D2 + l1 * l1 - l2 * l2) / (2.0 * l1)
+                ratio = c / math.hypot(a, b)
+                reach = min(reach, 1.0 - abs(ratio))
+                th = math.atan2(b, a) + branch * math.acos(min(max(ratio, -1.0), 1.0))
+                ct = math.cos(th)
+                st = math.sin(th)
+                for r in range(3):
+                    ez = 1.0 if r == 2 else 0.0
+                    U[i, r] = base[d, i, r] + l1 * (ct * arm_dir[d, i, r] + st * ez)
+                    dU[i, r] = l1 * (-st * arm_dir[d, i, r] + ct * ez)
+                    lam[i, r] = P[i, r] - U[i, r]
+                _cross(Rp[i], lam[i], cr)
+                jqi = 0.0
+                for r in range(3):
+                    JX[i, r] = lam[i, r]
+                    JX[i, 3 + r] = cr[r]
+                    jqi += lam[i, r] * dU[i, r]
+                jq[i] = jqi
+                serial = min(serial, abs(jqi) / (l1 * l2))
+                # joint-angle margins
+                lnorm = math.sqrt(lam[i, 0] ** 2 + lam[i, 1] ** 2 + lam[i, 2] ** 2)
+                for r in range(3):
+                    nvec[r] = lam[i, r] / lnorm
+                    hn[r] = (U[i, r] - base[d, i, r])
+                hnorm = math.sqrt(hn[0] ** 2 + hn[1] ** 2 + hn[2] ** 2)
+                for r in range(3):
+                    hn[r] /= hnorm
+                uj = min(uj, _angle(hn, nvec) - options[2])
+                for r in range(3):
+                    hn[r] = -R[r, 2]
+                sj = min(sj, _angle(nvec, hn) - options[3])
+            # parallel measure: |det| / Π|rows| of J_X with rotation columns / r_P
+            prod_rows = 1.0
+            for i in range(6):
+                s = 0.0
+                for r in range(6):
+                    v = JX[i, r] if r < 3 else JX[i, r] / r_P
+                    s += v * v
+                    A[i, r] = JX[i, r]
+                prod_rows *= math.sqrt(s)
+            det = _lu_solve_columns(A, jq, K, piv, yv)
+            parallel = abs(det) / (r_P**3) / prod_rows
+            regular = reach >= 0.0 and serial >= SINGULAR_TOL and parallel >= SINGULAR_TOL
+            inv_kJ = 0.0
+            inv_kM = 0.0
+            if regular:
+                for i in range(6):
+                    for r in range(6):
+                        J[i, r] = JX[i, r] / jq[i]
+                        Jd[i, r] = J[i, r] if r < 3 else J[i, r] / length
+                inv_kJ = _inverse_condition(Jd, work)
+                # mass matrix: platform
+                for r in range(3):
+                    for c in range(3):
+                        s = 0.0
+                        for a1 in range(3):
+                            for b1 in range(3):
+                                s += R[r, a1] * inertia_p[d, a1, b1] * R[c, b1]
+                        Iw[r, c] = s
+                for r in range(3):
+                    for c in range(6):
+                        s = 0.0
+                        for b1 in range(3):
+                            s += Iw[r, b1] * K[3 + b1, c]
+                        tmp36[r, c] = s
+                for i in range(6):
+                    for j in range(i, 6):
+                        s = 0.0
+                        for r in range(3):
+                            s += m_p * K[r, i] * K[r, j] + K[3 + r, i] * tmp36[r, j]
+                        M[i, j] = s
+                    M[i, i] += i_arm
+                # rods: M += (m/4) wᵀw + uᵀ Q u with w = v_P + v_U, u = v_P - v_U
+                for i in range(6):
+                    rx, ry, rz = Rp[i, 0], Rp[i, 1], Rp[i, 2]
+                    for c in range(6):
+                        wx, wy, wz = K[3, c], K[4, c], K[5, c]
+                        vP[0, c] = K[0, c] - (ry * wz - rz * wy)
+                        vP[1, c] = K[1, c] - (rz * wx - rx * wz)
+                        vP[2, c] = K[2, c] - (rx * wy - ry * wx)
+                    for r in range(3):
+                        for c in range(6):
+                            du = dU[i, r] if c == i else 0.0
+                            w[r, c] = vP[r, c] + du
+                            u[r, c] = vP[r, c] - du
+                        nvec[r] = lam[i, r] / l2
+                    for r in range(3):
+                        for c in range(3):
+                            Q[r, c] = i_t / (l2 * l2) * ((1.0 if r == c else 0.0) - nvec[r] * nvec[c])
+                    if exact:
+                        ch = hinge[d, i, 0] * nvec[0] + hinge[d, i, 1] * nvec[1] + hinge[d, i, 2] * nvec[2]
+                        _cross(hinge[d, i], nvec, hn)
+                        coef = ch / (1.0 - ch * ch) / l2
+                        for r in range(3):
+                            for c in range(3):
+                                Q[r, c] += i_ax * coef * coef * hn[r] * hn[c]
+                    for r in range(3):
+                        for c in range(6):
+                            Qu[r, c] = Q[r, 0] * u[0, c] + Q[r, 1] * u[1, c] + Q[r, 2] * u[2, c]
+                    for a1 in range(6):
+                        for b1 in range(a1, 6):
+                            s = 0.0
+                            for r in range(3):
+                                s += 0.25 * m_r * w[r, a1] * w[r, b1] + u[r, a1] * Qu[r, b1]
+                            M[a1, b1] += s
+                for i in range(6):
+                    for j in range(i):
+                        M[i, j] = M[j, i]
+                for i in range(6):
+                    for j in range(6):
+                        s = 0.0
+                        for r in range(6):
+                            s += M[i, r] * J[r, j]
+                        MJ[i, j] = s if (dyn_len <= 0.0 or j < 3) else s / dyn_len
+                inv_kM = _inverse_condition(MJ, work)
+            out_kJ[d, k] = inv_kJ
+            out_kM[d, k] = inv_kM
+            rods = np.inf
+            for p in range(rod_pairs.shape[0]):
+                i = rod_pairs[p, 0]
+                j = rod_pairs[p, 1]
+                rods = min(rods, _segment_distance(U, P, i, j))
+            arms = np.inf
+            Bd = base[d]
+            if check_arms:
+                for p in range(_ARM_PAIRS.shape[0]):
+                    i = _ARM_PAIRS[p, 0]
+                    j = _ARM_PAIRS[p, 1]
+                    arms = min(arms, _segment_distance(Bd, U, i, j))
+            out_margins[d, k, 0] = reach
+            out_margins[d, k, 1] = uj
+            out_margins[d, k, 2] = sj
+            out_margins[d, k, 3] = rods - diameter
+            out_margins[d, k, 4] = arms - diameter
+            out_margins[d, k, 5] = inv_kJ - options[4]
+            out_margins[d, k, 6] = inv_kM - options[5]
+
+
+#: Column order of the margins `pose_kernel` writes, as named in `hexa_pin.indices`.
+KERNEL_MARGINS: tuple[str, ...] = (
+    "reach", "universal_joint", "spherical_joint", "rod_clearance", "arm_clearance",
+    "inv_kJ", "inv_kM",
+)
+
+
+def fast_local(geom, positions: Array, rotations: Array | None, settings) -> tuple[Array, Array, Array]:  # type: ignore[no-untyped-def]
+    """Per-pose (1/k_J, 1/k_M, margins) for a Geometry of batch shape (D,) × N poses."""
+    n = positions.shape[0]
+    d = geom.l1.shape[0]
+    rot = np.ascontiguousarray(
+        np.broadcast_to(np.eye(3), (n, 3, 3)) if rotations is None else rotations, dtype=float
+    )
+    length = geom.r_P if settings.length is None else np.full(d, settings.length)
+    scalars = np.stack(
+        [geom.l1, geom.l2, geom.r_P, geom.branch, geom.platform_mass, geom.arm_hinge_inertia,
+         geom.rod_mass, geom.rod_inertia_transverse, geom.rod_inertia_axial, geom.link_radius,
+         length], axis=-1,
+    )
+    lim = settings.limits
+    options = np.array([
+        1.0 if settings.mass_model == "exact" else 0.0,
+        settings.dynamic_length or 0.0,
+        math.radians(lim.universal_min_deg),
+        math.radians(lim.spherical_min_deg),
+        lim.min_inv_kJ,
+        lim.min_inv_kM,
+        1.0 if lim.check_arms else 0.0,
+    ])
+    out_kJ = np.empty((d, n))
+    out_kM = np.empty((d, n))
+    out_m = np.empty((d, n, len(KERNEL_MARGINS)))
+    c = np.ascontiguousarray
+    pose_kernel(
+        c(geom.base), c(geom.platform), c(geom.arm_dir), c(geom.hinge), c(scalars),
+        c(geom.platform_inertia), c(positions, dtype=float), rot,
+        np.array(lim.rod_pairs, dtype=np.int64), options, out_kJ, out_kM, out_m,
+    )
+    return out_kJ, out_kM, out_m

@@ -1,0 +1,125 @@
+"""Workspaces: sets of platform poses over which the global indices are averaged.
+
+The paper's workspace (section 5) is a cube of side 0.1 m centred on the axis, from
+z = 0.25 to 0.35 m, at identity orientation. The grid size and orientation set are open in
+the paper; both are parameters here. Grids include the faces (`numpy.linspace` per axis).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from hexa_pin.errors import InvalidInputError
+from hexa_pin.kinematics import check_positions, check_rotations
+
+Array = NDArray[np.float64]
+
+#: Default grid points per axis. From the convergence study in the README
+#: (`python tools/grid_convergence.py`): at n = 7 the global indices of the paper's designs
+#: are within 1e-3 of their n = 21 values, which is well below the spread of the front.
+DEFAULT_GRID = 7
+
+PAPER_CENTER = (0.0, 0.0, 0.30)
+PAPER_SIDE = 0.10
+
+#: Poses per design beyond which a workspace is refused: the evaluation holds about
+#: `BYTES_PER_POSE` of intermediates per pose, and this cap keeps one design under ~2 GiB.
+MAX_POSES = 250_000
+BYTES_PER_POSE = 8_000
+
+
+def _tilts(max_tilt_deg: float, steps: int) -> Array:
+    """Rotations R = Ry(b) Rx(a) for a, b on a `steps` grid in [-max, max] (both axes)."""
+    if steps < 1:
+        raise InvalidInputError(f"tilt steps={steps} must be >= 1")
+    if not 0.0 <= max_tilt_deg < 90.0:
+        raise InvalidInputError(f"max tilt={max_tilt_deg} deg is outside [0, 90) deg")
+    angles = np.deg2rad(np.linspace(-max_tilt_deg, max_tilt_deg, steps)) if steps > 1 else [0.0]
+    out = []
+    for b in angles:
+        for a in angles:
+            ca, sa, cb, sb = math.cos(a), math.sin(a), math.cos(b), math.sin(b)
+            rx = np.array([[1, 0, 0], [0, ca, -sa], [0, sa, ca]])
+            ry = np.array([[cb, 0, sb], [0, 1, 0], [-sb, 0, cb]])
+            out.append(ry @ rx)
+    return np.array(out)
+
+
+@dataclass(frozen=True)
+class Workspace:
+    """Poses: `positions` (N, 3) [m] and `rotations` (N, 3, 3) or None (identity)."""
+
+    positions: Array
+    rotations: Array | None = None
+    grid: tuple[int, ...] = ()
+    description: str = ""
+
+    def __post_init__(self) -> None:
+        pos = check_positions(self.positions).reshape(-1, 3)
+        object.__setattr__(self, "positions", pos)
+        if self.rotations is not None:
+            rot = check_rotations(self.rotations, ()).reshape(-1, 3, 3)
+            if rot.shape[0] != pos.shape[0]:
+                raise InvalidInputError(
+                    f"{rot.shape[0]} rotations for {pos.shape[0]} positions; need one each"
+                )
+            object.__setattr__(self, "rotations", rot)
+        if pos.shape[0] == 0:
+            raise InvalidInputError("a workspace needs at least one pose")
+        if pos.shape[0] > MAX_POSES:
+            raise InvalidInputError(
+                f"workspace of {pos.shape[0]} poses exceeds the cap of {MAX_POSES} "
+                f"(~{MAX_POSES * BYTES_PER_POSE / 2**30:.1f} GiB); use a coarser grid"
+            )
+
+    @property
+    def size(self) -> int:
+        return int(self.positions.shape[0])
+
+    @classmethod
+    def box(
+        cls,
+        lower: ArrayLike,
+        upper: ArrayLike,
+        n: int | tuple[int, int, int],
+        max_tilt_deg: float = 0.0,
+        tilt_steps: int = 1,
+    ) -> Workspace:
+        """An n×n×n grid (faces included) of the box [lower, upper], times a tilt set."""
+        counts = (n, n, n) if isinstance(n, int) else tuple(n)
+        if len(counts) != 3 or any(int(c) < 1 for c in counts):
+            raise InvalidInputError(f"grid={n!r}: need one or three integers >= 1")
+        total = int(np.prod(counts)) * (tilt_steps**2 if max_tilt_deg > 0 else 1)
+        if total > MAX_POSES:
+            raise InvalidInputError(
+                f"grid={counts} with {tilt_steps}x{tilt_steps} tilts is {total} poses, over "
+                f"the cap of {MAX_POSES} (~{MAX_POSES * BYTES_PER_POSE / 2**30:.1f} GiB per "
+                f"design); use at most {int(MAX_POSES ** (1 / 3))} points per axis"
+            )
+        lo, hi = np.asarray(lower, float), np.asarray(upper, float)
+        if lo.shape != (3,) or hi.shape != (3,) or np.any(hi < lo):
+            raise InvalidInputError(f"box lower={lo.tolist()} upper={hi.tolist()}: need lower <= upper")
+        axes = [np.linspace(lo[k], hi[k], int(counts[k])) for k in range(3)]
+        if any(c == 1 for c in counts):
+            axes = [a if c > 1 else np.array([(lo[k] + hi[k]) / 2]) for k, (a, c) in
+                    enumerate(zip(axes, counts, strict=True))]
+        grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
+        if max_tilt_deg <= 0.0:
+            return cls(grid, None, tuple(int(c) for c in counts), "box")
+        rots = _tilts(max_tilt_deg, tilt_steps)
+        positions = np.repeat(grid, len(rots), axis=0)
+        rotations = np.tile(rots, (grid.shape[0], 1, 1))
+        return cls(positions, rotations, (*map(int, counts), len(rots)), "box with tilts")
+
+    @classmethod
+    def paper_cube(cls, n: int = DEFAULT_GRID, max_tilt_deg: float = 0.0,
+                   tilt_steps: int = 1) -> Workspace:
+        """The paper's cube: side 0.1 m, z from 0.25 to 0.35 m, n points per axis."""
+        c = np.asarray(PAPER_CENTER)
+        half = PAPER_SIDE / 2.0
+        ws = cls.box(c - half, c + half, n, max_tilt_deg, tilt_steps)
+        return cls(ws.positions, ws.rotations, ws.grid, f"paper cube, {n}^3 grid")
