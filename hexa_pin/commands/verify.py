@@ -1,0 +1,138 @@
+"""`hexa-pin verify`: the analytic model against Pinocchio's closed chain."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import Any
+
+import numpy as np
+
+from hexa_pin.commands._common import add_design_args, design_from_args, positive_int, print_json
+from hexa_pin.design import LAYOUTS, random_designs
+from hexa_pin.errors import InvalidInputError
+from hexa_pin.model.motion import DEFAULT_ACCEL, DEFAULT_SPEED
+from hexa_pin.verify import FD_STEP, VerifyReport, verify
+
+BOTH = "both"
+
+
+def _float_list(text: str) -> list[float]:
+    try:
+        values = [float(p) for p in text.split(",")]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: need comma-separated numbers") from None
+    if not all(np.isfinite(v) and v > 0 for v in values):
+        raise argparse.ArgumentTypeError(f"{text!r}: every value must be finite and > 0")
+    return values
+
+
+def register(sub: Any) -> None:
+    p = sub.add_parser(
+        "verify",
+        help="check the analytic J and M against Pinocchio and finite differences",
+        description="Sample reachable poses of one design (--gamma) or of random designs in "
+        "the paper's ranges, and report the worst relative differences (max|A-B|/max|B| per "
+        "pose, worst pose) between the analytic model and Pinocchio's closed chain. Exit 1 "
+        "when a tolerance is exceeded.",
+    )
+    add_design_args(p)
+    p.set_defaults(layout=None)
+    p.add_argument("--designs", type=positive_int, default=4,
+                   help="random designs per layout when --gamma is not given (default 4)")
+    p.add_argument("--poses", type=positive_int, default=200, help="poses in all (default 200)")
+    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    p.add_argument("--orientations", type=float, default=0.0, metavar="DEG",
+                   help="random platform tilts up to DEG degrees (default 0: identity)")
+    p.add_argument("--speed", type=float, default=DEFAULT_SPEED,
+                   help=f"cruise speed of the corner-to-corner move [m/s] ({DEFAULT_SPEED:g})")
+    p.add_argument("--accel", type=float, default=DEFAULT_ACCEL,
+                   help=f"ramp acceleration of that move [m/s^2] ({DEFAULT_ACCEL:g})")
+    p.add_argument("--radius-sweep", type=_float_list, default=[], metavar="R1,R2,...",
+                   help="also report mass_paper_max_rel_err at these link radii [m]")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.set_defaults(func=run)
+
+
+def _designs(args: argparse.Namespace, rng: np.random.Generator) -> list:
+    layout = args.layout
+    if args.gamma is not None:
+        if layout in (None, BOTH):
+            args.layout = "radial" if layout is None else layout
+        return [design_from_args(args)]
+    layouts = LAYOUTS if layout in (None, BOTH) else (layout,)
+    if layout not in (None, BOTH, *LAYOUTS):
+        raise InvalidInputError(f"--layout={layout!r} is not one of {(*LAYOUTS, BOTH)}")
+    physical = {"link_radius": args.link_radius, "plate_thickness": args.plate_thickness,
+                "density": args.density}
+    out = []
+    for lay in layouts:
+        out += [d.replace(mode=args.mode, **physical)
+                for d in random_designs(rng, args.designs, layout=lay)]
+    return out
+
+
+def _table(report: VerifyReport) -> str:
+    tol = report.tolerances
+    rows = [
+        ("J analytic vs Pinocchio", report.jacobian_max_rel_err, tol.jacobian),
+        (f"J vs central FD (step {FD_STEP:g})", report.jacobian_fd_max_rel_err, tol.jacobian_fd),
+        ("M exact vs S^T M S", report.mass_exact_max_rel_err, tol.mass_exact),
+        ("M paper vs S^T M S", report.mass_paper_max_rel_err, None),
+        ("forward dynamics", report.forward_dynamics_max_rel_err, tol.forward_dynamics),
+        ("kinetic energy", report.energy_max_rel_err, tol.energy),
+        ("closure residual [m]", report.closure_residual_max, tol.closure),
+    ]
+    lines = [
+        f"{report.poses} poses, {report.designs} design(s), layouts {','.join(report.layouts)}, "
+        f"tilts up to {report.orientation_deg:g} deg",
+        f"{'check':34} {'worst':>10} {'tolerance':>10}  ok",
+    ]
+    for name, value, limit in rows:
+        ok = "-" if limit is None else ("yes" if value <= limit else "NO")
+        lim = "reported" if limit is None else f"{limit:.0e}"
+        lines.append(f"{name:34} {value:10.3e} {lim:>10}  {ok}")
+    lines.append("paper's departures by body group (max|dM| / max|M|):")
+    for group, value in report.departures_paper.items():
+        lines.append(f"  {group:32} {value:10.3e}   exact: {report.departures_exact[group]:.3e}")
+    if report.neglected_term_ratio is not None:
+        m = report.motion
+        lines.append(
+            f"neglected velocity+gravity torques / peak M theta_ddot: "
+            f"{report.neglected_term_ratio:.3g} (velocity {report.neglected_velocity_ratio:.3g},"
+            f" gravity {report.neglected_gravity_ratio:.3g}; {m['speed']:g} m/s, "
+            f"{m['accel']:g} m/s^2, corner to corner)"
+        )
+    for row in report.radius_sweep:
+        lines.append(f"  link radius {row['link_radius']:g} m: mass_paper_max_rel_err "
+                     f"{row['mass_paper_max_rel_err']:.3e}")
+    lines.append("PASSED" if report.passed else "FAILED: " + "; ".join(report.failures))
+    return "\n".join(lines)
+
+
+def run(args: argparse.Namespace) -> int:
+    rng = np.random.default_rng(args.seed)
+    designs = _designs(args, rng)
+    bar = None
+    if sys.stderr.isatty():
+        from tqdm import tqdm
+
+        bar = tqdm(total=args.poses, file=sys.stderr, desc="verify", unit="pose", leave=False)
+    try:
+        report = verify(
+            designs,
+            args.poses,
+            rng,
+            orientation_deg=args.orientations,
+            motion={"speed": args.speed, "accel": args.accel},
+            radius_sweep=args.radius_sweep,
+            progress=bar.update if bar is not None else None,
+        )
+    finally:
+        if bar is not None:
+            bar.close()
+    if args.json:
+        print_json(report.to_dict())
+    else:
+        print(_table(report))
+    return 0 if report.passed else 1

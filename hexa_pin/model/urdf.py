@@ -1,0 +1,109 @@
+"""Render `models/hexa.urdf.xacro` for a design, and write URDF + closures atomically.
+
+The xacro is processed in-process with the `xacro` package (nothing shells out). Design
+values go in as xacro arguments with `repr` precision, so the URDF carries the design's
+float64 numbers exactly.
+"""
+
+from __future__ import annotations
+
+import functools
+import os
+import tempfile
+import xml.dom.minidom
+import xml.parsers.expat
+from pathlib import Path
+
+from hexa_pin.design import Design
+from hexa_pin.errors import InvalidInputError, ModelFileError
+from hexa_pin.model.closures import dump_closures, hexa_closures
+
+XACRO_NAME = "hexa.urdf.xacro"
+CLOSURES_SUFFIX = ".closures.yaml"
+
+
+def xacro_path() -> Path:
+    """The model file: `models/` of a source checkout, else the package's data folder."""
+    here = Path(__file__).resolve().parent.parent  # hexa_pin/
+    for candidate in (here.parent / "models" / XACRO_NAME, here / "data" / XACRO_NAME):
+        if candidate.is_file():
+            return candidate
+    raise ModelFileError(
+        f"{XACRO_NAME} not found beside the hexa_pin package (looked in models/ and "
+        "hexa_pin/data/); reinstall hexa-pin"
+    )
+
+
+def xacro_args(design: Design) -> dict[str, str]:
+    """The xacro arguments (strings) that render `design`; θ_P in degrees as in γ."""
+    r_B, r_P, theta_P_deg, l1, l2 = design.gamma
+    values = {
+        "r_B": r_B,
+        "r_P": r_P,
+        "theta_P": theta_P_deg,
+        "l1": l1,
+        "l2": l2,
+        "link_radius": design.link_radius,
+        "plate_thickness": design.plate_thickness,
+        "density": design.density,
+    }
+    args = {k: repr(float(v)) for k, v in values.items()}
+    args["layout"] = design.layout
+    return args
+
+
+def render_xacro(path: Path, mappings: dict[str, str]) -> str:
+    """Process a xacro file with the given arguments and return the XML text."""
+    import xacro  # lazy: only model export and Pinocchio need it
+
+    try:
+        doc = xml.dom.minidom.parse(str(path))
+        xacro.init_stacks(str(path))
+        xacro.process_doc(doc, mappings=dict(mappings))
+    except (OSError, xml.parsers.expat.ExpatError, xacro.XacroException) as exc:
+        line = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise ModelFileError(f"{path.name}: xacro failed: {line}") from None
+    return doc.toprettyxml(indent="  ")
+
+
+@functools.lru_cache(maxsize=64)
+def render_urdf(design: Design) -> str:
+    """The tree URDF of `design` (cached: designs are frozen and hashable)."""
+    return render_xacro(xacro_path(), xacro_args(design))
+
+
+def atomic_write_text(path: Path, text: str) -> None:
+    """Write `text` to `path` through a temporary file in the same folder + os.replace."""
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(dir=path.parent or Path("."), prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as handle:
+            handle.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def closures_path_for(urdf_path: Path) -> Path:
+    """`hexa.urdf` -> `hexa.closures.yaml` (any other name gets the suffix appended)."""
+    p = Path(urdf_path)
+    stem = p.name[: -len(".urdf")] if p.name.endswith(".urdf") else p.name
+    return p.with_name(stem + CLOSURES_SUFFIX)
+
+
+def write_model(design: Design, urdf_path: Path, force: bool = False) -> tuple[Path, Path]:
+    """Write the URDF and its closures YAML; refuse to overwrite either unless `force`."""
+    urdf_path = Path(urdf_path)
+    yaml_path = closures_path_for(urdf_path)
+    if not urdf_path.parent.is_dir():
+        raise InvalidInputError(f"output folder {str(urdf_path.parent)!r} does not exist")
+    if not force:
+        for p in (urdf_path, yaml_path):
+            if p.exists():
+                raise InvalidInputError(f"{str(p)!r} exists; pass --force to overwrite it")
+    text = render_urdf(design)
+    spec = hexa_closures(design, urdf=urdf_path.name)
+    atomic_write_text(urdf_path, text)
+    atomic_write_text(yaml_path, dump_closures(spec))
+    return urdf_path, yaml_path

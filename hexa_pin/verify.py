@@ -1,0 +1,381 @@
+"""Analytic model vs Pinocchio's closed chain (and vs finite differences): a report.
+
+Each pose is checked for J (analytic vs the null space of Pinocchio's constraint Jacobian,
+and vs central differences of the IK), M (`exact` and `paper` vs Sᵀ M S), forward dynamics
+(constraintDynamics at zero velocity, gravity off, unit motor torques vs M_exact⁻¹), and
+kinetic energy (½ θ̇ᵀ M θ̇ vs the sum over Pinocchio's bodies at a random θ̇).
+
+Relative error of a pose = max|A - B| / max|B| over the matrix (or vector) entries, B the
+reference (Pinocchio, or the analytic J for finite differences); each key reports the worst
+pose. `departures_*` split the mass-matrix error by body group, each normalised by max|M|.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hexa_pin.design import Design
+from hexa_pin.dynamics import mass_matrix_from_state
+from hexa_pin.errors import HexaPinError, InvalidInputError
+from hexa_pin.geometry import Geometry
+from hexa_pin.kinematics import inverse_kinematics, leg_state
+from hexa_pin.workspace import PAPER_CENTER, PAPER_SIDE
+
+Array = NDArray[np.float64]
+
+#: Analytic J vs Pinocchio: both are exact, so only rounding separates them (observed
+#: ~1e-14); 1e-9 leaves room for ill-conditioned poses of random designs.
+JACOBIAN_TOL = 1e-9
+#: Central differences with FD_STEP: truncation ~ h² |θ'''| ~ 1e-10 and rounding
+#: ~ eps |θ| / h ~ 1e-9 relative, so 1e-6 is met with a wide margin.
+FD_TOL = 1e-6
+FD_STEP = 1e-6  # [m] for positions, [rad] for rotations
+#: Exact analytic M vs Sᵀ M S: both exact (observed ~1e-15).
+MASS_EXACT_TOL = 1e-9
+#: constraintDynamics solves a KKT system; its accuracy is that of the dependent block of
+#: the constraint Jacobian (condition ~1e3-1e5 at sampled poses), hence looser than M's.
+FORWARD_DYNAMICS_TOL = 1e-8
+ENERGY_TOL = 1e-9
+#: Assembled configurations close every loop to rounding of ~1 m coordinates.
+CLOSURE_TOL = 1e-12
+
+#: Workspace cube of the paper, base frame [m].
+WORKSPACE_LOWER = np.asarray(PAPER_CENTER) - PAPER_SIDE / 2.0
+WORKSPACE_UPPER = np.asarray(PAPER_CENTER) + PAPER_SIDE / 2.0
+#: Sampled poses keep serial and parallel measures above this (kinematics.LegState): the
+#: checks compare regular poses; near singularities every relative error grows like 1/measure.
+POSE_MIN_MEASURE = 1e-3
+POSE_BATCHES = 20
+
+
+@dataclass(frozen=True)
+class Tolerances:
+    jacobian: float = JACOBIAN_TOL
+    jacobian_fd: float = FD_TOL
+    mass_exact: float = MASS_EXACT_TOL
+    forward_dynamics: float = FORWARD_DYNAMICS_TOL
+    energy: float = ENERGY_TOL
+    closure: float = CLOSURE_TOL
+
+
+@dataclass(frozen=True)
+class PoseErrors:
+    """Per-pose relative errors (N,) of one design; `departures_*` per body group."""
+
+    jacobian: Array
+    jacobian_fd: Array
+    mass_exact: Array
+    mass_paper: Array
+    forward_dynamics: Array
+    energy: Array
+    closure: Array
+    departures_paper: dict[str, Array]
+    departures_exact: dict[str, Array]
+
+
+@dataclass(frozen=True)
+class VerifyReport:
+    poses: int
+    designs: int
+    layouts: tuple[str, ...]
+    orientation_deg: float
+    jacobian_max_rel_err: float
+    jacobian_fd_max_rel_err: float
+    mass_exact_max_rel_err: float
+    mass_paper_max_rel_err: float
+    forward_dynamics_max_rel_err: float
+    energy_max_rel_err: float
+    closure_residual_max: float
+    departures_paper: dict[str, float]
+    departures_exact: dict[str, float]
+    neglected_term_ratio: float | None
+    neglected_velocity_ratio: float | None
+    neglected_gravity_ratio: float | None
+    motion_roundtrip_max_rel_err: float | None
+    motion: dict[str, Any]
+    fd_step: float
+    tolerances: Tolerances
+    failures: tuple[str, ...]
+    radius_sweep: tuple[dict[str, float], ...] = field(default=())
+
+    @property
+    def passed(self) -> bool:
+        return not self.failures
+
+    def to_dict(self) -> dict[str, Any]:
+        out = dataclasses.asdict(self)
+        out["passed"] = self.passed
+        return out
+
+
+def rel_err(a: Array, b: Array, core: int = 2) -> Array:
+    """max|a - b| / max|b| over the last `core` axes (2: matrices, 1: vectors)."""
+    axes = tuple(range(-core, 0))
+    return np.max(np.abs(a - b), axis=axes) / np.max(np.abs(b), axis=axes)
+
+
+def random_rotations(rng: np.random.Generator, n: int, max_deg: float) -> Array:
+    """n rotations about uniform random axes by angles uniform in [0, max_deg]."""
+    from scipy.spatial.transform import Rotation
+
+    axes = rng.normal(size=(n, 3))
+    axes /= np.linalg.norm(axes, axis=-1, keepdims=True)
+    angles = rng.uniform(0.0, math.radians(max_deg), size=(n, 1))
+    return np.asarray(Rotation.from_rotvec(axes * angles).as_matrix())
+
+
+def sample_poses(
+    design: Design, n: int, rng: np.random.Generator, orientation_deg: float = 0.0
+) -> tuple[Array, Array]:
+    """Up to n reachable, regular poses (positions (k, 3), rotations (k, 3, 3)), k <= n."""
+    geom = Geometry.of(design)
+    got_x, got_R = [], []
+    count = 0
+    for _ in range(POSE_BATCHES):
+        x = rng.uniform(WORKSPACE_LOWER, WORKSPACE_UPPER, size=(2 * n, 3))
+        R = random_rotations(rng, 2 * n, orientation_deg)
+        state = leg_state(geom, x, R)
+        ok = state.reachable & (state.serial_measure(geom) >= POSE_MIN_MEASURE)
+        ok &= state.parallel_measure(geom) >= POSE_MIN_MEASURE
+        got_x.append(x[ok])
+        got_R.append(R[ok])
+        count += int(ok.sum())
+        if count >= n:
+            break
+    return np.concatenate(got_x)[:n], np.concatenate(got_R)[:n]
+
+
+def fd_jacobian(design: Design, x: Array, R: Array, step: float = FD_STEP) -> Array:
+    """Central differences of the IK: column k of θ̇ = J [v; ω] (ω by left rotations)."""
+    from scipy.spatial.transform import Rotation
+
+    n = len(x)
+    eye = np.eye(3)
+    cols = []
+    for k in range(6):
+        if k < 3:
+            xs = np.stack([x + step * eye[k], x - step * eye[k]])
+            Rs = np.stack([R, R])
+        else:
+            turn = [Rotation.from_rotvec(s * step * eye[k - 3]).as_matrix() for s in (1, -1)]
+            xs = np.stack([x, x])
+            Rs = np.stack([np.broadcast_to(t, (n, 3, 3)) @ R for t in turn])
+        theta, _ = inverse_kinematics(design, xs, Rs)
+        diff = np.angle(np.exp(1j * (theta[0] - theta[1])))
+        cols.append(diff / (2.0 * step))
+    return np.stack(cols, axis=-1)
+
+
+def _analytic_parts(geom: Geometry, state: Any) -> dict[str, dict[str, Array]]:
+    """Analytic M split by body group, by zeroing the other groups' mass data."""
+    zero = {
+        "platform": dict(platform_mass=0.0 * geom.platform_mass,
+                         platform_inertia=0.0 * geom.platform_inertia),
+        "arms": dict(arm_hinge_inertia=0.0 * geom.arm_hinge_inertia),
+        "rods": dict(rod_mass=0.0 * geom.rod_mass,
+                     rod_inertia_transverse=0.0 * geom.rod_inertia_transverse,
+                     rod_inertia_axial=0.0 * geom.rod_inertia_axial),
+    }
+    out: dict[str, dict[str, Array]] = {"paper": {}, "exact": {}}
+    for group in zero:
+        changes: dict[str, Array] = {}
+        for other, fields_ in zero.items():
+            if other != group:
+                changes.update(fields_)
+        g = dataclasses.replace(geom, **changes)
+        for model in out:
+            out[model][group] = mass_matrix_from_state(g, state, model)
+    return out
+
+
+def check_design(
+    design: Design, x: Array, R: Array, rng: np.random.Generator,
+    progress: Callable[[int], None] | None = None,
+) -> PoseErrors:
+    """All per-pose checks of one design at poses (x, R)."""
+    from hexa_pin.model import constrained as cc
+    from hexa_pin.model.pinocchio_model import assemble, build_hexa, platform_twist_map
+
+    geom = Geometry.of(design)
+    state = leg_state(geom, x, R)
+    J_a = state.J
+    parts = _analytic_parts(geom, state)
+    M_exact = np.sum(list(parts["exact"].values()), axis=0)
+    M_paper = np.sum(list(parts["paper"].values()), axis=0)
+    J_fd = fd_jacobian(design, x, R)
+
+    hexa = build_hexa(design)
+    chain = hexa.chain
+    names = [chain.model.names[j] for j in range(chain.model.njoints)]
+    groups = {
+        "platform": [j for j, s in enumerate(names) if s == "platform_joint"],
+        "arms": [j for j, s in enumerate(names) if s.startswith("motor_")],
+        "rods": [j for j, s in enumerate(names) if s.endswith("_b")],
+    }
+    qs = assemble(hexa, x, R)
+    n = len(x)
+    J_p, M_p, closure = np.empty((n, 6, 6)), np.empty((n, 6, 6)), np.empty(n)
+    fwd, energy = np.empty(n), np.empty(n)
+    body = {g: np.empty((n, 6, 6)) for g in groups}
+    zero_v = np.zeros(chain.model.nv)
+    for k, q in enumerate(qs):
+        closure[k] = np.max(np.abs(cc.closure_residual(chain, q)))
+        S = cc.null_space_map(chain, q)
+        J_p[k] = np.linalg.inv(platform_twist_map(hexa, q, S))
+        M_p[k] = cc.reduced_mass(chain, q, S)
+        per_body = cc.body_reduced_masses(chain, q, S)
+        for g, joints in groups.items():
+            body[g][k] = per_body[joints].sum(axis=0)
+        responses = np.stack(
+            [
+                cc.constrained_accelerations(
+                    chain, q, zero_v, cc.actuated_torque_vector(chain, e), with_gravity=False
+                )[chain.actuated_v]
+                for e in np.eye(6)
+            ],
+            axis=-1,
+        )
+        fwd[k] = rel_err(responses, np.linalg.inv(M_exact[k]))
+        rate = rng.normal(size=6)
+        ke_pin = cc.kinetic_energy(chain, q, S @ rate)
+        energy[k] = abs(0.5 * rate @ M_exact[k] @ rate - ke_pin) / ke_pin
+        if progress is not None:
+            progress(1)
+    scale = np.max(np.abs(M_p), axis=(-1, -2))
+
+    def dep(model: str) -> dict[str, Array]:
+        return {
+            g: np.max(np.abs(parts[model][g] - body[g]), axis=(-1, -2)) / scale for g in groups
+        }
+
+    return PoseErrors(
+        jacobian=rel_err(J_a, J_p),
+        jacobian_fd=rel_err(J_fd, J_a),
+        mass_exact=rel_err(M_exact, M_p),
+        mass_paper=rel_err(M_paper, M_p),
+        forward_dynamics=fwd,
+        energy=energy,
+        closure=closure,
+        departures_paper=dep("paper"),
+        departures_exact=dep("exact"),
+    )
+
+
+def _worst(values: Sequence[Array]) -> float:
+    return float(max(np.max(v) for v in values if np.size(v))) if values else math.nan
+
+
+def verify(
+    designs: Sequence[Design],
+    poses: int,
+    rng: np.random.Generator,
+    orientation_deg: float = 0.0,
+    motion: dict[str, Any] | None = None,
+    tolerances: Tolerances | None = None,
+    radius_sweep: Sequence[float] = (),
+    progress: Callable[[int], None] | None = None,
+) -> VerifyReport:
+    """Check `designs` at `poses` sampled poses in all (split evenly, at least 1 each)."""
+    if not designs:
+        raise InvalidInputError("verify needs at least one design")
+    if not (math.isfinite(orientation_deg) and 0.0 <= orientation_deg <= 90.0):
+        raise InvalidInputError(f"orientation={orientation_deg!r} deg must be in [0, 90]")
+    tol = tolerances or Tolerances()
+    per = max(1, math.ceil(poses / len(designs)))
+    results: list[PoseErrors] = []
+    sweep_rows: dict[float, list[Array]] = {r: [] for r in radius_sweep}
+    used = 0
+    for design in designs:
+        x, R = sample_poses(design, min(per, poses - used), rng, orientation_deg)
+        if len(x) == 0:
+            continue
+        results.append(check_design(design, x, R, rng, progress))
+        for radius in radius_sweep:
+            # own generator: the sweep must not shift the main run's random stream
+            swept = check_design(design.replace(link_radius=radius), x, R, np.random.default_rng(0))
+            sweep_rows[radius].append(swept.mass_paper)
+        used += len(x)
+        if used >= poses:
+            break
+    if not results:
+        raise InvalidInputError("no design reached any pose of the workspace cube")
+    from hexa_pin.model.motion import straight_move_torques
+
+    motion_args = dict(motion or {})
+    ratios = []
+    for design in designs[: len(results)]:
+        try:
+            ratios.append(straight_move_torques(design, **motion_args))
+        except HexaPinError:
+            continue  # this design cannot make the corner-to-corner move
+    worst_motion = max(ratios, key=lambda m: m.neglected_ratio) if ratios else None
+    report_fields = {
+        "jacobian_max_rel_err": _worst([r.jacobian for r in results]),
+        "jacobian_fd_max_rel_err": _worst([r.jacobian_fd for r in results]),
+        "mass_exact_max_rel_err": _worst([r.mass_exact for r in results]),
+        "mass_paper_max_rel_err": _worst([r.mass_paper for r in results]),
+        "forward_dynamics_max_rel_err": _worst([r.forward_dynamics for r in results]),
+        "energy_max_rel_err": _worst([r.energy for r in results]),
+        "closure_residual_max": _worst([r.closure for r in results]),
+    }
+    limits = {
+        "jacobian_max_rel_err": tol.jacobian,
+        "jacobian_fd_max_rel_err": tol.jacobian_fd,
+        "mass_exact_max_rel_err": tol.mass_exact,
+        "forward_dynamics_max_rel_err": tol.forward_dynamics,
+        "energy_max_rel_err": tol.energy,
+        "closure_residual_max": tol.closure,
+    }
+    failures = tuple(
+        f"{key}={report_fields[key]:.3g} > {limit:g}"
+        for key, limit in limits.items()
+        if not report_fields[key] <= limit
+    )
+    groups = results[0].departures_paper.keys()
+    return VerifyReport(
+        poses=used,
+        designs=len(results),
+        layouts=tuple(sorted({d.layout for d in designs[: len(results)]})),
+        orientation_deg=float(orientation_deg),
+        **report_fields,
+        departures_paper={g: _worst([r.departures_paper[g] for r in results]) for g in groups},
+        departures_exact={g: _worst([r.departures_exact[g] for r in results]) for g in groups},
+        neglected_term_ratio=worst_motion.neglected_ratio if worst_motion else None,
+        neglected_velocity_ratio=worst_motion.velocity_ratio if worst_motion else None,
+        neglected_gravity_ratio=worst_motion.gravity_ratio if worst_motion else None,
+        motion_roundtrip_max_rel_err=worst_motion.roundtrip_max_err if worst_motion else None,
+        motion=_motion_summary(worst_motion, len(ratios)),
+        fd_step=FD_STEP,
+        tolerances=tol,
+        failures=failures,
+        radius_sweep=tuple(
+            {"link_radius": float(r), "mass_paper_max_rel_err": _worst(rows)}
+            for r, rows in sweep_rows.items()
+        ),
+    )
+
+
+def _motion_summary(m: Any, designs: int) -> dict[str, Any]:
+    if m is None:
+        return {"designs": 0}
+    return {
+        "path": "straight line, constant orientation",
+        "start": list(m.start),
+        "end": list(m.end),
+        "profile": "trapezoidal speed (rest to rest)",
+        "speed": m.speed,
+        "accel": m.accel,
+        "samples": len(m.profile.t),
+        "duration": float(m.profile.t[-1]),
+        "gravity": list(m.gravity),
+        "designs": designs,
+        "ratio_definition": "peak over samples of max_i |tau_i - (M theta_ddot)_i| / peak of "
+        "max_i |(M theta_ddot)_i|; worst design",
+    }
