@@ -1,0 +1,132 @@
+"""`hexa-pin view`: the robot in meshcat at one pose or sweeping the workspace.
+
+Starts meshcat's server, prints its URL and keeps it until Ctrl-C (or `--duration S`);
+`--html FILE` writes a self-contained static scene instead. Either way the server this
+command started is stopped before it returns.
+"""
+
+from __future__ import annotations
+
+import argparse
+import itertools
+import time
+from pathlib import Path
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hexa_pin.commands._common import add_design_args, parse_vector
+from hexa_pin.commands._run_design import add_run_args, design_from_run_or_args
+from hexa_pin.design import Design
+from hexa_pin.errors import InvalidInputError
+from hexa_pin.geometry import Geometry
+from hexa_pin.kinematics import leg_state, require_regular
+from hexa_pin.mujoco_check import rotation_from_rpy_deg
+from hexa_pin.workspace import PAPER_CENTER, PAPER_SIDE, Workspace
+
+Array = NDArray[np.float64]
+
+COLOUR_CHOICES = ("none", "inv_kJ", "inv_kM")
+#: Key frames per edge of the sweep's path; at 30 fps one edge takes half a second.
+SWEEP_STEPS = 15
+#: Grid points per axis of the dexterity point cloud drawn with `--color`.
+COLOUR_GRID = 7
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser("view", help="show a design in meshcat (or write a static HTML scene)")
+    add_design_args(p)
+    add_run_args(p)
+    p.add_argument("--pose", default="0,0,0.30", metavar="x,y,z", help="platform centre [m]")
+    p.add_argument("--rpy", default="0,0,0", metavar="r,p,y", help="platform roll,pitch,yaw [deg]")
+    p.add_argument("--sweep", choices=("workspace",), help="animate a path through the cube")
+    p.add_argument("--color", choices=COLOUR_CHOICES, default="none",
+                   help="colour the workspace points and the platform by a local index")
+    p.add_argument("--html", metavar="FILE", help="write a self-contained static scene")
+    p.add_argument("--force", action="store_true", help="overwrite an existing --html FILE")
+    p.add_argument("--duration", type=float, metavar="S",
+                   help="keep the server S seconds instead of until Ctrl-C")
+    p.set_defaults(func=run)
+
+
+def sweep_path(centre: Array, side: float, steps: int = SWEEP_STEPS) -> Array:
+    """Positions (N, 3): centre -> the cube's eight corners in a Gray-code tour -> centre."""
+    gray = [(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0), (0, 1, 1), (1, 1, 1), (1, 0, 1), (0, 0, 1)]
+    corners = [centre + side * (np.array(c, float) - 0.5) for c in gray]
+    stops = [centre, *corners, centre]
+    t = np.linspace(0.0, 1.0, steps, endpoint=False)[:, None]
+    legs = [a + t * (b - a) for a, b in itertools.pairwise(stops)]
+    return np.vstack([*legs, centre[None, :]])
+
+
+def local_index(design: Design, positions: Array, rotation: Array | None, name: str) -> Array:
+    from hexa_pin.indices import local_indices, settings_for
+
+    geom = Geometry.of(design)
+    state = leg_state(geom, positions, rotation)
+    values = local_indices(geom, state, settings_for(design))
+    return np.asarray(getattr(values, name))
+
+
+def _check_output(path: Path, force: bool) -> None:
+    if not path.parent.is_dir():
+        raise InvalidInputError(f"--html {str(path)!r}: folder {str(path.parent)!r} does not exist")
+    if path.exists() and not force:
+        raise InvalidInputError(f"--html {str(path)!r} exists; pass --force to overwrite it")
+
+
+def run(args: argparse.Namespace) -> int:
+    design = design_from_run_or_args(args)
+    position = parse_vector(args.pose, 3, "--pose")
+    rotation = rotation_from_rpy_deg(parse_vector(args.rpy, 3, "--rpy"))
+    html = Path(args.html) if args.html else None
+    if html is not None:
+        _check_output(html, args.force)
+    if args.duration is not None and not args.duration >= 0.0:
+        raise InvalidInputError(f"--duration={args.duration} must be >= 0 s")
+    centre, side = np.array(PAPER_CENTER), PAPER_SIDE
+    positions = sweep_path(centre, side) if args.sweep else position[None, :]
+    geom = Geometry.of(design)
+    state = leg_state(geom, positions, rotation)
+    require_regular(state, geom, positions)  # one-line error (exit 2) if unreachable/singular
+
+    from hexa_pin.viz import meshcat_scene as ms  # lazy: meshcat only when viewing
+
+    poses = ms.poses_from_state(state, positions)
+    with ms.running_visualizer() as server:
+        scene = ms.HexaScene(server.vis, design)
+        scene.draw_cube(centre, side)
+        reach = design.r_B + design.l1
+        scene.frame_camera(np.array([0.0, 0.0, 0.45 * centre[2]]), 3.2 * reach)
+        if args.color != "none":
+            grid = Workspace.paper_cube(COLOUR_GRID).positions
+            values = local_index(design, grid, None, args.color)
+            scene.draw_points(args.color, grid, values)
+            here = local_index(design, position[None, :], rotation, args.color)[0]
+            scene.colour_platform(ms.colour_of(here, 0.0, float(np.max(values)) or 1.0))
+            print(f"{args.color} at the pose: {here:.4f} (workspace max {np.max(values):.4f})")
+        if args.sweep:
+            scene.animate(poses)
+        else:
+            scene.show(poses[0])
+        if html is not None:
+            from hexa_pin.model.urdf import atomic_write_text
+
+            atomic_write_text(html, server.vis.static_html())
+            print(f"wrote {html}")
+            return 0
+        print(f"meshcat: {server.url}  (Ctrl-C to stop)", flush=True)
+        try:
+            _block(args.duration)
+        except KeyboardInterrupt:
+            print("stopping meshcat", flush=True)
+    return 0
+
+
+def _block(duration: float | None) -> None:
+    """Keep the server up for `duration` seconds, or until Ctrl-C when None."""
+    if duration is not None:
+        time.sleep(duration)
+        return
+    while True:
+        time.sleep(3600)

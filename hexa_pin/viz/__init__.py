@@ -1,0 +1,1 @@
+"""Viewers. `meshcat_scene` is the only module that imports meshcat; import it lazily."""

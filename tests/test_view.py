@@ -1,0 +1,138 @@
+"""`hexa-pin view`: static scenes, the server's lifetime, and bad input."""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import os
+from collections.abc import Iterator
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from hexa_pin.cli import main
+from hexa_pin.commands.view import sweep_path
+from hexa_pin.design import PAPER_DESIGN_60
+
+ms = pytest.importorskip("hexa_pin.viz.meshcat_scene")
+
+
+@pytest.fixture
+def servers(monkeypatch: pytest.MonkeyPatch) -> list:
+    """Every meshcat server the command starts, to check that it is gone afterwards."""
+    started: list = []
+    original = ms.running_visualizer
+
+    @contextlib.contextmanager
+    def recording() -> Iterator:
+        with original() as server:
+            started.append(server)
+            yield server
+
+    monkeypatch.setattr(ms, "running_visualizer", recording)
+    return started
+
+
+def _gone(server) -> bool:
+    if server.process.poll() is None:
+        return False
+    try:
+        os.kill(server.process.pid, 0)
+    except ProcessLookupError:
+        return True
+    return False
+
+
+def test_html_scene_is_written_and_the_server_stopped(tmp_path: Path, servers: list) -> None:
+    out = tmp_path / "hexa.html"
+    assert main(["view", "--pose", "0.02,-0.01,0.30", "--rpy", "3,-2,10", "--html", str(out)]) == 0
+    text = out.read_text()
+    assert "MeshCat.Viewer" in text and len(text) > 100_000  # viewer inlined: works offline
+    assert len(servers) == 1 and _gone(servers[0])
+    assert [p.name for p in tmp_path.iterdir()] == ["hexa.html"]  # no temp file left
+
+
+def test_existing_html_needs_force(tmp_path: Path, servers: list, capsys) -> None:
+    out = tmp_path / "hexa.html"
+    out.write_text("keep")
+    assert main(["view", "--html", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "--force" in err[0]
+    assert out.read_text() == "keep" and not servers
+    assert main(["view", "--html", str(out), "--force", "--color", "inv_kJ"]) == 0
+    assert out.read_text() != "keep"
+    assert all(_gone(s) for s in servers)
+
+
+def test_server_mode_prints_the_url_and_stops(servers: list, capsys) -> None:
+    assert main(["view", "--sweep", "workspace", "--duration", "0.1"]) == 0
+    out = capsys.readouterr().out
+    assert "http://" in out
+    assert len(servers) == 1 and _gone(servers[0])
+
+
+def test_ctrl_c_stops_the_server(servers: list, monkeypatch: pytest.MonkeyPatch) -> None:
+    import hexa_pin.commands.view as view
+
+    def interrupted(duration: float | None) -> None:
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(view, "_block", interrupted)
+    assert main(["view"]) == 0
+    assert len(servers) == 1 and _gone(servers[0])
+
+
+def _fake_run(folder: Path, layout: str) -> Path:
+    """A finished run whose front holds one design, the paper's design 60."""
+    folder.mkdir()
+    (folder / "run.json").write_text(json.dumps({"config": {}, "layout": layout}))
+    (folder / "pareto.csv").write_text(
+        "rank,eta_J,eta_M,r_B,r_P,theta_P_deg,l1,l2,theta_B_deg\n"
+        "1,0.4493,0.0759," + ",".join(map(str, PAPER_DESIGN_60)) + ",30.0\n"
+    )
+    return folder
+
+
+@pytest.mark.parametrize(
+    ("argv", "needle"),
+    [
+        (["--pose", "0,0,0.9"], "unreachable"),
+        (["--pose", "0,0"], "--pose"),
+        (["--html", "/nonexistent-folder/x.html"], "does not exist"),
+        (["--from", "RUNDIR", "--rank", "99"], "outside the front"),
+        (["--from", "EMPTYDIR", "--rank", "1"], "pareto.csv"),
+        (["--rank", "1"], "--from"),
+    ],
+)
+def test_bad_input_is_one_line_and_exit_2(
+    argv: list[str], needle: str, tmp_path: Path, servers: list, capsys
+) -> None:
+    run_dir = _fake_run(tmp_path / "run", "radial")
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    (empty / "run.json").write_text(json.dumps({"config": {}, "status": "running"}))
+    argv = [a.replace("RUNDIR", str(run_dir)).replace("EMPTYDIR", str(empty)) for a in argv]
+    assert main(["view", "--duration", "0", *argv]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and needle in err[0], err
+    assert all(_gone(s) for s in servers)
+
+
+def test_design_from_a_run(tmp_path: Path, servers: list) -> None:
+    run_dir = _fake_run(tmp_path / "run", "tangential")
+    out = tmp_path / "run.html"
+    assert main(["view", "--from", str(run_dir), "--rank", "1", "--html", str(out)]) == 0
+    assert out.exists()
+
+
+def test_sweep_visits_every_corner_of_the_cube() -> None:
+    centre = np.array([0.0, 0.0, 0.3])
+    path = sweep_path(centre, 0.1)
+    corners = {tuple(c) for c in np.round(centre + 0.05 * np.array(
+        [[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)]), 12)}
+    assert corners <= {tuple(p) for p in np.round(path, 12)}
+    np.testing.assert_allclose(path[0], centre)
+    np.testing.assert_allclose(path[-1], centre)
+    steps = np.linalg.norm(np.diff(path, axis=0), axis=1)
+    assert steps.max() <= 0.1 / 15 * 1.0000001  # no jumps: the animation moves smoothly
