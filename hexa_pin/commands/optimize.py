@@ -1,0 +1,219 @@
+"""`hexa-pin optimize`: the paper's design problem with the Bees Algorithm or NSGA-II.
+
+Exit status: 0 a front was found, 1 the search found no feasible design (pareto.csv is
+written with its header only), 2 bad input or a refused run folder / checkpoint.
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import math
+import sys
+from collections.abc import Iterator
+from typing import Any
+
+from hexa_pin.design import GAMMA_NAMES, LAYOUTS, MODES, PAPER_LOWER, PAPER_UPPER
+from hexa_pin.errors import InvalidInputError
+from hexa_pin.optim.run import (
+    ALGORITHMS,
+    DEFAULT_EVALUATIONS,
+    PARETO_FILE,
+    RunConfig,
+    RunState,
+    RunSummary,
+    resume_run,
+    settings_dict,
+    start_run,
+)
+
+from ._common import positive_int
+
+
+def register(subparsers: Any) -> None:
+    p = subparsers.add_parser(
+        "optimize",
+        help="multi-objective design optimisation (Bees Algorithm or NSGA-II)",
+        description="Maximise the global indices (eta_J, eta_M) over the design vector within "
+        "the paper's ranges, subject to the constraints. Writes pareto.csv, history.csv, "
+        "run.json and a checkpoint after every iteration into --out.",
+    )
+    where = p.add_mutually_exclusive_group(required=True)
+    where.add_argument("--out", metavar="DIR", help="folder for a new run")
+    where.add_argument("--resume", metavar="DIR", help="continue the run in DIR")
+    p.add_argument("--algorithm", choices=ALGORITHMS, default=None, help="default: bees")
+    p.add_argument("--seed", type=int, default=None, help="random seed (default 1)")
+    p.add_argument(
+        "--evaluations",
+        type=positive_int,
+        default=None,
+        help=f"evaluation budget, infeasible designs counted (default {DEFAULT_EVALUATIONS})",
+    )
+    p.add_argument("--layout", choices=LAYOUTS, default=None, help="arm layout (default radial)")
+    p.add_argument("--mode", choices=MODES, default=None, help="IK working mode (default minus)")
+    p.add_argument("--grid", type=positive_int, default=None, help="workspace points per axis")
+    p.add_argument(
+        "--bounds",
+        action="append",
+        default=None,
+        metavar="NAME=LO:HI",
+        help=f"override a search range ({', '.join(GAMMA_NAMES)}; theta_P in deg); repeatable",
+    )
+    bees = p.add_argument_group("Bees Algorithm (defaults: the paper's Table 1)")
+    bees.add_argument("--selection", choices=("random_nd", "dominance"), default=None)
+    bees.add_argument("--shrink", type=float, default=None, help="neighbourhood shrink factor")
+    bees.add_argument("--stlim", type=positive_int, default=None, help="site abandonment limit")
+    p.add_argument("--force", action="store_true", help="replace a run already in --out")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--workers", type=positive_int, default=1, help="local evaluation processes")
+    p.add_argument("--dask", metavar="ADDRESS", default=None, help="dask.distributed scheduler")
+    p.set_defaults(func=run)
+
+
+def parse_bounds(items: list[str] | None) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    lower, upper = [float(v) for v in PAPER_LOWER], [float(v) for v in PAPER_UPPER]
+    for item in items or []:
+        name, sep, rng = item.partition("=")
+        lo_text, sep2, hi_text = rng.partition(":")
+        if not sep or not sep2 or name not in GAMMA_NAMES:
+            raise InvalidInputError(
+                f"--bounds {item!r}: expected NAME=LO:HI with NAME one of {', '.join(GAMMA_NAMES)}"
+            )
+        try:
+            lo, hi = float(lo_text), float(hi_text)
+        except ValueError:
+            raise InvalidInputError(f"--bounds {item!r}: LO and HI must be numbers") from None
+        if not (math.isfinite(lo) and math.isfinite(hi)):
+            raise InvalidInputError(f"--bounds {item!r}: LO and HI must be finite")
+        i = GAMMA_NAMES.index(name)
+        lower[i], upper[i] = lo, hi
+    return tuple(lower), tuple(upper)
+
+
+def _bees_params(args: argparse.Namespace) -> dict[str, Any]:
+    params: dict[str, Any] = {}
+    if args.selection is not None:
+        params["selection"] = args.selection
+    if args.shrink is not None:
+        params["shrink"] = args.shrink
+    if args.stlim is not None:
+        params["stlim"] = args.stlim
+    return params
+
+
+def _config(args: argparse.Namespace) -> RunConfig:
+    from hexa_pin.indices import IndexSettings
+
+    algorithm = args.algorithm or "bees"
+    params = _bees_params(args)
+    if params and algorithm != "bees":
+        raise InvalidInputError("--selection/--shrink/--stlim apply to --algorithm bees only")
+    settings = IndexSettings(
+        **{k: getattr(args, k) for k in ("layout", "mode", "grid") if getattr(args, k) is not None}
+    )
+    lower, upper = parse_bounds(args.bounds)
+    return RunConfig(
+        algorithm=algorithm,
+        seed=1 if args.seed is None else args.seed,
+        evaluations=args.evaluations or DEFAULT_EVALUATIONS,
+        lower=lower,
+        upper=upper,
+        settings=settings_dict(settings),
+        algorithm_params=params,
+    )
+
+
+def _expected(args: argparse.Namespace) -> dict[str, Any]:
+    """The options given with --resume, as configuration fields to check against the run."""
+    expect: dict[str, Any] = {}
+    for key in ("algorithm", "seed", "evaluations"):
+        if getattr(args, key) is not None:
+            expect[key] = getattr(args, key)
+    for key in ("layout", "mode", "grid"):
+        if getattr(args, key) is not None:
+            expect[f"settings.{key}"] = getattr(args, key)
+    for key, value in _bees_params(args).items():
+        expect[f"algorithm_params.{key}"] = value
+    if args.bounds:
+        lower, upper = parse_bounds(args.bounds)
+        expect["lower"], expect["upper"] = list(lower), list(upper)
+    return expect
+
+
+@contextlib.contextmanager
+def _runner(args: argparse.Namespace) -> Iterator[Any]:
+    if args.dask is not None:
+        if args.workers != 1:
+            raise InvalidInputError("--dask and --workers N exclude each other")
+        from hexa_pin.optim.parallel import dask_runner
+
+        with dask_runner(args.dask) as runner:
+            yield runner
+    elif args.workers > 1:
+        from hexa_pin.optim.parallel import process_runner
+
+        with process_runner(args.workers) as runner:
+            yield runner
+    else:
+        yield None
+
+
+class _Progress:
+    """tqdm bar on stderr: evaluations, archive size, hypervolume."""
+
+    def __init__(self, total: int) -> None:
+        from tqdm import tqdm
+
+        self.bar = tqdm(total=total, unit="eval", file=sys.stderr, dynamic_ncols=True)
+        self.done = 0
+
+    def __call__(self, state: RunState) -> None:
+        n = int(state.algorithm.evaluator.n_eval)
+        self.bar.update(n - self.done)
+        self.done = n
+        self.bar.set_postfix(archive=len(state.archive), hv=f"{state.archive.hypervolume():.5f}")
+
+    def close(self) -> None:
+        self.bar.close()
+
+
+def run(args: argparse.Namespace) -> int:
+    show = not args.quiet and sys.stderr.isatty()
+    if args.resume is not None:
+        from hexa_pin.optim.run import load_config
+
+        config = load_config(args.resume)
+        expect = _expected(args)
+    else:
+        config = _config(args)
+    progress = _Progress(config.evaluations) if show else None
+    try:
+        with _runner(args) as runner:
+            if args.resume is not None:
+                summary = resume_run(args.resume, expect=expect, runner=runner, progress=progress)
+            else:
+                summary = start_run(config, args.out, force=args.force, runner=runner,
+                                    progress=progress)
+    finally:
+        if progress is not None:
+            progress.close()
+    assert summary is not None
+    return _report(config, summary)
+
+
+def _report(config: RunConfig, s: RunSummary) -> int:
+    where = s.out / PARETO_FILE
+    if s.already_finished:
+        print(f"{s.out}: run already finished", file=sys.stderr)
+    if s.archive_size == 0:
+        print(
+            f"hexa-pin optimize: no feasible design in {s.evaluations} evaluations; "
+            f"{where} has its header only (widen --bounds or relax the settings)",
+            file=sys.stderr,
+        )
+        return 1
+    print(
+        f"{config.algorithm}: {s.evaluations} evaluations, {s.archive_size} designs on the "
+        f"front, hypervolume {s.hypervolume:.6g}, {s.wall_time:.1f} s -> {where}"
+    )
+    return 0

@@ -1,0 +1,185 @@
+"""The paper's design problem (section 6) as a vectorised pymoo problem.
+
+Variables are the design vector γ = [r_B, r_P, θ_P, l1, l2] in user units (lengths [m],
+θ_P [deg]) within the paper's ranges (eq. 65) unless overridden. Objectives are
+F = [-η_J, -η_M] (pymoo minimises); constraints are G = -margin / scale, so G ≤ 0 exactly
+when a margin holds.
+
+Why the scales: the evaluator's margins come in different units (radians, metres, plain
+index values), and pymoo's constraint violation CV is their plain sum, which is what
+"smaller violation wins" compares among infeasible designs. Dividing each margin by the
+size of its own limit (30° for a joint angle, a rod diameter for interference, the 0.2 and
+0.04 thresholds for the dexterity limits, ...) makes one unit of G mean "violated by as
+much as the limit itself" for every constraint, so no unit dominates the sum. The scales
+are fixed numbers (`DEFAULT_MARGIN_SCALES`, matched by name), never data-dependent, so the
+problem is the same in every run and after a resume.
+
+Evaluation is deterministic (no random numbers). Rows are evaluated in chunks of a fixed
+size whatever the number of workers, so a batch is always split the same way and the
+results are bit-identical for `workers=1`, `workers=N` and Dask.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from concurrent.futures import Executor
+from typing import Any, Protocol
+
+import numpy as np
+from numpy.typing import NDArray
+from pymoo.core.problem import Problem
+
+from hexa_pin.design import GAMMA_NAMES, PAPER_LOWER, PAPER_UPPER, THETA_P_MAX_DEG
+from hexa_pin.errors import InvalidInputError
+
+#: Rows per evaluation task. Fixed so that the split of a batch never depends on the number
+#: of workers (bit-identical results); large enough that a task's overhead (pickling the
+#: settings, one process round trip) is small against the batched numpy work in it.
+CHUNK_ROWS = 64
+
+#: Scale [unit of the margin] of each constraint, matched against the constraint's name by
+#: the first key that occurs in it (lower case). The value is the size of that limit.
+DEFAULT_MARGIN_SCALES: tuple[tuple[str, float], ...] = (
+    ("inv_kj", 0.2),  # 1/k_J >= 0.2 (eq. 64)
+    ("inv_km", 0.04),  # 1/k_M >= 0.04 (eq. 64)
+    ("clearance", 0.02),  # link distance > link diameter, 2 x 0.01 m (eq. 63) [m]
+    ("spherical", math.radians(90.0)),  # rod vs platform normal >= 90° [rad]
+    ("universal", math.radians(30.0)),  # arm vs rod >= 30° [rad]
+    ("reach", 1.0),  # 1 - |c|/sqrt(a²+b²), already dimensionless and of order 1
+)
+
+#: Scale for constraint names no key above matches.
+FALLBACK_SCALE = 1.0
+
+
+class EvaluationResult(Protocol):
+    eta_J: NDArray[np.float64]
+    eta_M: NDArray[np.float64]
+    margins: NDArray[np.float64]
+    constraint_names: tuple[str, ...]
+
+
+#: `evaluator(gammas (N, 5) user units, settings) -> EvaluationResult`; must be picklable
+#: (a module-level function) to run in other processes.
+Evaluator = Callable[[NDArray[np.float64], Any], EvaluationResult]
+
+
+class Runner(Protocol):
+    """Maps a function over chunks, returning results in order (an executor-like object)."""
+
+    def map(self, fn: Callable[..., Any], *iterables: Iterable[Any]) -> Iterable[Any]: ...
+
+
+def margin_scale(name: str, scales: Sequence[tuple[str, float]] = DEFAULT_MARGIN_SCALES) -> float:
+    lowered = name.lower()
+    for key, scale in scales:
+        if key in lowered:
+            return scale
+    return FALLBACK_SCALE
+
+
+def check_bounds(lower: Sequence[float], upper: Sequence[float]) -> tuple[NDArray, NDArray]:
+    """Validated copies of a variable box in user units; raises InvalidInputError."""
+    lo = np.asarray(lower, dtype=float).copy()
+    hi = np.asarray(upper, dtype=float).copy()
+    n = len(GAMMA_NAMES)
+    if lo.shape != (n,) or hi.shape != (n,):
+        raise InvalidInputError(f"bounds need {n} values {GAMMA_NAMES}, got {lo.shape}/{hi.shape}")
+    for name, a, b in zip(GAMMA_NAMES, lo, hi, strict=True):
+        if not (math.isfinite(a) and math.isfinite(b)):
+            raise InvalidInputError(f"bounds of {name}={a!r}:{b!r} must be finite")
+        if not a < b:
+            raise InvalidInputError(f"bounds of {name}={a:g}:{b:g}: need lower < upper")
+        if name == "theta_P":
+            if not (0.0 < a and b <= THETA_P_MAX_DEG):
+                raise InvalidInputError(
+                    f"bounds of theta_P={a:g}:{b:g} deg must lie in (0, {THETA_P_MAX_DEG:g}]"
+                )
+        elif a <= 0.0:
+            raise InvalidInputError(f"bounds of {name}={a:g}:{b:g} m must be > 0")
+    return lo, hi
+
+
+def _evaluate_chunk(evaluator: Evaluator, settings: Any, gammas: NDArray) -> tuple:
+    res = evaluator(gammas, settings)
+    return (
+        np.asarray(res.eta_J, dtype=float),
+        np.asarray(res.eta_M, dtype=float),
+        np.asarray(res.margins, dtype=float),
+        tuple(res.constraint_names),
+    )
+
+
+class HexaProblem(Problem):
+    """Maximise (η_J, η_M) over γ subject to the evaluator's margins (see module docstring).
+
+    `evaluator` and `settings` default to `hexa_pin.indices.evaluate_gammas` and
+    `IndexSettings()`; inject others (e.g. a cheap analytic function) for tests. `runner`
+    is an executor-like object (`.map`) used to spread chunks over processes; it is not
+    pickled with the problem (checkpoints re-attach one).
+    """
+
+    def __init__(
+        self,
+        evaluator: Evaluator | None = None,
+        settings: Any = None,
+        lower: Sequence[float] = tuple(PAPER_LOWER),
+        upper: Sequence[float] = tuple(PAPER_UPPER),
+        runner: Runner | Executor | None = None,
+        margin_scales: Sequence[tuple[str, float]] = DEFAULT_MARGIN_SCALES,
+    ) -> None:
+        if evaluator is None or settings is None:
+            from hexa_pin.indices import IndexSettings, evaluate_gammas
+
+            evaluator = evaluator or evaluate_gammas  # type: ignore[assignment]
+            settings = settings if settings is not None else IndexSettings()
+        lo, hi = check_bounds(lower, upper)
+        self.evaluator: Evaluator = evaluator  # type: ignore[assignment]
+        self.settings = settings
+        self.runner = runner
+        # One evaluation at the box centre tells how many constraints there are.
+        probe = _evaluate_chunk(self.evaluator, settings, ((lo + hi) / 2.0)[None, :])
+        self.constraint_names: tuple[str, ...] = probe[3]
+        self.scales = np.array([margin_scale(n, margin_scales) for n in self.constraint_names])
+        super().__init__(
+            n_var=len(GAMMA_NAMES),
+            n_obj=2,
+            n_ieq_constr=len(self.constraint_names),
+            xl=lo,
+            xu=hi,
+            exclude_from_serialization=["runner"],
+        )
+
+    def evaluate_raw(self, X: NDArray[np.float64]) -> tuple[NDArray, NDArray, NDArray]:
+        """(eta_J (N,), eta_M (N,), margins (N, C)) for rows of γ, chunked as documented."""
+        X = np.atleast_2d(np.asarray(X, dtype=float))
+        chunks = [X[i : i + CHUNK_ROWS] for i in range(0, len(X), CHUNK_ROWS)]
+        n = len(chunks)
+        if self.runner is None or n == 1:
+            parts = [_evaluate_chunk(self.evaluator, self.settings, c) for c in chunks]
+        else:
+            parts = list(
+                self.runner.map(_evaluate_chunk, [self.evaluator] * n, [self.settings] * n, chunks)
+            )
+        if not parts:
+            c = len(self.constraint_names)
+            return np.empty(0), np.empty(0), np.empty((0, c))
+        eta_j = np.concatenate([p[0] for p in parts])
+        eta_m = np.concatenate([p[1] for p in parts])
+        margins = np.concatenate([np.reshape(p[2], (len(p[0]), -1)) for p in parts])
+        return eta_j, eta_m, margins
+
+    def _evaluate(self, x: NDArray, out: dict, *args: Any, **kwargs: Any) -> None:
+        eta_j, eta_m, margins = self.evaluate_raw(x)
+        out["F"] = -np.column_stack([eta_j, eta_m])
+        out["G"] = -margins / self.scales
+
+
+def config_of_settings(settings: Any) -> Mapping[str, Any]:
+    """The fields of a (dataclass) settings object as a plain mapping, for run.json."""
+    import dataclasses
+
+    if dataclasses.is_dataclass(settings) and not isinstance(settings, type):
+        return {f.name: getattr(settings, f.name) for f in dataclasses.fields(settings)}
+    return {"repr": repr(settings)}

@@ -1,0 +1,131 @@
+"""The pymoo problem and the Bees Algorithm, on the analytic stub and the real evaluator."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from optim_stub import StubSettings, evaluate, true_front
+from pymoo.algorithms.moo.nsga2 import NSGA2
+from pymoo.indicators.hv import HV
+from pymoo.optimize import minimize
+
+from hexa_pin.design import PAPER_LOWER, PAPER_UPPER
+from hexa_pin.errors import InvalidInputError
+from hexa_pin.optim import BeesAlgorithm, HexaProblem
+from hexa_pin.optim.archive import constraint_dominates, nondominated
+from hexa_pin.optim.problem import CHUNK_ROWS
+
+SMALL = {"n_scouts": 30, "n_sites": 10, "n_recruits": 8}  # 110 evaluations per iteration
+BUDGET = 2000
+
+#: The Bees Algorithm must reach this share of the stub's true-front hypervolume within
+#: BUDGET evaluations. Measured over seeds 0-4 and both selections: 0.77-0.89; uniform random
+#: sampling of the same budget: 0.54-0.70. So a broken neighbourhood search fails this.
+HV_SHARE = 0.72
+
+
+def stub_problem(**kw: object) -> HexaProblem:
+    return HexaProblem(evaluator=evaluate, settings=StubSettings(), **kw)  # type: ignore[arg-type]
+
+
+def run(alg: object, seed: int, problem: HexaProblem | None = None) -> object:
+    return minimize(problem or stub_problem(), alg, ("n_eval", BUDGET), seed=seed)
+
+
+def test_problem_signs_and_scales() -> None:
+    p = stub_problem()
+    rng = np.random.default_rng(0)
+    X = rng.uniform(PAPER_LOWER, PAPER_UPPER, size=(3 * CHUNK_ROWS + 5, 5))
+    out = p.evaluate(X, return_as_dictionary=True)
+    ref = evaluate(X)
+    np.testing.assert_array_equal(out["F"], -np.column_stack([ref.eta_J, ref.eta_M]))
+    np.testing.assert_array_equal(out["G"] <= 0.0, ref.margins >= 0.0)
+    # inv_kJ scaled by its 0.2 limit, the joint angle by 30°
+    np.testing.assert_allclose(out["G"][:, 0], -ref.margins[:, 0] / 0.2, rtol=1e-15)
+    np.testing.assert_allclose(out["G"][:, 1], -ref.margins[:, 1] / np.radians(30.0), rtol=1e-15)
+
+
+def test_chunked_real_evaluation_is_exact() -> None:
+    from hexa_pin.indices import IndexSettings, evaluate_gammas
+
+    settings = IndexSettings(grid=2)
+    p = HexaProblem(settings=settings)
+    X = np.random.default_rng(1).uniform(PAPER_LOWER, PAPER_UPPER, size=(2 * CHUNK_ROWS + 3, 5))
+    eta_j, eta_m, margins = p.evaluate_raw(X)
+    ref = evaluate_gammas(X, settings)
+    np.testing.assert_array_equal(eta_j, ref.eta_J)
+    np.testing.assert_array_equal(eta_m, ref.eta_M)
+    np.testing.assert_array_equal(margins, ref.margins)
+    assert p.constraint_names == ref.constraint_names
+
+
+@pytest.mark.parametrize(
+    ("lower", "upper"),
+    [
+        (PAPER_LOWER, PAPER_LOWER),  # empty box
+        (PAPER_LOWER, np.r_[PAPER_UPPER[:2], 130.0, PAPER_UPPER[3:]]),  # θ_P > 120°
+        (np.r_[-0.1, PAPER_LOWER[1:]], PAPER_UPPER),  # negative length
+    ],
+)
+def test_bad_bounds(lower: np.ndarray, upper: np.ndarray) -> None:
+    with pytest.raises(InvalidInputError):
+        stub_problem(lower=lower, upper=upper)
+
+
+@pytest.mark.parametrize(
+    "kw",
+    [{"n_sites": 200}, {"selection": "best"}, {"shrink": 0.0}, {"stlim": 0}, {"ngh": (0.1,)}],
+)
+def test_bad_parameters(kw: dict) -> None:
+    with pytest.raises(InvalidInputError):
+        alg = BeesAlgorithm(**kw)
+        alg.setup(stub_problem(), seed=1)
+
+
+@pytest.mark.parametrize(
+    "make",
+    [lambda: BeesAlgorithm(**SMALL), lambda: NSGA2(pop_size=40)],
+    ids=["bees", "nsga2"],
+)
+def test_same_seed_same_front(make: object) -> None:
+    a, b, c = run(make(), 3), run(make(), 3), run(make(), 4)  # type: ignore[operator]
+    np.testing.assert_array_equal(a.F, b.F)
+    np.testing.assert_array_equal(a.X, b.X)
+    assert a.F.shape != c.F.shape or not np.array_equal(a.F, c.F)
+
+
+@pytest.mark.parametrize("selection", ["random_nd", "dominance"])
+def test_bees_archive_feasible_nondominated_and_close(selection: str) -> None:
+    res = run(BeesAlgorithm(selection=selection, shrink=0.8, stlim=5, **SMALL), 1)
+    alg = res.algorithm
+    assert alg.evaluator.n_eval >= BUDGET
+    assert np.all(res.CV <= 0.0)
+    assert len(nondominated(res.F)) == len(res.F)
+    ref = evaluate(res.X)
+    np.testing.assert_array_equal(-res.F[:, 0], ref.eta_J)
+    pf = true_front()
+    hv = HV(ref_point=np.zeros(2))
+    assert hv(res.F) >= HV_SHARE * hv(pf)
+
+
+def test_recruits_stay_in_their_neighbourhoods() -> None:
+    alg = BeesAlgorithm(**SMALL)
+    alg.setup(stub_problem(), termination=("n_eval", 10**6), seed=2)
+    alg.next()  # initial scouts
+    recruits = alg.infill()
+    sites = alg._sites
+    x = sites.get("X")
+    rec = recruits.get("X")[: SMALL["n_sites"] * SMALL["n_recruits"]].reshape(
+        SMALL["n_sites"], SMALL["n_recruits"], 5
+    )
+    assert np.all(np.abs(rec - x[:, None, :]) <= np.asarray(alg.ngh) + 1e-12)
+    assert np.all((rec >= PAPER_LOWER) & (rec <= PAPER_UPPER))
+    assert len(recruits) == SMALL["n_sites"] * SMALL["n_recruits"] + 20
+
+
+def test_constraint_domination_is_feasibility_first() -> None:
+    good, bad = np.array([0.0, 0.0]), np.array([-1.0, -1.0])
+    assert constraint_dominates(good, 0.0, bad, 0.1)  # feasible beats better-but-infeasible
+    assert constraint_dominates(bad, 0.1, good, 0.2)  # less violation wins
+    assert constraint_dominates(bad, 0.0, good, 0.0)
+    assert not constraint_dominates(good, 0.0, good, 0.0)

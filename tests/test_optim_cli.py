@@ -1,0 +1,164 @@
+"""`hexa-pin optimize` end to end with the real evaluator on a small workspace grid."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from hexa_pin.cli import main
+from hexa_pin.indices import IndexSettings, evaluate_gammas, global_indices
+from hexa_pin.optim import load_pareto
+from hexa_pin.optim.archive import nondominated
+
+GRID = "2"  # 8 poses per design: ~0.05 ms a design, enough to exercise every path
+SMALL = ["--grid", GRID, "--quiet"]
+
+#: global_indices (one design) and evaluate_gammas (a batch) run the same formulas through
+#: different array shapes, so they agree to rounding only; η values are means of 8 numbers
+#: in [0, 1], a few ulps each.
+ETA_AGREEMENT = 1e-12
+
+#: Seconds to wait for the first checkpoint of the subprocess (imports and JIT included).
+FIRST_CHECKPOINT_TIMEOUT_S = 120.0
+
+
+def one_line_error(capsys: pytest.CaptureFixture[str]) -> str:
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and err.startswith("hexa-pin optimize: error:"), err
+    return err
+
+
+def test_front_is_feasible_and_nondominated_when_reevaluated(tmp_path: Path) -> None:
+    out = tmp_path / "run"
+    assert main(["optimize", "--out", str(out), "--evaluations", "5000", *SMALL]) == 0
+    front = load_pareto(out)
+    assert len(front) >= 2 and front.layout == "radial" and front.mode == "minus"
+    res = evaluate_gammas(front.gammas, IndexSettings(grid=int(GRID)))
+    assert np.all(res.feasible)
+    np.testing.assert_array_equal(res.eta_J, front.eta_J)
+    np.testing.assert_array_equal(res.eta_M, front.eta_M)
+    F = -np.column_stack([res.eta_J, res.eta_M])
+    assert len(nondominated(F)) == len(F)
+    one = global_indices(front.designs[0], settings=IndexSettings(grid=int(GRID)))
+    assert one.feasible
+    assert abs(one.eta_J - front.eta_J[0]) < ETA_AGREEMENT
+    meta = json.loads((out / "run.json").read_text())
+    assert meta["config"]["settings"]["grid"] == int(GRID)
+    assert meta["evaluations"] >= 5000 and meta["wall_time_s"] > 0
+    assert meta["versions"]["pymoo"]
+    rows = (out / "history.csv").read_text().splitlines()
+    assert rows[0] == "iteration,evaluations,archive_size,hypervolume"
+    hv = [float(r.split(",")[3]) for r in rows[1:]]
+    assert hv == sorted(hv) and hv[-1] == pytest.approx(meta["hypervolume"], rel=0, abs=0)
+
+
+def test_nsga2_same_seed_same_front(tmp_path: Path) -> None:
+    args = ["optimize", "--algorithm", "nsga2", "--evaluations", "1500", "--seed", "3", *SMALL]
+    assert main([*args, "--out", str(tmp_path / "a")]) == 0
+    assert main([*args, "--out", str(tmp_path / "b")]) == 0
+    a, b = (tmp_path / name / "pareto.csv" for name in ("a", "b"))
+    assert a.read_bytes() == b.read_bytes()
+
+
+def test_kill_between_iterations_then_resume(tmp_path: Path) -> None:
+    args = ["optimize", "--evaluations", "12000", "--grid", "3", "--quiet", "--seed", "2"]
+    cut = tmp_path / "cut"
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "hexa_pin.cli", *args, "--out", str(cut)],
+        env=env,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    try:
+        deadline = time.monotonic() + FIRST_CHECKPOINT_TIMEOUT_S
+        while not (cut / "checkpoint.pkl").exists():
+            assert proc.poll() is None, "the run ended before its first checkpoint was seen"
+            assert time.monotonic() < deadline
+            time.sleep(0.005)
+        proc.send_signal(signal.SIGKILL)
+    finally:
+        proc.wait()
+    assert proc.returncode == -signal.SIGKILL
+    meta = json.loads((cut / "run.json").read_text())
+    assert meta["status"] == "running", "killed too late to test a resume"
+    assert main(["optimize", "--resume", str(cut), "--quiet"]) == 0
+    assert main([*args, "--out", str(tmp_path / "whole")]) == 0
+    for name in ("pareto.csv", "history.csv"):
+        assert (cut / name).read_bytes() == (tmp_path / "whole" / name).read_bytes()
+
+
+def test_workers_and_dask_match_one_process(tmp_path: Path) -> None:
+    from dask.distributed import LocalCluster
+
+    args = ["optimize", "--evaluations", "2400", *SMALL]
+    assert main([*args, "--out", str(tmp_path / "one")]) == 0
+    assert main([*args, "--out", str(tmp_path / "two"), "--workers", "2"]) == 0
+    with LocalCluster(n_workers=1, processes=False, dashboard_address=None) as cluster:
+        addr = cluster.scheduler_address
+        assert main([*args, "--out", str(tmp_path / "dask"), "--dask", addr]) == 0
+    ref = (tmp_path / "one" / "pareto.csv").read_bytes()
+    assert (tmp_path / "two" / "pareto.csv").read_bytes() == ref
+    assert (tmp_path / "dask" / "pareto.csv").read_bytes() == ref
+
+
+def test_infeasible_space_gives_empty_front(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
+    out = tmp_path / "none"
+    bounds = ["--bounds", "l1=0.15:0.151", "--bounds", "l2=0.2:0.201"]
+    assert main(["optimize", "--out", str(out), "--evaluations", "300", *bounds, *SMALL]) == 1
+    err = capsys.readouterr().err
+    assert "no feasible design" in err
+    assert (out / "pareto.csv").read_text() == (
+        "rank,eta_J,eta_M,r_B,r_P,theta_P_deg,l1,l2,theta_B_deg\n"
+    )
+    assert json.loads((out / "run.json").read_text())["archive_size"] == 0
+
+
+def test_refusals_are_one_line(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
+    out = tmp_path / "run"
+    assert main(["optimize", "--out", str(out), "--evaluations", "2400", *SMALL]) == 0
+    before = (out / "pareto.csv").read_bytes()
+    capsys.readouterr()
+    assert main(["optimize", "--out", str(out), "--evaluations", "150", *SMALL]) == 2
+    assert "holds another run" in one_line_error(capsys)
+    assert (out / "pareto.csv").read_bytes() == before
+    assert main(["optimize", "--resume", str(out), "--seed", "9", "--quiet"]) == 2
+    assert "differs" in one_line_error(capsys)
+    assert main(["optimize", "--resume", str(tmp_path / "nowhere")]) == 2
+    one_line_error(capsys)
+    assert main(["optimize", "--resume", str(out), "--quiet"]) == 0  # finished: nothing to do
+    assert "already finished" in capsys.readouterr().err
+    (out / "checkpoint.pkl").write_bytes(b"garbage")
+    assert main(["optimize", "--resume", str(out), "--quiet"]) == 2
+    assert "not a hexa-pin checkpoint" in one_line_error(capsys)
+    assert (out / "checkpoint.pkl").read_bytes() == b"garbage"
+
+
+@pytest.mark.parametrize(
+    "bad",
+    [
+        ["--bounds", "l3=0.1:0.2"],
+        ["--bounds", "theta_P=10:130"],
+        ["--bounds", "l1=0.2:0.1"],
+        ["--bounds", "l1=a:b"],
+        ["--algorithm", "nsga2", "--stlim", "3"],
+        ["--shrink", "1.5"],
+    ],
+)
+def test_bad_input(tmp_path: Path, capsys: pytest.CaptureFixture, bad: list[str]) -> None:
+    assert main(["optimize", "--out", str(tmp_path / "x"), *bad, *SMALL]) == 2
+    one_line_error(capsys)
+    assert not (tmp_path / "x" / "run.json").exists()
+
+
+def test_argparse_rejects_bad_numbers(tmp_path: Path) -> None:
+    assert main(["optimize", "--out", str(tmp_path), "--evaluations", "0"]) == 2
+    assert main(["optimize", "--out", str(tmp_path), "--algorithm", "cmaes"]) == 2
