@@ -1,0 +1,140 @@
+import numpy as np
+import pytest
+from scipy.optimize import minimize
+
+from hexa_pin import PAPER_DESIGN_60, Design
+from hexa_pin.constraints import ConstraintLimits, segment_distance
+from hexa_pin.design import PAPER_LOWER, PAPER_UPPER
+from hexa_pin.dynamics import mass_matrix
+from hexa_pin.errors import InvalidInputError
+from hexa_pin.indices import (
+    IndexSettings,
+    evaluate_gammas,
+    global_indices,
+    settings_for,
+)
+from hexa_pin.kinematics import jacobian
+from hexa_pin.workspace import MAX_POSES, Workspace
+
+#: The compiled kernel and the numpy reference evaluate the same formulas in a different
+#: order (and the SVD by different algorithms): they agree to ~1e-12 on 1/k and margins of
+#: order 1; 1e-10 is the issue's bar and still 100× above what was seen.
+FAST_TOL = 1e-10
+
+
+def _gammas(n, seed):
+    return np.random.default_rng(seed).uniform(PAPER_LOWER, PAPER_UPPER, (n, 5))
+
+
+@pytest.mark.parametrize(
+    "settings",
+    [
+        IndexSettings(grid=4),
+        IndexSettings(grid=3, layout="tangential", mass_model="paper"),
+        IndexSettings(grid=3, max_tilt_deg=6.0, tilt_steps=2, mode="plus"),
+        IndexSettings(grid=3, layout="tangential", dynamic_length=0.15, length=0.2,
+                      limits=ConstraintLimits(interference="paper")),
+    ],
+    ids=["radial", "tangential-paper-mass", "tilted-plus", "homogenised-paper-pairs"],
+)
+def test_fast_kernel_equals_numpy_reference(settings):
+    g = _gammas(40, 1)
+    g[0, :3] = (0.05, 0.15, 100.0)  # no theta_B: not a design
+    fast = evaluate_gammas(g, settings, backend="numba")
+    ref = evaluate_gammas(g, settings, backend="numpy")
+    assert fast.constraint_names == ref.constraint_names
+    for name in ("eta_J", "eta_M", "margins"):
+        a, b = getattr(fast, name), getattr(ref, name)
+        assert np.all(np.isfinite(a))
+        assert np.abs(a - b).max() <= FAST_TOL, name
+    assert np.array_equal(fast.feasible, ref.feasible)
+    assert np.all(fast.margins[0] == -1.0) and fast.eta_J[0] == 0.0
+
+
+def test_batched_path_equals_per_pose_public_functions(layout):
+    rng = np.random.default_rng(4)
+    for gamma in _gammas(5, 2):
+        d = Design.from_gamma(gamma, layout=layout)
+        ws = Workspace.paper_cube(3, max_tilt_deg=4.0, tilt_steps=2)
+        res = global_indices(d, ws)
+        for k in rng.choice(ws.size, 6, replace=False):
+            x, R = ws.positions[k], ws.rotations[k]
+            try:
+                J = jacobian(d, x, R)
+            except Exception:
+                assert res.inv_kJ[k] == 0.0 and res.inv_kM[k] == 0.0
+                continue
+            Jd = J.copy()
+            Jd[:, 3:] /= d.r_P
+            s = np.linalg.svd(Jd, compute_uv=False)
+            assert abs(res.inv_kJ[k] - s[-1] / s[0]) <= FAST_TOL
+            s = np.linalg.svd(mass_matrix(d, x, R) @ J, compute_uv=False)
+            assert abs(res.inv_kM[k] - s[-1] / s[0]) <= FAST_TOL
+        fast = evaluate_gammas(gamma[None], settings_for(d, grid=3, max_tilt_deg=4.0,
+                                                         tilt_steps=2))
+        assert abs(fast.eta_J[0] - res.eta_J) <= FAST_TOL
+        assert abs(fast.eta_M[0] - res.eta_M) <= FAST_TOL
+
+
+def test_segment_distance_against_numerical_minimum():
+    rng = np.random.default_rng(8)
+    pts = rng.normal(size=(200, 4, 3))
+    pts[:20, 3] = pts[:20, 2] + (pts[:20, 1] - pts[:20, 0])  # parallel pairs
+    d = segment_distance(pts[:, 0], pts[:, 1], pts[:, 2], pts[:, 3])
+    for k in range(200):
+        a1, b1, a2, b2 = pts[k]
+
+        def f(st, a1=a1, b1=b1, a2=a2, b2=b2):
+            return np.linalg.norm(a1 + st[0] * (b1 - a1) - a2 - st[1] * (b2 - a2))
+
+        best = min(
+            minimize(f, s0, bounds=[(0, 1), (0, 1)], method="L-BFGS-B", tol=1e-14).fun
+            for s0 in ([0.5, 0.5], [0, 0], [1, 1], [0, 1], [1, 0])
+        )
+        assert d[k] <= best + 1e-12
+        assert d[k] >= best - 1e-6
+
+
+def test_paper_interference_pairs_ignore_meeting_joints():
+    d = Design.from_gamma(PAPER_DESIGN_60)
+    every = global_indices(d, settings=settings_for(d, grid=3))
+    paper = global_indices(
+        d, settings=settings_for(d, grid=3, limits=ConstraintLimits(interference="paper"))
+    )
+    # the joints of legs 2 and 3 are 28 µm apart: every-pair checking must fail there
+    assert every.margins["rod_clearance"] < 0 and "rod_clearance" in every.failing
+    assert paper.margins["rod_clearance"] > 0 and "arm_clearance" not in paper.margins
+
+
+def test_infeasible_designs_are_named_and_finite():
+    # arms too short to reach the top of the cube; a tiny platform near the singular limit
+    g = np.array([[0.30, 0.10, 20.0, 0.15, 0.20], [0.15, 0.15, 120.0, 0.25, 0.45]])
+    res = evaluate_gammas(g, IndexSettings(grid=5))
+    assert np.all(np.isfinite(res.eta_J)) and np.all(np.isfinite(res.margins))
+    names = dict(zip(res.constraint_names, res.margins[0], strict=True))
+    assert names["reach"] < 0 and not res.feasible[0]
+    d = Design.from_gamma(g[0])
+    r = global_indices(d, settings=settings_for(d, grid=5))
+    assert "reach" in r.failing and not r.feasible
+    assert np.all(np.isfinite(r.inv_kJ))
+
+
+def test_workspace_grid_and_cap():
+    ws = Workspace.paper_cube(11)
+    assert ws.size == 1331 and ws.grid == (11, 11, 11)
+    assert ws.positions[:, 2].min() == 0.25 and ws.positions[:, 2].max() == 0.35
+    assert np.isclose(ws.positions[:, 0].max(), 0.05)
+    n = round(MAX_POSES ** (1 / 3)) + 2
+    with pytest.raises(InvalidInputError, match="over the cap"):
+        Workspace.paper_cube(n)
+    tilted = Workspace.paper_cube(2, max_tilt_deg=5, tilt_steps=3)
+    assert tilted.size == 8 * 9 and tilted.rotations is not None
+
+
+def test_bad_settings():
+    with pytest.raises(InvalidInputError, match="interference"):
+        ConstraintLimits(interference="some")
+    with pytest.raises(InvalidInputError, match="mass_model"):
+        IndexSettings(mass_model="lumped")
+    with pytest.raises(InvalidInputError, match="backend"):
+        evaluate_gammas(_gammas(1, 0), backend="fortran")

@@ -1,0 +1,146 @@
+"""The generic closed-chain algorithms on a robot that is not the Hexa.
+
+A UR5 from example-robot-data (model file only) with its tool point pinned to a fixed point
+in the world by a CONTACT_3D closure: three wrist joints actuated, the arm joints dependent.
+constraintDynamics is checked against a hand-built KKT solve and against the reduced model
+Sᵀ M S; the torques of `actuator_forces` against constraintDynamics; energy three ways.
+"""
+
+from __future__ import annotations
+
+import importlib.metadata
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from conftest import assert_close
+
+from hexa_pin.errors import ConvergenceError, ModelFileError
+from hexa_pin.model import constrained as cc
+
+#: Two exact methods on a well-conditioned 6-DOF arm: rounding only (observed ~1e-14).
+EXACT_TOL = 1e-9
+ACTUATED = ("wrist_1_joint", "wrist_2_joint", "wrist_3_joint")
+
+
+def example_robot_urdf(name: str) -> str:
+    """A URDF shipped by example-robot-data, located through its installed files."""
+    dist = importlib.metadata.distribution("example-robot-data")
+    for f in dist.files or ():
+        if str(f).endswith(f"_description/urdf/{name}") and "/robots/" in str(f):
+            return str(dist.locate_file(f))
+    pytest.skip(f"example-robot-data has no {name}")
+
+
+@pytest.fixture(scope="module")
+def ur5():
+    model = pin.buildModelFromUrdf(example_robot_urdf("ur5_robot.urdf"))
+    q0 = np.array([0.3, -1.0, 1.2, -0.8, 1.1, 0.4])
+    data = model.createData()
+    tool = model.getFrameId("tool0")
+    pin.framesForwardKinematics(model, data, q0)
+    where = pin.SE3(np.eye(3), data.oMf[tool].translation.copy())
+    model.addFrame(pin.Frame("anchor", 0, where, pin.FrameType.OP_FRAME))
+    chain = cc.closed_chain(model, [("tool0", "anchor")], ACTUATED)
+    return chain, q0
+
+
+def consistent_state(chain, q0, rng):
+    S = cc.null_space_map(chain, q0)
+    return S, S @ rng.normal(size=S.shape[1])
+
+
+def test_closure_and_null_space(ur5):
+    chain, q = ur5
+    assert np.max(np.abs(cc.closure_residual(chain, q))) < 1e-15
+    S = cc.null_space_map(chain, q)
+    assert S.shape == (6, 3)
+    assert np.max(np.abs(cc.constraint_jacobian(chain, q) @ S)) < 1e-14
+    assert np.max(np.abs(cc.closure_jacobian(chain, q) @ S)) < 1e-14
+    assert np.allclose(S[chain.actuated_v], np.eye(3))
+
+
+def test_constraint_dynamics_matches_kkt(ur5):
+    chain, q = ur5
+    rng = np.random.default_rng(1)
+    _, v = consistent_state(chain, q, rng)
+    tau = rng.normal(size=6)
+    a = cc.constrained_accelerations(chain, q, v, tau)
+    m, d = chain.model, chain.data
+    M = cc.joint_space_mass(chain, q)
+    b = pin.nonLinearEffects(m, d, q, v)
+    J = cc.closure_jacobian(chain, q)
+    gamma = cc.acceleration_drift(chain, q, v)
+    kkt = np.block([[M, J.T], [J, np.zeros((3, 3))]])
+    sol = np.linalg.solve(kkt, np.concatenate([tau - b, -gamma]))
+    assert_close(a, sol[:6], EXACT_TOL, "constraintDynamics vs KKT")
+
+
+def test_reduced_model_matches_constraint_dynamics(ur5):
+    chain, q = ur5
+    rng = np.random.default_rng(2)
+    tau = rng.normal(size=6)
+    S = cc.null_space_map(chain, q)
+    a = cc.constrained_accelerations(chain, q, np.zeros(6), tau, with_gravity=False)
+    reduced = np.linalg.solve(cc.reduced_mass(chain, q, S), S.T @ tau)
+    assert_close(a[chain.actuated_v], reduced, EXACT_TOL, "(SᵀMS)⁻¹ Sᵀτ")
+    assert_close(a, S @ reduced, EXACT_TOL, "q̈ = S u̇ at rest")
+
+
+def test_actuator_forces_reproduce_the_motion(ur5):
+    chain, q = ur5
+    rng = np.random.default_rng(3)
+    _, v = consistent_state(chain, q, rng)
+    du = rng.normal(size=3)
+    a = cc.consistent_acceleration(chain, q, v, du, chain.actuated_v)
+    J = cc.closure_jacobian(chain, q)
+    assert np.max(np.abs(J @ a + cc.acceleration_drift(chain, q, v))) < 1e-12
+    tau_a = cc.actuator_forces(chain, q, v, a)
+    back = cc.constrained_accelerations(chain, q, v, cc.actuated_torque_vector(chain, tau_a))
+    assert_close(back, a, EXACT_TOL, "constraintDynamics(τ_a)")
+
+
+def test_acceleration_drift_is_the_second_derivative_of_the_gap(ur5):
+    chain, q = ur5
+    rng = np.random.default_rng(4)
+    _, v = consistent_state(chain, q, rng)
+    h = 1e-4  # central second difference: truncation ~h², rounding ~eps/h² ~ 1e-8
+    gap = [cc.closure_residual(chain, pin.integrate(chain.model, q, s * h * v)) for s in (-1, 0, 1)]
+    second = (gap[0] - 2 * gap[1] + gap[2]) / h**2
+    assert_close(second, cc.acceleration_drift(chain, q, v), 1e-5, "d²gap/dt² at q̈ = 0")
+
+
+def test_energy_three_ways(ur5):
+    chain, q = ur5
+    rng = np.random.default_rng(5)
+    S, v = consistent_state(chain, q, rng)
+    u = v[chain.actuated_v]
+    reduced = 0.5 * u @ cc.reduced_mass(chain, q, S) @ u
+    bodies = cc.kinetic_energy(chain, q, v)
+    assert abs(bodies - reduced) <= EXACT_TOL * reduced
+    assert abs(pin.computeKineticEnergy(chain.model, chain.data, q, v) - bodies) <= 1e-12 * bodies
+
+
+def test_projection_closes_the_loop_with_actuators_locked(ur5):
+    chain, q = ur5
+    rng = np.random.default_rng(6)
+    start = q + 0.05 * rng.normal(size=6)
+    closed = cc.project(chain, start, locked_v=chain.actuated_v)
+    assert np.max(np.abs(cc.closure_residual(chain, closed))) <= 1e-12
+    assert np.array_equal(closed[chain.actuated_v], start[chain.actuated_v])
+
+
+def test_projection_failure_raises(ur5):
+    chain, q = ur5
+    start = q.copy()
+    start[chain.actuated_v] += 0.5
+    with pytest.raises(ConvergenceError, match="did not converge"):
+        cc.project(chain, start, locked_v=chain.actuated_v, max_iter=1)
+
+
+def test_unknown_names_are_model_file_errors(ur5):
+    chain, _ = ur5
+    with pytest.raises(ModelFileError, match="nowhere"):
+        cc.closed_chain(chain.model, [("tool0", "nowhere")], ACTUATED)
+    with pytest.raises(ModelFileError, match="no_joint"):
+        cc.closed_chain(chain.model, [("tool0", "anchor")], ["no_joint"])

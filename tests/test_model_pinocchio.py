@@ -1,0 +1,152 @@
+"""The Hexa in Pinocchio against the analytic model: assembly, J, M, dynamics, energy."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from conftest import assert_close, sample_poses
+
+from hexa_pin.design import PAPER_DESIGN_60, Design
+from hexa_pin.dynamics import mass_matrix
+from hexa_pin.errors import UnreachablePoseError
+from hexa_pin.kinematics import forward_kinematics as analytic_fk
+from hexa_pin.kinematics import jacobian
+from hexa_pin.model import constrained as cc
+from hexa_pin.model.pinocchio_model import (
+    assemble,
+    build_hexa,
+    forward_kinematics,
+    pinocchio_jacobian_and_mass,
+    platform_pose,
+    platform_twist_map,
+)
+from hexa_pin.verify import (
+    CLOSURE_TOL,
+    ENERGY_TOL,
+    FORWARD_DYNAMICS_TOL,
+    JACOBIAN_TOL,
+    MASS_EXACT_TOL,
+)
+
+TILT_DEG = 5.0
+POSES = 6
+#: IK then FK by projection: the projection stops at 1e-13 m gaps, so poses agree to ~1e-12.
+FK_TOL = 1e-10
+
+
+def test_assembled_configurations_close_every_loop(designs):
+    rng = np.random.default_rng(0)
+    for design in designs:
+        hexa = build_hexa(design)
+        x, R = sample_poses(design, rng, POSES, TILT_DEG)
+        for q in assemble(hexa, x, R):
+            assert np.max(np.abs(cc.closure_residual(hexa.chain, q))) <= CLOSURE_TOL
+
+
+def test_universal_joint_axes_are_normal_to_the_rod(designs):
+    rng = np.random.default_rng(1)
+    design = designs[0]
+    hexa = build_hexa(design)
+    m, d = hexa.model, hexa.chain.data
+    x, R = sample_poses(design, rng, 3, TILT_DEG)
+    for q in assemble(hexa, x, R):
+        pin.framesForwardKinematics(m, d, q)
+        for i in range(1, 7):
+            h = d.oMi[m.getJointId(f"ujoint_{i}_a")].rotation[:, 2]
+            second = d.oMi[m.getJointId(f"ujoint_{i}_b")].rotation
+            rod = second[:, 0]
+            assert abs(h @ second[:, 1]) < 1e-14 and abs(rod @ second[:, 1]) < 1e-14
+            np.testing.assert_allclose(h, design.hinge_axes[i - 1], atol=1e-14)
+
+
+def test_jacobian_and_mass_match_the_analytic_model(designs):
+    rng = np.random.default_rng(2)
+    for design in designs:
+        x, R = sample_poses(design, rng, POSES, TILT_DEG)
+        J_pin, M_pin = pinocchio_jacobian_and_mass(design, x, R)
+        J = jacobian(design, x, R)
+        M = mass_matrix(design, x, R, model="exact")
+        for k in range(len(x)):
+            assert_close(J[k], J_pin[k], JACOBIAN_TOL, "analytic J vs Pinocchio")
+            assert_close(M[k], M_pin[k], MASS_EXACT_TOL, "exact M vs SᵀMS")
+        assert np.all(np.linalg.eigvalsh(M) > 0.0), "analytic M not positive definite"
+        assert np.all(np.linalg.eigvalsh(M_pin) > 0.0), "SᵀMS not positive definite"
+        np.testing.assert_array_equal(M, np.swapaxes(M, -1, -2))
+
+
+def test_paper_mass_model_departs_only_in_the_rods():
+    """The paper's M differs from SᵀMS (so the comparison can fail), and only in the rods."""
+    from hexa_pin.verify import check_design
+
+    design = Design.from_gamma(PAPER_DESIGN_60)
+    rng = np.random.default_rng(3)
+    x, R = sample_poses(design, rng, 4, TILT_DEG)
+    errors = check_design(design, x, R, rng)
+    assert np.max(errors.mass_paper) > 1e3 * MASS_EXACT_TOL
+    assert np.max(errors.departures_paper["rods"]) == pytest.approx(np.max(errors.mass_paper))
+    for group in ("platform", "arms"):
+        assert np.max(errors.departures_paper[group]) <= MASS_EXACT_TOL
+    for group, err in errors.departures_exact.items():
+        assert np.max(err) <= MASS_EXACT_TOL, group
+
+
+def test_twist_map_from_the_free_flyer_agrees():
+    """Frame Jacobian route vs the free flyer's LOCAL rates turned into base axes."""
+    design = Design.from_gamma(PAPER_DESIGN_60, layout="tangential")
+    hexa = build_hexa(design)
+    x, R = sample_poses(design, np.random.default_rng(4), 3, TILT_DEG)
+    for q in assemble(hexa, x, R):
+        S = cc.null_space_map(hexa.chain, q)
+        _, rot = platform_pose(hexa, q)
+        local = S[hexa.platform_v : hexa.platform_v + 6]
+        base = np.vstack([rot @ local[:3], rot @ local[3:]])
+        assert_close(platform_twist_map(hexa, q, S), base, 1e-12, "twist maps")
+
+
+def test_forward_dynamics_and_energy(designs):
+    rng = np.random.default_rng(5)
+    for design in designs[:2]:
+        hexa = build_hexa(design)
+        chain = hexa.chain
+        x, R = sample_poses(design, rng, 3, TILT_DEG)
+        M = mass_matrix(design, x, R)
+        for q, Mk in zip(assemble(hexa, x, R), M, strict=True):
+            tau = rng.normal(size=6)
+            a = cc.constrained_accelerations(
+                chain, q, np.zeros(chain.model.nv), cc.actuated_torque_vector(chain, tau),
+                with_gravity=False,
+            )
+            assert_close(a[chain.actuated_v], np.linalg.solve(Mk, tau), FORWARD_DYNAMICS_TOL,
+                         "constraintDynamics vs M⁻¹τ")
+            rate = rng.normal(size=6)
+            S = cc.null_space_map(chain, q)
+            ke = cc.kinetic_energy(chain, q, S @ rate)
+            assert abs(0.5 * rate @ Mk @ rate - ke) <= ENERGY_TOL * ke
+
+
+def test_ik_then_fk_by_projection_returns_the_pose(layout):
+    design = Design.from_gamma(PAPER_DESIGN_60, layout=layout)
+    hexa = build_hexa(design)
+    x, R = sample_poses(design, np.random.default_rng(6), 3, TILT_DEG)
+    for q, xk, Rk in zip(assemble(hexa, x, R), x, R, strict=True):
+        pos, rot = forward_kinematics(hexa, q[hexa.motor_q])
+        assert_close(pos, xk, FK_TOL, "FK position")
+        assert_close(rot, Rk, FK_TOL, "FK rotation")
+        pos_a, rot_a = analytic_fk(design, q[hexa.motor_q])
+        assert_close(pos, pos_a, FK_TOL, "projection vs analytic Newton FK")
+
+
+def test_body_masses_sum_to_the_reduced_mass():
+    design = Design.from_gamma(PAPER_DESIGN_60)
+    hexa = build_hexa(design)
+    q = assemble(hexa, [0.01, 0.02, 0.3])
+    S = cc.null_space_map(hexa.chain, q)
+    parts = cc.body_reduced_masses(hexa.chain, q, S)
+    assert_close(parts.sum(axis=0), cc.reduced_mass(hexa.chain, q, S), 1e-13, "Σ bodies")
+
+
+def test_unreachable_pose_raises():
+    hexa = build_hexa(Design.from_gamma(PAPER_DESIGN_60))
+    with pytest.raises(UnreachablePoseError, match="unreachable"):
+        assemble(hexa, [0.0, 0.0, 1.5])

@@ -1,0 +1,155 @@
+"""The xacro model, its URDF (Pinocchio and yourdfpy) and the closures file beside it."""
+
+from __future__ import annotations
+
+import xml.dom.minidom
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from hexa_pin.design import PAPER_DESIGN_60, Design, random_designs
+from hexa_pin.errors import ModelFileError
+from hexa_pin.model.closures import dump_closures, hexa_closures, parse_closures
+from hexa_pin.model.pinocchio_model import chain_from_files
+from hexa_pin.model.urdf import (
+    closures_path_for,
+    render_urdf,
+    render_xacro,
+    write_model,
+    xacro_path,
+)
+
+#: Links that carry no mass on purpose: the universal-joint crosses (massless joints, as in
+#: the paper) and the frame links that only name the closure points.
+MASSLESS_PREFIXES = ("cross_", "rod_tip_", "platform_anchor_", "base")
+
+
+def several_designs() -> list[Design]:
+    rng = np.random.default_rng(7)
+    return [
+        Design.from_gamma(PAPER_DESIGN_60),
+        *random_designs(rng, 2, "radial"),
+        *random_designs(rng, 2, "tangential"),
+        Design.from_gamma(PAPER_DESIGN_60, layout="tangential", link_radius=0.02, density=7800),
+    ]
+
+
+@pytest.mark.parametrize("design", several_designs(), ids=lambda d: d.layout)
+def test_urdf_matches_design(design):
+    model = pin.buildModelFromXML(render_urdf(design))
+    # a free flyer (7 q, 6 v) and six legs of three revolutes
+    assert (model.nq, model.nv, model.njoints) == (25, 24, 20)
+    data = model.createData()
+    pin.framesForwardKinematics(model, data, pin.neutral(model))
+    anchors = [data.oMf[model.getFrameId(f"platform_anchor_{i}")].translation for i in range(1, 7)]
+    np.testing.assert_allclose(anchors, design.platform_points, atol=1e-15)
+    for i in range(1, 7):
+        placement = model.jointPlacements[model.getJointId(f"motor_{i}")]
+        np.testing.assert_allclose(placement.translation, design.base_points[i - 1], atol=1e-15)
+        axes = placement.rotation
+        np.testing.assert_allclose(axes[:, 0], design.arm_directions[i - 1], atol=1e-15)
+        np.testing.assert_allclose(axes[:, 2], design.hinge_axes[i - 1], atol=1e-15)
+    masses = {model.names[j]: model.inertias[j].mass for j in range(1, model.njoints)}
+    assert masses["platform_joint"] == pytest.approx(design.platform_mass, rel=1e-14)
+    assert masses["motor_1"] == pytest.approx(design.arm_mass, rel=1e-14)
+    assert masses["ujoint_1_b"] == pytest.approx(design.rod_mass, rel=1e-14)
+    assert masses["ujoint_1_a"] == 0.0
+
+
+def test_every_massive_link_is_physical():
+    """example-robot-data style: real masses and inertias that satisfy the triangle rule."""
+    import io
+
+    import yourdfpy
+
+    for design in several_designs()[:3]:
+        robot = yourdfpy.URDF.load(io.StringIO(render_urdf(design)))
+        assert robot.validate()
+        links = robot.robot.links
+        assert len(links) == 1 + 1 + 6 * 5  # base, platform, arm/cross/rod/tip/anchor per leg
+        for link in links:
+            if link.name.startswith(MASSLESS_PREFIXES):
+                assert link.inertial is None or link.inertial.mass == 0.0, link.name
+                continue
+            assert link.inertial is not None and link.inertial.mass > 0.0, link.name
+            eig = np.linalg.eigvalsh(link.inertial.inertia)
+            assert np.all(eig > 0.0), link.name
+            a, b, c = eig
+            assert a + b >= c * (1 - 1e-12), f"{link.name} violates the triangle inequality"
+        assert {j.type for j in robot.robot.joints} == {"revolute", "fixed", "floating"}
+
+
+def test_standalone_xacro_defaults_are_design_60():
+    """The xacro renders without hexa-pin's arguments; its defaults are design 60 (radial)."""
+    bare = pin.buildModelFromXML(render_xacro(xacro_path(), {}))
+    ours = pin.buildModelFromXML(render_urdf(Design.from_gamma(PAPER_DESIGN_60)))
+    for j in range(1, ours.njoints):
+        assert bare.names[j] == ours.names[j]
+        assert bare.jointPlacements[j].isApprox(ours.jointPlacements[j], 1e-12)
+        assert bare.inertias[j].isApprox(ours.inertias[j], 1e-12)
+
+
+def test_xacro_rejects_unknown_layout():
+    with pytest.raises(ModelFileError, match="layout"):
+        render_xacro(xacro_path(), {"layout": "diagonal"})
+
+
+def test_visual_geometry_loads_from_string():
+    design = Design.from_gamma(PAPER_DESIGN_60)
+    text = render_urdf(design)
+    model = pin.buildModelFromXML(text)
+    visual = pin.buildGeomFromUrdfString(model, text, pin.GeometryType.VISUAL)
+    assert visual.ngeoms == 1 + 12
+
+
+def test_closures_round_trip():
+    spec = hexa_closures(Design.from_gamma(PAPER_DESIGN_60), urdf="hexa.urdf")
+    back = parse_closures(dump_closures(spec))
+    assert back == spec
+    assert len(back.closures) == 6 and back.actuated_joints[0] == "motor_1"
+
+
+@pytest.mark.parametrize(
+    ("text", "match"),
+    [
+        ("[unclosed", "not valid YAML"),
+        ("- a\n- b\n", "mapping"),
+        ("format: other\n", "format"),
+        ("format: hexa-pin closures 1\nclosures: []\n", "non-empty list"),
+        ("format: hexa-pin closures 1\nclosures: [{name: a, type: 6D, frame_a: x, "
+         "frame_b: y}]\nactuated_joints: [m]\n", "type"),
+        ("format: hexa-pin closures 1\nclosures: [{name: a, type: 3D, frame_a: x}]\n"
+         "actuated_joints: [m]\n", "frame_b"),
+        ("format: hexa-pin closures 1\nclosures: [{name: a, type: 3D, frame_a: x, "
+         "frame_b: x}]\nactuated_joints: [m]\n", "on itself"),
+        ("format: hexa-pin closures 1\nclosures: [{name: a, type: 3D, frame_a: x, "
+         "frame_b: y}]\nactuated_joints: [m, m]\n", "unique"),
+        ("format: hexa-pin closures 1\nclosures: [{name: a, type: 3D, frame_a: x, "
+         "frame_b: y}]\n", "actuated_joints"),
+    ],
+)
+def test_malformed_closures_are_rejected(text, match):
+    with pytest.raises(ModelFileError, match=match):
+        parse_closures(text)
+
+
+def test_write_model_is_complete_and_refuses_overwrite(tmp_path):
+    design = Design.from_gamma(PAPER_DESIGN_60, layout="tangential")
+    urdf, yaml_path = write_model(design, tmp_path / "hexa.urdf")
+    assert yaml_path == closures_path_for(urdf) == tmp_path / "hexa.closures.yaml"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["hexa.closures.yaml", "hexa.urdf"]
+    xml.dom.minidom.parse(str(urdf))
+    chain = chain_from_files(urdf)
+    assert chain.residual_size == 18 and len(chain.actuated_v) == 6
+    from hexa_pin.errors import InvalidInputError
+
+    with pytest.raises(InvalidInputError, match="--force"):
+        write_model(design, urdf)
+    write_model(design, urdf, force=True)
+
+
+def test_missing_closures_file_is_reported(tmp_path):
+    (tmp_path / "x.urdf").write_text(render_urdf(Design.from_gamma(PAPER_DESIGN_60)))
+    with pytest.raises(ModelFileError, match="x.closures.yaml"):
+        chain_from_files(tmp_path / "x.urdf")
