@@ -6,8 +6,10 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from hexa_pin.commands._common import add_design_args, design_from_args
+from hexa_pin.commands._common import add_design_args
+from hexa_pin.commands._run_design import add_run_args, design_from_run_or_args
 from hexa_pin.design import Design
+from hexa_pin.errors import InvalidInputError
 
 
 def register(sub: Any) -> None:
@@ -19,21 +21,33 @@ def register(sub: Any) -> None:
         "atomically.",
     )
     add_design_args(p)
+    add_run_args(p)
     p.add_argument("-o", "--output", type=Path, required=True, metavar="OUT",
                    help="URDF file to write, e.g. hexa.urdf")
+    p.add_argument("--mjcf", type=Path, metavar="FILE",
+                   help="also write an MJCF (MuJoCo) model with the loops closed by "
+                   "<connect> constraints, e.g. hexa.xml")
     p.add_argument("--force", action="store_true", help="overwrite existing files")
     p.set_defaults(func=run)
 
 
 def design_for(args: argparse.Namespace) -> Design:
-    """The design to export (the single point later options such as --from RUN extend)."""
-    return design_from_args(args)
+    """The design to export: --gamma and friends, or --from RUN --rank K."""
+    return design_from_run_or_args(args)
 
 
 def run(args: argparse.Namespace) -> int:
+    from hexa_pin.model.mjcf import check_output_path, write_mjcf
     from hexa_pin.model.urdf import write_model
 
     design = design_for(args)
-    urdf_path, yaml_path = write_model(design, args.output, force=args.force)
+    if args.mjcf is not None:  # refuse before writing anything
+        check_output_path(args.mjcf, args.force, "--mjcf")
+    try:
+        urdf_path, yaml_path = write_model(design, args.output, force=args.force)
+    except OSError as exc:
+        raise InvalidInputError(f"-o {str(args.output)!r}: cannot write ({exc.strerror})") from None
     print(f"wrote {urdf_path} and {yaml_path}")
+    if args.mjcf is not None:
+        print(f"wrote {write_mjcf(design, args.mjcf, force=args.force)}")
     return 0

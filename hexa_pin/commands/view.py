@@ -21,6 +21,7 @@ from hexa_pin.design import Design
 from hexa_pin.errors import InvalidInputError
 from hexa_pin.geometry import Geometry
 from hexa_pin.kinematics import leg_state, require_regular
+from hexa_pin.model.mjcf import check_output_path
 from hexa_pin.mujoco_check import rotation_from_rpy_deg
 from hexa_pin.workspace import PAPER_CENTER, PAPER_SIDE, Workspace
 
@@ -68,20 +69,13 @@ def local_index(design: Design, positions: Array, rotation: Array | None, name: 
     return np.asarray(getattr(values, name))
 
 
-def _check_output(path: Path, force: bool) -> None:
-    if not path.parent.is_dir():
-        raise InvalidInputError(f"--html {str(path)!r}: folder {str(path.parent)!r} does not exist")
-    if path.exists() and not force:
-        raise InvalidInputError(f"--html {str(path)!r} exists; pass --force to overwrite it")
-
-
 def run(args: argparse.Namespace) -> int:
     design = design_from_run_or_args(args)
     position = parse_vector(args.pose, 3, "--pose")
     rotation = rotation_from_rpy_deg(parse_vector(args.rpy, 3, "--rpy"))
     html = Path(args.html) if args.html else None
     if html is not None:
-        _check_output(html, args.force)
+        check_output_path(html, args.force, "--html")
     if args.duration is not None and not args.duration >= 0.0:
         raise InvalidInputError(f"--duration={args.duration} must be >= 0 s")
     centre, side = np.array(PAPER_CENTER), PAPER_SIDE
@@ -112,7 +106,11 @@ def run(args: argparse.Namespace) -> int:
         if html is not None:
             from hexa_pin.model.urdf import atomic_write_text
 
-            atomic_write_text(html, server.vis.static_html())
+            try:
+                atomic_write_text(html, server.vis.static_html())
+            except OSError as exc:
+                message = f"--html {str(html)!r}: cannot write ({exc.strerror})"
+                raise InvalidInputError(message) from None
             print(f"wrote {html}")
             return 0
         print(f"meshcat: {server.url}  (Ctrl-C to stop)", flush=True)

@@ -18,12 +18,14 @@ never collide, and carry no mass.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.spatial.transform import Rotation
 
 from hexa_pin.design import Design
+from hexa_pin.errors import InvalidInputError
 from hexa_pin.geometry import Geometry
 from hexa_pin.kinematics import check_positions, check_rotations, leg_state, require_regular
 
@@ -213,3 +215,35 @@ def assembled_pose(
         phi = np.arccos(np.clip(n_a @ h[i], -1.0, 1.0))
         ujoint[i] = (np.arctan2(ref.u_axis[i] @ n_a, w @ n_a), phi - phi0)
     return AssembledPose(new.theta, ujoint, slide, ball)
+
+
+def check_output_path(path: Path, force: bool, option: str) -> None:
+    """Refuse an output whose folder is missing, that is a folder, or exists without force."""
+    path = Path(path)
+    if not path.parent.is_dir():
+        folder = str(path.parent)
+        raise InvalidInputError(f"{option} {str(path)!r}: folder {folder!r} does not exist")
+    if path.is_dir():
+        raise InvalidInputError(f"{option} {str(path)!r} is a folder; give a file name")
+    if path.exists() and not force:
+        raise InvalidInputError(f"{option} {str(path)!r} exists; pass --force to overwrite it")
+
+
+def write_mjcf(
+    design: Design,
+    path: Path,
+    force: bool = False,
+    position: ArrayLike = DEFAULT_REFERENCE,
+    rotation: ArrayLike | None = None,
+) -> Path:
+    """Write the MJCF of `design` atomically; refuse to overwrite unless `force`."""
+    from hexa_pin.model.urdf import atomic_write_text
+
+    path = Path(path)
+    check_output_path(path, force, "--mjcf")
+    text = mjcf_string(design, position, rotation, model_name=path.stem or "hexa")
+    try:
+        atomic_write_text(path, text)
+    except OSError as exc:
+        raise InvalidInputError(f"--mjcf {str(path)!r}: cannot write ({exc.strerror})") from None
+    return path
