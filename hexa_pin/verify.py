@@ -23,7 +23,7 @@ from numpy.typing import NDArray
 
 from hexa_pin.design import Design
 from hexa_pin.dynamics import mass_matrix_from_state
-from hexa_pin.errors import HexaPinError, InvalidInputError
+from hexa_pin.errors import HexaPinError, InvalidInputError, UnreachablePoseError
 from hexa_pin.geometry import Geometry
 from hexa_pin.kinematics import inverse_kinematics, leg_state
 from hexa_pin.workspace import PAPER_CENTER, PAPER_SIDE
@@ -288,12 +288,13 @@ def verify(
     if not (math.isfinite(orientation_deg) and 0.0 <= orientation_deg <= 90.0):
         raise InvalidInputError(f"orientation={orientation_deg!r} deg must be in [0, 90]")
     tol = tolerances or Tolerances()
-    per = max(1, math.ceil(poses / len(designs)))
     results: list[PoseErrors] = []
     sweep_rows: dict[float, list[Array]] = {r: [] for r in radius_sweep}
     used = 0
-    for design in designs:
-        x, R = sample_poses(design, min(per, poses - used), rng, orientation_deg)
+    for k, design in enumerate(designs):
+        # a design that reaches fewer poses leaves its share to the designs after it
+        share = math.ceil((poses - used) / (len(designs) - k))
+        x, R = sample_poses(design, share, rng, orientation_deg)
         if len(x) == 0:
             continue
         results.append(check_design(design, x, R, rng, progress))
@@ -305,7 +306,7 @@ def verify(
         if used >= poses:
             break
     if not results:
-        raise InvalidInputError("no design reached any pose of the workspace cube")
+        raise UnreachablePoseError("no design reached any pose of the workspace cube")
     from hexa_pin.model.motion import straight_move_torques
 
     motion_args = dict(motion or {})

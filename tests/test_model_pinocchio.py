@@ -134,6 +134,7 @@ def test_ik_then_fk_by_projection_returns_the_pose(layout):
         assert_close(pos, xk, FK_TOL, "FK position")
         assert_close(rot, Rk, FK_TOL, "FK rotation")
         pos_a, rot_a = analytic_fk(design, q[hexa.motor_q])
+        assert_close(rot, rot_a, FK_TOL, "projection vs analytic Newton FK rotation")
         assert_close(pos, pos_a, FK_TOL, "projection vs analytic Newton FK")
 
 

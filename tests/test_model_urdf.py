@@ -151,5 +151,5 @@ def test_write_model_is_complete_and_refuses_overwrite(tmp_path):
 
 def test_missing_closures_file_is_reported(tmp_path):
     (tmp_path / "x.urdf").write_text(render_urdf(Design.from_gamma(PAPER_DESIGN_60)))
-    with pytest.raises(ModelFileError, match="x.closures.yaml"):
+    with pytest.raises(ModelFileError, match=r"x\.closures\.yaml"):
         chain_from_files(tmp_path / "x.urdf")

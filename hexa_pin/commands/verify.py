@@ -9,12 +9,16 @@ from typing import Any
 import numpy as np
 
 from hexa_pin.commands._common import add_design_args, design_from_args, positive_int, print_json
-from hexa_pin.design import LAYOUTS, random_designs
+from hexa_pin.design import LAYOUTS, Design, random_designs
 from hexa_pin.errors import InvalidInputError
+from hexa_pin.kinematics import inverse_kinematics
 from hexa_pin.model.motion import DEFAULT_ACCEL, DEFAULT_SPEED
 from hexa_pin.verify import FD_STEP, VerifyReport, verify
+from hexa_pin.workspace import PAPER_CENTER
 
 BOTH = "both"
+#: Random designs are drawn until this many per wanted design reach the workspace centre.
+MAX_DRAWS = 50
 
 
 def _float_list(text: str) -> list[float]:
@@ -54,7 +58,7 @@ def register(sub: Any) -> None:
     p.set_defaults(func=run)
 
 
-def _designs(args: argparse.Namespace, rng: np.random.Generator) -> list:
+def _designs(args: argparse.Namespace, rng: np.random.Generator) -> list[Design]:
     layout = args.layout
     if args.gamma is not None:
         if layout in (None, BOTH):
@@ -65,10 +69,16 @@ def _designs(args: argparse.Namespace, rng: np.random.Generator) -> list:
         raise InvalidInputError(f"--layout={layout!r} is not one of {(*LAYOUTS, BOTH)}")
     physical = {"link_radius": args.link_radius, "plate_thickness": args.plate_thickness,
                 "density": args.density}
-    out = []
+    out: list[Design] = []
     for lay in layouts:
-        out += [d.replace(mode=args.mode, **physical)
-                for d in random_designs(rng, args.designs, layout=lay)]
+        found = 0
+        for _ in range(MAX_DRAWS * args.designs):
+            d = random_designs(rng, 1, layout=lay)[0].replace(mode=args.mode, **physical)
+            if inverse_kinematics(d, PAPER_CENTER)[1]:
+                out.append(d)
+                found += 1
+                if found == args.designs:
+                    break
     return out
 
 

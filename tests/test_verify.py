@@ -1,0 +1,127 @@
+"""`hexa_pin.verify` and the `verify` / `export-urdf` commands, bad input included."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+import hexa_pin.commands.verify as verify_command
+from hexa_pin.cli import main
+from hexa_pin.design import PAPER_DESIGN_60, Design
+from hexa_pin.errors import InvalidInputError
+from hexa_pin.model.closures import parse_closures
+from hexa_pin.verify import FD_STEP, Tolerances, fd_jacobian, rel_err, sample_poses, verify
+
+GAMMA = ",".join(str(v) for v in PAPER_DESIGN_60)
+KEYS = {
+    "poses", "jacobian_max_rel_err", "jacobian_fd_max_rel_err", "mass_exact_max_rel_err",
+    "mass_paper_max_rel_err", "forward_dynamics_max_rel_err", "energy_max_rel_err",
+    "closure_residual_max", "neglected_term_ratio", "passed", "tolerances",
+}
+
+
+def test_rel_err_is_max_over_max():
+    a = np.array([[1.0, 2.0], [3.0, 4.0]])
+    b = np.array([[1.0, 2.0], [3.0, 8.0]])
+    assert rel_err(a, b) == pytest.approx(0.5)
+    assert rel_err(a[0], b[0], core=1) == 0.0
+
+
+def test_fd_jacobian_step_is_stated_and_matches():
+    design = Design.from_gamma(PAPER_DESIGN_60, layout="tangential")
+    x, R = sample_poses(design, 3, np.random.default_rng(0), 5.0)
+    from hexa_pin.kinematics import jacobian
+
+    assert FD_STEP == 1e-6
+    assert np.max(rel_err(fd_jacobian(design, x, R), jacobian(design, x, R))) < 1e-6
+
+
+def test_same_seed_same_report():
+    designs = [Design.from_gamma(PAPER_DESIGN_60)]
+    a = verify(designs, 8, np.random.default_rng(3), orientation_deg=3.0).to_dict()
+    b = verify(designs, 8, np.random.default_rng(3), orientation_deg=3.0).to_dict()
+    assert a == b and a["passed"] and a["poses"] == 8
+
+
+def test_tolerance_breach_fails_the_report():
+    strict = Tolerances(jacobian=0.0)
+    report = verify([Design.from_gamma(PAPER_DESIGN_60)], 4, np.random.default_rng(0),
+                    tolerances=strict)
+    assert not report.passed
+    assert report.failures[0].startswith("jacobian_max_rel_err=")
+
+
+def test_cli_json_for_one_design(capsys):
+    code = main(["verify", "--gamma", GAMMA, "--poses", "12", "--seed", "0", "--json"])
+    out = json.loads(capsys.readouterr().out)
+    assert code == 0 and KEYS <= out.keys()
+    assert out["poses"] == 12 and out["passed"] is True
+    assert out["jacobian_max_rel_err"] <= 1e-9 and out["mass_exact_max_rel_err"] <= 1e-9
+    assert out["mass_paper_max_rel_err"] > 1e-7  # measured, not clamped
+
+
+def test_cli_random_designs_both_layouts_table(capsys):
+    code = main(["verify", "--designs", "1", "--poses", "10", "--orientations", "5",
+                 "--radius-sweep", "0.005,0.02"])
+    out = capsys.readouterr().out
+    assert code == 0
+    assert "radial,tangential" in out and "PASSED" in out and "link radius 0.02 m" in out
+
+
+def test_cli_exit_1_when_a_tolerance_is_exceeded(monkeypatch, capsys):
+    real = verify_command.verify
+    monkeypatch.setattr(verify_command, "verify",
+                        lambda *a, **k: real(*a, **k, tolerances=Tolerances(energy=0.0)))
+    assert main(["verify", "--gamma", GAMMA, "--poses", "3", "--json"]) == 1
+    assert json.loads(capsys.readouterr().out)["passed"] is False
+
+
+def test_export_urdf_writes_both_files(tmp_path, capsys):
+    out = tmp_path / "hexa.urdf"
+    assert main(["export-urdf", "--gamma", GAMMA, "--layout", "radial", "-o", str(out)]) == 0
+    spec = parse_closures((tmp_path / "hexa.closures.yaml").read_text())
+    assert spec.urdf == "hexa.urdf" and spec.design["layout"] == "radial"
+    assert main(["export-urdf", "--gamma", GAMMA, "-o", str(out)]) == 2
+    assert "--force" in capsys.readouterr().err
+    assert main(["export-urdf", "--gamma", GAMMA, "-o", str(out), "--force"]) == 0
+
+
+BAD = [
+    (["--gamma", "0.2,0.15,100,0.25"], "5 comma-separated"),
+    (["--gamma", "0.2,0.15,abc,0.25,0.4"], "theta_P='abc' is not a number"),
+    (["--gamma", "0.2,nan,100,0.25,0.4"], "r_P=nan"),
+    (["--gamma", "0.2,0.15,100,-0.25,0.4"], "l1=-0.25 must be > 0"),
+    (["--gamma", "0.2,0.15,0,0.25,0.4"], "outside (0, 120]"),
+    (["--gamma", "0.2,0.15,130,0.25,0.4"], "outside (0, 120]"),
+    (["--gamma", "0.05,0.15,120,0.25,0.4"], "no theta_B"),
+    (["--gamma", GAMMA, "--layout", "diagonal"], "layout='diagonal'"),
+]
+
+
+@pytest.mark.parametrize(("extra", "match"), BAD)
+@pytest.mark.parametrize("command", ["verify", "export-urdf"])
+def test_bad_input_is_one_line_exit_2(command, extra, match, tmp_path, capsys):
+    argv = [command, *extra] + (["-o", str(tmp_path / "x.urdf")] if command != "verify" else [])
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "Traceback" not in err
+    assert match in err
+    assert not list(tmp_path.iterdir())
+
+
+def test_unreachable_design_is_exit_2(capsys):
+    # arms and rods far too short for the workspace cube (z >= 0.25 m)
+    assert main(["verify", "--gamma", "0.2,0.12,100,0.05,0.1", "--poses", "5"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "reach" in err
+
+
+def test_random_layout_must_be_known():
+    from argparse import Namespace
+
+    with pytest.raises(InvalidInputError, match="layout"):
+        verify_command._designs(Namespace(gamma=None, layout="diagonal", designs=1, mode="minus",
+                                          link_radius=0.01, plate_thickness=0.01,
+                                          density=2700.0), np.random.default_rng(0))
