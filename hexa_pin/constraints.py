@@ -98,12 +98,14 @@ def segment_distance(a1: Array, b1: Array, a2: Array, b2: Array) -> Array:
     t = (a * f - b * c) / safe
     inside = ok & (s >= 0) & (s <= 1) & (t >= 0) & (t <= 1)
     interior = np.linalg.norm(r + s[..., None] * d1 - t[..., None] * d2, axis=-1)
-    best = np.minimum.reduce([
-        _point_segment(a1, a2, d2),
-        _point_segment(b1, a2, d2),
-        _point_segment(a2, a1, d1),
-        _point_segment(b2, a1, d1),
-    ])
+    best = np.minimum.reduce(
+        [
+            _point_segment(a1, a2, d2),
+            _point_segment(b1, a2, d2),
+            _point_segment(a2, a1, d1),
+            _point_segment(b2, a1, d1),
+        ]
+    )
     return np.where(inside, np.minimum(best, interior), best)
 
 

@@ -143,7 +143,14 @@ class Design:
         if not math.isfinite(theta_P_deg):
             raise InvalidDesignError(f"theta_P={theta_P_deg!r} deg must be a finite number")
         return cls(
-            r_B, r_P, math.radians(theta_P_deg), l1, l2, layout, mode, **physical  # type: ignore[arg-type]
+            r_B,
+            r_P,
+            math.radians(theta_P_deg),
+            l1,
+            l2,
+            layout,  # type: ignore[arg-type]
+            mode,  # type: ignore[arg-type]
+            **physical,
         )
 
     @property
@@ -155,7 +162,7 @@ class Design:
         """A copy with some fields changed (re-validated)."""
         kwargs = {f.name: getattr(self, f.name) for f in fields(self) if f.init}
         kwargs.update(changes)
-        return Design(**kwargs)  # type: ignore[arg-type]
+        return Design(**kwargs)
 
     # ---- geometry --------------------------------------------------------------------------
     @property

@@ -11,6 +11,7 @@ against the numpy reference to 1e-10. The numpy modules remain the specification
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numba as nb
 import numpy as np
@@ -18,6 +19,10 @@ from numpy.typing import NDArray
 
 from hexa_pin.constraints import ALL_PAIRS
 from hexa_pin.kinematics import SINGULAR_TOL
+
+if TYPE_CHECKING:
+    from hexa_pin.geometry import Geometry
+    from hexa_pin.indices import IndexSettings
 
 Array = NDArray[np.float64]
 
@@ -77,8 +82,17 @@ def _inverse_condition(a: Array, work: Array) -> float:
 
 
 @nb.njit(cache=True, inline="always")
-def _point_segment(px: float, py: float, pz: float, ax: float, ay: float, az: float,
-                   dx: float, dy: float, dz: float) -> float:
+def _point_segment(
+    px: float,
+    py: float,
+    pz: float,
+    ax: float,
+    ay: float,
+    az: float,
+    dx: float,
+    dy: float,
+    dz: float,
+) -> float:
     s = ((px - ax) * dx + (py - ay) * dy + (pz - az) * dz) / (dx * dx + dy * dy + dz * dz)
     s = min(max(s, 0.0), 1.0)
     vx = px - ax - s * dx
@@ -126,7 +140,9 @@ def _angle(u: Array, v: Array) -> float:
     cx = u[1] * v[2] - u[2] * v[1]
     cy = u[2] * v[0] - u[0] * v[2]
     cz = u[0] * v[1] - u[1] * v[0]
-    return math.atan2(math.sqrt(cx * cx + cy * cy + cz * cz), u[0] * v[0] + u[1] * v[1] + u[2] * v[2])
+    return math.atan2(
+        math.sqrt(cx * cx + cy * cy + cz * cz), u[0] * v[0] + u[1] * v[1] + u[2] * v[2]
+    )
 
 
 @nb.njit(cache=True)
@@ -137,7 +153,9 @@ def _cross(a: Array, b: Array, out: Array) -> None:
 
 
 @nb.njit(cache=True)
-def _lu_solve_columns(A: Array, jq: Array, K: Array, piv: Array, y: Array) -> float:
+def _lu_solve_columns(
+    A: Array, jq: Array, K: Array, piv: NDArray[np.int64], y: Array
+) -> float:
     """K = A⁻¹ diag(jq) by LU with partial pivoting; returns det(A). A is overwritten."""
     n = 6
     for r in range(n):
@@ -180,9 +198,19 @@ def _lu_solve_columns(A: Array, jq: Array, K: Array, piv: Array, y: Array) -> fl
 
 @nb.njit(cache=True, fastmath=_FASTMATH)
 def pose_kernel(
-    base: Array, plat: Array, arm_dir: Array, hinge: Array, scalars: Array, inertia_p: Array,
-    positions: Array, rotations: Array, rod_pairs: Array, options: Array,
-    out_kJ: Array, out_kM: Array, out_margins: Array,
+    base: Array,
+    plat: Array,
+    arm_dir: Array,
+    hinge: Array,
+    scalars: Array,
+    inertia_p: Array,
+    positions: Array,
+    rotations: Array,
+    rod_pairs: Array,
+    options: Array,
+    out_kJ: Array,
+    out_kM: Array,
+    out_margins: Array,
 ) -> None:
     """Fill per-pose outputs for designs (D) × poses (N).
 
@@ -242,7 +270,9 @@ def pose_kernel(
             serial = np.inf
             for i in range(6):
                 for r in range(3):
-                    Rp[i, r] = R[r, 0] * plat[d, i, 0] + R[r, 1] * plat[d, i, 1] + R[r, 2] * plat[d, i, 2]
+                    Rp[i, r] = (
+                        R[r, 0] * plat[d, i, 0] + R[r, 1] * plat[d, i, 1] + R[r, 2] * plat[d, i, 2]
+                    )
                     P[i, r] = positions[k, r] + Rp[i, r]
                 D0 = P[i, 0] - base[d, i, 0]
                 D1 = P[i, 1] - base[d, i, 1]
@@ -272,7 +302,7 @@ def pose_kernel(
                 lnorm = math.sqrt(lam[i, 0] ** 2 + lam[i, 1] ** 2 + lam[i, 2] ** 2)
                 for r in range(3):
                     nvec[r] = lam[i, r] / lnorm
-                    hn[r] = (U[i, r] - base[d, i, r])
+                    hn[r] = U[i, r] - base[d, i, r]
                 hnorm = math.sqrt(hn[0] ** 2 + hn[1] ** 2 + hn[2] ** 2)
                 for r in range(3):
                     hn[r] /= hnorm
@@ -337,9 +367,15 @@ def pose_kernel(
                         nvec[r] = lam[i, r] / l2
                     for r in range(3):
                         for c in range(3):
-                            Q[r, c] = i_t / (l2 * l2) * ((1.0 if r == c else 0.0) - nvec[r] * nvec[c])
+                            Q[r, c] = (
+                                i_t / (l2 * l2) * ((1.0 if r == c else 0.0) - nvec[r] * nvec[c])
+                            )
                     if exact:
-                        ch = hinge[d, i, 0] * nvec[0] + hinge[d, i, 1] * nvec[1] + hinge[d, i, 2] * nvec[2]
+                        ch = (
+                            hinge[d, i, 0] * nvec[0]
+                            + hinge[d, i, 1] * nvec[1]
+                            + hinge[d, i, 2] * nvec[2]
+                        )
                         _cross(hinge[d, i], nvec, hn)
                         coef = ch / (1.0 - ch * ch) / l2
                         for r in range(3):
@@ -389,12 +425,19 @@ def pose_kernel(
 
 #: Column order of the margins `pose_kernel` writes, as named in `hexa_pin.indices`.
 KERNEL_MARGINS: tuple[str, ...] = (
-    "reach", "universal_joint", "spherical_joint", "rod_clearance", "arm_clearance",
-    "inv_kJ", "inv_kM",
+    "reach",
+    "universal_joint",
+    "spherical_joint",
+    "rod_clearance",
+    "arm_clearance",
+    "inv_kJ",
+    "inv_kM",
 )
 
 
-def fast_local(geom, positions: Array, rotations: Array | None, settings) -> tuple[Array, Array, Array]:  # type: ignore[no-untyped-def]
+def fast_local(
+    geom: Geometry, positions: Array, rotations: Array | None, settings: IndexSettings
+) -> tuple[Array, Array, Array]:
     """Per-pose (1/k_J, 1/k_M, margins) for a Geometry of batch shape (D,) × N poses."""
     n = positions.shape[0]
     d = geom.l1.shape[0]
@@ -403,27 +446,50 @@ def fast_local(geom, positions: Array, rotations: Array | None, settings) -> tup
     )
     length = geom.r_P if settings.length is None else np.full(d, settings.length)
     scalars = np.stack(
-        [geom.l1, geom.l2, geom.r_P, geom.branch, geom.platform_mass, geom.arm_hinge_inertia,
-         geom.rod_mass, geom.rod_inertia_transverse, geom.rod_inertia_axial, geom.link_radius,
-         length], axis=-1,
+        [
+            geom.l1,
+            geom.l2,
+            geom.r_P,
+            geom.branch,
+            geom.platform_mass,
+            geom.arm_hinge_inertia,
+            geom.rod_mass,
+            geom.rod_inertia_transverse,
+            geom.rod_inertia_axial,
+            geom.link_radius,
+            length,
+        ],
+        axis=-1,
     )
     lim = settings.limits
-    options = np.array([
-        1.0 if settings.mass_model == "exact" else 0.0,
-        settings.dynamic_length or 0.0,
-        math.radians(lim.universal_min_deg),
-        math.radians(lim.spherical_min_deg),
-        lim.min_inv_kJ,
-        lim.min_inv_kM,
-        1.0 if lim.check_arms else 0.0,
-    ])
+    options = np.array(
+        [
+            1.0 if settings.mass_model == "exact" else 0.0,
+            settings.dynamic_length or 0.0,
+            math.radians(lim.universal_min_deg),
+            math.radians(lim.spherical_min_deg),
+            lim.min_inv_kJ,
+            lim.min_inv_kM,
+            1.0 if lim.check_arms else 0.0,
+        ]
+    )
     out_kJ = np.empty((d, n))
     out_kM = np.empty((d, n))
     out_m = np.empty((d, n, len(KERNEL_MARGINS)))
     c = np.ascontiguousarray
     pose_kernel(
-        c(geom.base), c(geom.platform), c(geom.arm_dir), c(geom.hinge), c(scalars),
-        c(geom.platform_inertia), c(positions, dtype=float), rot,
-        np.array(lim.rod_pairs, dtype=np.int64), options, out_kJ, out_kM, out_m,
+        c(geom.base),
+        c(geom.platform),
+        c(geom.arm_dir),
+        c(geom.hinge),
+        c(scalars),
+        c(geom.platform_inertia),
+        c(positions, dtype=float),
+        rot,
+        np.array(lim.rod_pairs, dtype=np.int64),
+        options,
+        out_kJ,
+        out_kM,
+        out_m,
     )
     return out_kJ, out_kM, out_m

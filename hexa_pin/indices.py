@@ -94,7 +94,7 @@ def inverse_condition(a: Array) -> Array:
 
 
 def _homogenise(jac: Array, length: Array) -> Array:
-    scale = np.ones(jac.shape[:-2] + (1, 6))
+    scale = np.ones((*jac.shape[:-2], 1, 6))
     scale[..., 3:] = 1.0 / length[..., None, None]
     return jac * scale
 
@@ -114,8 +114,16 @@ def _sanitised(state: LegState, regular: NDArray[np.bool_]) -> LegState:
     JX = np.where(regular[..., None, None], state.JX, eye)
     jq = np.where(regular[..., None], state.jq, 1.0)
     return LegState(
-        state.theta, state.reach_margin, state.P, state.Rp, state.U, state.dU, state.lam,
-        JX, jq, state.rotation,
+        state.theta,
+        state.reach_margin,
+        state.P,
+        state.Rp,
+        state.U,
+        state.dU,
+        state.lam,
+        JX,
+        jq,
+        state.rotation,
     )
 
 
@@ -129,9 +137,7 @@ class LocalIndices:
     margins: dict[str, Array]
 
 
-def local_indices(
-    geom: Geometry, state: LegState, settings: IndexSettings
-) -> LocalIndices:
+def local_indices(geom: Geometry, state: LegState, settings: IndexSettings) -> LocalIndices:
     """Local indices and every constraint margin at each pose of `state`."""
     regular = regular_mask(geom, state)
     clean = _sanitised(state, regular)
@@ -279,8 +285,12 @@ def evaluate_gammas(
     for start in range(0, rows.size, per_chunk):
         idx = rows[start : start + per_chunk]
         geom = Geometry.from_gammas(
-            g[idx], settings.layout, settings.mode, settings.link_radius,
-            settings.plate_thickness, settings.density,
+            g[idx],
+            settings.layout,
+            settings.mode,
+            settings.link_radius,
+            settings.plate_thickness,
+            settings.density,
         )
         if backend == "numba":
             from hexa_pin.fast import KERNEL_MARGINS, fast_local
@@ -306,4 +316,3 @@ def _valid_rows(g: Array) -> NDArray[np.bool_]:
         angle = (g[:, 2] > 0) & (g[:, 2] <= 120.0)
         chord = g[:, 1] * np.sin(np.deg2rad(g[:, 2]) / 2.0) <= g[:, 0]
     return finite & positive & angle & chord
-

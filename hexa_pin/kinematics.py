@@ -100,7 +100,7 @@ class LegState:
 
     def parallel_measure(self, geom: Geometry) -> Array:
         """|det| / Π|rows| of J_X with rotation columns scaled by 1/r_P, in [0, 1]."""
-        scale = np.ones(self.JX.shape[:-2] + (1, 6))
+        scale = np.ones((*self.JX.shape[:-2], 1, 6))
         scale[..., 3:] = 1.0 / geom.r_P[..., None, None]
         jx = self.JX * scale
         return np.abs(np.linalg.det(jx)) / np.prod(np.linalg.norm(jx, axis=-1), axis=-1)
@@ -151,7 +151,7 @@ def _first(mask: NDArray[np.bool_]) -> int:
 
 def require_regular(state: LegState, geom: Geometry, positions: Array) -> None:
     """Raise a typed error naming the first unreachable or singular pose, if any."""
-    pos = np.broadcast_to(positions, state.theta.shape[:-1] + (3,)).reshape(-1, 3)
+    pos = np.broadcast_to(positions, (*state.theta.shape[:-1], 3)).reshape(-1, 3)
     bad = ~state.reachable
     if np.any(bad):
         k = _first(bad)
@@ -196,7 +196,7 @@ def jacobian(
 
 def _so3_exp(w: Array) -> Array:
     angle = np.linalg.norm(w, axis=-1)[..., None, None]
-    k = np.zeros(w.shape[:-1] + (3, 3))
+    k = np.zeros((*w.shape[:-1], 3, 3))
     k[..., 0, 1], k[..., 0, 2], k[..., 1, 2] = -w[..., 2], w[..., 1], -w[..., 0]
     k = k - np.swapaxes(k, -1, -2)
     small = angle < 1e-8

@@ -18,10 +18,12 @@ from hexa_pin.kinematics import check_positions, check_rotations
 
 Array = NDArray[np.float64]
 
-#: Default grid points per axis. From the convergence study in the README
-#: (`python tools/grid_convergence.py`): at n = 7 the global indices of the paper's designs
-#: are within 1e-3 of their n = 21 values, which is well below the spread of the front.
-DEFAULT_GRID = 7
+#: Default grid points per axis, from the convergence study in the README
+#: (`python tools/grid_convergence.py`). The grid mean converges as 1/n (the faces weigh as
+#: much as the interior); at n = 9 the paper's designs are within 3.1e-3 (η_J) and 2.1e-4
+#: (η_M) of their n = 21 values, about a tenth of the spread of the paper's front, while
+#: n = 11 would cost 1.8× more in the optimiser's inner loop.
+DEFAULT_GRID = 9
 
 PAPER_CENTER = (0.0, 0.0, 0.30)
 PAPER_SIDE = 0.10
@@ -102,11 +104,15 @@ class Workspace:
             )
         lo, hi = np.asarray(lower, float), np.asarray(upper, float)
         if lo.shape != (3,) or hi.shape != (3,) or np.any(hi < lo):
-            raise InvalidInputError(f"box lower={lo.tolist()} upper={hi.tolist()}: need lower <= upper")
+            raise InvalidInputError(
+                f"box lower={lo.tolist()} upper={hi.tolist()}: need lower <= upper"
+            )
         axes = [np.linspace(lo[k], hi[k], int(counts[k])) for k in range(3)]
         if any(c == 1 for c in counts):
-            axes = [a if c > 1 else np.array([(lo[k] + hi[k]) / 2]) for k, (a, c) in
-                    enumerate(zip(axes, counts, strict=True))]
+            axes = [
+                a if c > 1 else np.array([(lo[k] + hi[k]) / 2])
+                for k, (a, c) in enumerate(zip(axes, counts, strict=True))
+            ]
         grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
         if max_tilt_deg <= 0.0:
             return cls(grid, None, tuple(int(c) for c in counts), "box")
@@ -116,8 +122,9 @@ class Workspace:
         return cls(positions, rotations, (*map(int, counts), len(rots)), "box with tilts")
 
     @classmethod
-    def paper_cube(cls, n: int = DEFAULT_GRID, max_tilt_deg: float = 0.0,
-                   tilt_steps: int = 1) -> Workspace:
+    def paper_cube(
+        cls, n: int = DEFAULT_GRID, max_tilt_deg: float = 0.0, tilt_steps: int = 1
+    ) -> Workspace:
         """The paper's cube: side 0.1 m, z from 0.25 to 0.35 m, n points per axis."""
         c = np.asarray(PAPER_CENTER)
         half = PAPER_SIDE / 2.0

@@ -19,7 +19,9 @@ def test_angles_and_frames():
     d = Design.from_gamma(PAPER_DESIGN_60, layout="tangential")
     deg = np.degrees(d.platform_angles)
     t = 119.9891
-    assert deg == pytest.approx([-t / 2, t / 2, 120 - t / 2, 120 + t / 2, -120 - t / 2, -120 + t / 2])
+    assert deg == pytest.approx(
+        [-t / 2, t / 2, 120 - t / 2, 120 + t / 2, -120 - t / 2, -120 + t / 2]
+    )
     # x is the bisector of the first hinge pair
     assert d.base_points[0, 1] == pytest.approx(-d.base_points[1, 1])
     # tangential arms of a pair point apart

@@ -32,8 +32,13 @@ def _gammas(n, seed):
         IndexSettings(grid=4),
         IndexSettings(grid=3, layout="tangential", mass_model="paper"),
         IndexSettings(grid=3, max_tilt_deg=6.0, tilt_steps=2, mode="plus"),
-        IndexSettings(grid=3, layout="tangential", dynamic_length=0.15, length=0.2,
-                      limits=ConstraintLimits(interference="paper")),
+        IndexSettings(
+            grid=3,
+            layout="tangential",
+            dynamic_length=0.15,
+            length=0.2,
+            limits=ConstraintLimits(interference="paper"),
+        ),
     ],
     ids=["radial", "tangential-paper-mass", "tilted-plus", "homogenised-paper-pairs"],
 )
@@ -70,8 +75,7 @@ def test_batched_path_equals_per_pose_public_functions(layout):
             assert abs(res.inv_kJ[k] - s[-1] / s[0]) <= FAST_TOL
             s = np.linalg.svd(mass_matrix(d, x, R) @ J, compute_uv=False)
             assert abs(res.inv_kM[k] - s[-1] / s[0]) <= FAST_TOL
-        fast = evaluate_gammas(gamma[None], settings_for(d, grid=3, max_tilt_deg=4.0,
-                                                         tilt_steps=2))
+        fast = evaluate_gammas(gamma[None], settings_for(d, grid=3, max_tilt_deg=4.0, tilt_steps=2))
         assert abs(fast.eta_J[0] - res.eta_J) <= FAST_TOL
         assert abs(fast.eta_M[0] - res.eta_M) <= FAST_TOL
 

@@ -42,7 +42,7 @@ def limits_from_args(args: argparse.Namespace) -> ConstraintLimits:
     return ConstraintLimits(interference=args.interference)
 
 
-def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg,unused-ignore]
     p = sub.add_parser(
         "indices",
         help="global dexterity indices and constraint margins of a design",

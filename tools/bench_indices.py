@@ -1,0 +1,111 @@
+"""µs per pose of the index-and-constraint evaluation, three routes, one process, one run.
+
+    python tools/bench_indices.py [--designs 200] [--grid 9] [--pin-poses 100] [--json]
+
+Routes: the compiled kernel (`hexa_pin.fast`, the optimiser's default), the numpy reference
+(`backend="numpy"`), and the Pinocchio route — J and M from the closed-chain model
+(`pinocchio_jacobian_and_mass`: assembly, constraint Jacobian, null space, crba) and the
+same two SVDs. All single-threaded (BLAS pinned to one thread before numpy loads). The
+Pinocchio route excludes building the model, done once per design.
+"""
+
+from __future__ import annotations
+
+import os
+
+for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+
+import argparse  # noqa: E402
+import json  # noqa: E402
+import platform  # noqa: E402
+import sys  # noqa: E402
+import time  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+from hexa_pin.design import PAPER_DESIGN_60, PAPER_LOWER, PAPER_UPPER, Design  # noqa: E402
+from hexa_pin.indices import IndexSettings, evaluate_gammas, inverse_condition  # noqa: E402
+
+
+def _best_of(fn, repeats: int) -> float:
+    best = np.inf
+    for _ in range(repeats):
+        t = time.perf_counter()
+        fn()
+        best = min(best, time.perf_counter() - t)
+    return best
+
+
+def pinocchio_route(design: Design, positions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    from hexa_pin.model.pinocchio_model import pinocchio_jacobian_and_mass
+
+    J, M = pinocchio_jacobian_and_mass(design, positions)
+    Jd = J.copy()
+    Jd[..., 3:] /= design.r_P
+    return inverse_condition(Jd), inverse_condition(M @ J)
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--designs", type=int, default=200)
+    p.add_argument("--grid", type=int, default=9)
+    p.add_argument("--pin-poses", type=int, default=100)
+    p.add_argument("--repeats", type=int, default=3)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--json", action="store_true")
+    args = p.parse_args(argv)
+
+    rng = np.random.default_rng(args.seed)
+    gammas = rng.uniform(PAPER_LOWER, PAPER_UPPER, (args.designs, 5))
+    settings = IndexSettings(grid=args.grid)
+    poses = args.designs * settings.workspace().size
+    evaluate_gammas(gammas[:2], settings)  # compile (cached on disk after the first run)
+    t_fast = _best_of(lambda: evaluate_gammas(gammas, settings), args.repeats) / poses
+    few = gammas[: max(1, args.designs // 10)]
+    few_poses = len(few) * settings.workspace().size
+    t_numpy = (
+        _best_of(lambda: evaluate_gammas(few, settings, backend="numpy"), args.repeats) / few_poses
+    )
+
+    d = Design.from_gamma(PAPER_DESIGN_60)
+    pos = settings.workspace().positions[: args.pin_poses]
+    pinocchio_route(d, pos[:2])  # imports and first-call costs
+    t_pin = _best_of(lambda: pinocchio_route(d, pos), 1) / len(pos)
+    kJ_pin, kM_pin = pinocchio_route(d, pos)
+    from hexa_pin.fast import fast_local
+    from hexa_pin.geometry import Geometry
+
+    kJ, kM, _ = fast_local(Geometry.stack([d]), pos, None, settings)
+    agree = float(max(np.abs(kJ[0] - kJ_pin).max(), np.abs(kM[0] - kM_pin).max()))
+
+    out = {
+        "machine": f"{platform.processor() or platform.machine()}, 1 thread",
+        "grid": args.grid,
+        "designs": args.designs,
+        "us_per_pose_numba": t_fast * 1e6,
+        "us_per_pose_numpy": t_numpy * 1e6,
+        "us_per_pose_pinocchio": t_pin * 1e6,
+        "ratio_pinocchio_over_numba": t_pin / t_fast,
+        "ratio_numpy_over_numba": t_numpy / t_fast,
+        "pinocchio_vs_numba_max_abs_diff": agree,
+    }
+    if args.json:
+        json.dump(out, sys.stdout, indent=2)
+        print()
+        return 0
+    print(
+        f"{args.designs} designs x {settings.workspace().size} poses (grid {args.grid}), "
+        "indices + all constraints, 1 thread"
+    )
+    print("| route | µs per pose | vs compiled |")
+    print("|---|---|---|")
+    print(f"| compiled kernel (numba) | {t_fast * 1e6:.2f} | 1 |")
+    print(f"| numpy reference | {t_numpy * 1e6:.2f} | {t_numpy / t_fast:.1f}× |")
+    print(f"| Pinocchio route (J, M only + SVDs) | {t_pin * 1e6:.0f} | {t_pin / t_fast:.0f}× |")
+    print(f"largest |1/k| difference, Pinocchio vs compiled, {len(pos)} poses: {agree:.1e}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
