@@ -33,15 +33,20 @@ Array = NDArray[np.float64]
 #: Analytic J vs Pinocchio: both are exact, so only rounding separates them (observed
 #: ~1e-14); 1e-9 leaves room for ill-conditioned poses of random designs.
 JACOBIAN_TOL = 1e-9
-#: Central differences with FD_STEP: truncation ~ h² |θ'''| ~ 1e-10 and rounding
-#: ~ eps |θ| / h ~ 1e-9 relative, so 1e-6 is met with a wide margin.
+#: Central differences of the IK. Near the serial singularity (leg stretched or folded) θ(x)
+#: behaves like the square root of the reach margin, so the truncation error h² |θ‴| / 6
+#: grows like 1/serial_measure⁵: at measure 0.05 it is ~2e-6 for h = 1e-6 but ~2e-8 for
+#: h = 1e-7, where rounding (eps |θ| / h ~ 1e-8 rad/m) is of the same size. 1e-6 then holds
+#: with a margin of ~50 on the poses sampled (serial measure >= POSE_MIN_SERIAL).
 FD_TOL = 1e-6
-FD_STEP = 1e-6  # [m] for positions, [rad] for rotations
+FD_STEP = 1e-7  # [m] for positions, [rad] for rotations
 #: Exact analytic M vs Sᵀ M S: both exact (observed ~1e-15).
 MASS_EXACT_TOL = 1e-9
-#: constraintDynamics solves a KKT system; its accuracy is that of the dependent block of
-#: the constraint Jacobian (condition ~1e3-1e5 at sampled poses), hence looser than M's.
+#: constraintDynamics solves a KKT system whose accuracy follows the condition of the
+#: dependent block of the constraint Jacobian (20 to 1e3 at sampled poses, more near a
+#: parallel singularity): looser than M's, observed ~1e-14 to 1e-12.
 FORWARD_DYNAMICS_TOL = 1e-8
+#: ½ θ̇ᵀ M θ̇ vs the sum over Pinocchio bodies: both exact (observed ~1e-14).
 ENERGY_TOL = 1e-9
 #: Assembled configurations close every loop to rounding of ~1 m coordinates.
 CLOSURE_TOL = 1e-12
@@ -49,9 +54,12 @@ CLOSURE_TOL = 1e-12
 #: Workspace cube of the paper, base frame [m].
 WORKSPACE_LOWER = np.asarray(PAPER_CENTER) - PAPER_SIDE / 2.0
 WORKSPACE_UPPER = np.asarray(PAPER_CENTER) + PAPER_SIDE / 2.0
-#: Sampled poses keep serial and parallel measures above this (kinematics.LegState): the
-#: checks compare regular poses; near singularities every relative error grows like 1/measure.
-POSE_MIN_MEASURE = 1e-3
+#: Sampled poses keep the serial measure (kinematics.LegState; ~ sine of how far a leg is
+#: from stretched/folded) above POSE_MIN_SERIAL (about 3 degrees) and the parallel measure
+#: above POSE_MIN_PARALLEL: the checks compare regular poses, and near singularities every
+#: relative error grows like a power of 1/measure (see FD_TOL).
+POSE_MIN_SERIAL = 0.05
+POSE_MIN_PARALLEL = 1e-3
 POSE_BATCHES = 20
 
 
@@ -142,8 +150,8 @@ def sample_poses(
         x = rng.uniform(WORKSPACE_LOWER, WORKSPACE_UPPER, size=(2 * n, 3))
         R = random_rotations(rng, 2 * n, orientation_deg)
         state = leg_state(geom, x, R)
-        ok = state.reachable & (state.serial_measure(geom) >= POSE_MIN_MEASURE)
-        ok &= state.parallel_measure(geom) >= POSE_MIN_MEASURE
+        ok = state.reachable & (state.serial_measure(geom) >= POSE_MIN_SERIAL)
+        ok &= state.parallel_measure(geom) >= POSE_MIN_PARALLEL
         got_x.append(x[ok])
         got_R.append(R[ok])
         count += int(ok.sum())

@@ -34,7 +34,7 @@ def test_fd_jacobian_step_is_stated_and_matches():
     x, R = sample_poses(design, 3, np.random.default_rng(0), 5.0)
     from hexa_pin.kinematics import jacobian
 
-    assert FD_STEP == 1e-6
+    assert FD_STEP == 1e-7
     assert np.max(rel_err(fd_jacobian(design, x, R), jacobian(design, x, R))) < 1e-6
 
 
