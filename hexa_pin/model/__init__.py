@@ -1,8 +1,9 @@
 """The Hexa as a multibody: xacro → tree URDF + loop closures → Pinocchio.
 
 `urdf` renders the xacro and writes model files, `closures` reads and writes the closure
-YAML kept beside the URDF, `pinocchio_model` builds and assembles the closed-chain model,
-`constrained` holds the generic closed-chain algorithms (null-space map, reduced mass,
-constrained dynamics) that know nothing about the Hexa. Importing this package does not
-import Pinocchio; its submodules that need it do.
+YAML kept beside the URDF, `constrained` holds the generic closed-chain algorithms
+(projection, null-space map, reduced mass, constrained dynamics, inverse dynamics) that know
+nothing about the Hexa, `pinocchio_model` builds and assembles the Hexa on them, and `motion`
+computes full actuator torques along a platform move. Importing this package does not import
+Pinocchio; the submodules that need it do.
 """
