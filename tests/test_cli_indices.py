@@ -1,0 +1,46 @@
+import json
+
+import pytest
+
+from hexa_pin.cli import main
+
+GAMMA = "0.1912,0.1498,119.9891,0.25,0.4162"
+
+
+def test_indices_json_has_the_documented_keys(capsys):
+    assert main(["indices", "--gamma", GAMMA, "--layout", "radial", "--grid", "5", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    for key in ("eta_J", "eta_M", "min_inv_kJ", "max_inv_kJ", "min_inv_kM", "max_inv_kM",
+                "feasible", "margins", "theta_B_deg", "grid"):
+        assert key in out
+    assert out["grid"] == [5, 5, 5]
+    assert out["min_inv_kJ"] <= out["eta_J"] <= out["max_inv_kJ"]
+    assert out["feasible"] is False and "rod_clearance" in out["failing"]
+    assert abs(out["theta_B_deg"] - 85.4484) < 1e-4
+
+
+def test_indices_table(capsys):
+    assert main(["indices", "--grid", "3", "--interference", "paper"]) == 0
+    text = capsys.readouterr().out
+    assert "eta_J" in text and "rod_clearance" in text and "arm_clearance" not in text
+
+
+@pytest.mark.parametrize(
+    ("argv", "fragment"),
+    [
+        (["--gamma", "0.2,0.1,60"], "needs 5 comma-separated numbers"),
+        (["--gamma", "0.2,0.1,sixty,0.2,0.3"], "theta_P='sixty' is not a number"),
+        (["--gamma", "0.2,0.1,nan,0.2,0.3"], "theta_P=nan"),
+        (["--gamma", "0.2,0.1,60,0,0.3"], "l1=0.0 must be > 0"),
+        (["--gamma", "0.2,0.1,150,0.2,0.3"], "outside (0, 120] deg"),
+        (["--gamma", "0.1,0.15,120,0.2,0.3"], "no theta_B"),
+        (["--layout", "diagonal"], "layout='diagonal'"),
+        (["--grid", "80"], "over the cap"),
+        (["--grid", "0"], "must be >= 1"),
+    ],
+)
+def test_bad_input_is_one_line_and_exit_2(capsys, argv, fragment):
+    assert main(["indices", *argv]) == 2
+    err = capsys.readouterr().err
+    assert fragment in err, err
+    assert len(err.strip().splitlines()) <= 2 and "Traceback" not in err
