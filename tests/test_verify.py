@@ -125,3 +125,16 @@ def test_random_layout_must_be_known():
         verify_command._designs(Namespace(gamma=None, layout="diagonal", designs=1, mode="minus",
                                           link_radius=0.01, plate_thickness=0.01,
                                           density=2700.0), np.random.default_rng(0))
+
+
+def test_command_modules_load_without_pinocchio():
+    """The CLI registers `verify` and `export-urdf` without importing Pinocchio (start-up)."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys; sys.modules['pinocchio'] = None\n"
+        "import hexa_pin.verify, hexa_pin.model.motion, hexa_pin.model.urdf\n"
+        "import hexa_pin.commands.verify, hexa_pin.commands.export_urdf\n"
+    )
+    subprocess.run([sys.executable, "-c", code], check=True)

@@ -17,16 +17,17 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pinocchio as pin
 from numpy.typing import ArrayLike, NDArray
 
 from hexa_pin.design import Design
 from hexa_pin.errors import InvalidInputError
 from hexa_pin.kinematics import check_rotations
-from hexa_pin.model import constrained as cc
-from hexa_pin.model.pinocchio_model import HexaModel, assemble, build_hexa
+
+if TYPE_CHECKING:
+    from hexa_pin.model.pinocchio_model import HexaModel
 
 Array = NDArray[np.float64]
 
@@ -116,7 +117,12 @@ def straight_move_torques(
     gravity: ArrayLike = DEFAULT_GRAVITY,
 ) -> MotionTorques:
     """Torques along a straight platform move at constant orientation (see module doc)."""
-    hexa = design if isinstance(design, HexaModel) else build_hexa(design)
+    import pinocchio as pin  # lazy: the CLI reads this module's defaults at start-up
+
+    from hexa_pin.model import constrained as cc
+    from hexa_pin.model.pinocchio_model import assemble, build_hexa
+
+    hexa = build_hexa(design) if isinstance(design, Design) else design
     chain = hexa.chain
     x0, x1 = np.asarray(start, dtype=float), np.asarray(end, dtype=float)
     g = np.asarray(gravity, dtype=float)
