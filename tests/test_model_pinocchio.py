@@ -151,3 +151,31 @@ def test_unreachable_pose_raises():
     hexa = build_hexa(Design.from_gamma(PAPER_DESIGN_60))
     with pytest.raises(UnreachablePoseError, match="unreachable"):
         assemble(hexa, [0.0, 0.0, 1.5])
+
+
+def test_rod_velocities_term_by_term(layout):
+    """The analytic rod velocity maps (eq. 39's ω⊥, the spin, the centre velocity) against
+    each rod body's velocity in Pinocchio: the spin is the part eq. 39 leaves out."""
+    from hexa_pin.dynamics import body_velocity_maps
+    from hexa_pin.geometry import Geometry
+    from hexa_pin.kinematics import leg_state
+
+    design = Design.from_gamma(PAPER_DESIGN_60, layout=layout)
+    hexa = build_hexa(design)
+    m, d = hexa.model, hexa.chain.data
+    x, R = sample_poses(design, np.random.default_rng(8), 3, TILT_DEG)
+    geom = Geometry.of(design)
+    maps = body_velocity_maps(geom, leg_state(geom, x, R))
+    for k, q in enumerate(assemble(hexa, x, R)):
+        S = cc.null_space_map(hexa.chain, q)
+        pin.computeJointJacobians(m, d, q)
+        for i in range(6):
+            j = m.getJointId(f"ujoint_{i + 1}_b")
+            rot = d.oMi[j].rotation  # rod axes: x along the rod
+            local = pin.getJointJacobian(m, d, j, pin.ReferenceFrame.LOCAL) @ S
+            omega = rot @ local[3:]
+            spin = rot[:, 0] @ omega
+            assert_close(spin, maps["spin"][k, i], 1e-10, "rod spin")
+            assert_close(omega - np.outer(rot[:, 0], spin), maps["w_perp"][k, i], 1e-10, "ω⊥")
+            centre = rot @ (local[:3] + np.cross(local[3:].T, [design.l2 / 2, 0, 0]).T)
+            assert_close(centre, maps["v_rod"][k, i], 1e-10, "rod centre velocity")
