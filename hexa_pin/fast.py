@@ -39,23 +39,30 @@ _FASTMATH = {"reassoc", "contract", "arcp", "nsz"}
 
 
 @nb.njit(cache=True, fastmath=_FASTMATH)
-def _inverse_condition(a: Array, work: Array) -> float:
-    """σ_min/σ_max of a 6×6 matrix (one-sided Jacobi on its columns)."""
+def _inverse_condition(a: Array, work: Array, norms: Array) -> float:
+    """σ_min/σ_max of a 6×6 matrix by one-sided Jacobi on its columns.
+
+    Squared column norms are carried through each rotation (α' = α - tγ, β' = β + tγ)
+    instead of recomputed, so a rotation costs one dot product.
+    """
     for r in range(6):
         for c in range(6):
             work[r, c] = a[r, c]
+    for c in range(6):
+        s = 0.0
+        for r in range(6):
+            s += work[r, c] * work[r, c]
+        norms[c] = s
     for _ in range(JACOBI_MAX_SWEEPS):
         rotated = False
         for p in range(5):
             for q in range(p + 1, 6):
-                alpha = 0.0
-                beta = 0.0
+                alpha = norms[p]
+                beta = norms[q]
                 gamma = 0.0
                 for r in range(6):
-                    alpha += work[r, p] * work[r, p]
-                    beta += work[r, q] * work[r, q]
                     gamma += work[r, p] * work[r, q]
-                if abs(gamma) <= JACOBI_EPS * math.sqrt(alpha * beta) or gamma == 0.0:
+                if gamma == 0.0 or abs(gamma) <= JACOBI_EPS * math.sqrt(alpha * beta):
                     continue
                 rotated = True
                 zeta = (beta - alpha) / (2.0 * gamma)
@@ -67,18 +74,20 @@ def _inverse_condition(a: Array, work: Array) -> float:
                     wq = work[r, q]
                     work[r, p] = cs * wp - sn * wq
                     work[r, q] = sn * wp + cs * wq
+                norms[p] = alpha - t * gamma
+                norms[q] = beta + t * gamma
         if not rotated:
             break
+    # recompute the norms at the end: the carried ones drift by rounding
     smin = np.inf
     smax = 0.0
     for c in range(6):
         s = 0.0
         for r in range(6):
             s += work[r, c] * work[r, c]
-        s = math.sqrt(s)
         smin = min(smin, s)
         smax = max(smax, s)
-    return smin / smax if smax > 0.0 else 0.0
+    return math.sqrt(smin / smax) if smax > 0.0 else 0.0
 
 
 @nb.njit(cache=True, inline="always")
@@ -232,6 +241,7 @@ def pose_kernel(
     M = np.empty((6, 6))
     MJ = np.empty((6, 6))
     work = np.empty((6, 6))
+    norms = np.empty(6)
     Rp = np.empty((6, 3))
     P = np.empty((6, 3))
     U = np.empty((6, 3))
@@ -329,7 +339,7 @@ def pose_kernel(
                     for r in range(6):
                         J[i, r] = JX[i, r] / jq[i]
                         Jd[i, r] = J[i, r] if r < 3 else J[i, r] / length
-                inv_kJ = _inverse_condition(Jd, work)
+                inv_kJ = _inverse_condition(Jd, work, norms)
                 # mass matrix: platform
                 for r in range(3):
                     for c in range(3):
@@ -399,7 +409,7 @@ def pose_kernel(
                         for r in range(6):
                             s += M[i, r] * J[r, j]
                         MJ[i, j] = s if (dyn_len <= 0.0 or j < 3) else s / dyn_len
-                inv_kM = _inverse_condition(MJ, work)
+                inv_kM = _inverse_condition(MJ, work, norms)
             out_kJ[d, k] = inv_kJ
             out_kM[d, k] = inv_kM
             rods = np.inf
