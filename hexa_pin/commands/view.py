@@ -91,14 +91,16 @@ def run(args: argparse.Namespace) -> int:
         scene = ms.HexaScene(server.vis, design)
         scene.draw_cube(centre, side)
         reach = design.r_B + design.l1
-        scene.frame_camera(np.array([0.0, 0.0, 0.45 * centre[2]]), 3.2 * reach)
+        scene.frame_camera(np.array([0.0, 0.0, 0.45 * centre[2]]), 2.8 * reach)
         if args.color != "none":
             grid = Workspace.paper_cube(COLOUR_GRID).positions
             values = local_index(design, grid, None, args.color)
             scene.draw_points(args.color, grid, values)
-            here = local_index(design, position[None, :], rotation, args.color)[0]
-            scene.colour_platform(ms.colour_of(here, 0.0, float(np.max(values)) or 1.0))
-            print(f"{args.color} at the pose: {here:.4f} (workspace max {np.max(values):.4f})")
+            print(f"{args.color} over the cube: {np.min(values):.4f} .. {np.max(values):.4f}")
+            if not args.sweep:  # a sweep's platform moves through many values
+                here = local_index(design, position[None, :], rotation, args.color)[0]
+                scene.colour_platform(ms.colour_of(here, 0.0, float(np.max(values)) or 1.0))
+                print(f"{args.color} at the pose: {here:.4f}")
         if args.sweep:
             scene.animate(poses)
         else:

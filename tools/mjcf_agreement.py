@@ -1,0 +1,65 @@
+"""Print how well MuJoCo and Pinocchio-from-MJCF agree with the analytic mass matrix.
+
+    python tools/mjcf_agreement.py [--designs 10] [--poses 20] [--seed 0]
+
+Per layout: the paper's design 60 and `--designs` random designs of the paper's box, each
+written as MJCF at the workspace centre and evaluated at `--poses` random poses of the
+paper's cube with tilts up to 10 degrees (seeded). Unreachable or singular draws are skipped.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+import numpy as np
+
+from hexa_pin.design import PAPER_DESIGN_60, Design, random_designs
+from hexa_pin.errors import SingularPoseError, UnreachablePoseError
+from hexa_pin.kinematics import jacobian
+from hexa_pin.mujoco_check import MjcfAgreement, check_mjcf, rotation_from_rpy_deg
+from hexa_pin.workspace import PAPER_CENTER, PAPER_SIDE
+
+#: Draws per wanted pose before a design counts as not reaching the cube and is dropped.
+MAX_DRAWS_PER_POSE = 50
+
+
+def reachable_poses(design: Design, rng: np.random.Generator, count: int) -> list:
+    poses: list = []
+    for _ in range(MAX_DRAWS_PER_POSE * count):
+        if len(poses) == count:
+            break
+        x = np.asarray(PAPER_CENTER) + rng.uniform(-0.5, 0.5, 3) * PAPER_SIDE
+        rpy = rng.uniform(-10.0, 10.0, 3)
+        try:
+            jacobian(design, x, rotation_from_rpy_deg(rpy))
+        except (UnreachablePoseError, SingularPoseError):
+            continue
+        poses.append((tuple(x), tuple(rpy)))
+    return poses
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--designs", type=int, default=10)
+    parser.add_argument("--poses", type=int, default=20)
+    parser.add_argument("--seed", type=int, default=0)
+    args = parser.parse_args()
+    rng = np.random.default_rng(args.seed)
+    every = []
+    for layout in ("radial", "tangential"):
+        designs = [Design.from_gamma(PAPER_DESIGN_60, layout=layout)]
+        designs += random_designs(rng, args.designs, layout)
+        cases = []
+        for design in designs:
+            poses = reachable_poses(design, rng, args.poses)
+            if poses:
+                cases += check_mjcf([design], poses).cases
+        report = MjcfAgreement(tuple(cases))
+        every += cases
+        print(f"{layout:>10}: {report.summary()}")
+    total = MjcfAgreement(tuple(every))
+    print(f"{'all':>10}: {total.summary()}  -> {'agree' if total.ok else 'DISAGREE'}")
+
+
+if __name__ == "__main__":
+    main()
