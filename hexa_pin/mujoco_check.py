@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import tempfile
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
@@ -192,6 +192,18 @@ class MjcfAgreement:
             max(self.worst_mujoco, self.worst_pinocchio) <= self.tolerance
             and self.worst_closure <= CLOSURE_TOL
         )
+
+    def to_dict(self) -> dict[str, object]:
+        """The worst figures and every case, for `--json` output."""
+        return {
+            "tolerance": self.tolerance,
+            "closure_tolerance_m": CLOSURE_TOL,
+            "worst_mujoco_rel": self.worst_mujoco,
+            "worst_pinocchio_mjcf_rel": self.worst_pinocchio,
+            "worst_closure_m": self.worst_closure,
+            "ok": self.ok,
+            "cases": [asdict(c) for c in self.cases],
+        }
 
     def summary(self) -> str:
         layouts = sorted({c.layout for c in self.cases})

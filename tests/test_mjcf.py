@@ -36,6 +36,8 @@ def test_mujoco_and_pinocchio_agree_with_the_analytic_mass_matrix(layout: str) -
     assert report.worst_pinocchio <= MJCF_REL_TOL, report.summary()
     assert report.worst_closure <= CLOSURE_TOL, report.summary()
     assert report.ok
+    figures = report.to_dict()
+    assert figures["ok"] and len(figures["cases"]) == len(report.cases)
 
 
 def test_the_check_sees_the_rod_spin_the_paper_model_leaves_out() -> None:
