@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 import contextlib
 import json
 import os
@@ -13,7 +14,7 @@ import pytest
 
 from hexa_pin.cli import main
 from hexa_pin.commands.view import sweep_path
-from hexa_pin.design import PAPER_DESIGN_60
+from hexa_pin.design import PAPER_DESIGN_60, Design
 
 ms = pytest.importorskip("hexa_pin.viz.meshcat_scene")
 
@@ -120,10 +121,21 @@ def test_bad_input_is_one_line_and_exit_2(
 
 
 def test_design_from_a_run(tmp_path: Path, servers: list) -> None:
+    from hexa_pin.commands import _run_design
+
     run_dir = _fake_run(tmp_path / "run", "tangential")
+    meta = json.loads((run_dir / "run.json").read_text())
+    meta["config"] = {"settings": {"density": 7800.0}}
+    (run_dir / "run.json").write_text(json.dumps(meta))
     out = tmp_path / "run.html"
     assert main(["view", "--from", str(run_dir), "--rank", "1", "--html", str(out)]) == 0
     assert out.exists()
+    args = argparse.Namespace(run=str(run_dir), rank=1, gamma=None, link_radius=0.02,
+                              plate_thickness=0.01, density=2700.0)
+    design = _run_design.design_from_run_or_args(args)
+    assert design.layout == "tangential" and design.gamma == Design.from_gamma(
+        PAPER_DESIGN_60).gamma
+    assert (design.density, design.link_radius) == (7800.0, 0.02)
 
 
 def test_sweep_visits_every_corner_of_the_cube() -> None:

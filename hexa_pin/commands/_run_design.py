@@ -8,6 +8,9 @@ from hexa_pin.commands._common import design_from_args, positive_int
 from hexa_pin.design import Design
 from hexa_pin.errors import InvalidInputError
 
+#: Design fields a run's settings may fix; otherwise the command-line values apply.
+PHYSICAL = ("link_radius", "plate_thickness", "density")
+
 
 def add_run_args(parser: argparse.ArgumentParser) -> None:
     g = parser.add_argument_group("design from a run (instead of --gamma)")
@@ -18,7 +21,10 @@ def add_run_args(parser: argparse.ArgumentParser) -> None:
 
 
 def design_from_run_or_args(args: argparse.Namespace) -> Design:
-    """The design named by `--from/--rank`, else by the design arguments."""
+    """The design named by `--from/--rank`, else by the design arguments.
+
+    From a run, layout and mode are the run's, and so are the physical data it recorded.
+    """
     if args.run is None:
         if args.rank is not None:
             raise InvalidInputError("--rank needs --from RUN")
@@ -34,7 +40,7 @@ def design_from_run_or_args(args: argparse.Namespace) -> Design:
         raise InvalidInputError(
             f"--rank {args.rank} is outside the front of {args.run} (ranks 1..{len(front)})"
         )
-    design = front.designs[args.rank - 1]
-    return design.replace(
-        link_radius=args.link_radius, plate_thickness=args.plate_thickness, density=args.density
-    )
+    # the physical data the run was scored with, where it recorded them
+    settings = front.config.get("settings") or {}
+    physical = {k: settings.get(k, getattr(args, k)) for k in PHYSICAL}
+    return front.designs[args.rank - 1].replace(**physical)
