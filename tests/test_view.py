@@ -148,3 +148,43 @@ def test_sweep_visits_every_corner_of_the_cube() -> None:
     np.testing.assert_allclose(path[-1], centre)
     steps = np.linalg.norm(np.diff(path, axis=0), axis=1)
     assert steps.max() <= 0.1 / 15 * 1.0000001  # no jumps: the animation moves smoothly
+
+
+def _children(pid: int) -> list[int]:
+    out = []
+    for status in Path("/proc").glob("[0-9]*/status"):
+        try:
+            fields = dict(
+                line.split(":\t", 1) for line in status.read_text().splitlines() if ":\t" in line
+            )
+        except OSError:
+            continue
+        if int(fields.get("PPid", "0").strip()) == pid:
+            out.append(int(status.parent.name))
+    return out
+
+
+@pytest.mark.skipif(not Path("/proc/self/status").exists(), reason="needs Linux /proc")
+def test_sigterm_stops_the_server_too() -> None:
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "hexa_pin.cli", "view"], stdout=subprocess.PIPE, text=True
+    )
+    try:
+        assert "meshcat: http://" in proc.stdout.readline()
+        servers = _children(proc.pid)
+        assert len(servers) == 1
+        proc.send_signal(signal.SIGTERM)
+        proc.wait(timeout=30)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+        proc.stdout.close()
+    deadline = time.monotonic() + 5.0
+    while Path(f"/proc/{servers[0]}").exists() and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert not Path(f"/proc/{servers[0]}").exists(), "meshcat server left running"

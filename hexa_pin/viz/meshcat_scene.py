@@ -13,7 +13,9 @@ from __future__ import annotations
 
 import contextlib
 import io
+import signal
 import subprocess
+import threading
 from collections.abc import Iterator
 from dataclasses import dataclass
 
@@ -205,13 +207,38 @@ class Server:
                 stream.close()
 
 
+def _interrupt(signum: int, frame: object) -> None:
+    raise KeyboardInterrupt
+
+
+@contextlib.contextmanager
+def _stop_signals_interrupt() -> Iterator[None]:
+    """SIGTERM/SIGHUP raise KeyboardInterrupt, so `finally` blocks run as on Ctrl-C.
+
+    Without it a terminated viewer would leave meshcat's server running: the server sits in
+    its own session and Python's default SIGTERM action skips cleanup.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield  # signal handlers can only be set from the main thread
+        return
+    names = ("SIGTERM", "SIGHUP")
+    wanted = [getattr(signal, n) for n in names if hasattr(signal, n)]
+    previous = {s: signal.signal(s, _interrupt) for s in wanted}
+    try:
+        yield
+    finally:
+        for s, handler in previous.items():
+            signal.signal(s, handler)
+
+
 @contextlib.contextmanager
 def running_visualizer() -> Iterator[Server]:
     """Start meshcat's server (a subprocess), yield it, and stop it whatever happens."""
-    with contextlib.redirect_stdout(io.StringIO()):  # meshcat prints the URL itself
-        vis = meshcat.Visualizer()
-    server = Server(vis, vis.window.server_proc)
-    try:
-        yield server
-    finally:
-        server.stop()
+    with _stop_signals_interrupt():
+        with contextlib.redirect_stdout(io.StringIO()):  # meshcat prints the URL itself
+            vis = meshcat.Visualizer()
+        server = Server(vis, vis.window.server_proc)
+        try:
+            yield server
+        finally:
+            server.stop()
