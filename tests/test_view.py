@@ -187,4 +187,7 @@ def test_sigterm_stops_the_server_too() -> None:
     deadline = time.monotonic() + 5.0
     while Path(f"/proc/{servers[0]}").exists() and time.monotonic() < deadline:
         time.sleep(0.05)
-    assert not Path(f"/proc/{servers[0]}").exists(), "meshcat server left running"
+    alive = Path(f"/proc/{servers[0]}").exists()
+    if alive:  # don't leave it behind when the test fails
+        os.kill(servers[0], signal.SIGKILL)
+    assert not alive, "meshcat server left running"
