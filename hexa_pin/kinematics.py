@@ -194,6 +194,13 @@ def jacobian(
     return state.J
 
 
+def rotation_from_rpy_deg(rpy: ArrayLike) -> Array:
+    """Rotation from roll, pitch, yaw [deg] about the fixed x, y, z axes (R = Rz Ry Rx)."""
+    from scipy.spatial.transform import Rotation
+
+    return np.asarray(Rotation.from_euler("xyz", np.asarray(rpy, float), degrees=True).as_matrix())
+
+
 def _so3_exp(w: Array) -> Array:
     angle = np.linalg.norm(w, axis=-1)[..., None, None]
     k = np.zeros((*w.shape[:-1], 3, 3))

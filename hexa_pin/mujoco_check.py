@@ -26,6 +26,7 @@ from numpy.typing import ArrayLike, NDArray
 from hexa_pin.design import Design
 from hexa_pin.dynamics import mass_matrix
 from hexa_pin.errors import VerificationError
+from hexa_pin.kinematics import rotation_from_rpy_deg
 from hexa_pin.model.mjcf import DEFAULT_REFERENCE, AssembledPose, assembled_pose, mjcf_string
 
 Array = NDArray[np.float64]
@@ -50,23 +51,11 @@ DEFAULT_POSES: tuple[tuple[tuple[float, float, float], tuple[float, float, float
 )
 
 
-def rotation_from_rpy_deg(rpy: ArrayLike) -> Array:
-    """Rotation matrix from roll, pitch, yaw [deg] about fixed x, y, z (R = Rz Ry Rx)."""
-    from scipy.spatial.transform import Rotation
-
-    return np.asarray(Rotation.from_euler("xyz", np.asarray(rpy, float), degrees=True).as_matrix())
-
-
 def reduced_mass_matrix(M: Array, G: Array, motor_dofs: Sequence[int]) -> Array:
     """Sᵀ M S with S the closure null-space map in motor-rate coordinates."""
-    nv = M.shape[0]
-    a = np.asarray(motor_dofs)
-    d = np.setdiff1d(np.arange(nv), a)
-    S = np.zeros((nv, a.size))
-    S[a, np.arange(a.size)] = 1.0
-    S[d] = -np.linalg.solve(G[:, d], G[:, a])
-    Mr = S.T @ M @ S
-    return 0.5 * (Mr + Mr.T)
+    from hexa_pin.model.constrained import null_space_from_jacobian, project_mass
+
+    return project_mass(M, null_space_from_jacobian(G, motor_dofs))
 
 
 def _rel(a: Array, b: Array) -> float:

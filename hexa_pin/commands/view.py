@@ -20,9 +20,8 @@ from hexa_pin.commands._run_design import add_run_args, design_from_run_or_args
 from hexa_pin.design import Design
 from hexa_pin.errors import InvalidInputError
 from hexa_pin.geometry import Geometry
-from hexa_pin.kinematics import leg_state, require_regular
+from hexa_pin.kinematics import leg_state, require_regular, rotation_from_rpy_deg
 from hexa_pin.model.mjcf import check_output_path
-from hexa_pin.mujoco_check import rotation_from_rpy_deg
 from hexa_pin.workspace import PAPER_CENTER, PAPER_SIDE, Workspace
 
 Array = NDArray[np.float64]
@@ -106,7 +105,7 @@ def run(args: argparse.Namespace) -> int:
         else:
             scene.show(poses[0])
         if html is not None:
-            from hexa_pin.model.urdf import atomic_write_text
+            from hexa_pin.files import atomic_write_text
 
             try:
                 atomic_write_text(html, server.vis.static_html())

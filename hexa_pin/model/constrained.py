@@ -177,18 +177,14 @@ def project(
     )
 
 
-def null_space_map(
-    chain: ClosedChain, q: Array, independent_v: Indices | None = None
-) -> Array:
-    """S (nv, n_ind) with q̇ = S u spanning the closures' velocity null space.
+def null_space_from_jacobian(Jc: Array, independent: Indices) -> Array:
+    """S (nv, n_ind) with Jc S = 0 and identity rows at `independent` (any library's Jc).
 
-    The rows of S at `independent_v` (default: actuated joints) are the identity; the rest
-    solve the constraint Jacobian's dependent block. Raises `SingularPoseError` when that
-    block is singular (the independent rates no longer fix the motion).
+    Raises `SingularPoseError` when the dependent block is singular (the independent rates
+    no longer fix the motion).
     """
-    ind = chain.actuated_v if independent_v is None else np.asarray(independent_v)
-    dep = chain.dependent_v(ind)
-    Jc = constraint_jacobian(chain, q)
+    ind = np.asarray(independent)
+    dep = np.setdiff1d(np.arange(Jc.shape[1]), ind)
     Jd = Jc[:, dep]
     if Jd.shape[0] != Jd.shape[1]:
         raise InvalidInputError(
@@ -200,10 +196,28 @@ def null_space_map(
             f"constraint Jacobian's dependent block is singular (rcond {rcond:.3g} "
             f"<= {DEPENDENT_RCOND:g}): the independent rates do not fix the motion"
         )
-    S = np.zeros((chain.model.nv, len(ind)))
+    S = np.zeros((Jc.shape[1], len(ind)))
     S[ind, np.arange(len(ind))] = 1.0
     S[dep] = -np.linalg.solve(Jd, Jc[:, ind])
     return S
+
+
+def project_mass(M: Array, S: Array) -> Array:
+    """Sᵀ M S, symmetrised: the mass matrix in the independent rates."""
+    Mr = S.T @ M @ S
+    return 0.5 * (Mr + Mr.T)
+
+
+def null_space_map(
+    chain: ClosedChain, q: Array, independent_v: Indices | None = None
+) -> Array:
+    """S (nv, n_ind) with q̇ = S u spanning the closures' velocity null space.
+
+    The rows of S at `independent_v` (default: actuated joints) are the identity; the rest
+    solve the constraint Jacobian's dependent block (`null_space_from_jacobian`).
+    """
+    ind = chain.actuated_v if independent_v is None else np.asarray(independent_v)
+    return null_space_from_jacobian(constraint_jacobian(chain, q), ind)
 
 
 def frame_twist_map(chain: ClosedChain, q: Array, S: Array, frame_id: int) -> Array:
@@ -224,8 +238,7 @@ def joint_space_mass(chain: ClosedChain, q: Array) -> Array:
 
 def reduced_mass(chain: ClosedChain, q: Array, S: Array) -> Array:
     """Sᵀ M S: the mass matrix in the independent rates."""
-    Mr = S.T @ joint_space_mass(chain, q) @ S
-    return 0.5 * (Mr + Mr.T)
+    return project_mass(joint_space_mass(chain, q), S)
 
 
 @contextlib.contextmanager

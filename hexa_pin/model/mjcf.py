@@ -237,7 +237,7 @@ def write_mjcf(
     rotation: ArrayLike | None = None,
 ) -> Path:
     """Write the MJCF of `design` atomically; refuse to overwrite unless `force`."""
-    from hexa_pin.model.urdf import atomic_write_text
+    from hexa_pin.files import atomic_write_text
 
     path = Path(path)
     check_output_path(path, force, "--mjcf")

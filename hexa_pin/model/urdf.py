@@ -8,14 +8,13 @@ float64 numbers exactly.
 from __future__ import annotations
 
 import functools
-import os
-import tempfile
 import xml.dom.minidom
 import xml.parsers.expat
 from pathlib import Path
 
 from hexa_pin.design import Design
 from hexa_pin.errors import InvalidInputError, ModelFileError
+from hexa_pin.files import atomic_write_text
 from hexa_pin.model.closures import dump_closures, hexa_closures
 
 XACRO_NAME = "hexa.urdf.xacro"
@@ -70,19 +69,6 @@ def render_xacro(path: Path, mappings: dict[str, str]) -> str:
 def render_urdf(design: Design) -> str:
     """The tree URDF of `design` (cached: designs are frozen and hashable)."""
     return render_xacro(xacro_path(), xacro_args(design))
-
-
-def atomic_write_text(path: Path, text: str) -> None:
-    """Write `text` to `path` through a temporary file in the same folder + os.replace."""
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent or Path("."), prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as handle:
-            handle.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
 
 
 def closures_path_for(urdf_path: Path) -> Path:
