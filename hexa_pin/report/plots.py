@@ -1,0 +1,71 @@
+"""Every figure of one run: the front, the parameters along it, the maps, the hypervolume."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from hexa_pin.design import GAMMA_NAMES
+from hexa_pin.errors import ModelFileError
+from hexa_pin.report import paper
+from hexa_pin.report.compare import PlaneMaps
+from hexa_pin.viz import figures
+
+FRONT = "fig06_front"
+HYPERVOLUME = "hypervolume"
+MAPS = {"inv_kJ": "fig12_inv_kJ", "inv_kM": "fig13_inv_kM"}
+
+
+def parameter_stem(name: str) -> str:
+    k = GAMMA_NAMES.index(name)
+    return f"fig{figures.PARAMETER_FIGURES[k]:02d}_{name}"
+
+
+def write_run_figures(
+    run_dir: Path,
+    out: Path,
+    ours_table2: Sequence[tuple[float, float]] | None = None,
+    maps: PlaneMaps | None = None,
+    label: str = "",
+) -> list[Path]:
+    """Write the figures of the run in `run_dir` into `out`; the paths written.
+
+    A run without a front (nothing feasible found) still gets its front figure (the paper's
+    points only, and ours for them) and its hypervolume figure; the parameter figures need
+    a front and are skipped.
+    """
+    from hexa_pin.optim.results import load_pareto
+    from hexa_pin.report.reproduce import read_history
+
+    suffix = f" ({label})" if label else ""
+    written: list[Path] = []
+    paper_pts = [(r.eta_J, r.eta_M) for r in paper.TABLE2]
+    try:
+        front = load_pareto(run_dir)
+        eta_j, eta_m, gammas = front.eta_J, front.eta_M, front.gammas
+    except ModelFileError as exc:
+        if "holds no designs" not in str(exc):
+            raise
+        eta_j = eta_m = np.empty(0)
+        gammas = np.empty((0, len(GAMMA_NAMES)))
+    fig = figures.front_figure(eta_j, eta_m, paper_pts, ours_table2,
+                               title=f"Pareto front, paper Fig. 6{suffix}")
+    written += figures.save(fig, out / FRONT)
+    if len(eta_j):
+        for k, name in enumerate(GAMMA_NAMES):
+            fig = figures.parameter_figure(
+                name, gammas[:, k], eta_j, eta_m,
+                title=f"{name} along the front, paper Fig. {figures.PARAMETER_FIGURES[k]}{suffix}")
+            written += figures.save(fig, out / parameter_stem(name))
+    evals, hv = read_history(run_dir)
+    fig = figures.hypervolume_figure(evals, hv, title=f"Optimiser progress{suffix}")
+    written += figures.save(fig, out / HYPERVOLUME)
+    if maps is not None:
+        g = ", ".join(f"{v:g}" for v in maps.design.gamma)
+        for index, stem in MAPS.items():
+            name = "1/k_J" if index == "inv_kJ" else "1/k_M"
+            fig = figures.map_figure(maps, index, title=f"{name}, design [{g}]{suffix}")
+            written += figures.save(fig, out / stem)
+    return written

@@ -1,0 +1,316 @@
+"""`hexa-pin reproduce`: verify, optimise, compare with the paper, write the report.
+
+Stages: (1) the analytic model against Pinocchio for the paper's design 60 in both layouts;
+(2) the paper's Table 2 designs and design 60's workspace maps scored under every layout,
+working mode and variant (`compare.VARIANTS`); (3) the paper's optimisation (Bees Algorithm,
+Table 1) once per layout, working mode and set of interference pairs; (4) figures;
+(5) `report.json` and `REPORT.md`.
+Every number in the report comes from this run, except the paper's (`report.paper`).
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import time
+from collections.abc import Callable, Mapping
+from dataclasses import asdict, dataclass, field, replace
+from datetime import UTC, datetime
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from hexa_pin import __version__
+from hexa_pin.commands._common import _jsonable
+from hexa_pin.constraints import INTERFERENCE_MODES, ConstraintLimits
+from hexa_pin.design import Design
+from hexa_pin.errors import HexaPinError, InvalidInputError, ModelFileError
+from hexa_pin.indices import IndexSettings
+from hexa_pin.optim.run import (
+    HISTORY_FILE,
+    RunConfig,
+    atomic_write_bytes,
+    settings_dict,
+    start_run,
+)
+from hexa_pin.report import claims, compare, paper
+
+REPORT_FILE = "REPORT.md"
+JSON_FILE = "report.json"
+RUNS_DIR = "runs"
+FIGURES_DIR = "figures"
+#: Anything of these in --out means another report lives there.
+REPORT_MARKERS = (REPORT_FILE, JSON_FILE, RUNS_DIR)
+
+#: Bees Algorithm evaluations of one Table 1 iteration (70 sites x 30 recruits + 80 scouts).
+BEES_ITERATION = 2180
+
+
+@dataclass(frozen=True)
+class Preset:
+    """How much work a reproduction does. `evaluations` is per layout and working mode."""
+
+    name: str
+    evaluations: int
+    grid: int
+    map_grid: int
+    verify_poses: int
+    algorithm_params: Mapping[str, Any] = field(default_factory=dict)
+
+
+#: The default: three Table 1 iterations after the first scouts per run. The eight runs
+#: (2 layouts x 2 modes x 2 sets of interference pairs) cost about 2.7 `hexa-pin optimize`
+#: runs at its default budget: a few minutes on two cores.
+DEFAULT = Preset("default", 150 + 3 * BEES_ITERATION, 9, compare.MAP_GRID, 40)
+#: Paper scale: the paper does not state its iteration count; 50 Table 1 iterations per
+#: layout and mode carry the archive well past the paper's 120 designs (hours).
+FULL = Preset("full", 150 + 50 * BEES_ITERATION, 9, 41, 200)
+#: For tests: a tiny swarm on a 3-point grid (seconds).
+QUICK = Preset("quick", 120, 3, 5, 3,
+               {"n_scouts": 20, "n_sites": 4, "n_recruits": 5})
+PRESETS = {p.name: p for p in (DEFAULT, FULL, QUICK)}
+
+
+@dataclass(frozen=True)
+class ReproduceOptions:
+    preset: Preset = DEFAULT
+    seed: int = 1
+    layout_modes: tuple[tuple[str, str], ...] = compare.LAYOUT_MODES
+    interferences: tuple[str, ...] = INTERFERENCE_MODES
+    workers: int = 2
+    force: bool = False
+
+
+Progress = Callable[[str, int, int], None]  # stage, done, total
+
+
+def check_out_dir(out: Path, force: bool) -> None:
+    if out.exists() and not out.is_dir():
+        raise InvalidInputError(f"--out {out} exists and is not a folder")
+    present = [m for m in REPORT_MARKERS if (out / m).exists()]
+    if present and not force:
+        raise ModelFileError(
+            f"--out {out} holds another report ({', '.join(present)}); use --force to replace it"
+        )
+
+
+def combo_name(layout: str, mode: str) -> str:
+    return f"{layout}-{mode}"
+
+
+def run_name(layout: str, mode: str, interference: str) -> str:
+    return f"{layout}-{mode}-{interference}-pairs"
+
+
+def run_list(opts: ReproduceOptions) -> list[tuple[str, str, str]]:
+    return [(lay, mode, i) for lay, mode in opts.layout_modes for i in opts.interferences]
+
+
+def _write_text(path: Path, text: str) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    atomic_write_bytes(path, text.encode())
+
+
+# ---- stages -----------------------------------------------------------------------------------
+def run_verify(opts: ReproduceOptions, progress: Progress | None) -> dict[str, Any]:
+    from hexa_pin.verify import verify
+
+    gamma = paper.map_design().gamma
+    designs = [Design.from_gamma(gamma, layout=lay, mode="minus")
+               for lay in ("radial", "tangential")]
+    rng = np.random.default_rng(opts.seed)
+    done = [0]
+
+    def tick(n: int) -> None:
+        done[0] += n
+        if progress:
+            progress("verify", done[0], opts.preset.verify_poses)
+
+    report = verify(designs, opts.preset.verify_poses, rng, progress=tick)
+    return report.to_dict()
+
+
+def run_comparisons(opts: ReproduceOptions, progress: Progress | None) -> dict[str, Any]:
+    base = IndexSettings(grid=opts.preset.grid)
+    out: dict[str, Any] = {}
+    total = len(opts.layout_modes) * len(compare.VARIANTS)
+    done = 0
+    for layout, mode in opts.layout_modes:
+        entry: dict[str, Any] = {"table2": {}, "design60": {}}
+        for var in compare.VARIANTS:
+            rows = compare.table2(layout, mode, var, base)
+            maps = compare.design_maps(layout, mode, var, base, n=opts.preset.map_grid)
+            entry["table2"][var.name] = [r.to_dict() for r in rows]
+            entry["design60"][var.name] = maps.summary()
+            done += 1
+            if progress:
+                progress("compare", done, total)
+        d60 = Design.from_gamma(paper.map_design().gamma, layout=layout, mode=mode)
+        entry["touching_links_design60"] = compare.touching_pairs(d60, base.workspace())
+        out[combo_name(layout, mode)] = entry
+    return out
+
+
+def run_optimisations(out: Path, opts: ReproduceOptions,
+                      progress: Progress | None) -> dict[str, Any]:
+    import contextlib
+
+    from hexa_pin.optim.results import load_pareto
+
+    results: dict[str, Any] = {}
+    todo = run_list(opts)
+    total = opts.preset.evaluations * len(todo)
+    offset = 0
+    runner_ctx: Any = contextlib.nullcontext(None)
+    if opts.workers > 1:
+        from hexa_pin.optim.parallel import process_runner
+
+        runner_ctx = process_runner(opts.workers)
+    with runner_ctx as runner:
+        for layout, mode, interference in todo:
+            settings = IndexSettings(layout=layout, mode=mode, grid=opts.preset.grid,
+                                     limits=ConstraintLimits(interference=interference))
+            config = RunConfig(seed=opts.seed, evaluations=opts.preset.evaluations,
+                               settings=settings_dict(settings),
+                               algorithm_params=dict(opts.preset.algorithm_params))
+            name = run_name(layout, mode, interference)
+            run_dir = out / RUNS_DIR / name
+            base = offset
+
+            def tick(state: Any, base: int = base) -> None:
+                if progress:
+                    progress("optimise", base + int(state.algorithm.evaluator.n_eval), total)
+
+            summary = start_run(config, run_dir, force=True, runner=runner, progress=tick)
+            assert summary is not None
+            offset += opts.preset.evaluations
+            entry: dict[str, Any] = {
+                "layout": layout, "mode": mode, "interference": interference,
+                "run_dir": str(Path(RUNS_DIR) / name),
+                "evaluations": summary.evaluations, "archive_size": summary.archive_size,
+                "hypervolume": summary.hypervolume, "wall_time_s": summary.wall_time,
+                "config": config.to_json(), "front": None,
+            }
+            if summary.archive_size:
+                front = load_pareto(run_dir)
+                entry["front"] = compare.front_trends(front.gammas, front.eta_J, front.eta_M)
+            results[name] = entry
+    return results
+
+
+def read_history(run_dir: Path) -> tuple[list[float], list[float]]:
+    """(evaluations, hypervolume) columns of a run's history.csv."""
+    path = run_dir / HISTORY_FILE
+    try:
+        with path.open(newline="", encoding="utf-8") as handle:
+            rows = list(csv.DictReader(handle))
+    except FileNotFoundError:
+        raise ModelFileError(f"{run_dir} has no {HISTORY_FILE}") from None
+    try:
+        return ([float(r["evaluations"]) for r in rows], [float(r["hypervolume"]) for r in rows])
+    except (KeyError, ValueError) as exc:
+        raise ModelFileError(f"{path}: bad row ({exc})") from None
+
+
+def run_figures(out: Path, opts: ReproduceOptions, comparisons: Mapping[str, Any],
+                progress: Progress | None) -> dict[str, list[str]]:
+    from hexa_pin.report.plots import write_run_figures
+
+    written: dict[str, list[str]] = {}
+    todo = run_list(opts)
+    for k, (layout, mode, interference) in enumerate(todo, start=1):
+        name = run_name(layout, mode, interference)
+        rows = comparisons[combo_name(layout, mode)]["table2"]["baseline"]
+        ours = [(r["eta_J"], r["eta_M"]) for r in rows]
+        maps = compare.design_maps(layout, mode, compare.variant("baseline"),
+                                   IndexSettings(grid=opts.preset.grid),
+                                   n=opts.preset.map_grid)
+        paths = write_run_figures(out / RUNS_DIR / name, out / FIGURES_DIR / name,
+                                  ours_table2=ours, maps=maps,
+                                  label=f"{layout}, {mode}, {interference} pairs")
+        written[name] = [str(p.relative_to(out)) for p in paths]
+        if progress:
+            progress("figures", k, len(todo))
+    return written
+
+
+# ---- the whole job ----------------------------------------------------------------------------
+def reproduce(out: Path | str, opts: ReproduceOptions,
+              progress: Progress | None = None) -> dict[str, Any]:
+    """Run every stage into `out`; the report document (also written as report.json)."""
+    from hexa_pin.report.markdown import render
+
+    out = Path(out)
+    check_out_dir(out, opts.force)
+    out.mkdir(parents=True, exist_ok=True)
+    t0 = time.perf_counter()
+    timings: dict[str, float] = {}
+
+    def timed(name: str, fn: Callable[[], Any]) -> Any:
+        t = time.perf_counter()
+        value = fn()
+        timings[name] = time.perf_counter() - t
+        return value
+
+    verify_doc = timed("verify", lambda: run_verify(opts, progress))
+    comparisons = timed("compare", lambda: run_comparisons(opts, progress))
+    runs = timed("optimise", lambda: run_optimisations(out, opts, progress))
+    figures = timed("figures", lambda: run_figures(out, opts, comparisons, progress))
+    doc = build_document(opts, verify_doc, comparisons, runs, figures)
+    timings["total"] = time.perf_counter() - t0
+    doc["wall_time_s"] = timings
+    text = json.dumps(_jsonable(doc), indent=2, allow_nan=False) + "\n"
+    _write_text(out / JSON_FILE, text)
+    _write_text(out / REPORT_FILE, render(doc))
+    return doc
+
+
+def build_document(opts: ReproduceOptions, verify_doc: Mapping[str, Any],
+                   comparisons: Mapping[str, Any], runs: Mapping[str, Any],
+                   figures: Mapping[str, list[str]]) -> dict[str, Any]:
+    checks: dict[str, Any] = {}
+    for name, entry in comparisons.items():
+        per_variant = {}
+        for var in compare.VARIANTS:
+            values = claims.value_checks(entry["table2"][var.name], entry["design60"][var.name])
+            per_variant[var.name] = [c.to_dict() for c in values]
+        fronts = {}
+        for run in runs.values():
+            if combo_name(run["layout"], run["mode"]) != name:
+                continue
+            front = run["front"]
+            trend = compare.trend_checks(front) if front else {
+                k: None for k in compare.trend_checks(compare.paper_front_trends())}
+            fronts[run["interference"]] = [c.to_dict()
+                                           for c in claims.front_checks(front, trend)]
+        checks[name] = {"values": per_variant, "front": fronts}
+    preset = replace(opts.preset, algorithm_params=dict(opts.preset.algorithm_params))
+    return {
+        "hexa_pin_version": __version__,
+        "created_utc": datetime.now(UTC).strftime("%Y-%m-%dT%H:%M:%SZ"),
+        "preset": asdict(preset),
+        "seed": opts.seed,
+        "interference_in_runs": list(opts.interferences),
+        "agreement_rel_tol": compare.AGREEMENT_REL_TOL,
+        "variants": [{"name": v.name, "label": v.label, "candidate": v.candidate}
+                     for v in compare.VARIANTS],
+        "paper": {
+            "table2": [asdict(r) for r in paper.TABLE2],
+            "front_size": paper.FRONT_SIZE,
+            "centre_inv_kJ": paper.CENTRE_INV_KJ,
+            "centre_inv_kM": paper.CENTRE_INV_KM,
+            "min_inv_kJ": paper.MIN_INV_KJ,
+            "trends": paper.TRENDS_TEXT,
+            "table2_trends": compare.paper_front_trends(),
+        },
+        "verify": verify_doc,
+        "comparisons": comparisons,
+        "runs": runs,
+        "checks": checks,
+        "figures": figures,
+    }
+
+
+__all__ = ["DEFAULT", "FULL", "PRESETS", "QUICK", "HexaPinError", "ReproduceOptions",
+           "reproduce"]

@@ -1,0 +1,117 @@
+"""`hexa-pin reproduce --quick` end to end, and `hexa-pin plot`: files, data, bad input."""
+
+from __future__ import annotations
+
+import csv
+import json
+
+import pytest
+
+from hexa_pin.cli import main
+from hexa_pin.report import compare, paper
+from hexa_pin.report.reproduce import QUICK, check_out_dir
+from hexa_pin.viz.figures import FORMATS
+from tests.test_figures import svg_counts
+
+
+@pytest.fixture(scope="module")
+def quick(tmp_path_factory):
+    out = tmp_path_factory.mktemp("repro") / "report"
+    code = main(["reproduce", "--quick", "--quiet", "--out", str(out)])
+    return code, out, json.loads((out / "report.json").read_text())
+
+
+def _rows(path) -> int:
+    with path.open(newline="") as handle:
+        return sum(1 for _ in csv.reader(handle)) - 1
+
+
+def test_quick_reproduce_writes_every_file(quick):
+    code, out, doc = quick
+    assert code == 0
+    for name in ("REPORT.md", "report.json"):
+        assert (out / name).stat().st_size > 0
+    assert set(doc["figures"]) == {f"{lay}-{mode}-{i}-pairs" for lay, mode in compare.LAYOUT_MODES
+                                   for i in ("all", "paper")}
+    for files in doc["figures"].values():
+        assert any(f.endswith("fig06_front.png") for f in files)
+        assert any(f.endswith("fig13_inv_kM.svg") for f in files)
+        for f in files:
+            assert (out / f).stat().st_size > 0, f
+    report = (out / "REPORT.md").read_text()
+    for files in doc["figures"].values():
+        for f in files:
+            if f.endswith(".png"):
+                assert f"]({f})" in report
+
+
+def test_figures_are_drawn_from_the_run(quick):
+    _, out, doc = quick
+    for name in doc["figures"]:
+        run_dir, fig_dir = out / "runs" / name, out / "figures" / name
+        front = _rows(run_dir / "pareto.csv")
+        assert svg_counts(fig_dir / "fig06_front.svg", "front") == [front]
+        assert svg_counts(fig_dir / "fig06_front.svg", "paper_table2") == [len(paper.TABLE2)]
+        assert svg_counts(fig_dir / "hypervolume.svg", "hypervolume") == [
+            _rows(run_dir / "history.csv")]
+        n = QUICK.map_grid
+        assert svg_counts(fig_dir / "fig12_inv_kJ.svg", "map", "path") == [n * n] * 3
+        if front:
+            assert svg_counts(fig_dir / "fig07_r_B.svg", "front") == [front, front]
+
+
+def test_report_numbers_come_from_the_run(quick):
+    _, out, doc = quick
+    from hexa_pin.indices import IndexSettings
+
+    rows = compare.table2("tangential", "plus", compare.variant("baseline"),
+                          IndexSettings(grid=QUICK.grid))
+    stored = doc["comparisons"]["tangential-plus"]["table2"]["baseline"]
+    assert [r["eta_J"] for r in stored] == [r.eta_J for r in rows]
+    report = (out / "REPORT.md").read_text()
+    assert f"| 60 | 0.4493 | {rows[4].eta_J:.4f} |" in report
+    assert doc["verify"]["passed"] and doc["verify"]["poses"] >= 1
+    for name, run in doc["runs"].items():
+        assert run["evaluations"] >= QUICK.evaluations
+        assert run["archive_size"] == _rows(out / "runs" / name / "pareto.csv")
+
+
+def test_refuses_to_overwrite_a_report(quick, capsys):
+    _, out, _ = quick
+    capsys.readouterr()
+    assert main(["reproduce", "--quick", "--quiet", "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "--force" in err
+    check_out_dir(out, force=True)  # allowed with --force
+
+
+def test_plot_writes_figures_for_a_run(quick, tmp_path, capsys):
+    _, out, doc = quick
+    name = next(n for n, r in doc["runs"].items() if r["archive_size"] > 0)
+    dest = tmp_path / "figs"
+    assert main(["plot", str(out / "runs" / name), "--out", str(dest), "--rank", "1",
+                 "--map-grid", "3"]) == 0
+    written = sorted(p.name for p in dest.iterdir())
+    assert f"fig06_front.{FORMATS[0]}" in written and "fig11_l2.svg" in written
+    assert svg_counts(dest / "fig13_inv_kM.svg", "map", "path") == [9, 9, 9]
+
+
+@pytest.mark.parametrize(
+    ("argv", "needle"),
+    [
+        (["reproduce", "--quick", "--seed", "-1"], "--seed"),
+        (["plot", "no/such/run"], "no/such/run"),
+        (["plot", "{run}", "--rank", "100000"], "--rank 100000"),
+        (["plot", "{run}", "--gamma", "1,2"], "--gamma"),
+    ],
+)
+def test_bad_input_is_one_line_and_exit_2(quick, tmp_path, capsys, argv, needle):
+    _, out, doc = quick
+    name = next(n for n, r in doc["runs"].items() if r["archive_size"] > 0)
+    argv = [a.replace("{run}", str(out / "runs" / name)) for a in argv]
+    if argv[0] == "reproduce":
+        argv += ["--out", str(tmp_path / "r")]
+    capsys.readouterr()
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and needle in err, err
