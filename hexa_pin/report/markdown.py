@@ -38,6 +38,7 @@ def render(doc: Doc) -> str:
     out: list[str] = []
     combos = list(doc["comparisons"])
     out += _header(doc)
+    out += _in_short(doc, combos)
     out += _verdicts(doc, combos)
     out += _verification(doc["verify"])
     out += _table2(doc, combos)
@@ -57,9 +58,10 @@ def _header(doc: Doc) -> list[str]:
         "",
         f"Written by `hexa-pin reproduce` (hexa-pin {doc['hexa_pin_version']}, "
         f"{doc['created_utc']}); preset `{p['name']}`: {p['evaluations']} evaluations per "
-        f"layout and working mode, workspace grid {p['grid']}^3, map planes "
+        f"optimisation run, workspace grid {p['grid']}^3, map planes "
         f"{p['map_grid']}x{p['map_grid']}, {p['verify_poses']} poses verified, seed "
-        f"{doc['seed']}, interference checked in the runs: `{doc['interference_in_runs']}`.",
+        f"{doc['seed']}; the runs check link interference for "
+        f"{' and '.join(f'`{i}`' for i in doc['interference_in_runs'])} pairs.",
         f"Wall time: {times}.",
         "",
         "Every hexa-pin number below was computed by this run. The paper's numbers are "
@@ -68,6 +70,21 @@ def _header(doc: Doc) -> list[str]:
         "(ours - paper) / paper, the largest over the values compared.",
         "",
     ]
+
+
+def _in_short(doc: Doc, combos: Sequence[str]) -> list[str]:
+    """Plain statements: per layout-mode, which of the paper's numbers hold and which not."""
+    out = ["## In short", ""]
+    for c in combos:
+        values = doc["checks"][c]["values"]["baseline"]
+        held = [x["claim"] for x in values if x["holds"]]
+        missed = [x for x in values if x["holds"] is False]
+        text = "; ".join(f"{x['claim']} ({_pct(x['worst_rel_diff'])})"
+                         if x["worst_rel_diff"] is not None else x["claim"] for x in missed)
+        out.append(f"- **{c}** reproduces {len(held)} of {len(values)} of the paper's "
+                   f"Table 2 and design-60 statements: {'; '.join(held) or 'none'}. "
+                   f"Not reproduced: {text or 'none'}.")
+    return [*out, ""]
 
 
 def _verdict_rows(doc: Doc, combos: Sequence[str]) -> list[list[str]]:
@@ -188,28 +205,40 @@ def _variants(doc: Doc, combos: Sequence[str]) -> list[str]:
     return out
 
 
-def _effects(doc: Doc, combos: Sequence[str]) -> list[str]:
-    """How far each variant moves the numbers from the defaults, over every layout-mode."""
-    rows = []
+def variant_effects(doc: Doc, combos: Sequence[str]) -> dict[str, dict[str, float]]:
+    """Per variant, the largest change from the defaults over every layout-mode: of η_J and
+    η_M on Table 2, of the plane-centre indices of design 60, and the feasible count."""
+    out: dict[str, dict[str, float]] = {}
     for v in doc["variants"]:
-        if v["name"] == "baseline":
-            continue
-        dj = dm = dkj = dkm = 0.0
+        e = {"eta_J": 0.0, "eta_M": 0.0, "centre_inv_kJ": 0.0, "centre_inv_kM": 0.0,
+             "feasible": 0.0, "feasible_baseline": 0.0}
         for c in combos:
             comp = doc["comparisons"][c]
             for a, b in zip(comp["table2"][v["name"]], comp["table2"]["baseline"], strict=True):
-                dj = max(dj, abs(a["eta_J"] - b["eta_J"]))
-                dm = max(dm, abs(a["eta_M"] - b["eta_M"]))
+                for key in ("eta_J", "eta_M"):
+                    e[key] = max(e[key], abs(a[key] - b[key]))
+                e["feasible"] += bool(a["feasible"])
+                e["feasible_baseline"] += bool(b["feasible"])
             sa, sb = comp["design60"][v["name"]], comp["design60"]["baseline"]
-            dkj = max(dkj, *(abs(x - y) for x, y in zip(sa["centre_inv_kJ"], sb["centre_inv_kJ"],
-                                                         strict=True)))
-            dkm = max(dkm, *(abs(x - y) for x, y in zip(sa["centre_inv_kM"], sb["centre_inv_kM"],
-                                                         strict=True)))
-        rows.append((v["label"], f"{dj:.2e}", f"{dm:.2e}", f"{dkj:.2e}", f"{dkm:.2e}"))
+            for key in ("centre_inv_kJ", "centre_inv_kM"):
+                e[key] = max(e[key], *(abs(x - y) for x, y in zip(sa[key], sb[key], strict=True)))
+        out[v["name"]] = e
+    return out
+
+
+def _effects(doc: Doc, combos: Sequence[str]) -> list[str]:
+    effects = variant_effects(doc, combos)
+    n = len(combos) * len(paper.TABLE2)
+    rows = [(v["label"], f"{e['eta_J']:.2e}", f"{e['eta_M']:.2e}", f"{e['centre_inv_kJ']:.2e}",
+             f"{e['centre_inv_kM']:.2e}", f"{e['feasible']:.0f} of {n}")
+            for v in doc["variants"] if v["name"] != "baseline"
+            for e in [effects[v["name"]]]]
+    base = effects["baseline"]["feasible"]
     out = ["### Size of each variant's effect (largest change from the defaults, any "
-           "layout-mode)", ""]
+           f"layout-mode; {base:.0f} of {n} Table 2 evaluations are feasible with the defaults)",
+           ""]
     return out + _table(["variant", "max abs Δη_J", "max abs Δη_M", "max abs Δ 1/k_J centres",
-                         "max abs Δ 1/k_M centres"], rows)
+                         "max abs Δ 1/k_M centres", "feasible Table 2 evaluations"], rows)
 
 
 def _touching(doc: Doc, combos: Sequence[str]) -> list[str]:
