@@ -96,7 +96,7 @@ def run(args: argparse.Namespace) -> int:
     held = sum(bool(c["holds"]) for v in doc["checks"].values() for c in v["values"]["baseline"])
     count = sum(len(v["values"]["baseline"]) for v in doc["checks"].values())
     print(f"{args.out / REPORT_FILE}: {held} of {count} of the paper's statements reproduced "
-          f"with the project defaults (all layouts and modes); verification "
+          f"with the project defaults ({len(doc['checks'])} layout-mode(s)); verification "
           f"{'passed' if doc['verify']['passed'] else 'FAILED'}; {total:.0f} s")
     return 0 if doc["verify"]["passed"] else 1
 

@@ -138,8 +138,9 @@ def _verification(v: Mapping[str, Any]) -> list[str]:
         ("kinetic energy", v["energy_max_rel_err"], tol["energy"]),
     ]
     out = ["## The analytic model against Pinocchio", "",
-           f"{v['poses']} poses of the paper's design 60 in layouts "
-           f"{', '.join(v['layouts'])}: worst relative difference per check.", ""]
+           f"{v['poses']} poses of the paper's design 60, {v['designs']} layout-mode(s) (those "
+           f"with reachable, regular poses in the workspace; layouts {', '.join(v['layouts'])}): "
+           "worst relative difference per check.", ""]
     out += _table(["check", "worst", "tolerance"],
                   [(n, f"{x:.2e}", "reported" if t is None else f"{t:.0e}") for n, x, t in rows])
     out.append("**Passed.**" if v["passed"] else "**FAILED**: " + "; ".join(v["failures"]))

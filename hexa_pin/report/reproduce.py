@@ -1,6 +1,7 @@
 """`hexa-pin reproduce`: verify, optimise, compare with the paper, write the report.
 
-Stages: (1) the analytic model against Pinocchio for the paper's design 60 in both layouts;
+Stages: (1) the analytic model against Pinocchio for the paper's design 60 in each layout
+and working mode;
 (2) the paper's Table 2 designs and design 60's workspace maps scored under every layout,
 working mode and variant (`compare.VARIANTS`); (3) the paper's optimisation (Bees Algorithm,
 Table 1) once per layout, working mode and set of interference pairs; (4) figures;
@@ -117,8 +118,10 @@ def run_verify(opts: ReproduceOptions, progress: Progress | None) -> dict[str, A
     from hexa_pin.verify import verify
 
     gamma = paper.map_design().gamma
-    designs = [Design.from_gamma(gamma, layout=lay, mode="minus")
-               for lay in ("radial", "tangential")]
+    # Every layout-mode, whatever the run compares: the check is of the model, and some
+    # layout-modes of design 60 reach no regular pose (verify skips those).
+    designs = [Design.from_gamma(gamma, layout=lay, mode=mode)
+               for lay, mode in compare.LAYOUT_MODES]
     rng = np.random.default_rng(opts.seed)
     done = [0]
 
