@@ -115,3 +115,17 @@ def test_bad_input_is_one_line_and_exit_2(quick, tmp_path, capsys, argv, needle)
     assert main(argv) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and needle in err, err
+
+
+def test_one_layout_mode_and_interference(tmp_path):
+    out = tmp_path / "one"
+    argv = ["reproduce", "--quick", "--quiet", "--layout", "tangential", "--mode", "plus",
+            "--interference", "paper", "--workers", "1", "--out", str(out)]
+    assert main(argv) == 0
+    doc = json.loads((out / "report.json").read_text())
+    assert list(doc["checks"]) == ["tangential-plus"]
+    assert list(doc["runs"]) == ["tangential-plus-paper-pairs"]
+    assert doc["runs"]["tangential-plus-paper-pairs"]["config"]["settings"]["limits"][
+        "interference"] == "paper"
+    assert doc["verify"]["designs"] >= 2  # the model is checked in every layout-mode it can be
+    assert "radial-minus" not in (out / "REPORT.md").read_text()

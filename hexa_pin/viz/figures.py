@@ -101,7 +101,7 @@ def map_figure(maps: PlaneMaps, index: str, title: str = "") -> Figure:
         raise ValueError(f"index={index!r} is not one of ('inv_kJ', 'inv_kM')")
     data = np.asarray(getattr(maps, index))
     label = "$1/k_J$ [-]" if index == "inv_kJ" else "$1/k_M$ [-]"
-    fig = _figure(12.0, 4.0)
+    fig = _figure(12.0, 4.6)
     axes = fig.subplots(1, len(maps.z), sharey=True)
     lo, hi = float(np.min(data)), float(np.max(data))
     mesh = None
