@@ -129,3 +129,9 @@ def test_one_layout_mode_and_interference(tmp_path):
         "interference"] == "paper"
     assert doc["verify"]["designs"] >= 2  # the model is checked in every layout-mode it can be
     assert "radial-minus" not in (out / "REPORT.md").read_text()
+    # --force replaces the report and leaves no run or figure folder of the old one
+    argv = ["reproduce", "--quick", "--quiet", "--layout", "radial", "--mode", "minus",
+            "--interference", "all", "--workers", "1", "--out", str(out), "--force"]
+    assert main(argv) == 0
+    assert sorted(p.name for p in (out / "runs").iterdir()) == ["radial-minus-all-pairs"]
+    assert sorted(p.name for p in (out / "figures").iterdir()) == ["radial-minus-all-pairs"]

@@ -25,8 +25,8 @@ import numpy as np
 from hexa_pin import __version__
 from hexa_pin.commands._common import _jsonable
 from hexa_pin.constraints import INTERFERENCE_MODES, ConstraintLimits
-from hexa_pin.design import Design
-from hexa_pin.errors import HexaPinError, InvalidInputError, ModelFileError
+from hexa_pin.design import LAYOUTS, MODES, Design
+from hexa_pin.errors import InvalidInputError, ModelFileError
 from hexa_pin.indices import IndexSettings
 from hexa_pin.optim.run import (
     HISTORY_FILE,
@@ -106,6 +106,20 @@ def run_name(layout: str, mode: str, interference: str) -> str:
 
 def run_list(opts: ReproduceOptions) -> list[tuple[str, str, str]]:
     return [(lay, mode, i) for lay, mode in opts.layout_modes for i in opts.interferences]
+
+
+def clear_previous(out: Path) -> None:
+    """Remove the run and figure folders a previous report wrote (only names this module
+    gives them), so a replaced report holds nothing stale."""
+    import shutil
+
+    for lay in LAYOUTS:
+        for mode in MODES:
+            for interference in INTERFERENCE_MODES:
+                for sub in (RUNS_DIR, FIGURES_DIR):
+                    path = out / sub / run_name(lay, mode, interference)
+                    if path.is_dir():
+                        shutil.rmtree(path)
 
 
 def _write_text(path: Path, text: str) -> None:
@@ -246,6 +260,8 @@ def reproduce(out: Path | str, opts: ReproduceOptions,
 
     out = Path(out)
     check_out_dir(out, opts.force)
+    if opts.force:
+        clear_previous(out)
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
     timings: dict[str, float] = {}
@@ -315,5 +331,4 @@ def build_document(opts: ReproduceOptions, verify_doc: Mapping[str, Any],
     }
 
 
-__all__ = ["DEFAULT", "FULL", "PRESETS", "QUICK", "HexaPinError", "ReproduceOptions",
-           "reproduce"]
+__all__ = ["DEFAULT", "FULL", "PRESETS", "QUICK", "ReproduceOptions", "reproduce"]
