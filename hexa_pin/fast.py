@@ -275,9 +275,11 @@ def pose_kernel(
         for k in range(n_poses):
             R = rotations[k]
             reach = np.inf
-            uj = np.inf
-            sj = np.inf
             serial = np.inf
+            best_u = -np.inf
+            best_s = -np.inf
+            leg_u = 0
+            leg_s = 0
             for i in range(6):
                 for r in range(3):
                     Rp[i, r] = (
@@ -290,11 +292,16 @@ def pose_kernel(
                 a = D0 * arm_dir[d, i, 0] + D1 * arm_dir[d, i, 1] + D2 * arm_dir[d, i, 2]
                 b = D2
                 c = (D0 * D0 + D1 * D1 + D2 * D2 + l1 * l1 - l2 * l2) / (2.0 * l1)
-                ratio = c / math.hypot(a, b)
+                rho = math.sqrt(a * a + b * b)
+                ratio = c / rho
                 reach = min(reach, 1.0 - abs(ratio))
-                th = math.atan2(b, a) + branch * math.acos(min(max(ratio, -1.0), 1.0))
-                ct = math.cos(th)
-                st = math.sin(th)
+                # θ = atan2(b, a) + branch·acos(ratio), through its cosine and sine only
+                cpsi = min(max(ratio, -1.0), 1.0)
+                spsi = math.sqrt(1.0 - cpsi * cpsi)
+                cphi = a / rho
+                sphi = b / rho
+                ct = cphi * cpsi - branch * sphi * spsi
+                st = sphi * cpsi + branch * cphi * spsi
                 for r in range(3):
                     ez = 1.0 if r == 2 else 0.0
                     U[i, r] = base[d, i, r] + l1 * (ct * arm_dir[d, i, r] + st * ez)
@@ -308,18 +315,31 @@ def pose_kernel(
                     jqi += lam[i, r] * dU[i, r]
                 jq[i] = jqi
                 serial = min(serial, abs(jqi) / (l1 * l2))
-                # joint-angle margins
+                # joint angles: the smallest angle has the largest cosine, so only the
+                # worst leg's angle is computed (after the loop)
                 lnorm = math.sqrt(lam[i, 0] ** 2 + lam[i, 1] ** 2 + lam[i, 2] ** 2)
-                for r in range(3):
-                    nvec[r] = lam[i, r] / lnorm
-                    hn[r] = U[i, r] - base[d, i, r]
-                hnorm = math.sqrt(hn[0] ** 2 + hn[1] ** 2 + hn[2] ** 2)
-                for r in range(3):
-                    hn[r] /= hnorm
-                uj = min(uj, _angle(hn, nvec) - options[2])
-                for r in range(3):
-                    hn[r] = -R[r, 2]
-                sj = min(sj, _angle(nvec, hn) - options[3])
+                cos_u = (
+                    (U[i, 0] - base[d, i, 0]) * lam[i, 0]
+                    + (U[i, 1] - base[d, i, 1]) * lam[i, 1]
+                    + (U[i, 2] - base[d, i, 2]) * lam[i, 2]
+                ) / (l1 * lnorm)
+                cos_s = -(R[0, 2] * lam[i, 0] + R[1, 2] * lam[i, 1] + R[2, 2] * lam[i, 2]) / lnorm
+                if cos_u > best_u:
+                    best_u = cos_u
+                    leg_u = i
+                if cos_s > best_s:
+                    best_s = cos_s
+                    leg_s = i
+            lnorm = math.sqrt(lam[leg_u, 0] ** 2 + lam[leg_u, 1] ** 2 + lam[leg_u, 2] ** 2)
+            for r in range(3):
+                nvec[r] = lam[leg_u, r] / lnorm
+                hn[r] = (U[leg_u, r] - base[d, leg_u, r]) / l1
+            uj = _angle(hn, nvec) - options[2]
+            lnorm = math.sqrt(lam[leg_s, 0] ** 2 + lam[leg_s, 1] ** 2 + lam[leg_s, 2] ** 2)
+            for r in range(3):
+                nvec[r] = lam[leg_s, r] / lnorm
+                hn[r] = -R[r, 2]
+            sj = _angle(nvec, hn) - options[3]
             # parallel measure: |det| / Π|rows| of J_X with rotation columns / r_P
             prod_rows = 1.0
             for i in range(6):
