@@ -23,6 +23,18 @@ from hexa_pin.kinematics import LegState
 Array = NDArray[np.float64]
 
 INTERFERENCE_MODES: tuple[str, ...] = ("all", "paper")
+
+#: Every constraint margin hexa-pin reports, in this order (`arm_clearance` only with
+#: interference `all`; `inv_kJ`, `inv_kM` are added by `hexa_pin.indices`).
+CONSTRAINT_NAMES: tuple[str, ...] = (
+    "reach",
+    "universal_joint",
+    "spherical_joint",
+    "rod_clearance",
+    "arm_clearance",
+    "inv_kJ",
+    "inv_kM",
+)
 ALL_PAIRS: tuple[tuple[int, int], ...] = tuple(combinations(range(6), 2))
 #: Rod pairs whose platform joints meet at θ_P = 120° (legs 2-3, 4-5, 6-1, zero-based).
 _MEETING_PAIRS = {(1, 2), (3, 4), (0, 5)}

@@ -17,7 +17,7 @@ import numba as nb
 import numpy as np
 from numpy.typing import NDArray
 
-from hexa_pin.constraints import ALL_PAIRS
+from hexa_pin.constraints import ALL_PAIRS, CONSTRAINT_NAMES
 from hexa_pin.kinematics import SINGULAR_TOL
 
 if TYPE_CHECKING:
@@ -226,7 +226,7 @@ def pose_kernel(
     scalars (D, 11): l1, l2, r_P, branch, m_platform, I_arm_hinge, m_rod, I_rod_transverse,
     I_rod_axial, link_radius, length (homogenising L). options (7,): exact mass model (1/0),
     dynamic length (0: none), universal min [rad], spherical min [rad], min 1/kJ, min 1/kM,
-    check arms (1/0). out_margins (D, N, 7): reach, universal, spherical, rods, arms, kJ, kM.
+    check arms (1/0). out_margins (D, N, 7) in the order of `CONSTRAINT_NAMES`.
     """
     n_designs = base.shape[0]
     n_poses = positions.shape[0]
@@ -453,18 +453,6 @@ def pose_kernel(
             out_margins[d, k, 6] = inv_kM - options[5]
 
 
-#: Column order of the margins `pose_kernel` writes, as named in `hexa_pin.indices`.
-KERNEL_MARGINS: tuple[str, ...] = (
-    "reach",
-    "universal_joint",
-    "spherical_joint",
-    "rod_clearance",
-    "arm_clearance",
-    "inv_kJ",
-    "inv_kM",
-)
-
-
 def fast_local(
     geom: Geometry, positions: Array, rotations: Array | None, settings: IndexSettings
 ) -> tuple[Array, Array, Array]:
@@ -505,7 +493,7 @@ def fast_local(
     )
     out_kJ = np.empty((d, n))
     out_kM = np.empty((d, n))
-    out_m = np.empty((d, n, len(KERNEL_MARGINS)))
+    out_m = np.empty((d, n, len(CONSTRAINT_NAMES)))
     c = np.ascontiguousarray
     pose_kernel(
         c(geom.base),

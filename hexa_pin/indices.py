@@ -17,7 +17,7 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-from hexa_pin.constraints import ConstraintLimits, pose_margins
+from hexa_pin.constraints import CONSTRAINT_NAMES, ConstraintLimits, pose_margins
 from hexa_pin.design import Design
 from hexa_pin.dynamics import MASS_MODELS, mass_matrix_from_state
 from hexa_pin.errors import InvalidInputError
@@ -30,17 +30,6 @@ Array = NDArray[np.float64]
 #: Poses evaluated per numpy call in `evaluate_gammas` (designs × workspace), to keep the
 #: intermediates near `CHUNK_POSES * BYTES_PER_POSE` ≈ 0.5 GiB.
 CHUNK_POSES = 65_536
-
-CONSTRAINT_NAMES: tuple[str, ...] = (
-    "reach",
-    "universal_joint",
-    "spherical_joint",
-    "rod_clearance",
-    "arm_clearance",
-    "inv_kJ",
-    "inv_kM",
-)
-
 
 @dataclass(frozen=True)
 class IndexSettings:
@@ -293,10 +282,10 @@ def evaluate_gammas(
             settings.density,
         )
         if backend == "numba":
-            from hexa_pin.fast import KERNEL_MARGINS, fast_local
+            from hexa_pin.fast import fast_local
 
             kJ, kM, m = fast_local(geom, ws.positions, ws.rotations, settings)
-            cols = [KERNEL_MARGINS.index(k) for k in names]
+            cols = [CONSTRAINT_NAMES.index(k) for k in names]
             pose_m = m[..., cols]
         else:
             state = leg_state(geom.expand(1), ws.positions, ws.rotations)
