@@ -94,9 +94,17 @@ def test_same_seed_same_front(make: object) -> None:
     assert a.F.shape != c.F.shape or not np.array_equal(a.F, c.F)
 
 
-@pytest.mark.parametrize("selection", ["random_nd", "dominance"])
-def test_bees_archive_feasible_nondominated_and_close(selection: str) -> None:
-    res = run(BeesAlgorithm(selection=selection, shrink=0.8, stlim=5, **SMALL), 1)
+@pytest.mark.parametrize(
+    "extra",
+    [
+        {"selection": "random_nd"},
+        {"selection": "dominance", "shrink": 0.8, "stlim": 5},
+        {"sites_from_archive": True, "clip": True, "shrink": 0.8, "stlim": 5},
+    ],
+    ids=["table1-like", "dominance-shrink", "tuned-like"],
+)
+def test_bees_archive_feasible_nondominated_and_close(extra: dict) -> None:
+    res = run(BeesAlgorithm(**extra, **SMALL), 1)
     alg = res.algorithm
     assert alg.evaluator.n_eval >= BUDGET
     assert np.all(res.CV <= 0.0)
@@ -121,6 +129,22 @@ def test_recruits_stay_in_their_neighbourhoods() -> None:
     assert np.all(np.abs(rec - x[:, None, :]) <= np.asarray(alg.ngh) + 1e-12)
     assert np.all((rec >= PAPER_LOWER) & (rec <= PAPER_UPPER))
     assert len(recruits) == SMALL["n_sites"] * SMALL["n_recruits"] + 20
+
+
+def test_clip_reaches_the_bounds_and_cut_does_not() -> None:
+    for clip in (False, True):
+        alg = BeesAlgorithm(clip=clip, ngh=(0.2, 0.2, 200.0, 0.2, 0.2), **SMALL)
+        alg.setup(stub_problem(), termination=("n_eval", 10**6), seed=2)
+        alg.next()
+        rec = alg.infill().get("X")
+        on_bound = np.isin(rec, PAPER_LOWER) | np.isin(rec, PAPER_UPPER)
+        assert on_bound.any() == clip
+
+
+def test_tuned_same_seed_same_front() -> None:
+    make = lambda: BeesAlgorithm(sites_from_archive=True, clip=True, shrink=0.8, stlim=3, **SMALL)  # noqa: E731
+    a, b = run(make(), 7), run(make(), 7)
+    np.testing.assert_array_equal(a.X, b.X)
 
 
 def test_constraint_domination_is_feasibility_first() -> None:

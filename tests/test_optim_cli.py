@@ -21,9 +21,9 @@ from hexa_pin.optim.archive import nondominated
 GRID = "2"  # 8 poses per design: ~0.05 ms a design, enough to exercise every path
 SMALL = ["--grid", GRID, "--quiet"]
 
-#: global_indices (one design) and evaluate_gammas (a batch) run the same formulas through
-#: different array shapes, so they agree to rounding only; η values are means of 8 numbers
-#: in [0, 1], a few ulps each.
+#: global_indices (one design, θ_P through radians and back) and evaluate_gammas (a batch)
+#: run the same formulas on inputs that may differ in the last bit, so they agree to
+#: rounding only; η values are means of 8 numbers in [0, 1], a few ulps each.
 ETA_AGREEMENT = 1e-12
 
 #: Seconds to wait for the first checkpoint of the subprocess (imports and JIT included).
@@ -47,9 +47,14 @@ def test_front_is_feasible_and_nondominated_when_reevaluated(tmp_path: Path) -> 
     np.testing.assert_array_equal(res.eta_M, front.eta_M)
     F = -np.column_stack([res.eta_J, res.eta_M])
     assert len(nondominated(F)) == len(F)
-    one = global_indices(front.designs[0], settings=IndexSettings(grid=int(GRID)))
-    assert one.feasible
-    assert abs(one.eta_J - front.eta_J[0]) < ETA_AGREEMENT
+    # ... and from scratch, one design at a time, through the public single-design path
+    settings = IndexSettings(grid=int(GRID))
+    again = [global_indices(d, settings=settings) for d in front.designs]
+    assert all(g.feasible for g in again)
+    eta = np.array([[g.eta_J, g.eta_M] for g in again])
+    np.testing.assert_allclose(eta[:, 0], front.eta_J, rtol=0, atol=ETA_AGREEMENT)
+    np.testing.assert_allclose(eta[:, 1], front.eta_M, rtol=0, atol=ETA_AGREEMENT)
+    assert len(nondominated(-eta)) == len(eta)
     meta = json.loads((out / "run.json").read_text())
     assert meta["config"]["settings"]["grid"] == int(GRID)
     assert meta["evaluations"] >= 5000 and meta["wall_time_s"] > 0

@@ -60,6 +60,13 @@ def register(subparsers: Any) -> None:
         help=f"override a search range ({', '.join(GAMMA_NAMES)}; theta_P in deg); repeatable",
     )
     bees = p.add_argument_group("Bees Algorithm (defaults: the paper's Table 1)")
+    bees.add_argument(
+        "--preset",
+        choices=("paper", "tuned"),
+        default=None,
+        help="paper: Table 1 (n=150, m=70, nsp=30); tuned: smaller sites drawn from the "
+        "archive, shrinking and abandonment (measured in tools/compare_optimisers.py)",
+    )
     bees.add_argument("--selection", choices=("random_nd", "dominance"), default=None)
     bees.add_argument("--shrink", type=float, default=None, help="neighbourhood shrink factor")
     bees.add_argument("--stlim", type=positive_int, default=None, help="site abandonment limit")
@@ -91,7 +98,9 @@ def parse_bounds(items: list[str] | None) -> tuple[tuple[float, ...], tuple[floa
 
 
 def _bees_params(args: argparse.Namespace) -> dict[str, Any]:
-    params: dict[str, Any] = {}
+    from hexa_pin.optim.bees import TUNED_PARAMS
+
+    params: dict[str, Any] = dict(TUNED_PARAMS) if args.preset == "tuned" else {}
     if args.selection is not None:
         params["selection"] = args.selection
     if args.shrink is not None:
@@ -107,7 +116,9 @@ def _config(args: argparse.Namespace) -> RunConfig:
     algorithm = args.algorithm or "bees"
     params = _bees_params(args)
     if params and algorithm != "bees":
-        raise InvalidInputError("--selection/--shrink/--stlim apply to --algorithm bees only")
+        raise InvalidInputError(
+            "--preset/--selection/--shrink/--stlim apply to --algorithm bees only"
+        )
     settings = IndexSettings(
         **{k: getattr(args, k) for k in ("layout", "mode", "grid") if getattr(args, k) is not None}
     )

@@ -30,6 +30,19 @@ Choices where the paper is open (measured in `tools/compare_optimisers.py`):
   `shrink` < 1 multiplies a site's neighbourhood by that factor after every iteration in
   which no recruit dominated it; `stlim` abandons a site after that many such iterations
   (its best designs are already in the archive; a new scout takes its place).
+- `sites_from_archive` (off by default): the sites are ranked among the bees and the
+  archive together, so the local search keeps working along the whole front found so far
+  instead of only around the current bees. `TUNED_PARAMS` combines these; the comparison
+  tool measures each step against Table 1 and NSGA-II.
+- Recruits near a bound (`clip`): by default drawn uniformly in the part of the
+  neighbourhood inside the bounds, so a bound is approached but never reached; with
+  `clip=True` they are drawn in the whole neighbourhood and clipped onto the bounds, which
+  puts some exactly on a bound — where this problem's front lies for r_B and r_P.
+- What counts as a site's progress (`stagnation`): `"site"` (default, the single-objective
+  rule) — a recruit dominated the site; `"archive"` — one of its recruits entered the
+  global archive, i.e. the neighbourhood still adds to the front. Measured with the tuned
+  parameters, seeds 1-6, 20 000 evaluations: "archive" lowered the median hypervolume
+  (0.9860-0.9874 against 0.9892), so "site" stays the default.
 """
 
 from __future__ import annotations
@@ -51,6 +64,22 @@ from hexa_pin.optim.archive import best_set, constraint_dominates, nondominated,
 PAPER_NGH: tuple[float, ...] = (0.02, 0.02, 2.0, 0.02, 0.02)
 
 SELECTIONS: tuple[str, ...] = ("random_nd", "dominance")
+STAGNATIONS: tuple[str, ...] = ("site", "archive")
+
+#: Parameters tuned on this problem (tools/compare_optimisers.py, variant "bees-tuned", each
+#: step measured there): fewer, smaller sites give ~125 iterations instead of ~9 for a
+#: 20 000 budget; sites are ranked among the archive as well as the bees; neighbourhoods
+#: shrink and stale sites are abandoned; recruits are clipped onto the bounds.
+TUNED_PARAMS: dict[str, object] = {
+    "n_scouts": 40,
+    "n_sites": 30,
+    "n_recruits": 5,
+    "selection": "random_nd",
+    "shrink": 0.8,
+    "stlim": 20,
+    "sites_from_archive": True,
+    "clip": True,
+}
 
 
 class BeesAlgorithm(Algorithm):
@@ -69,6 +98,9 @@ class BeesAlgorithm(Algorithm):
         selection: str = "random_nd",
         shrink: float = 1.0,
         stlim: int | None = None,
+        sites_from_archive: bool = False,
+        clip: bool = False,
+        stagnation: str = "site",
         **kwargs: Any,
     ) -> None:
         super().__init__(**kwargs)
@@ -93,6 +125,11 @@ class BeesAlgorithm(Algorithm):
         self.selection = selection
         self.shrink = float(shrink)
         self.stlim = stlim
+        self.sites_from_archive = bool(sites_from_archive)
+        self.clip = bool(clip)
+        if stagnation not in STAGNATIONS:
+            raise InvalidInputError(f"stagnation={stagnation!r} is not one of {STAGNATIONS}")
+        self.stagnation = stagnation
         self.survival = RankAndCrowding()
         self.front = Population.empty()
         self._sites = Population.empty()
@@ -107,6 +144,9 @@ class BeesAlgorithm(Algorithm):
             "selection": self.selection,
             "shrink": self.shrink,
             "stlim": self.stlim,
+            "sites_from_archive": self.sites_from_archive,
+            "clip": self.clip,
+            "stagnation": self.stagnation,
         }
 
     def _setup(self, problem: Any, **kwargs: Any) -> None:
@@ -120,7 +160,11 @@ class BeesAlgorithm(Algorithm):
         xl, xu = self.problem.xl, self.problem.xu
         X = self.random_state.uniform(xl, xu, size=(count, len(xl)))
         pop = Population.new("X", X)
-        pop.set("ngh", np.tile(self.ngh, (count, 1)), "stag", np.zeros(count, dtype=int))
+        pop.set(
+            "ngh", np.tile(self.ngh, (count, 1)),
+            "stag", np.zeros(count, dtype=int),
+            "gone", np.zeros(count, dtype=bool),
+        )
         return pop
 
     def _initialize_infill(self) -> Population:
@@ -133,17 +177,33 @@ class BeesAlgorithm(Algorithm):
 
     def _infill(self) -> Population:
         assert self.pop is not None and self.problem is not None
-        k = min(self.n_sites, len(self.pop))
+        candidates = self.pop
+        if self.sites_from_archive and len(self.front):
+            # the archive's members may already be bees (the same objects): add the others
+            present = {id(ind) for ind in self.pop}
+            extra = [ind for ind in self.front if id(ind) not in present and not ind.get("gone")]
+            if extra:
+                candidates = Population.merge(self.pop, Population.create(*extra))
+        k = min(self.n_sites, len(candidates))
         self._sites = self.survival.do(
-            self.problem, self.pop, n_survive=k, random_state=self.random_state
+            self.problem, candidates, n_survive=k, random_state=self.random_state
         )
         x = self._sites.get("X")  # (k, n_var)
         ngh = self._sites.get("ngh")
-        lo = np.maximum(self.problem.xl, x - ngh)[:, None, :]
-        hi = np.minimum(self.problem.xu, x + ngh)[:, None, :]
         shape = (k, self.n_recruits, x.shape[1])
-        rec = self.random_state.uniform(lo, hi, size=shape)
+        if self.clip:
+            box = self.random_state.uniform(-1.0, 1.0, size=shape) * ngh[:, None, :]
+            rec = np.clip(x[:, None, :] + box, self.problem.xl, self.problem.xu)
+        else:
+            lo = np.maximum(self.problem.xl, x - ngh)[:, None, :]
+            hi = np.minimum(self.problem.xu, x + ngh)[:, None, :]
+            rec = self.random_state.uniform(lo, hi, size=shape)
         recruits = Population.new("X", rec.reshape(-1, x.shape[1]))
+        # recruits inherit their site's neighbourhood and stagnation, should they replace it
+        recruits.set(
+            "ngh", np.repeat(ngh, self.n_recruits, axis=0),
+            "stag", np.repeat(self._sites.get("stag"), self.n_recruits),
+        )
         return Population.merge(recruits, self._scouts(self.n_scouts - self.n_sites))
 
     # ---- advance ----------------------------------------------------------------------------
@@ -153,21 +213,26 @@ class BeesAlgorithm(Algorithm):
         recruits, scouts = infills[: k * nsp], infills[k * nsp :]
         F_rec = recruits.get("F").reshape(k, nsp, -1)
         CV_rec = recruits.get("CV").reshape(k, nsp)
+        self._update_front(infills)
+        in_front = {id(ind) for ind in self.front}
         kept = []
         for i, site in enumerate(self._sites):
             choice, improved = self._choose(site.F, float(site.CV[0]), F_rec[i], CV_rec[i])
+            if self.stagnation == "archive":
+                improved = any(id(r) in in_front for r in recruits[i * nsp : (i + 1) * nsp])
             ngh = site.get("ngh")
             stag = 0 if improved else int(site.get("stag")) + 1
             if not improved:
                 ngh = ngh * self.shrink
-            if self.stlim is not None and stag >= self.stlim:
-                continue  # abandoned
             new = site if choice < 0 else recruits[i * nsp + choice]
+            if self.stlim is not None and stag >= self.stlim:
+                site.set("gone", True)  # abandoned, also as a site drawn from the archive
+                new.set("gone", True)
+                continue
             new.set("ngh", ngh)
             new.set("stag", stag)
             kept.append(new)
         self.pop = Population.merge(Population.create(*kept), scouts) if kept else scouts
-        self._update_front(infills)
 
     def _choose(
         self, f_site: NDArray, cv_site: float, F: NDArray, CV: NDArray

@@ -57,9 +57,10 @@ PARETO_HEADER = ("rank", "eta_J", "eta_M", "r_B", "r_P", "theta_P_deg", "l1", "l
 HISTORY_HEADER = ("iteration", "evaluations", "archive_size", "hypervolume")
 ALGORITHMS = ("bees", "nsga2")
 
-#: Default budget: ten Table 1 iterations (150 + 9 x 2180 evaluations, rounded), which at the
-#: default workspace grid takes a few minutes on two cores (README, "Optimisation").
-DEFAULT_EVALUATIONS = 20_000
+#: Default budget: 50 000 evaluations, 24 Table 1 iterations (150 + 23 x 2180 = 50 290 are
+#: spent: a run stops after the iteration that reaches the budget). At the default workspace
+#: grid that is a minute or two on one core of this project's 2-core reference machine.
+DEFAULT_EVALUATIONS = 50_000
 
 _MAGIC = b"hexa-pin checkpoint v1\n"
 DEFAULT_EVALUATOR = "hexa_pin.indices:evaluate_gammas"
@@ -405,15 +406,16 @@ def start_run(
             f"{out} holds another run ({', '.join(present)}); use --resume {out} to continue it "
             f"or --force to replace it"
         )
-    out.mkdir(parents=True, exist_ok=True)
-    for name in present:
-        (out / name).unlink()
+    # Build everything first: a bad configuration must fail before any file is touched.
     algorithm = make_algorithm(config)
     algorithm.setup(
         make_problem(config, runner),
         termination=("n_eval", config.evaluations),
         seed=config.seed,
     )
+    out.mkdir(parents=True, exist_ok=True)
+    for name in present:
+        (out / name).unlink()
     state = RunState(algorithm, FrontArchive.empty(len(GAMMA_NAMES)), [])
     _write_run_json(out, config, "running")
     _loop(out, config, state, progress, stop_after)
