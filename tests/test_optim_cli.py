@@ -73,6 +73,20 @@ def test_nsga2_same_seed_same_front(tmp_path: Path) -> None:
     assert a.read_bytes() == b.read_bytes()
 
 
+def test_tuned_preset_and_paper_interference(tmp_path: Path) -> None:
+    from hexa_pin.optim.bees import TUNED_PARAMS
+
+    out = tmp_path / "tuned"
+    args = ["--preset", "tuned", "--interference", "paper", "--evaluations", "600"]
+    assert main(["optimize", "--out", str(out), *args, *SMALL]) == 0
+    meta = json.loads((out / "run.json").read_text())
+    assert meta["config"]["algorithm_params"] == TUNED_PARAMS
+    assert meta["config"]["settings"]["limits"]["interference"] == "paper"
+    res = evaluate_gammas(load_pareto(out).gammas, IndexSettings(grid=int(GRID)))
+    assert not np.all(res.feasible)  # all rod pairs checked: some of these designs collide
+    assert main(["optimize", "--resume", str(out), "--preset", "tuned", "--quiet"]) == 0
+
+
 def test_kill_between_iterations_then_resume(tmp_path: Path) -> None:
     args = ["optimize", "--evaluations", "12000", "--grid", "3", "--quiet", "--seed", "2"]
     cut = tmp_path / "cut"

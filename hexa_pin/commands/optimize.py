@@ -53,6 +53,12 @@ def register(subparsers: Any) -> None:
     p.add_argument("--mode", choices=MODES, default=None, help="IK working mode (default minus)")
     p.add_argument("--grid", type=positive_int, default=None, help="workspace points per axis")
     p.add_argument(
+        "--interference",
+        choices=("all", "paper"),
+        default=None,
+        help="link pairs checked for interference: all (default) or those the paper checked",
+    )
+    p.add_argument(
         "--bounds",
         action="append",
         default=None,
@@ -119,9 +125,14 @@ def _config(args: argparse.Namespace) -> RunConfig:
         raise InvalidInputError(
             "--preset/--selection/--shrink/--stlim apply to --algorithm bees only"
         )
-    settings = IndexSettings(
-        **{k: getattr(args, k) for k in ("layout", "mode", "grid") if getattr(args, k) is not None}
-    )
+    from hexa_pin.constraints import ConstraintLimits
+
+    kw: dict[str, Any] = {
+        k: getattr(args, k) for k in ("layout", "mode", "grid") if getattr(args, k) is not None
+    }
+    if args.interference is not None:
+        kw["limits"] = ConstraintLimits(interference=args.interference)
+    settings = IndexSettings(**kw)
     lower, upper = parse_bounds(args.bounds)
     return RunConfig(
         algorithm=algorithm,
@@ -143,6 +154,8 @@ def _expected(args: argparse.Namespace) -> dict[str, Any]:
     for key in ("layout", "mode", "grid"):
         if getattr(args, key) is not None:
             expect[f"settings.{key}"] = getattr(args, key)
+    if args.interference is not None:
+        expect["settings.limits.interference"] = args.interference
     for key, value in _bees_params(args).items():
         expect[f"algorithm_params.{key}"] = value
     if args.bounds:
@@ -180,9 +193,10 @@ class _Progress:
 
     def __call__(self, state: RunState) -> None:
         n = int(state.algorithm.evaluator.n_eval)
+        hv = f"{state.archive.hypervolume():.5f}"
+        self.bar.set_postfix(archive=len(state.archive), hv=hv, refresh=False)
         self.bar.update(n - self.done)
         self.done = n
-        self.bar.set_postfix(archive=len(state.archive), hv=f"{state.archive.hypervolume():.5f}")
 
     def close(self) -> None:
         self.bar.close()
