@@ -134,3 +134,12 @@ def test_claims_hold_for_the_papers_own_numbers_and_fail_beyond_tolerance():
 def test_front_checks_without_a_front_are_not_applicable():
     trend = {k: None for k in compare.trend_checks(compare.paper_front_trends())}
     assert all(c.holds is None for c in claims.front_checks(None, trend))
+
+
+def test_selected_rows_pick_like_table2():
+    n = 20
+    g = np.arange(n * 5, dtype=float).reshape(n, 5)
+    rows = compare.selected_rows(g, np.arange(n) / n, np.arange(n) / n)
+    assert [r["rank"] for r in rows] == [1, 2, 3, 10, 11, 12, 18, 19, 20]
+    assert rows[3]["gamma"] == g[9].tolist()
+    assert [r["rank"] for r in compare.selected_rows(g[:2], np.zeros(2), np.zeros(2))] == [1, 2]

@@ -74,6 +74,11 @@ def test_report_numbers_come_from_the_run(quick):
     for name, run in doc["runs"].items():
         assert run["evaluations"] >= QUICK.evaluations
         assert run["archive_size"] == _rows(out / "runs" / name / "pareto.csv")
+        if run["archive_size"]:
+            with (out / "runs" / name / "pareto.csv").open(newline="") as handle:
+                first = next(csv.DictReader(handle))
+            assert run["selected"][0]["eta_J"] == float(first["eta_J"])
+            assert f"| 1 | {float(first['eta_J']):.4f} |" in report
 
 
 def test_refuses_to_overwrite_a_report(quick, capsys):

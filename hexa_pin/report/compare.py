@@ -281,3 +281,13 @@ def trend_checks(trends: Mapping[str, Any]) -> dict[str, bool | None]:
         out[f"{name} raises eta_M, lowers eta_J"] = (
             None if rj is None or rm is None else bool(rm > 0.0 and rj < 0.0))
     return out
+
+
+def selected_rows(gammas: Array, eta_j: Array, eta_m: Array) -> list[dict[str, Any]]:
+    """Rows of a front picked as the paper's Table 2 picks them: the first three, the three
+    around the middle and the last three (ranks 1-based, front sorted by η_J)."""
+    n = len(gammas)
+    mid = n // 2
+    ranks = sorted({*range(3), *range(mid - 1, mid + 2), *range(n - 3, n)} & set(range(n)))
+    return [{"rank": k + 1, "eta_J": float(eta_j[k]), "eta_M": float(eta_m[k]),
+             "gamma": [float(v) for v in gammas[k]]} for k in ranks]

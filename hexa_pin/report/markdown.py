@@ -273,11 +273,31 @@ def _runs(doc: Doc, combos: Sequence[str]) -> list[str]:
             f"η_M {_f4(rng['eta_M'])}.", ""]
     out += _table(["run", "evaluations", "front size", "hypervolume", "time",
                    "η_J range", "η_M range"], rows)
+    out += _selected(doc)
     if prow:
         out += ["Design parameters along our fronts (Spearman rank correlation with each index):",
                 ""]
         out += _table(["run", "parameter", "range", "near upper bound", "ρ(η_J)", "ρ(η_M)"],
                       prow)
+    return out
+
+
+def _selected(doc: Doc) -> list[str]:
+    """Our fronts' rows picked as Table 2 picks the paper's, below the paper's own rows."""
+    head = ["#", "η_J", "η_M", "r_B [m]", "r_P [m]", "θ_P [deg]", "l1 [m]", "l2 [m]"]
+
+    def row(rank: Any, ej: float, em: float, g: Sequence[float]) -> list[str]:
+        return [str(rank), f"{ej:.4f}", f"{em:.4f}", *(f"{v:.4f}" for v in g)]
+
+    out = ["Table 2 of the paper, and the same picks (first three, middle three, last three, "
+           "η_J ascending) from each of our fronts:", "", "**the paper**", ""]
+    out += _table(head, [row(r.rank, r.eta_J, r.eta_M, r.gamma) for r in paper.TABLE2])
+    for name, r in doc["runs"].items():
+        picks = r.get("selected") or []
+        if picks:
+            out += [f"**{name}** ({r['archive_size']} designs)", ""]
+            out += _table(head, [row(p["rank"], p["eta_J"], p["eta_M"], p["gamma"])
+                                 for p in picks])
     return out
 
 

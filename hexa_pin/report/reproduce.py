@@ -212,6 +212,7 @@ def run_optimisations(out: Path, opts: ReproduceOptions,
             if summary.archive_size:
                 front = load_pareto(run_dir)
                 entry["front"] = compare.front_trends(front.gammas, front.eta_J, front.eta_M)
+                entry["selected"] = compare.selected_rows(front.gammas, front.eta_J, front.eta_M)
             results[name] = entry
     return results
 
