@@ -140,3 +140,24 @@ def test_one_layout_mode_and_interference(tmp_path):
     assert main(argv) == 0
     assert sorted(p.name for p in (out / "runs").iterdir()) == ["radial-minus-all-pairs"]
     assert sorted(p.name for p in (out / "figures").iterdir()) == ["radial-minus-all-pairs"]
+
+
+def _stable(doc):
+    """The report document without what varies between identical runs (times, date)."""
+    doc = json.loads(json.dumps(doc))
+    doc.pop("wall_time_s"), doc.pop("created_utc")
+    for run in doc["runs"].values():
+        run.pop("wall_time_s")
+    return doc
+
+
+def test_same_seed_same_report(tmp_path):
+    docs = []
+    for name in ("a", "b"):
+        out = tmp_path / name
+        argv = ["reproduce", "--quick", "--quiet", "--layout", "tangential", "--mode", "minus",
+                "--interference", "paper", "--workers", "1", "--seed", "7", "--out", str(out)]
+        assert main(argv) == 0
+        docs.append(_stable(json.loads((out / "report.json").read_text())))
+    assert docs[0] == docs[1]
+    assert docs[0]["runs"]["tangential-minus-paper-pairs"]["config"]["seed"] == 7
