@@ -23,7 +23,8 @@ def test_math_imports_with_heavy_packages_blocked():
         f"import importlib\nfor m in {MATH_MODULES!r}: importlib.import_module(m)\n"
         "import numpy as np\n"
         "from hexa_pin.indices import evaluate_gammas, IndexSettings\n"
-        "r = evaluate_gammas(np.array([[0.19, 0.15, 119.99, 0.25, 0.416]]), IndexSettings(grid=2))\n"
+        "g = np.array([[0.19, 0.15, 119.99, 0.25, 0.416]])\n"
+        "r = evaluate_gammas(g, IndexSettings(grid=2))\n"
         "assert np.isfinite(r.eta_J).all()\n"
     )
     run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
 from typing import Any
 
@@ -12,6 +11,7 @@ import numpy as np
 
 from hexa_pin.design import LAYOUTS, MODES, PAPER_DESIGN_60, Design, parse_gamma
 from hexa_pin.errors import InvalidInputError
+from hexa_pin.files import jsonable
 
 DEFAULT_GAMMA = ",".join(repr(v) for v in PAPER_DESIGN_60)
 
@@ -66,23 +66,6 @@ def parse_vector(text: str, n: int, name: str) -> np.ndarray:
     return values
 
 
-def _jsonable(value: Any) -> Any:
-    if isinstance(value, dict):
-        return {str(k): _jsonable(v) for k, v in value.items()}
-    if isinstance(value, list | tuple):
-        return [_jsonable(v) for v in value]
-    if isinstance(value, np.ndarray):
-        return _jsonable(value.tolist())
-    if isinstance(value, np.bool_):
-        return bool(value)
-    if isinstance(value, np.integer):
-        return int(value)
-    if isinstance(value, float | np.floating):
-        f = float(value)
-        return f if math.isfinite(f) else None
-    return value
-
-
 def print_json(obj: Any) -> None:
-    json.dump(_jsonable(obj), sys.stdout, indent=2, sort_keys=False, allow_nan=False)
+    json.dump(jsonable(obj), sys.stdout, indent=2, sort_keys=False, allow_nan=False)
     sys.stdout.write("\n")

@@ -23,15 +23,14 @@ from typing import Any
 import numpy as np
 
 from hexa_pin import __version__
-from hexa_pin.commands._common import _jsonable
 from hexa_pin.constraints import INTERFERENCE_MODES, ConstraintLimits
 from hexa_pin.design import LAYOUTS, MODES, Design
 from hexa_pin.errors import InvalidInputError, ModelFileError
+from hexa_pin.files import atomic_write_bytes, jsonable
 from hexa_pin.indices import IndexSettings
 from hexa_pin.optim.run import (
     HISTORY_FILE,
     RunConfig,
-    atomic_write_bytes,
     settings_dict,
     start_run,
 )
@@ -280,7 +279,7 @@ def reproduce(out: Path | str, opts: ReproduceOptions,
     doc = build_document(opts, verify_doc, comparisons, runs, figures)
     timings["total"] = time.perf_counter() - t0
     doc["wall_time_s"] = timings
-    text = json.dumps(_jsonable(doc), indent=2, allow_nan=False) + "\n"
+    text = json.dumps(jsonable(doc), indent=2, allow_nan=False) + "\n"
     _write_text(out / JSON_FILE, text)
     _write_text(out / REPORT_FILE, render(doc))
     return doc

@@ -136,7 +136,7 @@ def save(fig: Figure, stem: Path | str, formats: Sequence[str] = FORMATS) -> lis
     """Write `stem.png` and `stem.svg` atomically; the paths written."""
     import matplotlib
 
-    from hexa_pin.optim.run import atomic_write_bytes
+    from hexa_pin.files import atomic_write_bytes
 
     stem = Path(stem)
     stem.parent.mkdir(parents=True, exist_ok=True)
