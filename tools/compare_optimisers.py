@@ -147,7 +147,7 @@ def main(argv: list[str] | None = None) -> int:
         ]
 
     table = summary_table(runs, variants, args)
-    print(table)
+    sys.stdout.write(table)
     _write(args.out / "table.md", table.encode())
     doc = {
         "command": "python tools/compare_optimisers.py " + " ".join(sys.argv[1:] if argv is None

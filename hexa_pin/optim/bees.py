@@ -43,6 +43,10 @@ Choices where the paper is open (measured in `tools/compare_optimisers.py`):
   global archive, i.e. the neighbourhood still adds to the front. Measured with the tuned
   parameters, seeds 1-6, 20 000 evaluations: "archive" lowered the median hypervolume
   (0.9860-0.9874 against 0.9892), so "site" stays the default.
+- Tried and dropped: giving a site drawn from the archive a fresh neighbourhood (initial
+  ngh, no stagnation) lowered the median hypervolume at 50 000 evaluations from 0.9905 to
+  0.980 (seeds 1-4): archive designs inherit their parent site's shrunk neighbourhood, and
+  that small step is what refines the front.
 """
 
 from __future__ import annotations
