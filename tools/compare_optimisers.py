@@ -19,10 +19,9 @@ writes `table.md`, `results.json` and `hv_vs_evaluations.png` into --out and pri
 from __future__ import annotations
 
 import argparse
+import io
 import json
-import os
 import sys
-import tempfile
 import time
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
@@ -30,6 +29,7 @@ from typing import Any
 
 import numpy as np
 
+from hexa_pin.files import atomic_write_bytes
 from hexa_pin.optim.archive import nondominated
 from hexa_pin.optim.bees import TUNED_PARAMS
 
@@ -82,13 +82,6 @@ def front_at(F: np.ndarray, CV: np.ndarray, n: int) -> np.ndarray:
     ok = CV[:n] <= 0.0
     f = F[:n][ok]
     return f[nondominated(f)] if len(f) else f
-
-
-def _write(path: Path, data: bytes) -> None:
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    with os.fdopen(fd, "wb") as handle:
-        handle.write(data)
-    os.replace(tmp, path)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -148,7 +141,7 @@ def main(argv: list[str] | None = None) -> int:
 
     table = summary_table(runs, variants, args)
     sys.stdout.write(table)
-    _write(args.out / "table.md", table.encode())
+    atomic_write_bytes(args.out / "table.md", table.encode())
     doc = {
         "command": "python tools/compare_optimisers.py " + " ".join(sys.argv[1:] if argv is None
                                                                     else argv),
@@ -162,7 +155,7 @@ def main(argv: list[str] | None = None) -> int:
         "runs": [{k: v for k, v in r.items() if k not in ("F", "CV")} for r in runs],
         "curve_evaluations": grid_e.tolist(),
     }
-    _write(args.out / "results.json", (json.dumps(doc, indent=1) + "\n").encode())
+    atomic_write_bytes(args.out / "results.json", (json.dumps(doc, indent=1) + "\n").encode())
     plot(runs, variants, grid_e, args.out / "hv_vs_evaluations.png", args)
     return 0
 
@@ -230,11 +223,10 @@ def plot(runs: list[dict[str, Any]], variants: list[str], grid_e: np.ndarray, pa
     ax.set_title(f"Hexa design problem, grid {args.grid}: median and interquartile band")
     ax.legend(fontsize=8)
     fig.tight_layout()
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".png")
-    os.close(fd)
-    fig.savefig(tmp, dpi=120)
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=120)
     plt.close(fig)
-    os.replace(tmp, path)
+    atomic_write_bytes(path, buf.getvalue())
 
 
 if __name__ == "__main__":

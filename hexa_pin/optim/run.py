@@ -29,11 +29,9 @@ import importlib
 import io
 import json
 import math
-import os
 import pickle
 import platform
 import sys
-import tempfile
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
@@ -44,6 +42,7 @@ import numpy as np
 
 from hexa_pin.design import GAMMA_NAMES, PAPER_LOWER, PAPER_UPPER, Design
 from hexa_pin.errors import InvalidInputError, ModelFileError
+from hexa_pin.files import atomic_write_bytes
 from hexa_pin.optim.archive import FrontArchive
 from hexa_pin.optim.problem import HexaProblem, check_bounds
 
@@ -189,21 +188,6 @@ def make_problem(config: RunConfig, runner: Any = None) -> HexaProblem:
 
 
 # ---- files ------------------------------------------------------------------------------------
-def atomic_write_bytes(path: Path, data: bytes) -> None:
-    """Write through a temporary file in the same folder and os.replace: a reader (or a
-    crash) sees the old file or the new one, never half of one."""
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as handle:
-            handle.write(data)
-            handle.flush()
-            os.fsync(handle.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-
-
 def _write_csv(path: Path, header: tuple[str, ...], rows: list[list[Any]]) -> None:
     buf = io.StringIO()
     writer = csv.writer(buf, lineterminator="\n")
