@@ -26,10 +26,31 @@ if TYPE_CHECKING:
 
 Array = NDArray[np.float64]
 
-#: One-sided Jacobi stops rotating a column pair when |a_p·a_q| <= JACOBI_EPS |a_p||a_q|;
-#: at 1e-15 the singular values are exact to a few ulps, far inside the 1e-10 test tolerance.
+#: One-sided Jacobi skips a column pair when |a_p·a_q| <= JACOBI_EPS |a_p||a_q| (orthogonal
+#: to rounding; this alone decides for equal or close singular values, e.g. the centred poses
+#: of the 3-fold symmetric Hexa), or when the rotation would move the squared norms by at most
+#: JACOBI_GAP_EPS of the smaller one (γ² <= JACOBI_GAP_EPS |α-β| min(α, β), since a 2×2
+#: rotation moves them by tγ <= γ²/|α-β|): below rounding, and it saves about half a sweep.
+#: Against 40-digit SVDs of 3200 kernel matrices σ_min/σ_max is within 3.2e-15 relative
+#: (2.7e-15 with the old rule alone).
 JACOBI_EPS = 1e-15
+JACOBI_GAP_EPS = 1e-16
 JACOBI_MAX_SWEEPS = 40
+
+#: The 15 column pairs of a 6×6 matrix in round-robin order: 5 rounds of 3 disjoint pairs.
+#: The three rotations of a round touch different columns, so the CPU overlaps their
+#: sqrt/div chains; in the cyclic row order (0,1), (0,2), ... each waits for the previous
+#: one. ~25 % faster for the same number of rotations.
+_JACOBI_ROUNDS = np.array(
+    [
+        [0, 1, 2, 5, 3, 4],
+        [0, 2, 3, 1, 4, 5],
+        [0, 3, 4, 2, 5, 1],
+        [0, 4, 5, 3, 1, 2],
+        [0, 5, 1, 4, 2, 3],
+    ],
+    dtype=np.int64,
+)
 
 _ARM_PAIRS = np.array(ALL_PAIRS, dtype=np.int64)
 
@@ -42,40 +63,53 @@ _FASTMATH = {"reassoc", "contract", "arcp", "nsz"}
 def _inverse_condition(a: Array, work: Array, norms: Array) -> float:
     """σ_min/σ_max of a 6×6 matrix by one-sided Jacobi on its columns.
 
-    Squared column norms are carried through each rotation (α' = α - tγ, β' = β + tγ)
-    instead of recomputed, so a rotation costs one dot product.
+    The columns are stored as the rows of `work` (contiguous). Squared column norms are
+    carried through each rotation (α' = α - tγ, β' = β + tγ) instead of recomputed, so a
+    rotation costs one dot product.
     """
     for r in range(6):
         for c in range(6):
-            work[r, c] = a[r, c]
+            work[c, r] = a[r, c]
     for c in range(6):
         s = 0.0
         for r in range(6):
-            s += work[r, c] * work[r, c]
+            s += work[c, r] * work[c, r]
         norms[c] = s
     for _ in range(JACOBI_MAX_SWEEPS):
         rotated = False
-        for p in range(5):
-            for q in range(p + 1, 6):
+        for k in range(5):
+            for m in range(3):
+                p = _JACOBI_ROUNDS[k, 2 * m]
+                q = _JACOBI_ROUNDS[k, 2 * m + 1]
                 alpha = norms[p]
                 beta = norms[q]
                 gamma = 0.0
                 for r in range(6):
-                    gamma += work[r, p] * work[r, q]
-                if gamma == 0.0 or abs(gamma) <= JACOBI_EPS * math.sqrt(alpha * beta):
+                    gamma += work[p, r] * work[q, r]
+                d = beta - alpha
+                g2 = gamma * gamma
+                if g2 <= JACOBI_EPS**2 * alpha * beta or g2 <= JACOBI_GAP_EPS * abs(d) * min(
+                    alpha, beta
+                ):
                     continue
                 rotated = True
-                zeta = (beta - alpha) / (2.0 * gamma)
-                t = math.copysign(1.0, zeta) / (abs(zeta) + math.sqrt(1.0 + zeta * zeta))
-                cs = 1.0 / math.sqrt(1.0 + t * t)
-                sn = cs * t
+                # t = tan of the rotation angle = sign(d) 2γ / (|d| + h), h = √(d² + 4γ²), and
+                # cos = 1/√(1 + t²) = (|d| + h) / √(2h(|d| + h)): two square roots and one
+                # division in a row, against three divisions for the textbook ζ = d/2γ form
+                h = math.sqrt(d * d + 4.0 * g2)
+                two_g = math.copysign(2.0, d) * gamma
+                s2 = abs(d) + h
+                rs = 1.0 / math.sqrt(2.0 * h * s2)
+                cs = s2 * rs
+                sn = two_g * rs
+                tg = two_g * gamma / s2
                 for r in range(6):
-                    wp = work[r, p]
-                    wq = work[r, q]
-                    work[r, p] = cs * wp - sn * wq
-                    work[r, q] = sn * wp + cs * wq
-                norms[p] = alpha - t * gamma
-                norms[q] = beta + t * gamma
+                    wp = work[p, r]
+                    wq = work[q, r]
+                    work[p, r] = cs * wp - sn * wq
+                    work[q, r] = sn * wp + cs * wq
+                norms[p] = alpha - tg
+                norms[q] = beta + tg
         if not rotated:
             break
     # recompute the norms at the end: the carried ones drift by rounding
@@ -84,7 +118,7 @@ def _inverse_condition(a: Array, work: Array, norms: Array) -> float:
     for c in range(6):
         s = 0.0
         for r in range(6):
-            s += work[r, c] * work[r, c]
+            s += work[c, r] * work[c, r]
         smin = min(smin, s)
         smax = max(smax, s)
     return math.sqrt(smin / smax) if smax > 0.0 else 0.0
