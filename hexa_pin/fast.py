@@ -124,8 +124,8 @@ def _inverse_condition(a: Array, work: Array, norms: Array) -> float:
     return math.sqrt(smin / smax) if smax > 0.0 else 0.0
 
 
-@nb.njit(cache=True, inline="always")
-def _point_segment(
+@nb.njit(cache=True, fastmath=_FASTMATH, inline="always")
+def _point_segment2(
     px: float,
     py: float,
     pz: float,
@@ -135,36 +135,45 @@ def _point_segment(
     dx: float,
     dy: float,
     dz: float,
+    inv_dd: float,
 ) -> float:
-    s = ((px - ax) * dx + (py - ay) * dy + (pz - az) * dz) / (dx * dx + dy * dy + dz * dz)
+    """Squared distance from p to the segment a + s d, s in [0, 1]; inv_dd = 1/|d|²."""
+    s = ((px - ax) * dx + (py - ay) * dy + (pz - az) * dz) * inv_dd
     s = min(max(s, 0.0), 1.0)
     vx = px - ax - s * dx
     vy = py - ay - s * dy
     vz = pz - az - s * dz
-    return math.sqrt(vx * vx + vy * vy + vz * vz)
+    return vx * vx + vy * vy + vz * vz
 
 
-@nb.njit(cache=True)
-def _segment_distance(S: Array, E: Array, i: int, j: int) -> float:
-    """Distance between segments S[i]-E[i] and S[j]-E[j], by the five-candidate rule of
-    `hexa_pin.constraints.segment_distance`."""
-    a1 = S[i]
-    b1 = E[i]
-    a2 = S[j]
-    b2 = E[j]
-    d1x, d1y, d1z = b1[0] - a1[0], b1[1] - a1[1], b1[2] - a1[2]
-    d2x, d2y, d2z = b2[0] - a2[0], b2[1] - a2[1], b2[2] - a2[2]
-    rx, ry, rz = a1[0] - a2[0], a1[1] - a2[1], a1[2] - a2[2]
-    a = d1x * d1x + d1y * d1y + d1z * d1z
-    e = d2x * d2x + d2y * d2y + d2z * d2z
+@nb.njit(cache=True, fastmath=_FASTMATH)
+def _segment_distance2(S: Array, D: Array, dd: Array, inv_dd: Array, i: int, j: int) -> float:
+    """Squared distance between segments S[i] + s D[i] and S[j] + t D[j] (s, t in [0, 1]),
+    by the five-candidate rule of `hexa_pin.constraints.segment_distance`.
+
+    dd = |D|² and its inverse come precomputed per segment (each is in five pairs), and the
+    square root is left to the caller, taken once of the least of all pairs: that removes
+    five sqrt and six divisions per pair, the bulk of the cost.
+    """
+    a1x, a1y, a1z = S[i, 0], S[i, 1], S[i, 2]
+    a2x, a2y, a2z = S[j, 0], S[j, 1], S[j, 2]
+    d1x, d1y, d1z = D[i, 0], D[i, 1], D[i, 2]
+    d2x, d2y, d2z = D[j, 0], D[j, 1], D[j, 2]
+    rx, ry, rz = a1x - a2x, a1y - a2y, a1z - a2z
+    a = dd[i]
+    e = dd[j]
     b = d1x * d2x + d1y * d2y + d1z * d2z
     c = d1x * rx + d1y * ry + d1z * rz
     f = d2x * rx + d2y * ry + d2z * rz
     best = min(
-        _point_segment(a1[0], a1[1], a1[2], a2[0], a2[1], a2[2], d2x, d2y, d2z),
-        _point_segment(b1[0], b1[1], b1[2], a2[0], a2[1], a2[2], d2x, d2y, d2z),
-        _point_segment(a2[0], a2[1], a2[2], a1[0], a1[1], a1[2], d1x, d1y, d1z),
-        _point_segment(b2[0], b2[1], b2[2], a1[0], a1[1], a1[2], d1x, d1y, d1z),
+        _point_segment2(a1x, a1y, a1z, a2x, a2y, a2z, d2x, d2y, d2z, inv_dd[j]),
+        _point_segment2(
+            a1x + d1x, a1y + d1y, a1z + d1z, a2x, a2y, a2z, d2x, d2y, d2z, inv_dd[j]
+        ),
+        _point_segment2(a2x, a2y, a2z, a1x, a1y, a1z, d1x, d1y, d1z, inv_dd[i]),
+        _point_segment2(
+            a2x + d2x, a2y + d2y, a2z + d2z, a1x, a1y, a1z, d1x, d1y, d1z, inv_dd[i]
+        ),
     )
     den = a * e - b * b
     if den > 1e-12 * a * e:
@@ -174,7 +183,7 @@ def _segment_distance(S: Array, E: Array, i: int, j: int) -> float:
             vx = rx + s * d1x - t * d2x
             vy = ry + s * d1y - t * d2y
             vz = rz + s * d1z - t * d2z
-            best = min(best, math.sqrt(vx * vx + vy * vy + vz * vz))
+            best = min(best, vx * vx + vy * vy + vz * vz)
     return best
 
 
@@ -186,13 +195,6 @@ def _angle(u: Array, v: Array) -> float:
     return math.atan2(
         math.sqrt(cx * cx + cy * cy + cz * cz), u[0] * v[0] + u[1] * v[1] + u[2] * v[2]
     )
-
-
-@nb.njit(cache=True)
-def _cross(a: Array, b: Array, out: Array) -> None:
-    out[0] = a[1] * b[2] - a[2] * b[1]
-    out[1] = a[2] * b[0] - a[0] * b[2]
-    out[2] = a[0] * b[1] - a[1] * b[0]
 
 
 @nb.njit(cache=True)
@@ -282,7 +284,7 @@ def pose_kernel(
     dU = np.empty((6, 3))
     lam = np.empty((6, 3))
     jq = np.empty(6)
-    cr = np.empty(3)
+    R = np.empty((3, 3))
     vP = np.empty((3, 6))
     u = np.empty((3, 6))
     w = np.empty((3, 6))
@@ -294,7 +296,16 @@ def pose_kernel(
     hn = np.empty(3)
     piv = np.empty(6, dtype=np.int64)
     yv = np.empty(6)
+    Bd = np.empty((6, 3))
+    armv = np.empty((6, 3))
+    rod_dd = np.empty(6)
+    rod_inv = np.empty(6)
+    arm_dd = np.empty(6)
+    arm_inv = np.empty(6)
     for d in range(n_designs):
+        for i in range(6):
+            for r in range(3):
+                Bd[i, r] = base[d, i, r]
         l1 = scalars[d, 0]
         l2 = scalars[d, 1]
         r_P = scalars[d, 2]
@@ -307,7 +318,9 @@ def pose_kernel(
         diameter = 2.0 * scalars[d, 9]
         length = scalars[d, 10]
         for k in range(n_poses):
-            R = rotations[k]
+            for r in range(3):
+                for c in range(3):
+                    R[r, c] = rotations[k, r, c]
             reach = np.inf
             serial = np.inf
             best_u = -np.inf
@@ -341,11 +354,13 @@ def pose_kernel(
                     U[i, r] = base[d, i, r] + l1 * (ct * arm_dir[d, i, r] + st * ez)
                     dU[i, r] = l1 * (-st * arm_dir[d, i, r] + ct * ez)
                     lam[i, r] = P[i, r] - U[i, r]
-                _cross(Rp[i], lam[i], cr)
+                # J_X row: [λ, Rp × λ] (written out: a view per leg costs refcounting)
+                JX[i, 3] = Rp[i, 1] * lam[i, 2] - Rp[i, 2] * lam[i, 1]
+                JX[i, 4] = Rp[i, 2] * lam[i, 0] - Rp[i, 0] * lam[i, 2]
+                JX[i, 5] = Rp[i, 0] * lam[i, 1] - Rp[i, 1] * lam[i, 0]
                 jqi = 0.0
                 for r in range(3):
                     JX[i, r] = lam[i, r]
-                    JX[i, 3 + r] = cr[r]
                     jqi += lam[i, r] * dU[i, r]
                 jq[i] = jqi
                 serial = min(serial, abs(jqi) / (l1 * l2))
@@ -440,7 +455,9 @@ def pose_kernel(
                             + hinge[d, i, 1] * nvec[1]
                             + hinge[d, i, 2] * nvec[2]
                         )
-                        _cross(hinge[d, i], nvec, hn)
+                        hn[0] = hinge[d, i, 1] * nvec[2] - hinge[d, i, 2] * nvec[1]
+                        hn[1] = hinge[d, i, 2] * nvec[0] - hinge[d, i, 0] * nvec[2]
+                        hn[2] = hinge[d, i, 0] * nvec[1] - hinge[d, i, 1] * nvec[0]
                         coef = ch / (1.0 - ch * ch) / l2
                         for r in range(3):
                             for c in range(3):
@@ -466,18 +483,31 @@ def pose_kernel(
                 inv_kM = _inverse_condition(MJ, work, norms)
             out_kJ[d, k] = inv_kJ
             out_kM[d, k] = inv_kM
+            # segment directions and squared lengths, once per segment (rods U→P = λ)
+            for i in range(6):
+                rr2 = 0.0
+                aa2 = 0.0
+                for r in range(3):
+                    armv[i, r] = U[i, r] - Bd[i, r]
+                    rr2 += lam[i, r] * lam[i, r]
+                    aa2 += armv[i, r] * armv[i, r]
+                rod_dd[i] = rr2
+                rod_inv[i] = 1.0 / rr2
+                arm_dd[i] = aa2
+                arm_inv[i] = 1.0 / aa2
             rods = np.inf
             for p in range(rod_pairs.shape[0]):
                 i = rod_pairs[p, 0]
                 j = rod_pairs[p, 1]
-                rods = min(rods, _segment_distance(U, P, i, j))
+                rods = min(rods, _segment_distance2(U, lam, rod_dd, rod_inv, i, j))
+            rods = math.sqrt(rods)
             arms = np.inf
-            Bd = base[d]
             if check_arms:
                 for p in range(_ARM_PAIRS.shape[0]):
                     i = _ARM_PAIRS[p, 0]
                     j = _ARM_PAIRS[p, 1]
-                    arms = min(arms, _segment_distance(Bd, U, i, j))
+                    arms = min(arms, _segment_distance2(Bd, armv, arm_dd, arm_inv, i, j))
+                arms = math.sqrt(arms)
             out_margins[d, k, 0] = reach
             out_margins[d, k, 1] = uj
             out_margins[d, k, 2] = sj
