@@ -6,12 +6,12 @@ import csv
 import json
 
 import pytest
+from test_figures import svg_counts
 
 from hexa_pin.cli import main
 from hexa_pin.report import compare, paper
 from hexa_pin.report.reproduce import QUICK, check_out_dir
 from hexa_pin.viz.figures import FORMATS
-from tests.test_figures import svg_counts
 
 
 @pytest.fixture(scope="module")
