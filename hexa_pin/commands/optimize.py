@@ -212,6 +212,7 @@ def run(args: argparse.Namespace) -> int:
     else:
         config = _config(args)
     progress = _Progress(config.evaluations) if show else None
+    out = args.resume if args.resume is not None else args.out
     try:
         with _runner(args) as runner:
             if args.resume is not None:
@@ -219,6 +220,10 @@ def run(args: argparse.Namespace) -> int:
             else:
                 summary = start_run(config, args.out, force=args.force, runner=runner,
                                     progress=progress)
+    except KeyboardInterrupt:
+        print(f"hexa-pin optimize: interrupted; {out} holds the last iteration's checkpoint: "
+              f"continue with hexa-pin optimize --resume {out}", file=sys.stderr)
+        return 130
     finally:
         if progress is not None:
             progress.close()
