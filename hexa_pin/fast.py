@@ -58,8 +58,13 @@ _ARM_PAIRS = np.array(ALL_PAIRS, dtype=np.int64)
 #: of the numpy reference; no `nnan`/`ninf`, since the kernel relies on inf as a start value.
 _FASTMATH = {"reassoc", "contract", "arcp", "nsz"}
 
+# Every function here is compiled with error_model="numpy": a division by zero gives inf/nan
+# instead of Python's ZeroDivisionError, which saves a test and branch at every division
+# (~4 % here). The kernel divides only by quantities that are
+# nonzero at any pose it scores (link lengths, rod and arm lengths, pivots it checked).
 
-@nb.njit(cache=True, fastmath=_FASTMATH)
+
+@nb.njit(cache=True, fastmath=_FASTMATH, error_model="numpy")
 def _inverse_condition(a: Array, work: Array, norms: Array) -> float:
     """σ_min/σ_max of a 6×6 matrix by one-sided Jacobi on its columns.
 
@@ -146,10 +151,10 @@ def _point_segment2(
     return vx * vx + vy * vy + vz * vz
 
 
-@nb.njit(cache=True, fastmath=_FASTMATH)
+@nb.njit(cache=True, fastmath=_FASTMATH, error_model="numpy")
 def _segment_distance2(S: Array, D: Array, dd: Array, inv_dd: Array, i: int, j: int) -> float:
     """Squared distance between segments S[i] + s D[i] and S[j] + t D[j] (s, t in [0, 1]),
-    by the five-candidate rule of `hexa_pin.constraints.segment_distance`.
+    the least of the five candidates of `hexa_pin.constraints.segment_distance`.
 
     dd = |D|² and its inverse come precomputed per segment (each is in five pairs), and the
     square root is left to the caller, taken once of the least of all pairs: that removes
@@ -165,7 +170,19 @@ def _segment_distance2(S: Array, D: Array, dd: Array, inv_dd: Array, i: int, j: 
     b = d1x * d2x + d1y * d2y + d1z * d2z
     c = d1x * rx + d1y * ry + d1z * rz
     f = d2x * rx + d2y * ry + d2z * rz
-    best = min(
+    # |r + s d1 - t d2|² is a convex quadratic in (s, t): when its stationary point lies in
+    # [0, 1]², that is the minimum; otherwise the minimum is on an edge, a point-to-segment
+    # distance from one of the four end points
+    den = a * e - b * b
+    if den > 1e-12 * a * e:
+        s = (b * f - c * e) / den
+        t = (a * f - b * c) / den
+        if 0.0 <= s <= 1.0 and 0.0 <= t <= 1.0:
+            vx = rx + s * d1x - t * d2x
+            vy = ry + s * d1y - t * d2y
+            vz = rz + s * d1z - t * d2z
+            return vx * vx + vy * vy + vz * vz
+    return min(
         _point_segment2(a1x, a1y, a1z, a2x, a2y, a2z, d2x, d2y, d2z, inv_dd[j]),
         _point_segment2(
             a1x + d1x, a1y + d1y, a1z + d1z, a2x, a2y, a2z, d2x, d2y, d2z, inv_dd[j]
@@ -175,19 +192,9 @@ def _segment_distance2(S: Array, D: Array, dd: Array, inv_dd: Array, i: int, j: 
             a2x + d2x, a2y + d2y, a2z + d2z, a1x, a1y, a1z, d1x, d1y, d1z, inv_dd[i]
         ),
     )
-    den = a * e - b * b
-    if den > 1e-12 * a * e:
-        s = (b * f - c * e) / den
-        t = (a * f - b * c) / den
-        if 0.0 <= s <= 1.0 and 0.0 <= t <= 1.0:
-            vx = rx + s * d1x - t * d2x
-            vy = ry + s * d1y - t * d2y
-            vz = rz + s * d1z - t * d2z
-            best = min(best, vx * vx + vy * vy + vz * vz)
-    return best
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _angle(u: Array, v: Array) -> float:
     cx = u[1] * v[2] - u[2] * v[1]
     cy = u[2] * v[0] - u[0] * v[2]
@@ -197,7 +204,7 @@ def _angle(u: Array, v: Array) -> float:
     )
 
 
-@nb.njit(cache=True)
+@nb.njit(cache=True, error_model="numpy")
 def _lu_solve_columns(
     A: Array, jq: Array, K: Array, piv: NDArray[np.int64], y: Array
 ) -> float:
@@ -241,7 +248,7 @@ def _lu_solve_columns(
     return det
 
 
-@nb.njit(cache=True, fastmath=_FASTMATH)
+@nb.njit(cache=True, fastmath=_FASTMATH, error_model="numpy")
 def pose_kernel(
     base: Array,
     plat: Array,
