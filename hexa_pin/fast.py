@@ -60,8 +60,8 @@ _FASTMATH = {"reassoc", "contract", "arcp", "nsz"}
 
 # Every function here is compiled with error_model="numpy": a division by zero gives inf/nan
 # instead of Python's ZeroDivisionError, which saves a test and branch at every division
-# (~4 % here). The kernel divides only by quantities that are
-# nonzero at any pose it scores (link lengths, rod and arm lengths, pivots it checked).
+# (~4 % here). The kernel divides only by quantities that are nonzero at any pose it scores
+# (link lengths, rod and arm lengths, pivots it checked).
 
 
 @nb.njit(cache=True, fastmath=_FASTMATH, error_model="numpy")
@@ -293,9 +293,8 @@ def pose_kernel(
     jq = np.empty(6)
     R = np.empty((3, 3))
     vP = np.empty((3, 6))
-    u = np.empty((3, 6))
-    w = np.empty((3, 6))
-    Qu = np.empty((3, 6))
+    SvP = np.empty((3, 6))
+    gvec = np.empty(3)
     Q = np.empty((3, 3))
     Iw = np.empty((3, 3))
     tmp36 = np.empty((3, 6))
@@ -417,13 +416,17 @@ def pose_kernel(
                         Jd[i, r] = J[i, r] if r < 3 else J[i, r] / length
                 inv_kJ = _inverse_condition(Jd, work, norms)
                 # mass matrix: platform
+                # Iw = R I Rᵀ in two 3×3 products (Q holds R I)
                 for r in range(3):
                     for c in range(3):
-                        s = 0.0
-                        for a1 in range(3):
-                            for b1 in range(3):
-                                s += R[r, a1] * inertia_p[d, a1, b1] * R[c, b1]
-                        Iw[r, c] = s
+                        Q[r, c] = (
+                            R[r, 0] * inertia_p[d, 0, c]
+                            + R[r, 1] * inertia_p[d, 1, c]
+                            + R[r, 2] * inertia_p[d, 2, c]
+                        )
+                for r in range(3):
+                    for c in range(3):
+                        Iw[r, c] = Q[r, 0] * R[c, 0] + Q[r, 1] * R[c, 1] + Q[r, 2] * R[c, 2]
                 for r in range(3):
                     for c in range(6):
                         s = 0.0
@@ -437,7 +440,11 @@ def pose_kernel(
                             s += m_p * K[r, i] * K[r, j] + K[3 + r, i] * tmp36[r, j]
                         M[i, j] = s
                     M[i, i] += i_arm
-                # rods: M += (m/4) wᵀw + uᵀ Q u with w = v_P + v_U, u = v_P - v_U
+                # rods: M += (m/4) wᵀw + uᵀ Q u with w = v_P + v_U, u = v_P - v_U. v_U is dU in
+                # column i and zero elsewhere, so with S = (m/4) I + Q this is v_Pᵀ S v_P, plus
+                # g·v_P in row and column i (g = ((m/4) I - Q) dU), plus dUᵀ S dU at (i, i):
+                # one 3×3 by 3×6 product per leg instead of two, and no w, u
+                quarter = 0.25 * m_r
                 for i in range(6):
                     rx, ry, rz = Rp[i, 0], Rp[i, 1], Rp[i, 2]
                     for c in range(6):
@@ -446,10 +453,6 @@ def pose_kernel(
                         vP[1, c] = K[1, c] - (rz * wx - rx * wz)
                         vP[2, c] = K[2, c] - (rx * wy - ry * wx)
                     for r in range(3):
-                        for c in range(6):
-                            du = dU[i, r] if c == i else 0.0
-                            w[r, c] = vP[r, c] + du
-                            u[r, c] = vP[r, c] - du
                         nvec[r] = lam[i, r] / l2
                     for r in range(3):
                         for c in range(3):
@@ -469,15 +472,33 @@ def pose_kernel(
                         for r in range(3):
                             for c in range(3):
                                 Q[r, c] += i_ax * coef * coef * hn[r] * hn[c]
+                    sdu = 0.0  # dUᵀ S dU
                     for r in range(3):
+                        qd = Q[r, 0] * dU[i, 0] + Q[r, 1] * dU[i, 1] + Q[r, 2] * dU[i, 2]
+                        gvec[r] = quarter * dU[i, r] - qd
+                        sdu += dU[i, r] * (quarter * dU[i, r] + qd)
                         for c in range(6):
-                            Qu[r, c] = Q[r, 0] * u[0, c] + Q[r, 1] * u[1, c] + Q[r, 2] * u[2, c]
+                            SvP[r, c] = (
+                                quarter * vP[r, c]
+                                + Q[r, 0] * vP[0, c]
+                                + Q[r, 1] * vP[1, c]
+                                + Q[r, 2] * vP[2, c]
+                            )
                     for a1 in range(6):
                         for b1 in range(a1, 6):
-                            s = 0.0
-                            for r in range(3):
-                                s += 0.25 * m_r * w[r, a1] * w[r, b1] + u[r, a1] * Qu[r, b1]
-                            M[a1, b1] += s
+                            M[a1, b1] += (
+                                vP[0, a1] * SvP[0, b1]
+                                + vP[1, a1] * SvP[1, b1]
+                                + vP[2, a1] * SvP[2, b1]
+                            )
+                    for a1 in range(6):
+                        gv = gvec[0] * vP[0, a1] + gvec[1] * vP[1, a1] + gvec[2] * vP[2, a1]
+                        if a1 < i:
+                            M[a1, i] += gv
+                        elif a1 > i:
+                            M[i, a1] += gv
+                        else:
+                            M[i, i] += 2.0 * gv + sdu
                 for i in range(6):
                     for j in range(i):
                         M[i, j] = M[j, i]
