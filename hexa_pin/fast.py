@@ -130,7 +130,7 @@ def _inverse_condition(a: Array, work: Array, norms: Array) -> float:
 
 
 @nb.njit(cache=True, fastmath=_FASTMATH, inline="always")
-def _point_segment2(
+def _point_segment_sq(
     px: float,
     py: float,
     pz: float,
@@ -152,7 +152,7 @@ def _point_segment2(
 
 
 @nb.njit(cache=True, fastmath=_FASTMATH, error_model="numpy")
-def _segment_distance2(S: Array, D: Array, dd: Array, inv_dd: Array, i: int, j: int) -> float:
+def _segment_distance_sq(S: Array, D: Array, dd: Array, inv_dd: Array, i: int, j: int) -> float:
     """Squared distance between segments S[i] + s D[i] and S[j] + t D[j] (s, t in [0, 1]),
     the least of the five candidates of `hexa_pin.constraints.segment_distance`.
 
@@ -183,12 +183,12 @@ def _segment_distance2(S: Array, D: Array, dd: Array, inv_dd: Array, i: int, j: 
             vz = rz + s * d1z - t * d2z
             return vx * vx + vy * vy + vz * vz
     return min(
-        _point_segment2(a1x, a1y, a1z, a2x, a2y, a2z, d2x, d2y, d2z, inv_dd[j]),
-        _point_segment2(
+        _point_segment_sq(a1x, a1y, a1z, a2x, a2y, a2z, d2x, d2y, d2z, inv_dd[j]),
+        _point_segment_sq(
             a1x + d1x, a1y + d1y, a1z + d1z, a2x, a2y, a2z, d2x, d2y, d2z, inv_dd[j]
         ),
-        _point_segment2(a2x, a2y, a2z, a1x, a1y, a1z, d1x, d1y, d1z, inv_dd[i]),
-        _point_segment2(
+        _point_segment_sq(a2x, a2y, a2z, a1x, a1y, a1z, d1x, d1y, d1z, inv_dd[i]),
+        _point_segment_sq(
             a2x + d2x, a2y + d2y, a2z + d2z, a1x, a1y, a1z, d1x, d1y, d1z, inv_dd[i]
         ),
     )
@@ -527,14 +527,14 @@ def pose_kernel(
             for p in range(rod_pairs.shape[0]):
                 i = rod_pairs[p, 0]
                 j = rod_pairs[p, 1]
-                rods = min(rods, _segment_distance2(U, lam, rod_dd, rod_inv, i, j))
+                rods = min(rods, _segment_distance_sq(U, lam, rod_dd, rod_inv, i, j))
             rods = math.sqrt(rods)
             arms = np.inf
             if check_arms:
                 for p in range(_ARM_PAIRS.shape[0]):
                     i = _ARM_PAIRS[p, 0]
                     j = _ARM_PAIRS[p, 1]
-                    arms = min(arms, _segment_distance2(Bd, armv, arm_dd, arm_inv, i, j))
+                    arms = min(arms, _segment_distance_sq(Bd, armv, arm_dd, arm_inv, i, j))
                 arms = math.sqrt(arms)
             out_margins[d, k, 0] = reach
             out_margins[d, k, 1] = uj
