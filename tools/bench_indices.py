@@ -6,7 +6,7 @@ Routes: the compiled kernel (`hexa_pin.fast`, the optimiser's default), the nump
 (`backend="numpy"`), and the Pinocchio route — J and M from the closed-chain model
 (`pinocchio_jacobian_and_mass`: assembly, constraint Jacobian, null space, crba) and the
 same two SVDs. All single-threaded (BLAS pinned to one thread before numpy loads). The
-Pinocchio route excludes building the model, done once per design.
+Pinocchio route excludes building the model, done once per design. Each route: best of --repeats.
 """
 
 from __future__ import annotations
@@ -71,7 +71,7 @@ def main(argv: list[str] | None = None) -> int:
     d = Design.from_gamma(PAPER_DESIGN_60)
     pos = settings.workspace().positions[: args.pin_poses]
     pinocchio_route(d, pos[:2])  # imports and first-call costs
-    t_pin = _best_of(lambda: pinocchio_route(d, pos), 1) / len(pos)
+    t_pin = _best_of(lambda: pinocchio_route(d, pos), args.repeats) / len(pos)
     kJ_pin, kM_pin = pinocchio_route(d, pos)
     from hexa_pin.fast import fast_local
     from hexa_pin.geometry import Geometry
