@@ -22,7 +22,7 @@ from hexa_pin.design import Design
 from hexa_pin.dynamics import MASS_MODELS, mass_matrix_from_state
 from hexa_pin.errors import InvalidInputError
 from hexa_pin.geometry import Geometry
-from hexa_pin.kinematics import SINGULAR_TOL, LegState, leg_state
+from hexa_pin.kinematics import SINGULAR_TOL, LegState, homogenise, leg_state
 from hexa_pin.workspace import DEFAULT_GRID, Workspace
 
 Array = NDArray[np.float64]
@@ -82,12 +82,6 @@ def inverse_condition(a: Array) -> Array:
     return s[..., -1] / s[..., 0]
 
 
-def _homogenise(jac: Array, length: Array) -> Array:
-    scale = np.ones((*jac.shape[:-2], 1, 6))
-    scale[..., 3:] = 1.0 / length[..., None, None]
-    return jac * scale
-
-
 def regular_mask(geom: Geometry, state: LegState) -> NDArray[np.bool_]:
     """Poses that are reachable and away from serial and parallel singularities."""
     return (
@@ -133,11 +127,11 @@ def local_indices(geom: Geometry, state: LegState, settings: IndexSettings) -> L
     J = clean.J
     length = geom.r_P if settings.length is None else np.full_like(geom.r_P, settings.length)
     length = np.broadcast_to(length, state.theta.shape[:-1])
-    inv_kJ = np.where(regular, inverse_condition(_homogenise(J, length)), 0.0)
+    inv_kJ = np.where(regular, inverse_condition(homogenise(J, length)), 0.0)
     M = mass_matrix_from_state(geom, clean, settings.mass_model)
     MJ = M @ J
     if settings.dynamic_length is not None:
-        MJ = _homogenise(MJ, np.full(MJ.shape[:-2], settings.dynamic_length))
+        MJ = homogenise(MJ, settings.dynamic_length)
     inv_kM = np.where(regular, inverse_condition(MJ), 0.0)
     margins = pose_margins(geom, state, settings.limits)
     margins["inv_kJ"] = inv_kJ - settings.limits.min_inv_kJ

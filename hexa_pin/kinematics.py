@@ -71,6 +71,16 @@ def check_rotations(rotations: ArrayLike | None, batch: tuple[int, ...]) -> Arra
     return r
 
 
+def homogenise(jac: Array, length: ArrayLike) -> Array:
+    """[J_T, J_R / L] (eq. 50): the rotation columns of (..., 6, 6) matrices divided by L [m].
+
+    `length` broadcasts against the batch axes of `jac` (one L per design or per pose).
+    """
+    scale = np.ones((*jac.shape[:-2], 1, 6))
+    scale[..., 3:] = 1.0 / np.asarray(length, dtype=float)[..., None, None]
+    return jac * scale
+
+
 @dataclass(frozen=True)
 class LegState:
     """Everything the IK computes at a batch of poses; arrays finite even where unreachable.
@@ -100,9 +110,7 @@ class LegState:
 
     def parallel_measure(self, geom: Geometry) -> Array:
         """|det| / Π|rows| of J_X with rotation columns scaled by 1/r_P, in [0, 1]."""
-        scale = np.ones((*self.JX.shape[:-2], 1, 6))
-        scale[..., 3:] = 1.0 / geom.r_P[..., None, None]
-        jx = self.JX * scale
+        jx = homogenise(self.JX, geom.r_P)
         return np.abs(np.linalg.det(jx)) / np.prod(np.linalg.norm(jx, axis=-1), axis=-1)
 
     @property

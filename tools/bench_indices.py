@@ -26,6 +26,7 @@ import numpy as np  # noqa: E402
 
 from hexa_pin.design import PAPER_DESIGN_60, PAPER_LOWER, PAPER_UPPER, Design  # noqa: E402
 from hexa_pin.indices import IndexSettings, evaluate_gammas, inverse_condition  # noqa: E402
+from hexa_pin.kinematics import homogenise  # noqa: E402
 
 
 def _best_of(fn, repeats: int) -> float:
@@ -41,9 +42,7 @@ def pinocchio_route(design: Design, positions: np.ndarray) -> tuple[np.ndarray, 
     from hexa_pin.model.pinocchio_model import pinocchio_jacobian_and_mass
 
     J, M = pinocchio_jacobian_and_mass(design, positions)
-    Jd = J.copy()
-    Jd[..., 3:] /= design.r_P
-    return inverse_condition(Jd), inverse_condition(M @ J)
+    return inverse_condition(homogenise(J, design.r_P)), inverse_condition(M @ J)
 
 
 def main(argv: list[str] | None = None) -> int:
