@@ -136,7 +136,8 @@ class Table2Result:
 
 def table2(layout: str, mode: str, var: Variant,
            base: IndexSettings = BASE_SETTINGS) -> tuple[Table2Result, ...]:
-    """The paper's Table 2 designs scored by hexa-pin (one batched call per distinct setting)."""
+    """The paper's Table 2 designs scored by hexa-pin (one call per row: a variant's settings
+    may depend on the design, e.g. L = r_B)."""
     out = []
     for row in paper.TABLE2:
         s = settings_of(base, layout, mode, var, row.gamma)
