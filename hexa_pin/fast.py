@@ -1,17 +1,23 @@
 """The compiled inner loop: indices and constraints of many designs × many poses.
 
-This is `hexa_pin.indices.local_indices` written pose by pose for numba, because the numpy
-version spends most of its time in temporaries and per-matrix LAPACK calls (README,
-"Performance"). It computes the same quantities by the same formulas — IK (eq. 13), J_X and
-J_q, K = J⁻¹, the `exact` or `paper` mass matrix, the two inverse condition numbers (by a
-one-sided Jacobi SVD, accurate to rounding) and the margins — and the test suite checks it
-against the numpy reference to 1e-10. The numpy modules remain the specification.
+This is `hexa_pin.indices.local_indices` written for numba, because the numpy version spends
+most of its time in temporaries and per-matrix LAPACK calls (README, "Performance"). It
+computes the same quantities by the same formulas — IK (eq. 13), J_X and J_q, K = J⁻¹, the
+`exact` or `paper` mass matrix, the two inverse condition numbers (by a one-sided Jacobi
+SVD, accurate to rounding) and the margins — and the test suite checks it against the numpy
+reference and the Pinocchio route to 1e-10. The numpy modules remain the specification.
+
+Poses go through in blocks of `LANES`: every quantity is a lane array (last axis = the
+block's poses) and every loop runs over the lanes innermost, branch-free, so that LLVM packs
+it into SIMD instructions (`hexa_pin.lanes` says what that takes). Data-dependent choices —
+the pivot row, whether a Jacobi pair still rotates, which segment candidate is nearest —
+are made per lane by selection. Lanes never mix: a pose scores the same in any block.
 """
 
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numba as nb
 import numpy as np
@@ -19,6 +25,7 @@ from numpy.typing import NDArray
 
 from hexa_pin.constraints import ALL_PAIRS, CONSTRAINT_NAMES
 from hexa_pin.kinematics import SINGULAR_TOL
+from hexa_pin.lanes import LANES, fdiv, fsqrt, slp_vectorizer, stack_buffer
 
 if TYPE_CHECKING:
     from hexa_pin.geometry import Geometry
@@ -40,7 +47,8 @@ JACOBI_MAX_SWEEPS = 40
 #: The 15 column pairs of a 6×6 matrix in round-robin order: 5 rounds of 3 disjoint pairs.
 #: The three rotations of a round touch different columns, so the CPU overlaps their
 #: sqrt/div chains; in the cyclic row order (0,1), (0,2), ... each waits for the previous
-#: one. ~25 % faster for the same number of rotations.
+#: one. ~25 % faster for the same number of rotations in the scalar kernel this one replaced;
+#: fusing the three pairs into one lane loop on top of that was measured slower.
 _JACOBI_ROUNDS = np.array(
     [
         [0, 1, 2, 5, 3, 4],
@@ -58,78 +66,110 @@ _ARM_PAIRS = np.array(ALL_PAIRS, dtype=np.int64)
 #: of the numpy reference; no `nnan`/`ninf`, since the kernel relies on inf as a start value.
 _FASTMATH = {"reassoc", "contract", "arcp", "nsz"}
 
-# Every function here is compiled with error_model="numpy": a division by zero gives inf/nan
-# instead of Python's ZeroDivisionError, which saves a test and branch at every division
-# (~4 % here). The kernel divides only by quantities that are nonzero at any pose it scores
-# (link lengths, rod and arm lengths, pivots it checked).
+# error_model="numpy": a division by zero gives inf/nan instead of Python's
+# ZeroDivisionError. Inside the lane loops every data-dependent division is `fdiv`, which
+# has no branch at all; a lane that divides by zero is irregular and its results are masked.
+_JIT: dict[str, Any] = {"cache": True, "fastmath": _FASTMATH, "error_model": "numpy"}
 
 
-@nb.njit(cache=True, fastmath=_FASTMATH, error_model="numpy")
-def _inverse_condition(a: Array, work: Array, norms: Array) -> float:
-    """σ_min/σ_max of a 6×6 matrix by one-sided Jacobi on its columns.
+# Lane arrays: the last axis runs over the LANES poses of a block (see `hexa_pin.lanes`).
+# Their sizes must be compile-time constants.
+W = LANES
+_W3 = 3 * W
+_W6 = 6 * W
+_W9 = 9 * W
+_W18 = 18 * W
+_W36 = 36 * W
+_W72 = 72 * W
 
-    The columns are stored as the rows of `work` (contiguous). Squared column norms are
-    carried through each rotation (α' = α - tγ, β' = β + tγ) instead of recomputed, so a
-    rotation costs one dot product.
+
+@nb.njit(**_JIT, inline="always")
+def _inverse_condition(a: Array, out: Array, work: Array, norms: Array, aux: Array) -> None:
+    """out[w] = σ_min/σ_max of the 6×6 matrices a[:, :, w], by one-sided Jacobi on columns.
+
+    The columns are stored as the rows of `work`. Squared column norms are carried through
+    each rotation (α' = α - tγ, β' = β + tγ) instead of recomputed, so a rotation costs one
+    dot product. All lanes rotate together, each by its own angle; a lane whose pair is
+    already orthogonal gets the identity rotation, so its result is exactly what it would be
+    alone, and the sweeps stop when no lane rotates.
     """
-    for r in range(6):
-        for c in range(6):
-            work[c, r] = a[r, c]
+    gam = aux[0]
+    cs = aux[1]
+    sn = aux[2]
+    al = aux[3]
+    be = aux[4]
     for c in range(6):
-        s = 0.0
+        for w in range(W):
+            norms[c, w] = 0.0
         for r in range(6):
-            s += work[c, r] * work[c, r]
-        norms[c] = s
+            for w in range(W):
+                work[c, r, w] = a[r, c, w]
+                norms[c, w] += a[r, c, w] * a[r, c, w]
     for _ in range(JACOBI_MAX_SWEEPS):
-        rotated = False
+        moved = 0.0
         for k in range(5):
             for m in range(3):
                 p = _JACOBI_ROUNDS[k, 2 * m]
                 q = _JACOBI_ROUNDS[k, 2 * m + 1]
-                alpha = norms[p]
-                beta = norms[q]
-                gamma = 0.0
+                for w in range(W):
+                    gam[w] = 0.0
+                    al[w] = norms[p, w]
+                    be[w] = norms[q, w]
                 for r in range(6):
-                    gamma += work[p, r] * work[q, r]
-                d = beta - alpha
-                g2 = gamma * gamma
-                if g2 <= JACOBI_EPS**2 * alpha * beta or g2 <= JACOBI_GAP_EPS * abs(d) * min(
-                    alpha, beta
-                ):
-                    continue
-                rotated = True
-                # t = tan of the rotation angle = sign(d) 2γ / (|d| + h), h = √(d² + 4γ²), and
-                # cos = 1/√(1 + t²) = (|d| + h) / √(2h(|d| + h)): two square roots and one
-                # division in a row, against three divisions for the textbook ζ = d/2γ form
-                h = math.sqrt(d * d + 4.0 * g2)
-                two_g = math.copysign(2.0, d) * gamma
-                s2 = abs(d) + h
-                rs = 1.0 / math.sqrt(2.0 * h * s2)
-                cs = s2 * rs
-                sn = two_g * rs
-                tg = two_g * gamma / s2
+                    for w in range(W):
+                        gam[w] += work[p, r, w] * work[q, r, w]
+                for w in range(W):
+                    alpha = al[w]
+                    beta = be[w]
+                    gamma = gam[w]
+                    d = beta - alpha
+                    g2 = gamma * gamma
+                    rotate = (g2 > JACOBI_EPS**2 * alpha * beta) & (
+                        g2 > JACOBI_GAP_EPS * abs(d) * min(alpha, beta)
+                    )
+                    # t = tan of the rotation angle = sign(d) 2γ / (|d| + h), h = √(d² + 4γ²),
+                    # and cos = 1/√(1 + t²) = (|d| + h) / √(2h(|d| + h)): two square roots
+                    # and one division in a row. The floor on |d| + h keeps a lane that does
+                    # not rotate (γ = d = 0) free of NaN.
+                    h = fsqrt(d * d + 4.0 * g2)
+                    two_g = math.copysign(2.0, d) * gamma
+                    s2 = max(abs(d) + h, 1e-300)
+                    rs = fdiv(1.0, fsqrt(2.0 * h * s2))
+                    tg = fdiv(two_g * gamma, s2) if rotate else 0.0
+                    cs[w] = s2 * rs if rotate else 1.0
+                    sn[w] = two_g * rs if rotate else 0.0
+                    al[w] = alpha - tg
+                    be[w] = beta + tg
+                for w in range(W):
+                    norms[p, w] = al[w]
+                    norms[q, w] = be[w]
+                    moved = max(moved, abs(sn[w]))
                 for r in range(6):
-                    wp = work[p, r]
-                    wq = work[q, r]
-                    work[p, r] = cs * wp - sn * wq
-                    work[q, r] = sn * wp + cs * wq
-                norms[p] = alpha - tg
-                norms[q] = beta + tg
-        if not rotated:
+                    for w in range(W):
+                        wp = work[p, r, w]
+                        wq = work[q, r, w]
+                        work[p, r, w] = cs[w] * wp - sn[w] * wq
+                        work[q, r, w] = sn[w] * wp + cs[w] * wq
+        if moved == 0.0:
             break
     # recompute the norms at the end: the carried ones drift by rounding
-    smin = np.inf
-    smax = 0.0
+    for w in range(W):
+        al[w] = np.inf
+        be[w] = 0.0
     for c in range(6):
-        s = 0.0
+        for w in range(W):
+            gam[w] = 0.0
         for r in range(6):
-            s += work[c, r] * work[c, r]
-        smin = min(smin, s)
-        smax = max(smax, s)
-    return math.sqrt(smin / smax) if smax > 0.0 else 0.0
+            for w in range(W):
+                gam[w] += work[c, r, w] * work[c, r, w]
+        for w in range(W):
+            al[w] = min(al[w], gam[w])
+            be[w] = max(be[w], gam[w])
+    for w in range(W):
+        out[w] = fsqrt(fdiv(al[w], be[w])) if be[w] > 0.0 else 0.0
 
 
-@nb.njit(cache=True, fastmath=_FASTMATH, inline="always")
+@nb.njit(**_JIT, inline="always")
 def _point_segment_sq(
     px: float,
     py: float,
@@ -151,104 +191,115 @@ def _point_segment_sq(
     return vx * vx + vy * vy + vz * vz
 
 
-@nb.njit(cache=True, fastmath=_FASTMATH, error_model="numpy")
-def _segment_distance_sq(S: Array, D: Array, dd: Array, inv_dd: Array, i: int, j: int) -> float:
-    """Squared distance between segments S[i] + s D[i] and S[j] + t D[j] (s, t in [0, 1]),
+@nb.njit(**_JIT, inline="always")
+def _segments_min_sq(
+    S: Array, D: Array, dd: Array, inv_dd: Array, pairs: NDArray[np.int64], out: Array
+) -> None:
+    """out[w] = least squared distance over `pairs` of segments S[i] + s D[i] (s in [0, 1]),
     the least of the five candidates of `hexa_pin.constraints.segment_distance`.
 
-    dd = |D|² and its inverse come precomputed per segment (each is in five pairs), and the
-    square root is left to the caller, taken once of the least of all pairs: that removes
-    five sqrt and six divisions per pair, the bulk of the cost.
+    |r + s d1 - t d2|² is a convex quadratic in (s, t): when its stationary point lies in
+    [0, 1]², that is the minimum; otherwise the minimum is on an edge, a point-to-segment
+    distance from one of the four end points. Every lane computes all five and takes the
+    least valid one (no branch); the square root is left to the caller.
     """
-    a1x, a1y, a1z = S[i, 0], S[i, 1], S[i, 2]
-    a2x, a2y, a2z = S[j, 0], S[j, 1], S[j, 2]
-    d1x, d1y, d1z = D[i, 0], D[i, 1], D[i, 2]
-    d2x, d2y, d2z = D[j, 0], D[j, 1], D[j, 2]
-    rx, ry, rz = a1x - a2x, a1y - a2y, a1z - a2z
-    a = dd[i]
-    e = dd[j]
-    b = d1x * d2x + d1y * d2y + d1z * d2z
-    c = d1x * rx + d1y * ry + d1z * rz
-    f = d2x * rx + d2y * ry + d2z * rz
-    # |r + s d1 - t d2|² is a convex quadratic in (s, t): when its stationary point lies in
-    # [0, 1]², that is the minimum; otherwise the minimum is on an edge, a point-to-segment
-    # distance from one of the four end points
-    den = a * e - b * b
-    if den > 1e-12 * a * e:
-        s = (b * f - c * e) / den
-        t = (a * f - b * c) / den
-        if 0.0 <= s <= 1.0 and 0.0 <= t <= 1.0:
+    for w in range(W):
+        out[w] = np.inf
+    for pr in range(pairs.shape[0]):
+        i = pairs[pr, 0]
+        j = pairs[pr, 1]
+        for w in range(W):
+            a1x, a1y, a1z = S[i, 0, w], S[i, 1, w], S[i, 2, w]
+            a2x, a2y, a2z = S[j, 0, w], S[j, 1, w], S[j, 2, w]
+            d1x, d1y, d1z = D[i, 0, w], D[i, 1, w], D[i, 2, w]
+            d2x, d2y, d2z = D[j, 0, w], D[j, 1, w], D[j, 2, w]
+            rx, ry, rz = a1x - a2x, a1y - a2y, a1z - a2z
+            a = dd[i, w]
+            e = dd[j, w]
+            b = d1x * d2x + d1y * d2y + d1z * d2z
+            c = d1x * rx + d1y * ry + d1z * rz
+            f = d2x * rx + d2y * ry + d2z * rz
+            den = a * e - b * b
+            s = fdiv(b * f - c * e, den)
+            t = fdiv(a * f - b * c, den)
             vx = rx + s * d1x - t * d2x
             vy = ry + s * d1y - t * d2y
             vz = rz + s * d1z - t * d2z
-            return vx * vx + vy * vy + vz * vz
-    return min(
-        _point_segment_sq(a1x, a1y, a1z, a2x, a2y, a2z, d2x, d2y, d2z, inv_dd[j]),
-        _point_segment_sq(
-            a1x + d1x, a1y + d1y, a1z + d1z, a2x, a2y, a2z, d2x, d2y, d2z, inv_dd[j]
-        ),
-        _point_segment_sq(a2x, a2y, a2z, a1x, a1y, a1z, d1x, d1y, d1z, inv_dd[i]),
-        _point_segment_sq(
-            a2x + d2x, a2y + d2y, a2z + d2z, a1x, a1y, a1z, d1x, d1y, d1z, inv_dd[i]
-        ),
-    )
+            inside = (den > 1e-12 * a * e) & (s >= 0.0) & (s <= 1.0) & (t >= 0.0) & (t <= 1.0)
+            q = vx * vx + vy * vy + vz * vz if inside else np.inf
+            q = min(q, _point_segment_sq(a1x, a1y, a1z, a2x, a2y, a2z, d2x, d2y, d2z, inv_dd[j, w]))
+            q = min(
+                q,
+                _point_segment_sq(
+                    a1x + d1x, a1y + d1y, a1z + d1z, a2x, a2y, a2z, d2x, d2y, d2z, inv_dd[j, w]
+                ),
+            )
+            q = min(q, _point_segment_sq(a2x, a2y, a2z, a1x, a1y, a1z, d1x, d1y, d1z, inv_dd[i, w]))
+            q = min(
+                q,
+                _point_segment_sq(
+                    a2x + d2x, a2y + d2y, a2z + d2z, a1x, a1y, a1z, d1x, d1y, d1z, inv_dd[i, w]
+                ),
+            )
+            out[w] = min(out[w], q)
 
 
-@nb.njit(cache=True, error_model="numpy")
-def _angle(u: Array, v: Array) -> float:
-    cx = u[1] * v[2] - u[2] * v[1]
-    cy = u[2] * v[0] - u[0] * v[2]
-    cz = u[0] * v[1] - u[1] * v[0]
-    return math.atan2(
-        math.sqrt(cx * cx + cy * cy + cz * cz), u[0] * v[0] + u[1] * v[1] + u[2] * v[2]
-    )
+@nb.njit(**_JIT)
+def _angle(ux: float, uy: float, uz: float, vx: float, vy: float, vz: float) -> float:
+    """Angle between two vectors, by atan2 of |u × v| and u · v (accurate near 0 and π)."""
+    cx = uy * vz - uz * vy
+    cy = uz * vx - ux * vz
+    cz = ux * vy - uy * vx
+    return math.atan2(math.sqrt(cx * cx + cy * cy + cz * cz), ux * vx + uy * vy + uz * vz)
 
 
-@nb.njit(cache=True, error_model="numpy")
-def _lu_solve_columns(
-    A: Array, jq: Array, K: Array, piv: NDArray[np.int64], y: Array
-) -> float:
-    """K = A⁻¹ diag(jq) by LU with partial pivoting; returns det(A). A is overwritten."""
-    n = 6
-    for r in range(n):
-        piv[r] = r
-    det = 1.0
-    for k in range(n):
-        p = k
-        for r in range(k + 1, n):
-            if abs(A[r, k]) > abs(A[p, k]):
-                p = r
-        if A[p, k] == 0.0:
-            return 0.0
-        if p != k:
-            for c in range(n):
-                tmp = A[k, c]
-                A[k, c] = A[p, c]
-                A[p, c] = tmp
-            tmp2 = piv[k]
-            piv[k] = piv[p]
-            piv[p] = tmp2
-            det = -det
-        det *= A[k, k]
-        for r in range(k + 1, n):
-            A[r, k] /= A[k, k]
-            for c in range(k + 1, n):
-                A[r, c] -= A[r, k] * A[k, c]
-    for j in range(n):
-        for r in range(n):
-            y[r] = jq[j] if piv[r] == j else 0.0
-            for c in range(r):
-                y[r] -= A[r, c] * y[c]
-        for r in range(n - 1, -1, -1):
-            for c in range(r + 1, n):
-                y[r] -= A[r, c] * y[c]
-            y[r] /= A[r, r]
-        for r in range(n):
-            K[r, j] = y[r]
-    return det
+@nb.njit(**_JIT, inline="always")
+def _solve_columns(A: Array, jq: Array, K: Array, det: Array, piv: Array, pval: Array) -> None:
+    """K = A⁻¹ diag(jq) and det[w] = |det A| per lane, by Gauss-Jordan elimination with
+    partial pivoting on [A | diag(jq)] (A is 6×12 and overwritten). The pivot row differs
+    per lane, so rows are exchanged by selection, not by branching."""
+    for w in range(W):
+        det[w] = 1.0
+    for i in range(6):
+        for j in range(6):
+            for w in range(W):
+                A[i, 6 + j, w] = jq[i, w] if i == j else 0.0
+    for k in range(6):
+        for w in range(W):
+            pval[w] = abs(A[k, k, w])
+            piv[w] = k
+        for r in range(k + 1, 6):
+            for w in range(W):
+                v = abs(A[r, k, w])
+                take = v > pval[w]
+                pval[w] = v if take else pval[w]
+                piv[w] = r if take else piv[w]
+        for r in range(k + 1, 6):
+            for c in range(k, 12):
+                for w in range(W):
+                    swap = piv[w] == r
+                    x = A[k, c, w]
+                    y = A[r, c, w]
+                    A[k, c, w] = y if swap else x
+                    A[r, c, w] = x if swap else y
+        for w in range(W):
+            det[w] *= abs(A[k, k, w])
+            pval[w] = fdiv(1.0, A[k, k, w])
+        for c in range(k + 1, 12):
+            for w in range(W):
+                A[k, c, w] *= pval[w]
+        for r in range(6):
+            if r != k:
+                for c in range(k + 1, 12):
+                    for w in range(W):
+                        A[r, c, w] -= A[r, k, w] * A[k, c, w]
+    for r in range(6):
+        for c in range(6):
+            for w in range(W):
+                K[r, c, w] = A[r, 6 + c, w]
 
 
-@nb.njit(cache=True, fastmath=_FASTMATH, error_model="numpy")
+@nb.njit(**_JIT)
 def pose_kernel(
     base: Array,
     plat: Array,
@@ -264,7 +315,7 @@ def pose_kernel(
     out_kM: Array,
     out_margins: Array,
 ) -> None:
-    """Fill per-pose outputs for designs (D) × poses (N).
+    """Fill per-pose outputs for designs (D) × poses (N), LANES poses at a time.
 
     scalars (D, 11): l1, l2, r_P, branch, m_platform, I_arm_hinge, m_rod, I_rod_transverse,
     I_rod_axial, link_radius, length (homogenising L). options (7,): exact mass model (1/0),
@@ -275,43 +326,55 @@ def pose_kernel(
     n_poses = positions.shape[0]
     exact = options[0] > 0.5
     dyn_len = options[1]
+    inv_dyn = 1.0 / dyn_len if dyn_len > 0.0 else 1.0  # M J's rotation columns
     check_arms = options[6] > 0.5
-    JX = np.empty((6, 6))
-    A = np.empty((6, 6))
-    K = np.empty((6, 6))
-    J = np.empty((6, 6))
-    Jd = np.empty((6, 6))
-    M = np.empty((6, 6))
-    MJ = np.empty((6, 6))
-    work = np.empty((6, 6))
-    norms = np.empty(6)
-    Rp = np.empty((6, 3))
-    P = np.empty((6, 3))
-    U = np.empty((6, 3))
-    dU = np.empty((6, 3))
-    lam = np.empty((6, 3))
-    jq = np.empty(6)
-    R = np.empty((3, 3))
-    vP = np.empty((3, 6))
-    SvP = np.empty((3, 6))
-    gvec = np.empty(3)
-    Q = np.empty((3, 3))
-    Iw = np.empty((3, 3))
-    tmp36 = np.empty((3, 6))
-    nvec = np.empty(3)
-    hn = np.empty(3)
-    piv = np.empty(6, dtype=np.int64)
-    yv = np.empty(6)
-    Bd = np.empty((6, 3))
-    armv = np.empty((6, 3))
-    rod_dd = np.empty(6)
-    rod_inv = np.empty(6)
-    arm_dd = np.empty(6)
-    arm_inv = np.empty(6)
+    # lane arrays (stack buffers; see `hexa_pin.lanes`)
+    pos = nb.carray(stack_buffer(_W3), (3, W))
+    R = nb.carray(stack_buffer(_W9), (3, 3, W))
+    Rp = nb.carray(stack_buffer(_W18), (6, 3, W))
+    U = nb.carray(stack_buffer(_W18), (6, 3, W))
+    dU = nb.carray(stack_buffer(_W18), (6, 3, W))
+    lam = nb.carray(stack_buffer(_W18), (6, 3, W))
+    armv = nb.carray(stack_buffer(_W18), (6, 3, W))
+    Bl = nb.carray(stack_buffer(_W18), (6, 3, W))
+    JX = nb.carray(stack_buffer(_W36), (6, 6, W))
+    aug = nb.carray(stack_buffer(_W72), (6, 12, W))
+    K = nb.carray(stack_buffer(_W36), (6, 6, W))
+    J = nb.carray(stack_buffer(_W36), (6, 6, W))
+    Jd = nb.carray(stack_buffer(_W36), (6, 6, W))
+    M = nb.carray(stack_buffer(_W36), (6, 6, W))
+    MJ = nb.carray(stack_buffer(_W36), (6, 6, W))
+    work = nb.carray(stack_buffer(_W36), (6, 6, W))
+    jq = nb.carray(stack_buffer(_W6), (6, W))
+    norms = nb.carray(stack_buffer(_W6), (6, W))
+    aux = nb.carray(stack_buffer(_W6), (6, W))
+    dd = nb.carray(stack_buffer(_W6), (6, W))
+    inv_dd = nb.carray(stack_buffer(_W6), (6, W))
+    Iw = nb.carray(stack_buffer(_W9), (3, 3, W))
+    Qm = nb.carray(stack_buffer(_W9), (3, 3, W))
+    tmp36 = nb.carray(stack_buffer(_W18), (3, 6, W))
+    vP = nb.carray(stack_buffer(_W18), (3, 6, W))
+    SvP = nb.carray(stack_buffer(_W18), (3, 6, W))
+    nv = nb.carray(stack_buffer(_W3), (3, W))
+    hv = nb.carray(stack_buffer(_W3), (3, W))
+    gv = nb.carray(stack_buffer(_W3), (3, W))
+    reach = nb.carray(stack_buffer(W), (W,))
+    serial = nb.carray(stack_buffer(W), (W,))
+    best_u = nb.carray(stack_buffer(W), (W,))
+    best_s = nb.carray(stack_buffer(W), (W,))
+    leg_u = nb.carray(stack_buffer(W), (W,))
+    leg_s = nb.carray(stack_buffer(W), (W,))
+    det = nb.carray(stack_buffer(W), (W,))
+    prod_rows = nb.carray(stack_buffer(W), (W,))
+    regular = nb.carray(stack_buffer(W), (W,))
+    inv_kJ = nb.carray(stack_buffer(W), (W,))
+    inv_kM = nb.carray(stack_buffer(W), (W,))
+    piv = nb.carray(stack_buffer(W), (W,))
+    pval = nb.carray(stack_buffer(W), (W,))
+    sdu = nb.carray(stack_buffer(W), (W,))
+    rods = nb.carray(stack_buffer(W), (W,))
+    arms = nb.carray(stack_buffer(W), (W,))
     for d in range(n_designs):
-        for i in range(6):
-            for r in range(3):
-                Bd[i, r] = base[d, i, r]
         l1 = scalars[d, 0]
         l2 = scalars[d, 1]
         r_P = scalars[d, 2]
@@ -322,227 +385,298 @@ def pose_kernel(
         i_t = scalars[d, 7]
         i_ax = scalars[d, 8]
         diameter = 2.0 * scalars[d, 9]
-        length = scalars[d, 10]
-        for k in range(n_poses):
+        inv_len = 1.0 / scalars[d, 10]
+        inv_rP = 1.0 / r_P
+        inv_2l1 = 1.0 / (2.0 * l1)
+        inv_l1 = 1.0 / l1
+        inv_l2 = 1.0 / l2
+        inv_l1l2 = 1.0 / (l1 * l2)
+        it_l22 = i_t / (l2 * l2)
+        quarter = 0.25 * m_r
+        for i in range(6):
+            for r in range(3):
+                for w in range(W):
+                    Bl[i, r, w] = base[d, i, r]
+        for k0 in range(0, n_poses, W):
+            # the last block repeats its last pose in the spare lanes (results dropped)
+            for w in range(W):
+                kk = min(k0 + w, n_poses - 1)
+                for r in range(3):
+                    pos[r, w] = positions[kk, r]
+                    for c in range(3):
+                        R[r, c, w] = rotations[kk, r, c]
+            for w in range(W):
+                reach[w] = np.inf
+                serial[w] = np.inf
+                best_u[w] = -np.inf
+                best_s[w] = -np.inf
+                leg_u[w] = 0.0
+                leg_s[w] = 0.0
+            for i in range(6):
+                px0, py0, pz0 = plat[d, i, 0], plat[d, i, 1], plat[d, i, 2]
+                bx, by, bz = base[d, i, 0], base[d, i, 1], base[d, i, 2]
+                ax, ay, az = arm_dir[d, i, 0], arm_dir[d, i, 1], arm_dir[d, i, 2]
+                for w in range(W):
+                    rpx = R[0, 0, w] * px0 + R[0, 1, w] * py0 + R[0, 2, w] * pz0
+                    rpy = R[1, 0, w] * px0 + R[1, 1, w] * py0 + R[1, 2, w] * pz0
+                    rpz = R[2, 0, w] * px0 + R[2, 1, w] * py0 + R[2, 2, w] * pz0
+                    Px = pos[0, w] + rpx
+                    Py = pos[1, w] + rpy
+                    Pz = pos[2, w] + rpz
+                    D0 = Px - bx
+                    D1 = Py - by
+                    D2 = Pz - bz
+                    a = D0 * ax + D1 * ay + D2 * az
+                    b = D2
+                    c = (D0 * D0 + D1 * D1 + D2 * D2 + l1 * l1 - l2 * l2) * inv_2l1
+                    rho = fsqrt(a * a + b * b)
+                    ratio = fdiv(c, rho)
+                    reach[w] = min(reach[w], 1.0 - abs(ratio))
+                    # θ = atan2(b, a) + branch·acos(ratio), through its cosine and sine only
+                    cpsi = min(max(ratio, -1.0), 1.0)
+                    spsi = fsqrt(1.0 - cpsi * cpsi)
+                    cphi = fdiv(a, rho)
+                    sphi = fdiv(b, rho)
+                    ct = cphi * cpsi - branch * sphi * spsi
+                    st = sphi * cpsi + branch * cphi * spsi
+                    hx = l1 * ct * ax
+                    hy = l1 * ct * ay
+                    hz = l1 * (ct * az + st)
+                    dux = -l1 * st * ax
+                    duy = -l1 * st * ay
+                    duz = l1 * (ct - st * az)
+                    lx = Px - bx - hx
+                    ly = Py - by - hy
+                    lz = Pz - bz - hz
+                    Rp[i, 0, w] = rpx
+                    Rp[i, 1, w] = rpy
+                    Rp[i, 2, w] = rpz
+                    U[i, 0, w] = bx + hx
+                    U[i, 1, w] = by + hy
+                    U[i, 2, w] = bz + hz
+                    armv[i, 0, w] = hx
+                    armv[i, 1, w] = hy
+                    armv[i, 2, w] = hz
+                    dU[i, 0, w] = dux
+                    dU[i, 1, w] = duy
+                    dU[i, 2, w] = duz
+                    lam[i, 0, w] = lx
+                    lam[i, 1, w] = ly
+                    lam[i, 2, w] = lz
+                    # J_X row [λ, Rp × λ], and λ_q = λ · dU/dθ
+                    JX[i, 0, w] = lx
+                    JX[i, 1, w] = ly
+                    JX[i, 2, w] = lz
+                    JX[i, 3, w] = rpy * lz - rpz * ly
+                    JX[i, 4, w] = rpz * lx - rpx * lz
+                    JX[i, 5, w] = rpx * ly - rpy * lx
+                    q = lx * dux + ly * duy + lz * duz
+                    jq[i, w] = q
+                    serial[w] = min(serial[w], abs(q) * inv_l1l2)
+                    # joint angles: the smallest angle has the largest cosine, so only the
+                    # worst leg's angle is computed (after the loop)
+                    ll = lx * lx + ly * ly + lz * lz
+                    inv_ln = fdiv(1.0, fsqrt(ll))
+                    dd[i, w] = ll
+                    inv_dd[i, w] = fdiv(1.0, ll)
+                    cos_u = (hx * lx + hy * ly + hz * lz) * inv_l1 * inv_ln
+                    cos_s = -(R[0, 2, w] * lx + R[1, 2, w] * ly + R[2, 2, w] * lz) * inv_ln
+                    take_u = cos_u > best_u[w]
+                    best_u[w] = cos_u if take_u else best_u[w]
+                    leg_u[w] = i if take_u else leg_u[w]
+                    take_s = cos_s > best_s[w]
+                    best_s[w] = cos_s if take_s else best_s[w]
+                    leg_s[w] = i if take_s else leg_s[w]
+            # parallel measure: |det| / Π|rows| of J_X with rotation columns / r_P
+            for w in range(W):
+                prod_rows[w] = 1.0
+            for i in range(6):
+                for w in range(W):
+                    s = 0.0
+                    for r in range(3):
+                        s += JX[i, r, w] * JX[i, r, w]
+                    for r in range(3, 6):
+                        s += JX[i, r, w] * JX[i, r, w] * (inv_rP * inv_rP)
+                    prod_rows[w] *= fsqrt(s)
+                for r in range(6):
+                    for w in range(W):
+                        aug[i, r, w] = JX[i, r, w]
+            _solve_columns(aug, jq, K, det, piv, pval)
+            for w in range(W):
+                parallel = fdiv(det[w] * (inv_rP * inv_rP * inv_rP), prod_rows[w])
+                ok = (reach[w] >= 0.0) & (serial[w] >= SINGULAR_TOL) & (parallel >= SINGULAR_TOL)
+                regular[w] = 1.0 if ok else 0.0
+            # J = diag(1/λ_q) J_X, homogenised; irregular lanes get the identity (their
+            # index is 0 whatever the SVD says, and the identity keeps it NaN-free)
+            for i in range(6):
+                for r in range(6):
+                    scale = 1.0 if r < 3 else inv_len
+                    eye = 1.0 if i == r else 0.0
+                    for w in range(W):
+                        v = fdiv(JX[i, r, w], jq[i, w])
+                        J[i, r, w] = v
+                        Jd[i, r, w] = v * scale if regular[w] > 0.0 else eye
+            _inverse_condition(Jd, inv_kJ, work, norms, aux)
+            # mass matrix: platform, Iw = R I Rᵀ (Qm holds R I)
             for r in range(3):
                 for c in range(3):
-                    R[r, c] = rotations[k, r, c]
-            reach = np.inf
-            serial = np.inf
-            best_u = -np.inf
-            best_s = -np.inf
-            leg_u = 0
-            leg_s = 0
-            for i in range(6):
-                for r in range(3):
-                    Rp[i, r] = (
-                        R[r, 0] * plat[d, i, 0] + R[r, 1] * plat[d, i, 1] + R[r, 2] * plat[d, i, 2]
-                    )
-                    P[i, r] = positions[k, r] + Rp[i, r]
-                D0 = P[i, 0] - base[d, i, 0]
-                D1 = P[i, 1] - base[d, i, 1]
-                D2 = P[i, 2] - base[d, i, 2]
-                a = D0 * arm_dir[d, i, 0] + D1 * arm_dir[d, i, 1] + D2 * arm_dir[d, i, 2]
-                b = D2
-                c = (D0 * D0 + D1 * D1 + D2 * D2 + l1 * l1 - l2 * l2) / (2.0 * l1)
-                rho = math.sqrt(a * a + b * b)
-                ratio = c / rho
-                reach = min(reach, 1.0 - abs(ratio))
-                # θ = atan2(b, a) + branch·acos(ratio), through its cosine and sine only
-                cpsi = min(max(ratio, -1.0), 1.0)
-                spsi = math.sqrt(1.0 - cpsi * cpsi)
-                cphi = a / rho
-                sphi = b / rho
-                ct = cphi * cpsi - branch * sphi * spsi
-                st = sphi * cpsi + branch * cphi * spsi
-                for r in range(3):
-                    ez = 1.0 if r == 2 else 0.0
-                    U[i, r] = base[d, i, r] + l1 * (ct * arm_dir[d, i, r] + st * ez)
-                    dU[i, r] = l1 * (-st * arm_dir[d, i, r] + ct * ez)
-                    lam[i, r] = P[i, r] - U[i, r]
-                # J_X row: [λ, Rp × λ] (written out: a view per leg costs refcounting)
-                JX[i, 3] = Rp[i, 1] * lam[i, 2] - Rp[i, 2] * lam[i, 1]
-                JX[i, 4] = Rp[i, 2] * lam[i, 0] - Rp[i, 0] * lam[i, 2]
-                JX[i, 5] = Rp[i, 0] * lam[i, 1] - Rp[i, 1] * lam[i, 0]
-                jqi = 0.0
-                for r in range(3):
-                    JX[i, r] = lam[i, r]
-                    jqi += lam[i, r] * dU[i, r]
-                jq[i] = jqi
-                serial = min(serial, abs(jqi) / (l1 * l2))
-                # joint angles: the smallest angle has the largest cosine, so only the
-                # worst leg's angle is computed (after the loop)
-                lnorm = math.sqrt(lam[i, 0] ** 2 + lam[i, 1] ** 2 + lam[i, 2] ** 2)
-                cos_u = (
-                    (U[i, 0] - base[d, i, 0]) * lam[i, 0]
-                    + (U[i, 1] - base[d, i, 1]) * lam[i, 1]
-                    + (U[i, 2] - base[d, i, 2]) * lam[i, 2]
-                ) / (l1 * lnorm)
-                cos_s = -(R[0, 2] * lam[i, 0] + R[1, 2] * lam[i, 1] + R[2, 2] * lam[i, 2]) / lnorm
-                if cos_u > best_u:
-                    best_u = cos_u
-                    leg_u = i
-                if cos_s > best_s:
-                    best_s = cos_s
-                    leg_s = i
-            lnorm = math.sqrt(lam[leg_u, 0] ** 2 + lam[leg_u, 1] ** 2 + lam[leg_u, 2] ** 2)
-            for r in range(3):
-                nvec[r] = lam[leg_u, r] / lnorm
-                hn[r] = (U[leg_u, r] - base[d, leg_u, r]) / l1
-            uj = _angle(hn, nvec) - options[2]
-            lnorm = math.sqrt(lam[leg_s, 0] ** 2 + lam[leg_s, 1] ** 2 + lam[leg_s, 2] ** 2)
-            for r in range(3):
-                nvec[r] = lam[leg_s, r] / lnorm
-                hn[r] = -R[r, 2]
-            sj = _angle(nvec, hn) - options[3]
-            # parallel measure: |det| / Π|rows| of J_X with rotation columns / r_P
-            prod_rows = 1.0
-            for i in range(6):
-                s = 0.0
-                for r in range(6):
-                    v = JX[i, r] if r < 3 else JX[i, r] / r_P
-                    s += v * v
-                    A[i, r] = JX[i, r]
-                prod_rows *= math.sqrt(s)
-            det = _lu_solve_columns(A, jq, K, piv, yv)
-            parallel = abs(det) / (r_P**3) / prod_rows
-            regular = reach >= 0.0 and serial >= SINGULAR_TOL and parallel >= SINGULAR_TOL
-            inv_kJ = 0.0
-            inv_kM = 0.0
-            if regular:
-                for i in range(6):
-                    for r in range(6):
-                        J[i, r] = JX[i, r] / jq[i]
-                        Jd[i, r] = J[i, r] if r < 3 else J[i, r] / length
-                inv_kJ = _inverse_condition(Jd, work, norms)
-                # mass matrix: platform
-                # Iw = R I Rᵀ in two 3×3 products (Q holds R I)
-                for r in range(3):
-                    for c in range(3):
-                        Q[r, c] = (
-                            R[r, 0] * inertia_p[d, 0, c]
-                            + R[r, 1] * inertia_p[d, 1, c]
-                            + R[r, 2] * inertia_p[d, 2, c]
+                    for w in range(W):
+                        Qm[r, c, w] = (
+                            R[r, 0, w] * inertia_p[d, 0, c]
+                            + R[r, 1, w] * inertia_p[d, 1, c]
+                            + R[r, 2, w] * inertia_p[d, 2, c]
                         )
-                for r in range(3):
-                    for c in range(3):
-                        Iw[r, c] = Q[r, 0] * R[c, 0] + Q[r, 1] * R[c, 1] + Q[r, 2] * R[c, 2]
-                for r in range(3):
-                    for c in range(6):
-                        s = 0.0
-                        for b1 in range(3):
-                            s += Iw[r, b1] * K[3 + b1, c]
-                        tmp36[r, c] = s
-                for i in range(6):
-                    for j in range(i, 6):
+            for r in range(3):
+                for c in range(3):
+                    for w in range(W):
+                        Iw[r, c, w] = (
+                            Qm[r, 0, w] * R[c, 0, w]
+                            + Qm[r, 1, w] * R[c, 1, w]
+                            + Qm[r, 2, w] * R[c, 2, w]
+                        )
+            for r in range(3):
+                for c in range(6):
+                    for w in range(W):
+                        tmp36[r, c, w] = (
+                            Iw[r, 0, w] * K[3, c, w]
+                            + Iw[r, 1, w] * K[4, c, w]
+                            + Iw[r, 2, w] * K[5, c, w]
+                        )
+            for i in range(6):
+                for j in range(i, 6):
+                    for w in range(W):
                         s = 0.0
                         for r in range(3):
-                            s += m_p * K[r, i] * K[r, j] + K[3 + r, i] * tmp36[r, j]
-                        M[i, j] = s
-                    M[i, i] += i_arm
-                # rods: M += (m/4) wᵀw + uᵀ Q u with w = v_P + v_U, u = v_P - v_U. v_U is dU in
-                # column i and zero elsewhere, so with S = (m/4) I + Q this is v_Pᵀ S v_P, plus
-                # g·v_P in row and column i (g = ((m/4) I - Q) dU), plus dUᵀ S dU at (i, i):
-                # one 3×3 by 3×6 product per leg instead of two, and no w, u
-                quarter = 0.25 * m_r
-                for i in range(6):
-                    rx, ry, rz = Rp[i, 0], Rp[i, 1], Rp[i, 2]
-                    for c in range(6):
-                        wx, wy, wz = K[3, c], K[4, c], K[5, c]
-                        vP[0, c] = K[0, c] - (ry * wz - rz * wy)
-                        vP[1, c] = K[1, c] - (rz * wx - rx * wz)
-                        vP[2, c] = K[2, c] - (rx * wy - ry * wx)
-                    for r in range(3):
-                        nvec[r] = lam[i, r] / l2
+                            s += m_p * K[r, i, w] * K[r, j, w] + K[3 + r, i, w] * tmp36[r, j, w]
+                        M[i, j, w] = s + (i_arm if i == j else 0.0)
+            # rods: M += (m/4) wᵀw + uᵀ Q u with w = v_P + v_U, u = v_P - v_U. v_U is dU in
+            # column i and zero elsewhere, so with S = (m/4) I + Q this is v_Pᵀ S v_P, plus
+            # g·v_P in row and column i (g = ((m/4) I - Q) dU), plus dUᵀ S dU at (i, i):
+            # one 3×3 by 3×6 product per leg instead of two, and no w, u
+            for i in range(6):
+                for c in range(6):
+                    for w in range(W):
+                        rx, ry, rz = Rp[i, 0, w], Rp[i, 1, w], Rp[i, 2, w]
+                        wx, wy, wz = K[3, c, w], K[4, c, w], K[5, c, w]
+                        vP[0, c, w] = K[0, c, w] - (ry * wz - rz * wy)
+                        vP[1, c, w] = K[1, c, w] - (rz * wx - rx * wz)
+                        vP[2, c, w] = K[2, c, w] - (rx * wy - ry * wx)
+                for r in range(3):
+                    for w in range(W):
+                        nv[r, w] = lam[i, r, w] * inv_l2
+                for r in range(3):
+                    for c in range(3):
+                        for w in range(W):
+                            Qm[r, c, w] = it_l22 * ((1.0 if r == c else 0.0) - nv[r, w] * nv[c, w])
+                if exact:
+                    h0, h1, h2 = hinge[d, i, 0], hinge[d, i, 1], hinge[d, i, 2]
+                    for w in range(W):
+                        ch = h0 * nv[0, w] + h1 * nv[1, w] + h2 * nv[2, w]
+                        hv[0, w] = h1 * nv[2, w] - h2 * nv[1, w]
+                        hv[1, w] = h2 * nv[0, w] - h0 * nv[2, w]
+                        hv[2, w] = h0 * nv[1, w] - h1 * nv[0, w]
+                        coef = fdiv(ch, 1.0 - ch * ch) * inv_l2
+                        gv[0, w] = i_ax * coef * coef
                     for r in range(3):
                         for c in range(3):
-                            Q[r, c] = (
-                                i_t / (l2 * l2) * ((1.0 if r == c else 0.0) - nvec[r] * nvec[c])
-                            )
-                    if exact:
-                        ch = (
-                            hinge[d, i, 0] * nvec[0]
-                            + hinge[d, i, 1] * nvec[1]
-                            + hinge[d, i, 2] * nvec[2]
+                            for w in range(W):
+                                Qm[r, c, w] += gv[0, w] * hv[r, w] * hv[c, w]
+                for w in range(W):
+                    sdu[w] = 0.0  # dUᵀ S dU
+                for r in range(3):
+                    for w in range(W):
+                        qd = (
+                            Qm[r, 0, w] * dU[i, 0, w]
+                            + Qm[r, 1, w] * dU[i, 1, w]
+                            + Qm[r, 2, w] * dU[i, 2, w]
                         )
-                        hn[0] = hinge[d, i, 1] * nvec[2] - hinge[d, i, 2] * nvec[1]
-                        hn[1] = hinge[d, i, 2] * nvec[0] - hinge[d, i, 0] * nvec[2]
-                        hn[2] = hinge[d, i, 0] * nvec[1] - hinge[d, i, 1] * nvec[0]
-                        coef = ch / (1.0 - ch * ch) / l2
-                        for r in range(3):
-                            for c in range(3):
-                                Q[r, c] += i_ax * coef * coef * hn[r] * hn[c]
-                    sdu = 0.0  # dUᵀ S dU
-                    for r in range(3):
-                        qd = Q[r, 0] * dU[i, 0] + Q[r, 1] * dU[i, 1] + Q[r, 2] * dU[i, 2]
-                        gvec[r] = quarter * dU[i, r] - qd
-                        sdu += dU[i, r] * (quarter * dU[i, r] + qd)
-                        for c in range(6):
-                            SvP[r, c] = (
-                                quarter * vP[r, c]
-                                + Q[r, 0] * vP[0, c]
-                                + Q[r, 1] * vP[1, c]
-                                + Q[r, 2] * vP[2, c]
+                        gv[r, w] = quarter * dU[i, r, w] - qd
+                        sdu[w] += dU[i, r, w] * (quarter * dU[i, r, w] + qd)
+                    for c in range(6):
+                        for w in range(W):
+                            SvP[r, c, w] = (
+                                quarter * vP[r, c, w]
+                                + Qm[r, 0, w] * vP[0, c, w]
+                                + Qm[r, 1, w] * vP[1, c, w]
+                                + Qm[r, 2, w] * vP[2, c, w]
                             )
-                    for a1 in range(6):
-                        for b1 in range(a1, 6):
-                            M[a1, b1] += (
-                                vP[0, a1] * SvP[0, b1]
-                                + vP[1, a1] * SvP[1, b1]
-                                + vP[2, a1] * SvP[2, b1]
+                for a1 in range(6):
+                    for b1 in range(a1, 6):
+                        for w in range(W):
+                            M[a1, b1, w] += (
+                                vP[0, a1, w] * SvP[0, b1, w]
+                                + vP[1, a1, w] * SvP[1, b1, w]
+                                + vP[2, a1, w] * SvP[2, b1, w]
                             )
-                    for a1 in range(6):
-                        gv = gvec[0] * vP[0, a1] + gvec[1] * vP[1, a1] + gvec[2] * vP[2, a1]
-                        if a1 < i:
-                            M[a1, i] += gv
-                        elif a1 > i:
-                            M[i, a1] += gv
-                        else:
-                            M[i, i] += 2.0 * gv + sdu
-                for i in range(6):
-                    for j in range(i):
-                        M[i, j] = M[j, i]
-                for i in range(6):
-                    for j in range(6):
+                for a1 in range(6):
+                    # row and column i of the upper triangle
+                    r0, c0 = (a1, i) if a1 < i else (i, a1)
+                    twice = 2.0 if a1 == i else 1.0  # (i, i) is in both
+                    for w in range(W):
+                        g = (
+                            gv[0, w] * vP[0, a1, w]
+                            + gv[1, w] * vP[1, a1, w]
+                            + gv[2, w] * vP[2, a1, w]
+                        )
+                        M[r0, c0, w] += twice * g
+                for w in range(W):
+                    M[i, i, w] += sdu[w]
+            for i in range(6):
+                for j in range(i):
+                    for w in range(W):
+                        M[i, j, w] = M[j, i, w]
+            for i in range(6):
+                for j in range(6):
+                    scale = inv_dyn if j >= 3 else 1.0
+                    eye = 1.0 if i == j else 0.0
+                    for w in range(W):
                         s = 0.0
                         for r in range(6):
-                            s += M[i, r] * J[r, j]
-                        MJ[i, j] = s if (dyn_len <= 0.0 or j < 3) else s / dyn_len
-                inv_kM = _inverse_condition(MJ, work, norms)
-            out_kJ[d, k] = inv_kJ
-            out_kM[d, k] = inv_kM
-            # segment directions and squared lengths, once per segment (rods U→P = λ)
-            for i in range(6):
-                rr2 = 0.0
-                aa2 = 0.0
-                for r in range(3):
-                    armv[i, r] = U[i, r] - Bd[i, r]
-                    rr2 += lam[i, r] * lam[i, r]
-                    aa2 += armv[i, r] * armv[i, r]
-                rod_dd[i] = rr2
-                rod_inv[i] = 1.0 / rr2
-                arm_dd[i] = aa2
-                arm_inv[i] = 1.0 / aa2
-            rods = np.inf
-            for p in range(rod_pairs.shape[0]):
-                i = rod_pairs[p, 0]
-                j = rod_pairs[p, 1]
-                rods = min(rods, _segment_distance_sq(U, lam, rod_dd, rod_inv, i, j))
-            rods = math.sqrt(rods)
-            arms = np.inf
+                            s += M[i, r, w] * J[r, j, w]
+                        MJ[i, j, w] = s * scale if regular[w] > 0.0 else eye
+            _inverse_condition(MJ, inv_kM, work, norms, aux)
+            # clearances: rods U→P = λ, arms B→U
+            _segments_min_sq(U, lam, dd, inv_dd, rod_pairs, rods)
             if check_arms:
-                for p in range(_ARM_PAIRS.shape[0]):
-                    i = _ARM_PAIRS[p, 0]
-                    j = _ARM_PAIRS[p, 1]
-                    arms = min(arms, _segment_distance_sq(Bd, armv, arm_dd, arm_inv, i, j))
-                arms = math.sqrt(arms)
-            out_margins[d, k, 0] = reach
-            out_margins[d, k, 1] = uj
-            out_margins[d, k, 2] = sj
-            out_margins[d, k, 3] = rods - diameter
-            out_margins[d, k, 4] = arms - diameter
-            out_margins[d, k, 5] = inv_kJ - options[4]
-            out_margins[d, k, 6] = inv_kM - options[5]
+                for i in range(6):
+                    for w in range(W):
+                        ll = armv[i, 0, w] ** 2 + armv[i, 1, w] ** 2 + armv[i, 2, w] ** 2
+                        dd[i, w] = ll
+                        inv_dd[i, w] = fdiv(1.0, ll)
+                _segments_min_sq(Bl, armv, dd, inv_dd, _ARM_PAIRS, arms)
+            for w in range(min(W, n_poses - k0)):
+                k = k0 + w
+                iu = int(leg_u[w])
+                ln = math.sqrt(lam[iu, 0, w] ** 2 + lam[iu, 1, w] ** 2 + lam[iu, 2, w] ** 2)
+                uj = _angle(
+                    armv[iu, 0, w] / l1,
+                    armv[iu, 1, w] / l1,
+                    armv[iu, 2, w] / l1,
+                    lam[iu, 0, w] / ln,
+                    lam[iu, 1, w] / ln,
+                    lam[iu, 2, w] / ln,
+                )
+                js = int(leg_s[w])
+                ln = math.sqrt(lam[js, 0, w] ** 2 + lam[js, 1, w] ** 2 + lam[js, 2, w] ** 2)
+                sj = _angle(
+                    lam[js, 0, w] / ln,
+                    lam[js, 1, w] / ln,
+                    lam[js, 2, w] / ln,
+                    -R[0, 2, w],
+                    -R[1, 2, w],
+                    -R[2, 2, w],
+                )
+                kj = inv_kJ[w] if regular[w] > 0.0 else 0.0
+                km = inv_kM[w] if regular[w] > 0.0 else 0.0
+                out_kJ[d, k] = kj
+                out_kM[d, k] = km
+                out_margins[d, k, 0] = reach[w]
+                out_margins[d, k, 1] = uj - options[2]
+                out_margins[d, k, 2] = sj - options[3]
+                out_margins[d, k, 3] = math.sqrt(rods[w]) - diameter
+                out_margins[d, k, 4] = (math.sqrt(arms[w]) if check_arms else np.inf) - diameter
+                out_margins[d, k, 5] = kj - options[4]
+                out_margins[d, k, 6] = km - options[5]
 
 
 def fast_local(
@@ -587,19 +721,20 @@ def fast_local(
     out_kM = np.empty((d, n))
     out_m = np.empty((d, n, len(CONSTRAINT_NAMES)))
     c = np.ascontiguousarray
-    pose_kernel(
-        c(geom.base),
-        c(geom.platform),
-        c(geom.arm_dir),
-        c(geom.hinge),
-        c(scalars),
-        c(geom.platform_inertia),
-        c(positions, dtype=float),
-        rot,
-        np.array(lim.rod_pairs, dtype=np.int64),
-        options,
-        out_kJ,
-        out_kM,
-        out_m,
-    )
+    with slp_vectorizer():  # takes effect on the first call, when numba compiles
+        pose_kernel(
+            c(geom.base),
+            c(geom.platform),
+            c(geom.arm_dir),
+            c(geom.hinge),
+            c(scalars),
+            c(geom.platform_inertia),
+            c(positions, dtype=float),
+            rot,
+            np.array(lim.rod_pairs, dtype=np.int64),
+            options,
+            out_kJ,
+            out_kM,
+            out_m,
+        )
     return out_kJ, out_kM, out_m

@@ -1,0 +1,95 @@
+"""Numba building blocks for lane-parallel kernels.
+
+`hexa_pin.fast` evaluates a block of `LANES` poses at once: every quantity is an array whose
+last axis runs over the poses of the block, and every arithmetic loop runs over that axis
+innermost. Such loops vectorise (SIMD) only when LLVM can prove three things, which numba
+does not give it by default; the helpers here supply them:
+
+- the lane arrays do not alias each other or the kernel's arguments: `stack_buffer` places
+  them on the stack (an alloca), where LLVM knows they are distinct, instead of the heap;
+- the loop bodies are straight-line code: numba guards every float division and `math.sqrt`
+  with a branch (error model) or a libm call, so `fdiv` and `fsqrt` emit the bare IEEE
+  instructions — the same correctly rounded results, without the branch;
+- LLVM's SLP vectoriser runs: numba turns it off by default (`NUMBA_SLP_VECTORIZE`); the
+  lane loops are short (fully unrolled), so the loop vectoriser never sees them and SLP is
+  what packs them. `slp_vectorizer()` turns it on while a kernel compiles.
+
+Measured: the Jacobi SVD alone 2.4× faster than its scalar form, with bit-identical
+results; the whole kernel from 2.9 to about 1.2 µs per pose (`tools/bench_indices.py`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from typing import Any
+
+from numba import types
+from numba.core import cgutils, config
+from numba.extending import intrinsic
+
+#: Poses per block: two 256-bit registers of float64. Measured with the benchmark: 4 lanes
+#: about 10 % slower (loop and gather overhead per block), 16 no faster (the lane arrays
+#: outgrow the L1 data cache); 512-bit registers (`-slp-max-reg-size=512`) no faster either.
+LANES = 8
+
+
+@intrinsic
+def _stack_buffer(typingctx, n):
+    """Pointer to `n` float64 on the calling function's stack; `n` a compile-time integer
+    (a literal or a module constant), wrapped with `numba.carray(ptr, shape)`."""
+    if not isinstance(n, types.IntegerLiteral):
+        return None
+    size = n.literal_value
+
+    def codegen(context, builder, signature, args):
+        # alloca_once puts the alloca in the entry block: one buffer, however often the
+        # call sits in a loop
+        return cgutils.alloca_once(builder, context.get_value_type(types.float64), size=size)
+
+    return types.CPointer(types.float64)(n), codegen
+
+
+@intrinsic
+def _fsqrt(typingctx, x):
+    """IEEE square root (llvm.sqrt): NaN below zero, no libm call."""
+    if x != types.float64:
+        return None
+
+    def codegen(context, builder, signature, args):
+        fn = builder.module.declare_intrinsic("llvm.sqrt", [args[0].type])
+        return builder.call(fn, args)
+
+    return types.float64(types.float64), codegen
+
+
+@intrinsic
+def _fdiv(typingctx, x, y):
+    """IEEE division x / y: ±inf or NaN for y = 0, no branch."""
+    if x != types.float64 or y != types.float64:
+        return None
+
+    def codegen(context, builder, signature, args):
+        return builder.fdiv(args[0], args[1])
+
+    return types.float64(types.float64, types.float64), codegen
+
+
+# numba resolves these by the objects they name; the annotations give callers the types
+# of the calls (compiled code only), which numba's own stubs cannot express
+stack_buffer: Callable[[int], Any] = _stack_buffer  # type: ignore[assignment]
+fsqrt: Callable[[float], float] = _fsqrt  # type: ignore[assignment]
+fdiv: Callable[[float, float], float] = _fdiv  # type: ignore[assignment]
+
+
+@contextmanager
+def slp_vectorizer() -> Iterator[None]:
+    """Compile with LLVM's SLP vectoriser on. numba reads the setting each time it builds a
+    pass pipeline, so only what compiles inside the block is affected; code loaded from
+    numba's cache was compiled with it already."""
+    before = getattr(config, "SLP_VECTORIZE")  # noqa: B009 - set at runtime, not in stubs
+    setattr(config, "SLP_VECTORIZE", 1)  # noqa: B010
+    try:
+        yield
+    finally:
+        setattr(config, "SLP_VECTORIZE", before)  # noqa: B010
