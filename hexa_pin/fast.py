@@ -140,10 +140,14 @@ def _inverse_condition(a: Array, out: Array, work: Array, norms: Array, aux: Arr
                     sn[w] = two_g * rs if rotate else 0.0
                     al[w] = alpha - tg
                     be[w] = beta + tg
+                pair_moved = 0.0
                 for w in range(W):
                     norms[p, w] = al[w]
                     norms[q, w] = be[w]
-                    moved = max(moved, abs(sn[w]))
+                    pair_moved = max(pair_moved, abs(sn[w]))
+                if pair_moved == 0.0:
+                    continue  # no lane rotates this pair: late in the sweeps, most pairs
+                moved = max(moved, pair_moved)
                 for r in range(6):
                     for w in range(W):
                         wp = work[p, r, w]

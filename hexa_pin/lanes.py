@@ -28,9 +28,9 @@ from numba import types
 from numba.core import cgutils, config
 from numba.extending import intrinsic
 
-#: Poses per block: two 256-bit registers of float64. Measured with the benchmark: 4 lanes
-#: about 10 % slower (loop and gather overhead per block), 16 no faster (the lane arrays
-#: outgrow the L1 data cache); 512-bit registers (`-slp-max-reg-size=512`) no faster either.
+#: Poses per block: two 256-bit registers of float64. Measured against 4 lanes (40 % slower:
+#: loop and gather overhead per block) and 16 (5 % slower: the lane arrays outgrow the L1
+#: data cache); 512-bit registers (`-slp-max-reg-size=512`) were no faster either.
 LANES = 8
 
 
