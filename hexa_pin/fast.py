@@ -128,14 +128,15 @@ def _inverse_condition(a: Array, out: Array, work: Array, norms: Array, aux: Arr
                         g2 > JACOBI_GAP_EPS * abs(d) * min(alpha, beta)
                     )
                     # t = tan of the rotation angle = sign(d) 2γ / (|d| + h), h = √(d² + 4γ²),
-                    # and cos = 1/√(1 + t²) = (|d| + h) / √(2h(|d| + h)): two square roots
-                    # and one division in a row. The floor on |d| + h keeps a lane that does
-                    # not rotate (γ = d = 0) free of NaN.
+                    # and cos = 1/√(1 + t²) = (|d| + h) rs with rs = 1/√(2h(|d| + h)): two
+                    # square roots and one division in a row. The norms move by tγ, with
+                    # 1/(|d| + h) = 2h rs². The floor on |d| + h keeps a lane that does not
+                    # rotate (γ = d = 0) free of NaN.
                     h = fsqrt(d * d + 4.0 * g2)
                     two_g = math.copysign(2.0, d) * gamma
                     s2 = max(abs(d) + h, 1e-300)
                     rs = fdiv(1.0, fsqrt(2.0 * h * s2))
-                    tg = fdiv(two_g * gamma, s2) if rotate else 0.0
+                    tg = two_g * gamma * (2.0 * h * rs * rs) if rotate else 0.0
                     cs[w] = s2 * rs if rotate else 1.0
                     sn[w] = two_g * rs if rotate else 0.0
                     al[w] = alpha - tg
@@ -224,8 +225,9 @@ def _segments_min_sq(
             c = d1x * rx + d1y * ry + d1z * rz
             f = d2x * rx + d2y * ry + d2z * rz
             den = a * e - b * b
-            s = fdiv(b * f - c * e, den)
-            t = fdiv(a * f - b * c, den)
+            inv_den = fdiv(1.0, den)
+            s = (b * f - c * e) * inv_den
+            t = (a * f - b * c) * inv_den
             vx = rx + s * d1x - t * d2x
             vy = ry + s * d1y - t * d2y
             vz = rz + s * d1z - t * d2z
@@ -433,14 +435,14 @@ def pose_kernel(
                     a = D0 * ax + D1 * ay + D2 * az
                     b = D2
                     c = (D0 * D0 + D1 * D1 + D2 * D2 + l1 * l1 - l2 * l2) * inv_2l1
-                    rho = fsqrt(a * a + b * b)
-                    ratio = fdiv(c, rho)
+                    inv_rho = fdiv(1.0, fsqrt(a * a + b * b))
+                    ratio = c * inv_rho
                     reach[w] = min(reach[w], 1.0 - abs(ratio))
                     # θ = atan2(b, a) + branch·acos(ratio), through its cosine and sine only
                     cpsi = min(max(ratio, -1.0), 1.0)
                     spsi = fsqrt(1.0 - cpsi * cpsi)
-                    cphi = fdiv(a, rho)
-                    sphi = fdiv(b, rho)
+                    cphi = a * inv_rho
+                    sphi = b * inv_rho
                     ct = cphi * cpsi - branch * sphi * spsi
                     st = sphi * cpsi + branch * cphi * spsi
                     hx = l1 * ct * ax
@@ -482,7 +484,7 @@ def pose_kernel(
                     ll = lx * lx + ly * ly + lz * lz
                     inv_ln = fdiv(1.0, fsqrt(ll))
                     dd[i, w] = ll
-                    inv_dd[i, w] = fdiv(1.0, ll)
+                    inv_dd[i, w] = inv_ln * inv_ln
                     cos_u = (hx * lx + hy * ly + hz * lz) * inv_l1 * inv_ln
                     cos_s = -(R[0, 2, w] * lx + R[1, 2, w] * ly + R[2, 2, w] * lz) * inv_ln
                     take_u = cos_u > best_u[w]
@@ -513,11 +515,13 @@ def pose_kernel(
             # J = diag(1/λ_q) J_X, homogenised; irregular lanes get the identity (their
             # index is 0 whatever the SVD says, and the identity keeps it NaN-free)
             for i in range(6):
+                for w in range(W):
+                    pval[w] = fdiv(1.0, jq[i, w])
                 for r in range(6):
                     scale = 1.0 if r < 3 else inv_len
                     eye = 1.0 if i == r else 0.0
                     for w in range(W):
-                        v = fdiv(JX[i, r, w], jq[i, w])
+                        v = JX[i, r, w] * pval[w]
                         J[i, r, w] = v
                         Jd[i, r, w] = v * scale if regular[w] > 0.0 else eye
             _inverse_condition(Jd, inv_kJ, work, norms, aux)
