@@ -6,7 +6,8 @@ Routes: the compiled kernel (`hexa_pin.fast`, the optimiser's default), the nump
 (`backend="numpy"`), and the Pinocchio route — J and M from the closed-chain model
 (`pinocchio_jacobian_and_mass`: assembly, constraint Jacobian, null space, crba) and the
 same two SVDs. All single-threaded (BLAS pinned to one thread before numpy loads). The
-Pinocchio route excludes building the model, done once per design. Each route: best of --repeats.
+Pinocchio route excludes building the model, done once per design. Each route: best of
+--repeats rounds in which the routes take turns.
 """
 
 from __future__ import annotations
@@ -29,12 +30,16 @@ from hexa_pin.indices import IndexSettings, evaluate_gammas, inverse_condition  
 from hexa_pin.kinematics import homogenise  # noqa: E402
 
 
-def _best_of(fn, repeats: int) -> float:
-    best = np.inf
+def _best_of(fns, repeats: int) -> list[float]:
+    """Best time of each function over `repeats` rounds, the functions taking turns within a
+    round: a burst of load from the machine's neighbours then slows every route, not one, and
+    the ratios stay fair."""
+    best = [np.inf] * len(fns)
     for _ in range(repeats):
-        t = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - t)
+        for i, fn in enumerate(fns):
+            t = time.perf_counter()
+            fn()
+            best[i] = min(best[i], time.perf_counter() - t)
     return best
 
 
@@ -60,17 +65,22 @@ def main(argv: list[str] | None = None) -> int:
     settings = IndexSettings(grid=args.grid)
     poses = args.designs * settings.workspace().size
     evaluate_gammas(gammas[:2], settings)  # compile (cached on disk after the first run)
-    t_fast = _best_of(lambda: evaluate_gammas(gammas, settings), args.repeats) / poses
     few = gammas[: max(1, args.designs // 10)]
     few_poses = len(few) * settings.workspace().size
-    t_numpy = (
-        _best_of(lambda: evaluate_gammas(few, settings, backend="numpy"), args.repeats) / few_poses
-    )
-
     d = Design.from_gamma(PAPER_DESIGN_60)
     pos = settings.workspace().positions[: args.pin_poses]
     pinocchio_route(d, pos[:2])  # imports and first-call costs
-    t_pin = _best_of(lambda: pinocchio_route(d, pos), args.repeats) / len(pos)
+    t_fast, t_numpy, t_pin = _best_of(
+        [
+            lambda: evaluate_gammas(gammas, settings),
+            lambda: evaluate_gammas(few, settings, backend="numpy"),
+            lambda: pinocchio_route(d, pos),
+        ],
+        args.repeats,
+    )
+    t_fast /= poses
+    t_numpy /= few_poses
+    t_pin /= len(pos)
     kJ_pin, kM_pin = pinocchio_route(d, pos)
     from hexa_pin.fast import fast_local
     from hexa_pin.geometry import Geometry
