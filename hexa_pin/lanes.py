@@ -14,9 +14,8 @@ does not give it by default; the helpers here supply them:
   lane loops are short (fully unrolled), so the loop vectoriser never sees them and SLP is
   what packs them. `slp_vectorizer()` turns it on while a kernel compiles.
 
-Measured: the lane Jacobi SVD alone 2.4× faster than the same rotations one matrix at a time
-(bit-identical results, before a later change of rounding); the whole kernel from 2.87 to
-1.19 µs per pose, timed in one process.
+Measured: the lane Jacobi SVD alone runs 2.4× faster than the same algorithm one matrix at a
+time, and the whole kernel went from 2.87 to 1.19 µs per pose (each pair timed in one process).
 """
 
 from __future__ import annotations
