@@ -654,22 +654,21 @@ def pose_kernel(
                 _segments_min_sq(Bl, armv, dd, inv_dd, _ARM_PAIRS, arms)
             for w in range(min(W, n_poses - k0)):
                 k = k0 + w
+                # atan2(|u × v|, u · v) does not depend on the lengths: no normalising
                 iu = int(leg_u[w])
-                ln = math.sqrt(lam[iu, 0, w] ** 2 + lam[iu, 1, w] ** 2 + lam[iu, 2, w] ** 2)
                 uj = _angle(
-                    armv[iu, 0, w] / l1,
-                    armv[iu, 1, w] / l1,
-                    armv[iu, 2, w] / l1,
-                    lam[iu, 0, w] / ln,
-                    lam[iu, 1, w] / ln,
-                    lam[iu, 2, w] / ln,
+                    armv[iu, 0, w],
+                    armv[iu, 1, w],
+                    armv[iu, 2, w],
+                    lam[iu, 0, w],
+                    lam[iu, 1, w],
+                    lam[iu, 2, w],
                 )
                 js = int(leg_s[w])
-                ln = math.sqrt(lam[js, 0, w] ** 2 + lam[js, 1, w] ** 2 + lam[js, 2, w] ** 2)
                 sj = _angle(
-                    lam[js, 0, w] / ln,
-                    lam[js, 1, w] / ln,
-                    lam[js, 2, w] / ln,
+                    lam[js, 0, w],
+                    lam[js, 1, w],
+                    lam[js, 2, w],
                     -R[0, 2, w],
                     -R[1, 2, w],
                     -R[2, 2, w],
