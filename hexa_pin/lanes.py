@@ -28,9 +28,10 @@ from numba import types
 from numba.core import cgutils, config
 from numba.extending import intrinsic
 
-#: Poses per block: two 256-bit registers of float64. Measured against 4 lanes (40 % slower:
-#: loop and gather overhead per block) and 16 (5 % slower: the lane arrays outgrow the L1
-#: data cache); 512-bit registers (`-slp-max-reg-size=512`) were no faster either.
+#: Poses per block: two 256-bit registers of float64. Measured against 4 lanes (40 % slower,
+#: likely the per-block loop and gather overhead) and 16 (5 % slower; its lane arrays, about
+#: 70 KiB, exceed a 48 KiB L1 data cache); 512-bit registers (`-slp-max-reg-size=512`) were
+#: no faster either.
 LANES = 8  # numba's cache keys on the kernel's own file: edit hexa_pin/fast.py with it
 
 
