@@ -60,6 +60,18 @@ _JACOBI_ROUNDS = np.array(
     dtype=np.int64,
 )
 
+#: Bit masks over the 15 pairs (bit 3k + m is round k, pair m): the pairs that touch column c.
+#: A pair found orthogonal is marked clean and skipped until a rotation changes one of its
+#: columns, since it would be found orthogonal again from the same numbers: the results are
+#: bit for bit those of checking every pair in every sweep, and most of the last sweep goes.
+_COLUMN_PAIRS = np.array(
+    [
+        sum(1 << i for i, pq in enumerate(_JACOBI_ROUNDS.reshape(15, 2)) if c in pq)
+        for c in range(6)
+    ],
+    dtype=np.int64,
+)
+
 _ARM_PAIRS = np.array(ALL_PAIRS, dtype=np.int64)
 
 #: Reassociation and contraction (FMA) only: ~15 % faster here, results still within 1e-12
@@ -91,7 +103,8 @@ def _inverse_condition(a: Array, out: Array, work: Array, norms: Array, aux: Arr
     each rotation (α' = α - tγ, β' = β + tγ) instead of recomputed, so a rotation costs one
     dot product. All lanes rotate together, each by its own angle; a lane whose pair is
     already orthogonal gets the identity rotation, so its result is exactly what it would be
-    alone, and the sweeps stop when no lane rotates.
+    alone, and the sweeps stop when no lane rotates. A pair no lane rotates is not looked at
+    again until one of its columns moves (`_COLUMN_PAIRS`).
     """
     gam = aux[0]
     cs = aux[1]
@@ -105,10 +118,14 @@ def _inverse_condition(a: Array, out: Array, work: Array, norms: Array, aux: Arr
             for w in range(W):
                 work[c, r, w] = a[r, c, w]
                 norms[c, w] += a[r, c, w] * a[r, c, w]
+    clean = 0  # pairs found orthogonal whose columns have not moved since (_COLUMN_PAIRS)
     for _ in range(JACOBI_MAX_SWEEPS):
         moved = 0.0
         for k in range(5):
             for m in range(3):
+                bit = 1 << (3 * k + m)
+                if clean & bit:
+                    continue
                 p = _JACOBI_ROUNDS[k, 2 * m]
                 q = _JACOBI_ROUNDS[k, 2 * m + 1]
                 for w in range(W):
@@ -147,7 +164,9 @@ def _inverse_condition(a: Array, out: Array, work: Array, norms: Array, aux: Arr
                     norms[q, w] = be[w]
                     pair_moved = max(pair_moved, abs(sn[w]))
                 if pair_moved == 0.0:
+                    clean |= bit
                     continue  # no lane rotates this pair: late in the sweeps, most pairs
+                clean &= ~(_COLUMN_PAIRS[p] | _COLUMN_PAIRS[q])
                 moved = max(moved, pair_moved)
                 for r in range(6):
                     for w in range(W):

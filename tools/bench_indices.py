@@ -1,13 +1,17 @@
 """µs per pose of the index-and-constraint evaluation, three routes, one process, one run.
 
-    python tools/bench_indices.py [--designs 200] [--grid 9] [--pin-poses 100] [--json]
+    python tools/bench_indices.py [--designs 200] [--grid 9] [--pin-poses N] [--json]
 
-Routes: the compiled kernel (`hexa_pin.fast`, the optimiser's default), the numpy reference
-(`backend="numpy"`), and the Pinocchio route — J and M from the closed-chain model
-(`pinocchio_jacobian_and_mass`: assembly, constraint Jacobian, null space, crba) and the
-same two SVDs. All single-threaded (BLAS pinned to one thread before numpy loads). The
-Pinocchio route excludes building the model, done once per design. Each route: best of
---repeats rounds in which the routes take turns.
+Routes, all single-threaded (BLAS pinned to one thread before numpy loads):
+- the compiled kernel (`hexa_pin.fast`, the optimiser's default), on --designs random designs;
+- the numpy reference (`backend="numpy"`), on a tenth of them;
+- the Pinocchio route: J and M from the closed-chain model (`pinocchio_jacobian_and_mass`:
+  assembly, constraint Jacobian, null space, crba) and the same two SVDs, for the paper's
+  design 60 over the grid (or its first --pin-poses poses).
+Each keeps its best of --repeats rounds in which the routes take turns. The Pinocchio model
+is built outside that timing; building one for a new design (rendering the xacro, building
+the closed chain) is timed on its own, on fresh designs, and also shown spread over the
+grid's poses, since scoring a new design that way needs both.
 """
 
 from __future__ import annotations
@@ -28,6 +32,11 @@ import numpy as np  # noqa: E402
 from hexa_pin.design import PAPER_DESIGN_60, PAPER_LOWER, PAPER_UPPER, Design  # noqa: E402
 from hexa_pin.indices import IndexSettings, evaluate_gammas, inverse_condition  # noqa: E402
 from hexa_pin.kinematics import homogenise  # noqa: E402
+from hexa_pin.model.pinocchio_model import (  # noqa: E402
+    HexaModel,
+    build_hexa,
+    pinocchio_jacobian_and_mass,
+)
 
 
 def _best_of(fns, repeats: int) -> list[float]:
@@ -43,18 +52,18 @@ def _best_of(fns, repeats: int) -> list[float]:
     return best
 
 
-def pinocchio_route(design: Design, positions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    from hexa_pin.model.pinocchio_model import pinocchio_jacobian_and_mass
-
-    J, M = pinocchio_jacobian_and_mass(design, positions)
-    return inverse_condition(homogenise(J, design.r_P)), inverse_condition(M @ J)
+def pinocchio_route(hexa: HexaModel, positions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    J, M = pinocchio_jacobian_and_mass(hexa, positions)
+    return inverse_condition(homogenise(J, hexa.design.r_P)), inverse_condition(M @ J)
 
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--designs", type=int, default=200)
     p.add_argument("--grid", type=int, default=9)
-    p.add_argument("--pin-poses", type=int, default=100)
+    p.add_argument(
+        "--pin-poses", type=int, default=None, help="Pinocchio route poses (default: the grid)"
+    )
     p.add_argument("--repeats", type=int, default=3)
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--json", action="store_true")
@@ -68,20 +77,25 @@ def main(argv: list[str] | None = None) -> int:
     few = gammas[: max(1, args.designs // 10)]
     few_poses = len(few) * settings.workspace().size
     d = Design.from_gamma(PAPER_DESIGN_60)
-    pos = settings.workspace().positions[: args.pin_poses]
-    pinocchio_route(d, pos[:2])  # imports and first-call costs
+    pos = settings.workspace().positions[: args.pin_poses]  # None: all of them
+    hexa = build_hexa(d)
+    pinocchio_route(hexa, pos[:2])  # first-call costs
+    fresh = iter(rng.uniform(PAPER_LOWER, PAPER_UPPER, (args.repeats, 5)))
+    (t_build,) = _best_of([lambda: build_hexa(Design.from_gamma(next(fresh)))], args.repeats)
     t_fast, t_numpy, t_pin = _best_of(
         [
             lambda: evaluate_gammas(gammas, settings),
             lambda: evaluate_gammas(few, settings, backend="numpy"),
-            lambda: pinocchio_route(d, pos),
+            lambda: pinocchio_route(hexa, pos),
         ],
         args.repeats,
     )
     t_fast /= poses
     t_numpy /= few_poses
     t_pin /= len(pos)
-    kJ_pin, kM_pin = pinocchio_route(d, pos)
+    grid_poses = settings.workspace().size
+    t_pin_built = t_pin + t_build / grid_poses
+    kJ_pin, kM_pin = pinocchio_route(hexa, pos)
     from hexa_pin.fast import fast_local
     from hexa_pin.geometry import Geometry
 
@@ -95,7 +109,10 @@ def main(argv: list[str] | None = None) -> int:
         "us_per_pose_numba": t_fast * 1e6,
         "us_per_pose_numpy": t_numpy * 1e6,
         "us_per_pose_pinocchio": t_pin * 1e6,
+        "ms_pinocchio_model_build": t_build * 1e3,
         "ratio_pinocchio_over_numba": t_pin / t_fast,
+        "us_per_pose_pinocchio_with_build": t_pin_built * 1e6,
+        "ratio_pinocchio_with_build_over_numba": t_pin_built / t_fast,
         "ratio_numpy_over_numba": t_numpy / t_fast,
         "pinocchio_vs_numba_max_abs_diff": agree,
     }
@@ -111,7 +128,11 @@ def main(argv: list[str] | None = None) -> int:
     print("|---|---|---|")
     print(f"| compiled kernel (numba) | {t_fast * 1e6:.2f} | 1 |")
     print(f"| numpy reference | {t_numpy * 1e6:.2f} | {t_numpy / t_fast:.1f}× |")
-    print(f"| Pinocchio route (J, M only + SVDs) | {t_pin * 1e6:.0f} | {t_pin / t_fast:.0f}× |")
+    print(f"| Pinocchio route (J, M + SVDs) | {t_pin * 1e6:.0f} | {t_pin / t_fast:.0f}× |")
+    print(
+        f"| … and its model built per design ({t_build * 1e3:.0f} ms) over {grid_poses} poses "
+        f"| {t_pin_built * 1e6:.0f} | {t_pin_built / t_fast:.0f}× |"
+    )
     print(f"largest |1/k| difference, Pinocchio vs compiled, {len(pos)} poses: {agree:.1e}")
     return 0
 

@@ -172,13 +172,14 @@ def platform_twist_map(hexa: HexaModel, q: Array, S: Array) -> Array:
 
 
 def pinocchio_jacobian_and_mass(
-    design: Design, positions: ArrayLike, rotations: ArrayLike | None = None
+    design: Design | HexaModel, positions: ArrayLike, rotations: ArrayLike | None = None
 ) -> tuple[Array, Array]:
-    """The Pinocchio route to J (N, 6, 6) and M (N, 6, 6) at N poses (one model build).
+    """The Pinocchio route to J (N, 6, 6) and M (N, 6, 6) at N poses.
 
-    J = (platform twist map)⁻¹ from the closures' null space, M = Sᵀ M_tree S.
+    J = (platform twist map)⁻¹ from the closures' null space, M = Sᵀ M_tree S. A Design is
+    built into a model first (`build_hexa`); pass the model to score more poses without that.
     """
-    hexa = build_hexa(design)
+    hexa = design if isinstance(design, HexaModel) else build_hexa(design)
     qs = assemble(hexa, positions, rotations).reshape(-1, hexa.model.nq)
     J = np.empty((len(qs), 6, 6))
     M = np.empty((len(qs), 6, 6))

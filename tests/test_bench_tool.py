@@ -1,0 +1,32 @@
+"""Smoke test of tools/bench_indices.py on a tiny batch (the README's figures are full runs)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+TOOLS = Path(__file__).resolve().parents[1] / "tools"
+
+#: The issue's bar for the kernel against the Pinocchio route (as in test_indices_pinocchio).
+PIN_TOL = 1e-10
+
+
+def test_three_routes_timed_and_in_agreement(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    monkeypatch.syspath_prepend(str(TOOLS))
+    import bench_indices
+
+    args = ["--designs", "3", "--grid", "3", "--pin-poses", "4", "--repeats", "1", "--json"]
+    assert bench_indices.main(args) == 0
+    out = json.loads(capsys.readouterr().out)
+    for key in ("us_per_pose_numba", "us_per_pose_numpy", "us_per_pose_pinocchio"):
+        assert out[key] > 0.0
+    assert out["ms_pinocchio_model_build"] > 0.0
+    assert out["ratio_pinocchio_over_numba"] == pytest.approx(
+        out["us_per_pose_pinocchio"] / out["us_per_pose_numba"]
+    )
+    # the two routes score the same poses: the benchmark times equal work
+    assert out["pinocchio_vs_numba_max_abs_diff"] <= PIN_TOL
