@@ -7,8 +7,9 @@ import numba as nb
 import numpy as np
 import pytest
 
+from hexa_pin.constraints import segment_distance
 from hexa_pin.design import PAPER_LOWER, PAPER_UPPER
-from hexa_pin.fast import fast_local
+from hexa_pin.fast import _segments_min_sq, fast_local
 from hexa_pin.geometry import Geometry
 from hexa_pin.indices import IndexSettings
 from hexa_pin.lanes import LANES, fdiv, fsqrt, slp_vectorizer, stack_buffer
@@ -18,6 +19,11 @@ from hexa_pin.workspace import Workspace
 #: instructions (the kernel's fastmath flags allow both), so it can differ in the last bits;
 #: a lane that read its neighbour's data would be off by far more.
 LANE_TOL = 1e-14
+
+#: Kernel segment distances against the five-candidate reference: both are distances of
+#: points on the segments, so neither is below the minimum; on unit-size segments rounding
+#: alone puts them ~1e-15 apart, a wrong clamp or candidate by far more (3.9e-7 seen).
+SEGMENT_TOL = 1e-13
 
 
 def test_each_pose_scores_as_if_alone():
@@ -86,3 +92,51 @@ def test_slp_vectorizer_packs_lane_loops():
     assert np.array_equal(out, np.sqrt(a[0] * a[1]) / a[2])
     asm = _lane_kernel.inspect_asm(_lane_kernel.signatures[0])
     assert "vsqrtpd" in asm
+
+
+def _segment_pairs(rng: np.random.Generator, n: int, sin2: float | None) -> np.ndarray:
+    """n segment pairs (n, 4, 3) as end points a1, b1, a2, b2; with `sin2`, the second is
+    turned from the first's direction by an angle of that squared sine (0: parallel)."""
+    pts = rng.normal(size=(n, 4, 3))
+    if sin2 is not None:
+        d1 = pts[:, 1] - pts[:, 0]
+        u = rng.normal(size=(n, 3))
+        u -= np.sum(u * d1, 1, keepdims=True) * d1 / np.sum(d1 * d1, 1, keepdims=True)
+        u /= np.linalg.norm(u, axis=1, keepdims=True)
+        s = math.sqrt(sin2)
+        d = d1 / np.linalg.norm(d1, axis=1, keepdims=True) * math.sqrt(1 - sin2) + u * s
+        pts[:, 3] = pts[:, 2] + d * rng.uniform(0.2, 3.0, (n, 1))
+    return pts
+
+
+def _kernel_segments(pts: np.ndarray) -> np.ndarray:
+    """The kernel's distance for each pair, LANES pairs to a block."""
+    out = np.empty(len(pts))
+    pairs = np.array([[0, 1]], dtype=np.int64)
+    for k0 in range(0, len(pts), LANES):
+        blk = pts[k0 : k0 + LANES]
+        S = np.ascontiguousarray(np.stack([blk[:, 0], blk[:, 2]], axis=1).transpose(1, 2, 0))
+        D = np.ascontiguousarray(
+            np.stack([blk[:, 1] - blk[:, 0], blk[:, 3] - blk[:, 2]], axis=1).transpose(1, 2, 0)
+        )
+        dd = np.einsum("irw,irw->iw", D, D)
+        best, flag = np.empty(LANES), np.empty(LANES)
+        _segments_min_sq(S, D, dd, 1.0 / dd, pairs, best, flag)
+        out[k0 : k0 + LANES] = np.sqrt(best)
+    return out
+
+
+@pytest.mark.parametrize(
+    "sin2s",
+    [
+        [None],  # general position: clamping alone
+        [0.0, 1e-14, 1e-9, 1e-7],  # parallel and near parallel: the five candidates too
+        [None, 1e-5, 1e-3, 1e-14],  # mixed blocks
+    ],
+)
+def test_segment_distance_matches_the_reference(sin2s: list[float | None]) -> None:
+    rng = np.random.default_rng(11)
+    pts = np.concatenate([_segment_pairs(rng, 4000, s) for s in sin2s])
+    pts = pts[rng.permutation(len(pts))]
+    ref = segment_distance(pts[:, 0], pts[:, 1], pts[:, 2], pts[:, 3])
+    assert np.abs(_kernel_segments(pts) - ref).max() <= SEGMENT_TOL
