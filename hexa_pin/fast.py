@@ -281,8 +281,22 @@ def _segments_min_sq(
             a2x, a2y, a2z = S[j, 0, w], S[j, 1, w], S[j, 2, w]
             d1x, d1y, d1z = D[i, 0, w], D[i, 1, w], D[i, 2, w]
             d2x, d2y, d2z = D[j, 0, w], D[j, 1, w], D[j, 2, w]
-            # the stationary point was tried above; the minimum is on an edge otherwise
-            q = _point_segment_sq(a1x, a1y, a1z, a2x, a2y, a2z, d2x, d2y, d2z, inv_dd[j, w])
+            rx, ry, rz = a1x - a2x, a1y - a2y, a1z - a2z
+            a = dd[i, w]
+            e = dd[j, w]
+            b = d1x * d2x + d1y * d2y + d1z * d2z
+            c = d1x * rx + d1y * ry + d1z * rz
+            f = d2x * rx + d2y * ry + d2z * rz
+            den = a * e - b * b
+            inv_den = fdiv(1.0, den)
+            s = (b * f - c * e) * inv_den
+            t = (a * f - b * c) * inv_den
+            vx = rx + s * d1x - t * d2x
+            vy = ry + s * d1y - t * d2y
+            vz = rz + s * d1z - t * d2z
+            inside = (den > 1e-12 * a * e) & (s >= 0.0) & (s <= 1.0) & (t >= 0.0) & (t <= 1.0)
+            q = vx * vx + vy * vy + vz * vz if inside else np.inf
+            q = min(q, _point_segment_sq(a1x, a1y, a1z, a2x, a2y, a2z, d2x, d2y, d2z, inv_dd[j, w]))
             q = min(
                 q,
                 _point_segment_sq(
