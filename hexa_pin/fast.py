@@ -10,8 +10,9 @@ reference and the Pinocchio route to 1e-10. The numpy modules remain the specifi
 Poses go through in blocks of `LANES`: every quantity is a lane array (last axis = the
 block's poses) and every loop runs over the lanes innermost, branch-free, so that LLVM packs
 it into SIMD instructions (`hexa_pin.lanes` says what that takes). Data-dependent choices —
-the pivot row, whether a Jacobi pair still rotates, which segment candidate is nearest —
-are made per lane by selection. Lanes never mix: a pose scores the same in any block.
+the pivot row, whether a Jacobi pair still rotates, where two segments' closest points clamp —
+are made per lane by selection. Lanes never read each other's data: a pose scores the same
+in any block, to its last bits (tested).
 """
 
 from __future__ import annotations
