@@ -216,6 +216,21 @@ def _point_segment_sq(
     return vx * vx + vy * vy + vz * vz
 
 
+@nb.njit(**_JIT, inline="always")
+def _pair_terms(
+    S: Array, D: Array, dd: Array, i: int, j: int, w: int
+) -> tuple[float, float, float, float, float, float, float]:
+    """r = S[i] - S[j] and the coefficients of |r + s d1 - t d2|² (d1 = D[i], d2 = D[j]):
+    (rx, ry, rz, b = d1·d2, c = d1·r, f = d2·r, den = |d1|²|d2|² - b²), lane w."""
+    rx = S[i, 0, w] - S[j, 0, w]
+    ry = S[i, 1, w] - S[j, 1, w]
+    rz = S[i, 2, w] - S[j, 2, w]
+    b = D[i, 0, w] * D[j, 0, w] + D[i, 1, w] * D[j, 1, w] + D[i, 2, w] * D[j, 2, w]
+    c = D[i, 0, w] * rx + D[i, 1, w] * ry + D[i, 2, w] * rz
+    f = D[j, 0, w] * rx + D[j, 1, w] * ry + D[j, 2, w] * rz
+    return rx, ry, rz, b, c, f, dd[i, w] * dd[j, w] - b * b
+
+
 #: Segment pairs with sin² of their angle at most this are "near parallel" (see
 #: `_segments_min_sq`). Above it the clamped closest points are exact to rounding: 1.8e-15
 #: against the five-candidate minimum on 10⁶ random pairs with sin² in [1e-6, 1e-3]. Below
@@ -253,15 +268,9 @@ def _segments_min_sq(
         for w in range(W):
             d1x, d1y, d1z = D[i, 0, w], D[i, 1, w], D[i, 2, w]
             d2x, d2y, d2z = D[j, 0, w], D[j, 1, w], D[j, 2, w]
-            rx = S[i, 0, w] - S[j, 0, w]
-            ry = S[i, 1, w] - S[j, 1, w]
-            rz = S[i, 2, w] - S[j, 2, w]
             a = dd[i, w]
             e = dd[j, w]
-            b = d1x * d2x + d1y * d2y + d1z * d2z
-            c = d1x * rx + d1y * ry + d1z * rz
-            f = d2x * rx + d2y * ry + d2z * rz
-            den = a * e - b * b
+            rx, ry, rz, b, c, f, den = _pair_terms(S, D, dd, i, j, w)
             s = min(max((b * f - c * e) * fdiv(1.0, den), 0.0), 1.0)
             s = s if den > 1e-12 * a * e else 0.0
             t = (b * s + f) * inv_dd[j, w]
@@ -282,13 +291,9 @@ def _segments_min_sq(
             a2x, a2y, a2z = S[j, 0, w], S[j, 1, w], S[j, 2, w]
             d1x, d1y, d1z = D[i, 0, w], D[i, 1, w], D[i, 2, w]
             d2x, d2y, d2z = D[j, 0, w], D[j, 1, w], D[j, 2, w]
-            rx, ry, rz = a1x - a2x, a1y - a2y, a1z - a2z
             a = dd[i, w]
             e = dd[j, w]
-            b = d1x * d2x + d1y * d2y + d1z * d2z
-            c = d1x * rx + d1y * ry + d1z * rz
-            f = d2x * rx + d2y * ry + d2z * rz
-            den = a * e - b * b
+            rx, ry, rz, b, c, f, den = _pair_terms(S, D, dd, i, j, w)
             inv_den = fdiv(1.0, den)
             s = (b * f - c * e) * inv_den
             t = (a * f - b * c) * inv_den
