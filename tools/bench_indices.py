@@ -30,6 +30,8 @@ import time  # noqa: E402
 import numpy as np  # noqa: E402
 
 from hexa_pin.design import PAPER_DESIGN_60, PAPER_LOWER, PAPER_UPPER, Design  # noqa: E402
+from hexa_pin.fast import fast_local  # noqa: E402
+from hexa_pin.geometry import Geometry  # noqa: E402
 from hexa_pin.indices import IndexSettings, evaluate_gammas, inverse_condition  # noqa: E402
 from hexa_pin.kinematics import homogenise  # noqa: E402
 from hexa_pin.model.pinocchio_model import (  # noqa: E402
@@ -96,9 +98,6 @@ def main(argv: list[str] | None = None) -> int:
     grid_poses = settings.workspace().size
     t_pin_built = t_pin + t_build / grid_poses
     kJ_pin, kM_pin = pinocchio_route(hexa, pos)
-    from hexa_pin.fast import fast_local
-    from hexa_pin.geometry import Geometry
-
     kJ, kM, _ = fast_local(Geometry.stack([d]), pos, None, settings)
     agree = float(max(np.abs(kJ[0] - kJ_pin).max(), np.abs(kM[0] - kM_pin).max()))
 
