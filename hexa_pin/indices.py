@@ -6,11 +6,13 @@ workspace's poses (eqs. 53, 60). A pose that is unreachable or singular has loca
 and fails its constraint: the evaluation never raises or returns NaN for a valid design, so
 the optimiser's loop can call it on anything.
 
-`evaluate_gammas` is the optimiser's inner loop: many designs × many poses in batched calls.
+`evaluate_gammas` is the optimiser's inner loop: many designs × many poses in batched calls,
+each mirror pair of poses scored once (`hexa_pin.symmetry`).
 """
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import asdict, dataclass, field
 
@@ -23,6 +25,7 @@ from hexa_pin.dynamics import MASS_MODELS, mass_matrix_from_state
 from hexa_pin.errors import InvalidInputError
 from hexa_pin.geometry import Geometry
 from hexa_pin.kinematics import SINGULAR_TOL, LegState, homogenise, leg_state
+from hexa_pin.symmetry import MirrorClasses, is_mirror_symmetric, mirror_classes
 from hexa_pin.workspace import DEFAULT_GRID, Workspace
 
 Array = NDArray[np.float64]
@@ -242,14 +245,19 @@ BACKENDS: tuple[str, ...] = ("numba", "numpy")
 
 
 def evaluate_gammas(
-    gammas: Array, settings: IndexSettings | None = None, backend: str = "numba"
+    gammas: Array,
+    settings: IndexSettings | None = None,
+    backend: str = "numba",
+    mirror: bool = True,
 ) -> BatchEvaluation:
     """Score design vectors (N, 5) in user units (θ_P in deg) over the settings' workspace.
 
     Rows that are not a design at all (no θ_B, non-positive length) score 0 with every
     margin at -1, so an optimiser sees them as infeasible rather than failing. `backend`
     `numba` is the compiled kernel (`hexa_pin.fast`); `numpy` the reference it is tested
-    against.
+    against. With `mirror`, a pose whose mirror image y → -y is also in the workspace is
+    scored once for both (`hexa_pin.symmetry`): the same scores to rounding, from 405 of
+    the default grid's 729 poses.
     """
     if backend not in BACKENDS:
         raise InvalidInputError(f"backend={backend!r} is not one of {BACKENDS}")
@@ -257,7 +265,8 @@ def evaluate_gammas(
     g = np.atleast_2d(np.asarray(gammas, dtype=float))
     if g.ndim != 2 or g.shape[1] != 5:
         raise InvalidInputError(f"gammas must have shape (N, 5), got {g.shape}")
-    ws = settings.workspace()
+    ws, every, pairs = _workspace_classes(settings)
+    pairs = pairs if mirror else every
     names = settings.constraint_names
     n = g.shape[0]
     eta_J, eta_M = np.zeros(n), np.zeros(n)
@@ -275,21 +284,31 @@ def evaluate_gammas(
             settings.plate_thickness,
             settings.density,
         )
+        poses = pairs if is_mirror_symmetric(geom, settings.limits.rod_pairs) else every
+        positions, rotations = poses.positions(ws), poses.rotations(ws)
         if backend == "numba":
             from hexa_pin.fast import fast_local
 
-            kJ, kM, m = fast_local(geom, ws.positions, ws.rotations, settings)
+            kJ, kM, m = fast_local(geom, positions, rotations, settings)
             cols = [CONSTRAINT_NAMES.index(k) for k in names]
             pose_m = m[..., cols]
         else:
-            state = leg_state(geom.expand(1), ws.positions, ws.rotations)
+            state = leg_state(geom.expand(1), positions, rotations)
             local = local_indices(geom.expand(1), state, settings)
             kJ, kM = local.inv_kJ, local.inv_kM
             pose_m = np.stack([local.margins[k] for k in names], axis=-1)
-        eta_J[idx] = kJ.mean(axis=-1)
-        eta_M[idx] = kM.mean(axis=-1)
+        eta_J[idx] = poses.mean(kJ)
+        eta_M[idx] = poses.mean(kM)
         margins[idx] = pose_m.min(axis=-2)
     return BatchEvaluation(eta_J, eta_M, margins, names)
+
+
+@functools.lru_cache(maxsize=8)
+def _workspace_classes(settings: IndexSettings) -> tuple[Workspace, MirrorClasses, MirrorClasses]:
+    """The settings' workspace, its poses one by one, and its mirror pairs: the same for
+    every batch of a run, and the search for pairs costs ~2 % of a batch's scoring."""
+    ws = settings.workspace()
+    return ws, MirrorClasses(np.arange(ws.size), np.ones(ws.size)), mirror_classes(ws)
 
 
 def _valid_rows(g: Array) -> NDArray[np.bool_]:

@@ -10,6 +10,7 @@ MATH_MODULES = (
     "hexa_pin.dynamics",
     "hexa_pin.constraints",
     "hexa_pin.workspace",
+    "hexa_pin.symmetry",
     "hexa_pin.indices",
     "hexa_pin.fast",
 )

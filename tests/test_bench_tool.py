@@ -22,11 +22,19 @@ def test_three_routes_timed_and_in_agreement(
     args = ["--designs", "3", "--grid", "3", "--pin-poses", "4", "--repeats", "1", "--json"]
     assert bench_indices.main(args) == 0
     out = json.loads(capsys.readouterr().out)
-    for key in ("us_per_pose_numba", "us_per_pose_numpy", "us_per_pose_pinocchio"):
+    for key in (
+        "us_per_pose_numba",
+        "us_per_workspace_pose_mirror",
+        "us_per_pose_numpy",
+        "us_per_pose_pinocchio",
+    ):
         assert out[key] > 0.0
     assert out["ms_pinocchio_model_build"] > 0.0
     assert out["ratio_pinocchio_over_numba"] == pytest.approx(
         out["us_per_pose_pinocchio"] / out["us_per_pose_numba"]
+    )
+    assert out["ratio_pinocchio_over_mirror"] == pytest.approx(
+        out["us_per_pose_pinocchio"] / out["us_per_workspace_pose_mirror"]
     )
     # the two routes score the same poses: the benchmark times equal work
     assert out["pinocchio_vs_numba_max_abs_diff"] <= PIN_TOL

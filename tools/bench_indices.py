@@ -3,8 +3,10 @@
     python tools/bench_indices.py [--designs 200] [--grid 9] [--pin-poses N] [--json]
 
 Routes, all single-threaded (BLAS pinned to one thread before numpy loads):
-- the compiled kernel (`hexa_pin.fast`, the optimiser's default), on --designs random designs;
-- the numpy reference (`backend="numpy"`), on a tenth of them;
+- the compiled kernel (`hexa_pin.fast`) on every pose of --designs random designs;
+- the optimiser's loop (`evaluate_gammas`): the same kernel on one pose of each mirror pair
+  (`hexa_pin.symmetry`), timed per pose of the workspace;
+- the numpy reference (`backend="numpy"`), on a tenth of the designs, every pose;
 - the Pinocchio route: J and M from the closed-chain model (`pinocchio_jacobian_and_mass`:
   assembly, constraint Jacobian, null space, crba) and the same two SVDs, for the paper's
   design 60 over the grid (or its first --pin-poses poses).
@@ -84,15 +86,17 @@ def main(argv: list[str] | None = None) -> int:
     pinocchio_route(hexa, pos[:2])  # first-call costs
     fresh = iter(rng.uniform(PAPER_LOWER, PAPER_UPPER, (args.repeats, 5)))
     (t_build,) = _best_of([lambda: build_hexa(Design.from_gamma(next(fresh)))], args.repeats)
-    t_fast, t_numpy, t_pin = _best_of(
+    t_fast, t_mirror, t_numpy, t_pin = _best_of(
         [
+            lambda: evaluate_gammas(gammas, settings, mirror=False),
             lambda: evaluate_gammas(gammas, settings),
-            lambda: evaluate_gammas(few, settings, backend="numpy"),
+            lambda: evaluate_gammas(few, settings, backend="numpy", mirror=False),
             lambda: pinocchio_route(hexa, pos),
         ],
         args.repeats,
     )
     t_fast /= poses
+    t_mirror /= poses
     t_numpy /= few_poses
     t_pin /= len(pos)
     grid_poses = settings.workspace().size
@@ -106,12 +110,15 @@ def main(argv: list[str] | None = None) -> int:
         "grid": args.grid,
         "designs": args.designs,
         "us_per_pose_numba": t_fast * 1e6,
+        "us_per_workspace_pose_mirror": t_mirror * 1e6,
         "us_per_pose_numpy": t_numpy * 1e6,
         "us_per_pose_pinocchio": t_pin * 1e6,
         "ms_pinocchio_model_build": t_build * 1e3,
         "ratio_pinocchio_over_numba": t_pin / t_fast,
+        "ratio_pinocchio_over_mirror": t_pin / t_mirror,
         "us_per_pose_pinocchio_with_build": t_pin_built * 1e6,
         "ratio_pinocchio_with_build_over_numba": t_pin_built / t_fast,
+        "ratio_pinocchio_with_build_over_mirror": t_pin_built / t_mirror,
         "ratio_numpy_over_numba": t_numpy / t_fast,
         "pinocchio_vs_numba_max_abs_diff": agree,
     }
@@ -123,14 +130,22 @@ def main(argv: list[str] | None = None) -> int:
         f"{args.designs} designs x {settings.workspace().size} poses (grid {args.grid}), "
         "indices + all constraints, 1 thread"
     )
-    print("| route | µs per pose | vs compiled |")
-    print("|---|---|---|")
-    print(f"| compiled kernel (numba) | {t_fast * 1e6:.2f} | 1 |")
-    print(f"| numpy reference | {t_numpy * 1e6:.2f} | {t_numpy / t_fast:.1f}× |")
-    print(f"| Pinocchio route (J, M + SVDs) | {t_pin * 1e6:.0f} | {t_pin / t_fast:.0f}× |")
+    print("| route | µs per pose | vs compiled | vs optimiser's loop |")
+    print("|---|---|---|---|")
+    print(f"| compiled kernel (numba), every pose | {t_fast * 1e6:.2f} | 1 | |")
+    print(
+        f"| optimiser's loop: the kernel on one pose per mirror pair | {t_mirror * 1e6:.2f} | "
+        f"{t_mirror / t_fast:.2f}× | 1 |"
+    )
+    print(f"| numpy reference, every pose | {t_numpy * 1e6:.2f} | {t_numpy / t_fast:.1f}× | |")
+    print(
+        f"| Pinocchio route (J, M + SVDs), every pose | {t_pin * 1e6:.0f} | "
+        f"{t_pin / t_fast:.0f}× | {t_pin / t_mirror:.0f}× |"
+    )
     print(
         f"| … and its model built per design ({t_build * 1e3:.0f} ms) over {grid_poses} poses "
-        f"| {t_pin_built * 1e6:.0f} | {t_pin_built / t_fast:.0f}× |"
+        f"| {t_pin_built * 1e6:.0f} | {t_pin_built / t_fast:.0f}× | "
+        f"{t_pin_built / t_mirror:.0f}× |"
     )
     print(f"largest |1/k| difference, Pinocchio vs compiled, {len(pos)} poses: {agree:.1e}")
     return 0

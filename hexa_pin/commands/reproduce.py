@@ -25,7 +25,7 @@ def register(sub: Any) -> None:
         "checking all link pairs and only the paper's, and "
         "write REPORT.md, report.json, the runs and the figures into --out. Default budget: "
         f"{DEFAULT.evaluations} evaluations per run (minutes); --full "
-        f"{FULL.evaluations} (about ten minutes on two cores).",
+        f"{FULL.evaluations} (about six minutes on two cores).",
     )
     p.add_argument("--out", type=Path, default=Path("report"), metavar="DIR",
                    help="report folder (default: report)")

@@ -64,7 +64,7 @@ class Preset:
 #: runs at its default budget: about 75 s on two cores (timed in the README).
 DEFAULT = Preset("default", 150 + 6 * BEES_ITERATION, 9, compare.MAP_GRID, 40)
 #: Paper scale: the paper does not state its iteration count; 50 Table 1 iterations per run,
-#: 8x the default's evaluations (measured: 10 min for the whole report on two cores).
+#: 8x the default's evaluations (measured: 6 min for the whole report on two cores).
 FULL = Preset("full", 150 + 50 * BEES_ITERATION, 9, 41, 200)
 #: For tests: a tiny swarm on a 3-point grid (seconds).
 QUICK = Preset("quick", 120, 3, 5, 3,
