@@ -42,6 +42,14 @@ def test_workspace_without_mirror_images_is_scored_pose_by_pose():
     assert c.weights.sum() == tilted.size and c.poses.size == (tilted.size + fixed) // 2
 
 
+def test_repeated_poses_are_not_paired_unevenly():
+    p, q = [0.01, 0.02, 0.30], [0.01, -0.02, 0.30]
+    c = mirror_classes(Workspace(np.array([p, p, q])))
+    assert np.array_equal(c.poses, [0, 1, 2]) and np.all(c.weights == 1.0)
+    c = mirror_classes(Workspace(np.array([p, q, [0.0, 0.0, 0.3]])))
+    assert np.array_equal(c.poses, [0, 2]) and np.array_equal(c.weights, [2.0, 1.0])
+
+
 def test_mirrored_poses_score_alike(layout):
     # the claim the reduction rests on, checked on the numpy reference, pose by pose
     ws = Workspace.paper_cube(3, max_tilt_deg=6.0, tilt_steps=2)
