@@ -39,8 +39,9 @@ MIRROR_LEGS = np.array([1, 0, 5, 4, 3, 2])
 #: agree to this after mirroring. `numpy.linspace` places mirrored grid values within a few
 #: 1e-17 m of each other; distinct poses of a usable grid are more than 1e-6 apart.
 POSE_TOL = 1e-12
-#: A design is mirror-symmetric when its mirrored leg vectors [m] match its own to this,
-#: relative to the base radius: the construction from γ makes them equal to rounding.
+#: A design is mirror-symmetric when its mirrored leg vectors match its own to this [m]
+#: (relative, for a design larger than a metre): the construction from γ makes them equal
+#: to rounding.
 DESIGN_TOL = 1e-12
 
 
