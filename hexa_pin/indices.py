@@ -265,8 +265,8 @@ def evaluate_gammas(
     g = np.atleast_2d(np.asarray(gammas, dtype=float))
     if g.ndim != 2 or g.shape[1] != 5:
         raise InvalidInputError(f"gammas must have shape (N, 5), got {g.shape}")
-    ws, every, pairs = _workspace_classes(settings)
-    pairs = pairs if mirror else every
+    ws, pairs = _workspace_classes(settings)
+    every = MirrorClasses.each_pose(ws.size)
     names = settings.constraint_names
     n = g.shape[0]
     eta_J, eta_M = np.zeros(n), np.zeros(n)
@@ -284,7 +284,8 @@ def evaluate_gammas(
             settings.plate_thickness,
             settings.density,
         )
-        poses = pairs if is_mirror_symmetric(geom, settings.limits.rod_pairs) else every
+        symmetric = mirror and is_mirror_symmetric(geom, settings.limits.rod_pairs)
+        poses = pairs if symmetric else every
         positions, rotations = poses.positions(ws), poses.rotations(ws)
         if backend == "numba":
             from hexa_pin.fast import fast_local
@@ -304,11 +305,11 @@ def evaluate_gammas(
 
 
 @functools.lru_cache(maxsize=8)
-def _workspace_classes(settings: IndexSettings) -> tuple[Workspace, MirrorClasses, MirrorClasses]:
-    """The settings' workspace, its poses one by one, and its mirror pairs: the same for
-    every batch of a run, and the search for pairs costs ~2 % of a batch's scoring."""
+def _workspace_classes(settings: IndexSettings) -> tuple[Workspace, MirrorClasses]:
+    """The settings' workspace and its mirror pairs: the same for every batch of a run, and
+    the search for pairs costs ~2 % of a batch's scoring."""
     ws = settings.workspace()
-    return ws, MirrorClasses(np.arange(ws.size), np.ones(ws.size)), mirror_classes(ws)
+    return ws, mirror_classes(ws)
 
 
 def _valid_rows(g: Array) -> NDArray[np.bool_]:

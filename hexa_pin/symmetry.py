@@ -54,6 +54,11 @@ class MirrorClasses:
     poses: NDArray[np.int64]
     weights: Array
 
+    @classmethod
+    def each_pose(cls, n: int) -> MirrorClasses:
+        """Every one of n poses scored, each standing for itself."""
+        return cls(np.arange(n), np.ones(n))
+
     def positions(self, ws: Workspace) -> Array:
         return ws.positions[self.poses]
 
@@ -79,13 +84,12 @@ def mirror_classes(ws: Workspace) -> MirrorClasses:
         ws.positions @ MIRROR, None if ws.rotations is None else MIRROR @ ws.rotations @ MIRROR
     )
     dist, image = cKDTree(feats).query(mirrored, distance_upper_bound=POSE_TOL)
-    n = ws.size
-    found = dist <= POSE_TOL
-    partner = np.where(found, np.minimum(image, n - 1), np.arange(n))
-    if not np.array_equal(partner[partner], np.arange(n)):
+    index = np.arange(ws.size)
+    partner = np.where(dist <= POSE_TOL, image, index)  # image = size where none was found
+    if not np.array_equal(partner[partner], index):
         # repeated poses can pair unevenly: score everything rather than guess
-        partner = np.arange(n)
-    keep = np.flatnonzero(partner >= np.arange(n))
+        return MirrorClasses.each_pose(ws.size)
+    keep = np.flatnonzero(partner >= index)
     weights = np.where(partner[keep] == keep, 1.0, 2.0)
     return MirrorClasses(keep, weights)
 

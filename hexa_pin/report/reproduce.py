@@ -61,7 +61,7 @@ class Preset:
 
 #: The default: six Table 1 iterations after the first scouts per run. The eight runs
 #: (2 layouts x 2 modes x 2 sets of interference pairs) cost about two `hexa-pin optimize`
-#: runs at its default budget: about 75 s on two cores (timed in the README).
+#: runs at its default budget: about 65 s for the whole report on two cores (measured).
 DEFAULT = Preset("default", 150 + 6 * BEES_ITERATION, 9, compare.MAP_GRID, 40)
 #: Paper scale: the paper does not state its iteration count; 50 Table 1 iterations per run,
 #: 8x the default's evaluations (measured: 6 min for the whole report on two cores).
