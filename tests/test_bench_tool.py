@@ -13,7 +13,7 @@ TOOLS = Path(__file__).resolve().parents[1] / "tools"
 PIN_TOL = 1e-10
 
 
-def test_three_routes_timed_and_in_agreement(
+def test_four_routes_timed_and_in_agreement(
     monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
     monkeypatch.syspath_prepend(str(TOOLS))

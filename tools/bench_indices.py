@@ -76,12 +76,14 @@ def main(argv: list[str] | None = None) -> int:
     rng = np.random.default_rng(args.seed)
     gammas = rng.uniform(PAPER_LOWER, PAPER_UPPER, (args.designs, 5))
     settings = IndexSettings(grid=args.grid)
-    poses = args.designs * settings.workspace().size
+    ws = settings.workspace()
+    grid_poses = ws.size
+    poses = args.designs * grid_poses
     evaluate_gammas(gammas[:2], settings)  # compile (cached on disk after the first run)
     few = gammas[: max(1, args.designs // 10)]
-    few_poses = len(few) * settings.workspace().size
+    few_poses = len(few) * grid_poses
     d = Design.from_gamma(PAPER_DESIGN_60)
-    pos = settings.workspace().positions[: args.pin_poses]  # None: all of them
+    pos = ws.positions[: args.pin_poses]  # None: all of them
     hexa = build_hexa(d)
     pinocchio_route(hexa, pos[:2])  # first-call costs
     fresh = iter(rng.uniform(PAPER_LOWER, PAPER_UPPER, (args.repeats, 5)))
@@ -99,7 +101,6 @@ def main(argv: list[str] | None = None) -> int:
     t_mirror /= poses
     t_numpy /= few_poses
     t_pin /= len(pos)
-    grid_poses = settings.workspace().size
     t_pin_built = t_pin + t_build / grid_poses
     kJ_pin, kM_pin = pinocchio_route(hexa, pos)
     kJ, kM, _ = fast_local(Geometry.stack([d]), pos, None, settings)
@@ -127,7 +128,7 @@ def main(argv: list[str] | None = None) -> int:
         print()
         return 0
     print(
-        f"{args.designs} designs x {settings.workspace().size} poses (grid {args.grid}), "
+        f"{args.designs} designs x {grid_poses} poses (grid {args.grid}), "
         "indices + all constraints, 1 thread"
     )
     print("| route | µs per pose | vs compiled | vs optimiser's loop |")
