@@ -1,13 +1,17 @@
 """The `hexa-pin` command: `main(argv=None) -> int`, one module per subcommand.
 
 Exit status: 0 success, 1 a check failed (e.g. `verify` beyond tolerance), 2 bad input
-(one line on stderr naming the value and what is allowed; no traceback).
+(one line on stderr naming the value and what is allowed; no traceback), 130 interrupted,
+141 standard output closed early (e.g. `hexa-pin indices --json | head`), as a shell
+reports a pipeline's writer ended by SIGPIPE.
 """
 
 from __future__ import annotations
 
 import argparse
 import importlib
+import io
+import os
 import sys
 from collections.abc import Sequence
 from typing import NoReturn
@@ -28,6 +32,10 @@ COMMANDS: tuple[str, ...] = (
 )
 
 
+#: Exit status for a reader that closed standard output early: 128 + SIGPIPE, as shells say.
+EXIT_PIPE_CLOSED = 141
+
+
 class _Parser(argparse.ArgumentParser):
     """Usage errors as one line (the value and what is allowed), exit status 2."""
 
@@ -39,21 +47,38 @@ def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="hexa-pin",
         description="Verify, optimise and export designs of the 6-DOF Hexa parallel robot.",
+        epilog="exit status: 0 done, 1 a check failed, 2 bad input (one line on stderr), "
+        f"130 interrupted, {EXIT_PIPE_CLOSED} standard output closed early",
     )
     parser.add_argument("--version", action="version", version=f"hexa-pin {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     for name in COMMANDS:
-        try:
-            module = importlib.import_module(f"hexa_pin.commands.{name}")
-        except ModuleNotFoundError as exc:
-            if exc.name != f"hexa_pin.commands.{name}":
-                raise
-            continue  # a subcommand not written yet
-        module.register(sub)
+        importlib.import_module(f"hexa_pin.commands.{name}").register(sub)
     return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    try:
+        status = _run(argv)
+        sys.stdout.flush()  # here, not at exit, where a closed pipe would print a traceback
+        return status
+    except BrokenPipeError:
+        _discard_stdout()
+        return EXIT_PIPE_CLOSED
+
+
+def _discard_stdout() -> None:
+    """Point stdout at /dev/null, so that the interpreter's flush at exit cannot fail again."""
+    try:
+        fd = sys.stdout.fileno()
+    except (AttributeError, io.UnsupportedOperation):  # replaced by a capturing object
+        return
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, fd)
+    os.close(devnull)
+
+
+def _run(argv: Sequence[str] | None) -> int:
     parser = build_parser()
     try:
         args = parser.parse_args(argv)
