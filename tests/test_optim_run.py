@@ -124,7 +124,14 @@ def test_refuses_checkpoint_of_another_configuration(tmp_path: Path) -> None:
 def test_load_pareto_refusals(tmp_path: Path) -> None:
     with pytest.raises(ModelFileError, match="no such folder"):
         load_pareto(tmp_path / "missing")
-    with pytest.raises(ModelFileError, match="holds no run"):
+    (tmp_path / "REPORT.md").write_text("# not a run\n")
+    with pytest.raises(ModelFileError, match="not a run folder \\(a file\\)"):
+        load_pareto(tmp_path / "REPORT.md")
+    (tmp_path / "REPORT.md").unlink()
+    with pytest.raises(ModelFileError, match=r"holds no run \(run.json missing\)$"):
+        load_pareto(tmp_path)
+    start_run(config(), tmp_path / "runs" / "one")
+    with pytest.raises(ModelFileError, match=r"runs below it, e\.g\. .*runs/one$"):
         load_pareto(tmp_path)
     start_run(config(), tmp_path)
     p = tmp_path / "pareto.csv"

@@ -40,8 +40,6 @@ class ParetoFront:
 def load_pareto(run_dir: Path | str) -> ParetoFront:
     """The front of the run in `run_dir`; ModelFileError if it is not a run or has no front."""
     run_dir = Path(run_dir)
-    if not run_dir.is_dir():
-        raise ModelFileError(f"{run_dir} is not a run folder (no such folder)")
     meta = _read_run_json(run_dir)
     layout, mode = str(meta.get("layout", "radial")), str(meta.get("mode", "minus"))
     settings = meta["config"].get("settings") or {}

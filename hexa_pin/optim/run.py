@@ -283,15 +283,28 @@ class RunSummary:
 
 def _read_run_json(out: Path) -> dict[str, Any]:
     path = out / RUN_FILE
+    if not out.is_dir():
+        found = "a file" if out.exists() else "no such folder"
+        raise ModelFileError(f"{out} is not a run folder ({found})")
     try:
         data = json.loads(path.read_text(encoding="utf-8"))
     except FileNotFoundError:
-        raise ModelFileError(f"{out} holds no run ({RUN_FILE} missing)") from None
+        raise ModelFileError(f"{out} holds no run ({RUN_FILE} missing){_runs_below(out)}") from None
     except (OSError, ValueError) as exc:
         raise ModelFileError(f"{path} is unreadable: {exc}") from None
     if not isinstance(data, dict) or not isinstance(data.get("config"), dict):
         raise ModelFileError(f"{path} has no 'config' object")
     return data
+
+
+def _runs_below(folder: Path) -> str:
+    """A hint naming the runs one or two levels down (`reproduce` keeps them in runs/)."""
+    found = sorted({p.parent for pattern in (f"*/{RUN_FILE}", f"*/*/{RUN_FILE}")
+                    for p in folder.glob(pattern)})
+    if not found:
+        return ""
+    more = f" and {len(found) - 1} more" if len(found) > 1 else ""
+    return f"; it has runs below it, e.g. {found[0]}{more}"
 
 
 def _write_run_json(out: Path, config: RunConfig, status: str, **extra: Any) -> None:
