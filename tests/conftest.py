@@ -1,12 +1,26 @@
-"""Shared test helpers: seeded designs and poses, one closeness assertion."""
+"""Shared test helpers: seeded designs and poses, one closeness assertion, the tools."""
 
 from __future__ import annotations
+
+import importlib
+from collections.abc import Callable
+from pathlib import Path
+from types import ModuleType
 
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
 from hexa_pin.design import Design, random_designs
+
+TOOLS = Path(__file__).resolve().parents[1] / "tools"
+
+
+@pytest.fixture()
+def tool(monkeypatch: pytest.MonkeyPatch) -> Callable[[str], ModuleType]:
+    """Imports a script of tools/ by name, as `python tools/<name>.py` would find its imports."""
+    monkeypatch.syspath_prepend(str(TOOLS))
+    return importlib.import_module
 
 
 def assert_close(actual, expected, rel: float, what: str = "") -> None:

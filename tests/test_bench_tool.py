@@ -3,21 +3,15 @@
 from __future__ import annotations
 
 import json
-from pathlib import Path
 
 import pytest
-
-TOOLS = Path(__file__).resolve().parents[1] / "tools"
 
 #: The issue's bar for the kernel against the Pinocchio route (as in test_indices_pinocchio).
 PIN_TOL = 1e-10
 
 
-def test_four_routes_timed_and_in_agreement(
-    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
-) -> None:
-    monkeypatch.syspath_prepend(str(TOOLS))
-    import bench_indices
+def test_four_routes_timed_and_in_agreement(tool, capsys: pytest.CaptureFixture[str]) -> None:
+    bench_indices = tool("bench_indices")
 
     args = ["--designs", "3", "--grid", "3", "--pin-poses", "4", "--repeats", "1", "--json"]
     assert bench_indices.main(args) == 0

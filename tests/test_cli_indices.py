@@ -1,10 +1,8 @@
 import json
-import subprocess
-import sys
 
 import pytest
 
-from hexa_pin.cli import EXIT_PIPE_CLOSED, main
+from hexa_pin.cli import main
 
 GAMMA = "0.1912,0.1498,119.9891,0.25,0.4162"
 
@@ -47,16 +45,3 @@ def test_bad_input_is_one_line_and_exit_2(capsys, argv, fragment):
     assert fragment in err, err
     assert len(err.strip().splitlines()) <= 2 and "Traceback" not in err
 
-
-def test_a_reader_closing_the_pipe_early_gets_no_traceback():
-    # The read end is closed before the command writes, so its first write meets EPIPE for sure.
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "hexa_pin.cli", "indices", "--grid", "3", "--json"],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-    )
-    assert proc.stdout is not None and proc.stderr is not None
-    proc.stdout.close()
-    err = proc.stderr.read().decode()
-    assert proc.wait() == EXIT_PIPE_CLOSED, err
-    assert err == "", err

@@ -8,15 +8,10 @@ from pathlib import Path
 
 import pytest
 
-TOOLS = Path(__file__).resolve().parents[1] / "tools"
-
 
 @pytest.fixture()
-def compare(monkeypatch: pytest.MonkeyPatch):  # type: ignore[no-untyped-def]
-    monkeypatch.syspath_prepend(str(TOOLS))
-    import compare_optimisers
-
-    return compare_optimisers
+def compare(tool):  # type: ignore[no-untyped-def]
+    return tool("compare_optimisers")
 
 
 def test_table_json_and_plot(tmp_path: Path, compare, capsys: pytest.CaptureFixture) -> None:  # type: ignore[no-untyped-def]

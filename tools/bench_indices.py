@@ -31,6 +31,7 @@ import time  # noqa: E402
 
 import numpy as np  # noqa: E402
 
+from hexa_pin.commands._common import positive_int, seed_int  # noqa: E402
 from hexa_pin.design import PAPER_DESIGN_60, PAPER_LOWER, PAPER_UPPER, Design  # noqa: E402
 from hexa_pin.fast import fast_local  # noqa: E402
 from hexa_pin.geometry import Geometry  # noqa: E402
@@ -63,13 +64,14 @@ def pinocchio_route(hexa: HexaModel, positions: np.ndarray) -> tuple[np.ndarray,
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--designs", type=int, default=200)
-    p.add_argument("--grid", type=int, default=9)
+    p.add_argument("--designs", type=positive_int, default=200)
+    p.add_argument("--grid", type=positive_int, default=9)
     p.add_argument(
-        "--pin-poses", type=int, default=None, help="Pinocchio route poses (default: the grid)"
+        "--pin-poses", type=positive_int, default=None,
+        help="Pinocchio route poses (default: the grid)",
     )
-    p.add_argument("--repeats", type=int, default=3)
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--repeats", type=positive_int, default=3)
+    p.add_argument("--seed", type=seed_int, default=0)
     p.add_argument("--json", action="store_true")
     args = p.parse_args(argv)
 

@@ -29,6 +29,7 @@ from typing import Any
 
 import numpy as np
 
+from hexa_pin.commands._common import positive_int, seed_int
 from hexa_pin.files import atomic_write_bytes
 from hexa_pin.optim.archive import nondominated
 from hexa_pin.optim.bees import TUNED_PARAMS
@@ -86,17 +87,17 @@ def front_at(F: np.ndarray, CV: np.ndarray, n: int) -> np.ndarray:
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--evaluations", type=int, default=20_000, help="budget per run")
-    ap.add_argument("--seeds", type=int, default=5, help="runs per variant")
-    ap.add_argument("--first-seed", type=int, default=11,
+    ap.add_argument("--evaluations", type=positive_int, default=20_000, help="budget per run")
+    ap.add_argument("--seeds", type=positive_int, default=5, help="runs per variant")
+    ap.add_argument("--first-seed", type=seed_int, default=11,
                     help="seeds FIRST..FIRST+N-1 (default 11: not the seeds 1-5 tuned on)")
-    ap.add_argument("--grid", type=int, default=3, help="workspace points per axis")
+    ap.add_argument("--grid", type=positive_int, default=3, help="workspace points per axis")
     ap.add_argument(
         "--variants",
         default=",".join(VARIANTS),
         help=f"comma-separated, of {','.join(VARIANTS)}",
     )
-    ap.add_argument("--jobs", type=int, default=2, help="runs in parallel")
+    ap.add_argument("--jobs", type=positive_int, default=2, help="runs in parallel")
     ap.add_argument("--out", type=Path, default=Path("compare"), help="output folder")
     args = ap.parse_args(argv)
     variants = args.variants.split(",")

@@ -14,6 +14,8 @@ import sys
 
 import numpy as np
 
+from hexa_pin.commands._common import int_at_least
+from hexa_pin.design import LAYOUTS, MODES
 from hexa_pin.indices import IndexSettings, evaluate_gammas
 
 #: Table 2 designs 1, 60 and 120 of the paper (γ with θ_P in degrees).
@@ -36,9 +38,9 @@ def convergence(grids: list[int], layout: str, mode: str) -> dict[int, np.ndarra
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--max-grid", type=int, default=21)
-    p.add_argument("--layout", default="radial")
-    p.add_argument("--mode", default="minus")
+    p.add_argument("--max-grid", type=int_at_least(3), default=21)
+    p.add_argument("--layout", choices=LAYOUTS, default="radial")
+    p.add_argument("--mode", choices=MODES, default="minus")
     args = p.parse_args(argv)
     grids = list(range(3, args.max_grid + 1, 2))
     table = convergence(grids, args.layout, args.mode)

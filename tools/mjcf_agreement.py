@@ -13,6 +13,7 @@ import argparse
 
 import numpy as np
 
+from hexa_pin.commands._common import int_at_least, positive_int, seed_int
 from hexa_pin.design import PAPER_DESIGN_60, Design, random_designs
 from hexa_pin.errors import SingularPoseError, UnreachablePoseError
 from hexa_pin.kinematics import jacobian
@@ -38,12 +39,14 @@ def reachable_poses(design: Design, rng: np.random.Generator, count: int) -> lis
     return poses
 
 
-def main() -> None:
+def main(argv: list[str] | None = None) -> int:
+    """Exit status 0 when every case agrees within tolerance, 1 otherwise."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--designs", type=int, default=10)
-    parser.add_argument("--poses", type=int, default=20)
-    parser.add_argument("--seed", type=int, default=0)
-    args = parser.parse_args()
+    parser.add_argument("--designs", type=int_at_least(0), default=10,
+                        help="random designs per layout, beside the paper's design 60")
+    parser.add_argument("--poses", type=positive_int, default=20)
+    parser.add_argument("--seed", type=seed_int, default=0)
+    args = parser.parse_args(argv)
     rng = np.random.default_rng(args.seed)
     every = []
     for layout in ("radial", "tangential"):
@@ -59,7 +62,8 @@ def main() -> None:
         print(f"{layout:>10}: {report.summary()}")
     total = MjcfAgreement(tuple(every))
     print(f"{'all':>10}: {total.summary()}  -> {'agree' if total.ok else 'DISAGREE'}")
+    return 0 if total.ok else 1
 
 
 if __name__ == "__main__":
-    main()
+    raise SystemExit(main())

@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from hexa_pin.commands._common import positive_int
+from hexa_pin.commands._common import positive_int, seed_int
 from hexa_pin.constraints import INTERFERENCE_MODES
 from hexa_pin.design import LAYOUTS, MODES
 from hexa_pin.report.reproduce import DEFAULT, FULL, QUICK, REPORT_FILE, ReproduceOptions
@@ -33,7 +33,7 @@ def register(sub: Any) -> None:
     size.add_argument("--full", action="store_true", help="paper-scale optimisation (long)")
     size.add_argument("--quick", action="store_true",
                       help="tiny grid and budget, seconds (for tests)")
-    p.add_argument("--seed", type=int, default=1, help="random seed (default 1)")
+    p.add_argument("--seed", type=seed_int, default=1, help="random seed (default 1)")
     p.add_argument("--layout", choices=(*LAYOUTS, BOTH), default=BOTH,
                    help="arm layouts to compare (default both)")
     p.add_argument("--mode", choices=(*MODES, BOTH), default=BOTH,
@@ -71,11 +71,8 @@ class _Progress:
 
 
 def run(args: argparse.Namespace) -> int:
-    from hexa_pin.errors import InvalidInputError
     from hexa_pin.report.reproduce import check_out_dir, reproduce
 
-    if args.seed < 0:
-        raise InvalidInputError(f"--seed {args.seed} must be an integer >= 0")
     preset = FULL if args.full else QUICK if args.quick else DEFAULT
     layouts = LAYOUTS if args.layout == BOTH else (args.layout,)
     modes = MODES if args.mode == BOTH else (args.mode,)

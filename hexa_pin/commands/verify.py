@@ -8,7 +8,13 @@ from typing import Any
 
 import numpy as np
 
-from hexa_pin.commands._common import add_design_args, design_from_args, positive_int, print_json
+from hexa_pin.commands._common import (
+    add_design_args,
+    design_from_args,
+    positive_int,
+    print_json,
+    seed_int,
+)
 from hexa_pin.design import LAYOUTS, Design, random_designs
 from hexa_pin.errors import InvalidInputError
 from hexa_pin.kinematics import inverse_kinematics
@@ -45,7 +51,7 @@ def register(sub: Any) -> None:
     p.add_argument("--designs", type=positive_int, default=4,
                    help="random designs per layout when --gamma is not given (default 4)")
     p.add_argument("--poses", type=positive_int, default=200, help="poses in all (default 200)")
-    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    p.add_argument("--seed", type=seed_int, default=0, help="random seed (default 0)")
     p.add_argument("--orientations", type=float, default=0.0, metavar="DEG",
                    help="random platform tilts up to DEG degrees (default 0: identity)")
     p.add_argument("--speed", type=float, default=DEFAULT_SPEED,

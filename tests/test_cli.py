@@ -1,0 +1,30 @@
+"""What every `hexa-pin` subcommand shares: its exit statuses and its argument checks."""
+
+import subprocess
+import sys
+
+import pytest
+
+from hexa_pin.cli import EXIT_PIPE_CLOSED, main
+
+
+@pytest.mark.parametrize("command", [["verify"], ["optimize", "--out"], ["reproduce", "--out"]])
+def test_a_negative_seed_is_one_line_exit_2_and_writes_nothing(capsys, tmp_path, command):
+    argv = [*command, str(tmp_path / "out")] if command[-1] == "--out" else command
+    assert main([*argv, "--seed", "-1"]) == 2
+    err = capsys.readouterr().err
+    assert "-1 must be" in err and ">= 0" in err and len(err.strip().splitlines()) == 1, err
+    assert not (tmp_path / "out").exists()
+
+def test_a_reader_closing_the_pipe_early_gets_no_traceback():
+    # The read end is closed before the command writes, so its first write meets EPIPE for sure.
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "hexa_pin.cli", "indices", "--grid", "3", "--json"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+    )
+    assert proc.stdout is not None and proc.stderr is not None
+    proc.stdout.close()
+    err = proc.stderr.read().decode()
+    assert proc.wait() == EXIT_PIPE_CLOSED, err
+    assert err == "", err
