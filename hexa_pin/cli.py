@@ -40,6 +40,10 @@ class _Parser(argparse.ArgumentParser):
     """Usage errors as one line (the value and what is allowed), exit status 2."""
 
     def error(self, message: str) -> NoReturn:
+        if message.startswith("argument -") and message.endswith(": expected one argument"):
+            # argparse takes a value such as "-0.02,0,0.3" for an option: it must be attached
+            option = message.split(":")[0].split("/")[-1].removeprefix("argument ")
+            message += f" (to give one starting with '-', attach it: {option}=VALUE)"
         self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
 
 

@@ -26,7 +26,7 @@ from hexa_pin.errors import InvalidInputError
 from hexa_pin.geometry import Geometry
 from hexa_pin.kinematics import SINGULAR_TOL, LegState, homogenise, leg_state
 from hexa_pin.symmetry import MirrorClasses, is_mirror_symmetric, mirror_classes
-from hexa_pin.workspace import DEFAULT_GRID, Workspace
+from hexa_pin.workspace import DEFAULT_GRID, Workspace, check_box
 
 Array = NDArray[np.float64]
 
@@ -38,7 +38,8 @@ CHUNK_POSES = 65_536
 class IndexSettings:
     """Everything that fixes how a design is scored. Frozen and picklable.
 
-    `grid` points per axis of the paper's cube; `max_tilt_deg`/`tilt_steps` add orientations;
+    `grid` points per axis of the paper's cube, or of `box` = (lower, upper) corners [m] when
+    given; `max_tilt_deg`/`tilt_steps` add orientations;
     `length` is the homogenising length of the Jacobian (None: the design's r_P);
     `dynamic_length`, if set, homogenises M J the same way (the paper does not).
     """
@@ -55,8 +56,16 @@ class IndexSettings:
     link_radius: float = 0.01
     plate_thickness: float = 0.01
     density: float = 2700.0
+    box: tuple[tuple[float, float, float], tuple[float, float, float]] | None = None
 
     def __post_init__(self) -> None:
+        if self.box is not None:  # as tuples, so settings read back from JSON stay hashable
+            try:
+                lower, upper = self.box
+            except (TypeError, ValueError):
+                raise InvalidInputError(f"box={self.box!r}: need (lower, upper) corners") from None
+            lo, hi = check_box(lower, upper)
+            object.__setattr__(self, "box", (tuple(lo.tolist()), tuple(hi.tolist())))
         if self.mass_model not in MASS_MODELS:
             raise InvalidInputError(f"mass_model={self.mass_model!r} is not one of {MASS_MODELS}")
         if self.grid < 1:
@@ -67,7 +76,9 @@ class IndexSettings:
                 raise InvalidInputError(f"{name}={v} must be a positive length [m] or None")
 
     def workspace(self) -> Workspace:
-        return Workspace.paper_cube(self.grid, self.max_tilt_deg, self.tilt_steps)
+        if self.box is None:
+            return Workspace.paper_cube(self.grid, self.max_tilt_deg, self.tilt_steps)
+        return Workspace.box(*self.box, self.grid, self.max_tilt_deg, self.tilt_steps)
 
     def to_dict(self) -> dict[str, object]:
         return asdict(self)
@@ -173,6 +184,8 @@ class GlobalIndices:
             "theta_B_deg": math.degrees(self.design.theta_B),
             "grid": list(self.workspace.grid),
             "poses": self.workspace.size,
+            "workspace": self.workspace.description,
+            "box": [corner.tolist() for corner in self.workspace.bounds],
             "eta_J": self.eta_J,
             "eta_M": self.eta_M,
             "min_inv_kJ": self.min_inv_kJ,

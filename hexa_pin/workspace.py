@@ -51,6 +51,21 @@ def _tilts(max_tilt_deg: float, steps: int) -> Array:
     return np.array(out)
 
 
+def check_box(lower: ArrayLike, upper: ArrayLike) -> tuple[Array, Array]:
+    """A box's corners as two finite 3-vectors [m] with lower <= upper, or one line why not."""
+    lo, hi = np.asarray(lower, float), np.asarray(upper, float)
+    if lo.shape != (3,) or hi.shape != (3,):
+        raise InvalidInputError(
+            f"box lower={np.ravel(lo).tolist()} upper={np.ravel(hi).tolist()}: "
+            "need three coordinates [m] each"
+        )
+    if not (np.all(np.isfinite(lo)) and np.all(np.isfinite(hi)) and np.all(lo <= hi)):
+        raise InvalidInputError(
+            f"box lower={lo.tolist()} upper={hi.tolist()}: need finite lower <= upper [m]"
+        )
+    return lo, hi
+
+
 @dataclass(frozen=True)
 class Workspace:
     """Poses: `positions` (N, 3) [m] and `rotations` (N, 3, 3) or None (identity)."""
@@ -82,6 +97,11 @@ class Workspace:
     def size(self) -> int:
         return int(self.positions.shape[0])
 
+    @property
+    def bounds(self) -> tuple[Array, Array]:
+        """The least box holding every position: its lower and upper corners [m]."""
+        return self.positions.min(axis=0), self.positions.max(axis=0)
+
     @classmethod
     def box(
         cls,
@@ -102,11 +122,7 @@ class Workspace:
                 f"the cap of {MAX_POSES} (~{MAX_POSES * BYTES_PER_POSE / 2**30:.1f} GiB per "
                 f"design); use at most {int(MAX_POSES ** (1 / 3))} points per axis"
             )
-        lo, hi = np.asarray(lower, float), np.asarray(upper, float)
-        if lo.shape != (3,) or hi.shape != (3,) or np.any(hi < lo):
-            raise InvalidInputError(
-                f"box lower={lo.tolist()} upper={hi.tolist()}: need lower <= upper"
-            )
+        lo, hi = check_box(lower, upper)
         axes = [np.linspace(lo[k], hi[k], int(counts[k])) for k in range(3)]
         if any(c == 1 for c in counts):
             axes = [

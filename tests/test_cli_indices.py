@@ -19,6 +19,15 @@ def test_indices_json_has_the_documented_keys(capsys):
     assert abs(out["theta_B_deg"] - 85.4484) < 1e-4
 
 
+def test_indices_over_a_box_with_tilts(capsys):
+    box = "--box=-0.02,-0.03,0.27,0.02,0.03,0.31"
+    assert main(["indices", box, "--grid", "3", "--tilt", "5", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["box"] == [[-0.02, -0.03, 0.27], [0.02, 0.03, 0.31]]
+    assert out["grid"] == [3, 3, 3, 9] and out["poses"] == 27 * 9  # 3 tilts per axis by default
+    assert out["workspace"] == "box with tilts"
+
+
 def test_indices_table(capsys):
     assert main(["indices", "--grid", "3", "--interference", "paper"]) == 0
     text = capsys.readouterr().out
@@ -37,6 +46,10 @@ def test_indices_table(capsys):
         (["--layout", "diagonal"], "layout='diagonal'"),
         (["--grid", "80"], "over the cap"),
         (["--grid", "0"], "must be >= 1"),
+        (["--box", "-0.02,-0.02,0.28,0.02,0.02,0.32"], "attach it: --box=VALUE"),
+        (["--box=0,0,0.3,0.1,0.1"], "need 6 finite comma-separated numbers"),
+        (["--box=0,0,0.3,0.1,0.1,0.2"], "need finite lower <= upper"),
+        (["--tilt-steps", "4"], "--tilt-steps 4 needs --tilt DEG > 0"),
     ],
 )
 def test_bad_input_is_one_line_and_exit_2(capsys, argv, fragment):

@@ -39,8 +39,11 @@ def _gammas(n, seed):
             length=0.2,
             limits=ConstraintLimits(interference="paper"),
         ),
+        IndexSettings(grid=3, box=((-0.04, -0.01, 0.26), (0.03, 0.05, 0.34)),
+                      max_tilt_deg=4.0, tilt_steps=2),
     ],
-    ids=["radial", "tangential-paper-mass", "tilted-plus", "homogenised-paper-pairs"],
+    ids=["radial", "tangential-paper-mass", "tilted-plus", "homogenised-paper-pairs",
+         "asymmetric-box-tilted"],
 )
 def test_fast_kernel_equals_numpy_reference(settings):
     g = _gammas(40, 1)
@@ -142,3 +145,49 @@ def test_bad_settings():
         IndexSettings(mass_model="lumped")
     with pytest.raises(InvalidInputError, match="backend"):
         evaluate_gammas(_gammas(1, 0), backend="fortran")
+
+
+#: The box is off-centre in y, so few poses have their mirror image in it: the optimiser's
+#: loop must score the rest pose by pose and still give what scoring every pose gives.
+OFF_CENTRE_BOX = ((-0.04, -0.01, 0.26), (0.03, 0.05, 0.34))
+
+
+def test_a_box_workspace_scores_alike_on_every_path():
+    settings = IndexSettings(grid=4, box=OFF_CENTRE_BOX)
+    ws = settings.workspace()
+    assert ws.size == 64 and np.allclose(ws.bounds, OFF_CENTRE_BOX)
+    g = _gammas(6, 3)
+    loop = evaluate_gammas(g, settings)
+    every = evaluate_gammas(g, settings, mirror=False, backend="numpy")
+    assert np.abs(loop.eta_J - every.eta_J).max() <= FAST_TOL
+    d = Design.from_gamma(g[1])
+    one = global_indices(d, settings=settings_for(d, grid=4, box=OFF_CENTRE_BOX))
+    assert np.allclose(one.workspace.positions, ws.positions)
+    assert abs(one.eta_M - loop.eta_M[1]) <= FAST_TOL
+    assert one.summary()["box"] == [list(OFF_CENTRE_BOX[0]), list(OFF_CENTRE_BOX[1])]
+
+
+def test_box_settings_read_back_from_json_are_equal_and_hashable():
+    import json
+    from dataclasses import asdict
+
+    settings = IndexSettings(box=OFF_CENTRE_BOX)
+    back = json.loads(json.dumps(asdict(settings)))
+    back["limits"] = ConstraintLimits(**back["limits"])
+    again = IndexSettings(**back)  # the box arrives as lists
+    assert again == settings and hash(again) == hash(settings)
+
+
+@pytest.mark.parametrize(
+    ("box", "fragment"),
+    [
+        (((0, 0, 0.3), (0, 0, 0.2)), "need finite lower <= upper"),
+        (((0, 0), (0, 0)), "need three coordinates"),
+        (((0, 0, float("nan")), (0, 0, 0.3)), "need finite lower <= upper"),
+        ((0.1, 0.2, 0.3), "need (lower, upper) corners"),
+    ],
+)
+def test_bad_box_is_named(box, fragment):
+    with pytest.raises(InvalidInputError) as err:
+        IndexSettings(box=box)
+    assert fragment in str(err.value)

@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 from hexa_pin.cli import main
+from hexa_pin.design import Design
 from hexa_pin.indices import IndexSettings, evaluate_gammas, global_indices
 from hexa_pin.optim import load_pareto
 from hexa_pin.optim.archive import nondominated
@@ -85,6 +86,29 @@ def test_tuned_preset_and_paper_interference(tmp_path: Path) -> None:
     res = evaluate_gammas(load_pareto(out).gammas, IndexSettings(grid=int(GRID)))
     assert not np.all(res.feasible)  # all rod pairs checked: some of these designs collide
     assert main(["optimize", "--resume", str(out), "--preset", "tuned", "--quiet"]) == 0
+
+
+def test_a_box_and_tilts_reach_the_run_its_resume_check_and_its_maps(
+    tmp_path: Path, capsys: pytest.CaptureFixture
+) -> None:
+    from hexa_pin.optim.run import load_config
+    from hexa_pin.report.compare import plane_maps
+
+    out = tmp_path / "box"
+    box = "--box=-0.03,-0.03,0.27,0.03,0.03,0.33"
+    args = [box, "--tilt", "4", "--tilt-steps", "2", "--mass-model", "paper"]
+    assert main(["optimize", "--out", str(out), *args, "--evaluations", "600", *SMALL]) == 0
+    settings = load_config(out).build_settings()
+    assert settings.box == ((-0.03, -0.03, 0.27), (0.03, 0.03, 0.33))
+    assert (settings.max_tilt_deg, settings.tilt_steps, settings.mass_model) == (4.0, 2, "paper")
+    assert settings.workspace().size == 8 * 4
+    assert main(["optimize", "--resume", str(out), box, "--quiet"]) == 0  # the same box: fine
+    capsys.readouterr()
+    assert main(["optimize", "--resume", str(out), "--box=-0.03,-0.03,0.27,0.03,0.03,0.34",
+                 "--quiet"]) == 2
+    assert "settings.box" in one_line_error(capsys)
+    maps = plane_maps(Design.from_gamma(load_pareto(out).gammas[0]), settings, n=3)
+    assert np.allclose(maps.z, [0.27, 0.30, 0.33]) and np.allclose(maps.x, [-0.03, 0.0, 0.03])
 
 
 def test_kill_between_iterations_then_resume(tmp_path: Path) -> None:

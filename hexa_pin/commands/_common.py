@@ -10,11 +10,16 @@ from typing import Any
 
 import numpy as np
 
+from hexa_pin.constraints import INTERFERENCE_MODES, ConstraintLimits
 from hexa_pin.design import LAYOUTS, MODES, PAPER_DESIGN_60, Design, parse_gamma
+from hexa_pin.dynamics import MASS_MODELS
 from hexa_pin.errors import InvalidInputError
 from hexa_pin.files import jsonable
+from hexa_pin.workspace import DEFAULT_GRID, PAPER_CENTER, PAPER_SIDE, check_box
 
 DEFAULT_GAMMA = ",".join(repr(v) for v in PAPER_DESIGN_60)
+#: Tilt values per axis when --tilt is given without --tilt-steps.
+DEFAULT_TILT_STEPS = 3
 
 
 def add_design_args(parser: argparse.ArgumentParser, gamma_required: bool = False) -> None:
@@ -80,3 +85,54 @@ def parse_vector(text: str, n: int, name: str) -> np.ndarray:
 def print_json(obj: Any) -> None:
     json.dump(jsonable(obj), sys.stdout, indent=2, sort_keys=False, allow_nan=False)
     sys.stdout.write("\n")
+
+
+def add_index_args(parser: argparse.ArgumentParser) -> None:
+    """Workspace, index and constraint options of `indices` and `optimize`. Each defaults to
+    None, standing for the IndexSettings default, so that `optimize --resume` can check the
+    options given against the run's and leave the others alone."""
+    lo = [c - PAPER_SIDE / 2 for c in PAPER_CENTER]
+    hi = [c + PAPER_SIDE / 2 for c in PAPER_CENTER]
+    g = parser.add_argument_group("workspace and indices")
+    g.add_argument("--grid", type=positive_int,
+                   help=f"points per axis of the workspace's box (default {DEFAULT_GRID})")
+    g.add_argument("--box", metavar="XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX",
+                   help="the box of platform positions [m] (default: the paper's cube, "
+                   f"{','.join(f'{v:g}' for v in lo + hi)})")
+    g.add_argument("--tilt", type=float, metavar="DEG",
+                   help="also tilt the platform about x and y up to DEG (default 0)")
+    g.add_argument("--tilt-steps", type=positive_int,
+                   help=f"tilt values per axis when --tilt > 0 (default {DEFAULT_TILT_STEPS})")
+    g.add_argument("--mass-model", choices=MASS_MODELS, help="M as derived: exact (default) "
+                   "or as the paper printed it")
+    g.add_argument("--interference", choices=INTERFERENCE_MODES,
+                   help="link pairs checked: all rods and arms (default), or the paper's rod pairs")
+    g.add_argument("--length", type=float, metavar="L",
+                   help="homogenising length of J [m] (default r_P, eq. 50)")
+
+
+def index_options(args: argparse.Namespace) -> dict[str, Any]:
+    """The IndexSettings fields set by the options of `add_index_args` that were given."""
+    kw: dict[str, Any] = {}
+    for option, name in (("grid", "grid"), ("tilt", "max_tilt_deg"),
+                         ("tilt_steps", "tilt_steps"), ("mass_model", "mass_model"),
+                         ("length", "length")):
+        if getattr(args, option) is not None:
+            kw[name] = getattr(args, option)
+    if args.box is not None:
+        corners = parse_vector(args.box, 6, "--box")
+        lower, upper = check_box(corners[:3], corners[3:])
+        kw["box"] = (tuple(lower.tolist()), tuple(upper.tolist()))
+    if args.interference is not None:
+        kw["limits"] = ConstraintLimits(interference=args.interference)
+    if args.tilt_steps is not None and not (args.tilt or 0.0) > 0.0:
+        raise InvalidInputError(f"--tilt-steps {args.tilt_steps} needs --tilt DEG > 0")
+    return kw
+
+
+def index_settings_fields(args: argparse.Namespace) -> dict[str, Any]:
+    """`index_options`, with the tilt steps a tilt implies when they are not given."""
+    kw = index_options(args)
+    if kw.get("max_tilt_deg", 0.0) > 0.0:
+        kw.setdefault("tilt_steps", DEFAULT_TILT_STEPS)
+    return kw

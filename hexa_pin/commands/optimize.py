@@ -27,7 +27,7 @@ from hexa_pin.optim.run import (
     start_run,
 )
 
-from ._common import positive_int
+from ._common import add_index_args, index_options, index_settings_fields, positive_int
 
 
 def register(subparsers: Any) -> None:
@@ -51,13 +51,6 @@ def register(subparsers: Any) -> None:
     )
     p.add_argument("--layout", choices=LAYOUTS, default=None, help="arm layout (default radial)")
     p.add_argument("--mode", choices=MODES, default=None, help="IK working mode (default minus)")
-    p.add_argument("--grid", type=positive_int, default=None, help="workspace points per axis")
-    p.add_argument(
-        "--interference",
-        choices=("all", "paper"),
-        default=None,
-        help="link pairs checked for interference: all (default) or those the paper checked",
-    )
     p.add_argument(
         "--bounds",
         action="append",
@@ -65,6 +58,7 @@ def register(subparsers: Any) -> None:
         metavar="NAME=LO:HI",
         help=f"override a search range ({', '.join(GAMMA_NAMES)}; theta_P in deg); repeatable",
     )
+    add_index_args(p)
     bees = p.add_argument_group("Bees Algorithm (defaults: the paper's Table 1)")
     bees.add_argument(
         "--preset",
@@ -125,14 +119,10 @@ def _config(args: argparse.Namespace) -> RunConfig:
         raise InvalidInputError(
             "--preset/--selection/--shrink/--stlim apply to --algorithm bees only"
         )
-    from hexa_pin.constraints import ConstraintLimits
-
     kw: dict[str, Any] = {
-        k: getattr(args, k) for k in ("layout", "mode", "grid") if getattr(args, k) is not None
+        k: getattr(args, k) for k in ("layout", "mode") if getattr(args, k) is not None
     }
-    if args.interference is not None:
-        kw["limits"] = ConstraintLimits(interference=args.interference)
-    settings = IndexSettings(**kw)
+    settings = IndexSettings(**kw, **index_settings_fields(args))
     lower, upper = parse_bounds(args.bounds)
     return RunConfig(
         algorithm=algorithm,
@@ -151,11 +141,14 @@ def _expected(args: argparse.Namespace) -> dict[str, Any]:
     for key in ("algorithm", "seed", "evaluations"):
         if getattr(args, key) is not None:
             expect[key] = getattr(args, key)
-    for key in ("layout", "mode", "grid"):
+    for key in ("layout", "mode"):
         if getattr(args, key) is not None:
             expect[f"settings.{key}"] = getattr(args, key)
-    if args.interference is not None:
-        expect["settings.limits.interference"] = args.interference
+    for key, value in index_options(args).items():
+        if key == "limits":
+            expect["settings.limits.interference"] = value.interference
+        else:
+            expect[f"settings.{key}"] = value
     for key, value in _bees_params(args).items():
         expect[f"algorithm_params.{key}"] = value
     if args.bounds:

@@ -152,7 +152,7 @@ def table2(layout: str, mode: str, var: Variant,
 # ---- workspace maps (Figs. 12-13) -------------------------------------------------------------
 @dataclass(frozen=True)
 class PlaneMaps:
-    """Local indices on the planes z = 0.25, 0.30, 0.35 m: arrays (3, n, n) indexed [z, ix, iy]."""
+    """Local indices on three planes z = const (`z`): arrays (3, n, n) indexed [z, ix, iy]."""
 
     design: Design
     z: Array  # (3,) [m]
@@ -192,16 +192,24 @@ class PlaneMaps:
 
 
 def plane_maps(design: Design, settings: IndexSettings, n: int = MAP_GRID,
-               planes: tuple[float, ...] = paper.MAP_PLANES_Z) -> PlaneMaps:
-    half = PAPER_SIDE / 2.0
-    axis = np.linspace(PAPER_CENTER[0] - half, PAPER_CENTER[0] + half, n)
-    xs, ys = np.meshgrid(axis, axis, indexing="ij")
+               planes: tuple[float, ...] | None = None) -> PlaneMaps:
+    """Local indices at identity orientation on n × n points of three planes z = const: the
+    paper's planes over its cube, or the bottom, middle and top of the settings' box."""
+    if settings.box is None:
+        lower = np.asarray(PAPER_CENTER) - PAPER_SIDE / 2.0
+        upper = np.asarray(PAPER_CENTER) + PAPER_SIDE / 2.0
+        planes = planes or paper.MAP_PLANES_Z
+    else:
+        lower, upper = (np.asarray(corner) for corner in settings.box)
+        planes = planes or (lower[2], (lower[2] + upper[2]) / 2.0, upper[2])
+    x, y = np.linspace(lower[0], upper[0], n), np.linspace(lower[1], upper[1], n)
+    xs, ys = np.meshgrid(x, y, indexing="ij")
     pos = np.concatenate([np.stack([xs, ys, np.full_like(xs, z)], -1).reshape(-1, 3)
                           for z in planes])
     ws = Workspace(pos, None, (n, n, len(planes)), "map planes")
     g = global_indices(design, ws, settings)
     shape = (len(planes), n, n)
-    return PlaneMaps(design, np.asarray(planes, float), axis, axis.copy(),
+    return PlaneMaps(design, np.asarray(planes, float), x, y,
                      g.inv_kJ.reshape(shape), g.inv_kM.reshape(shape))
 
 
