@@ -4,13 +4,14 @@ from __future__ import annotations
 
 import csv
 import json
+from dataclasses import replace
 
 import pytest
 from test_figures import svg_counts
 
 from hexa_pin.cli import main
 from hexa_pin.report import compare, paper
-from hexa_pin.report.reproduce import QUICK, check_out_dir
+from hexa_pin.report.reproduce import QUICK, ReproduceOptions, check_out_dir
 from hexa_pin.viz.figures import FORMATS
 
 
@@ -87,7 +88,7 @@ def test_refuses_to_overwrite_a_report(quick, capsys):
     assert main(["reproduce", "--quick", "--quiet", "--out", str(out)]) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "--force" in err
-    check_out_dir(out, force=True)  # allowed with --force
+    check_out_dir(out, replace(ReproduceOptions(preset=QUICK), force=True))  # allowed
 
 
 def test_plot_writes_figures_for_a_run(quick, tmp_path, capsys):
@@ -161,3 +162,40 @@ def test_same_seed_same_report(tmp_path):
         docs.append(_stable(json.loads((out / "report.json").read_text())))
     assert docs[0] == docs[1]
     assert docs[0]["runs"]["tangential-minus-paper-pairs"]["config"]["seed"] == 7
+
+
+def test_an_interrupted_report_continues_to_the_same_result(quick, tmp_path):
+    from hexa_pin.errors import ModelFileError
+    from hexa_pin.report.reproduce import reproduce
+
+    _, _, whole = quick
+    out = tmp_path / "report"
+    opts = ReproduceOptions(preset=QUICK, workers=1)
+    total = QUICK.evaluations * len(whole["runs"])
+
+    def ctrl_c_midway(stage: str, done: int, total_: int) -> None:
+        # Raised after an iteration's checkpoint, about half-way through the eight runs.
+        if stage == "optimise" and done > total // 2:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        reproduce(out, opts, ctrl_c_midway)
+    assert not (out / "report.json").exists()
+    states = sorted(json.loads((d / "run.json").read_text())["status"]
+                    for d in (out / "runs").iterdir())
+    assert states.count("running") == 1 and 2 <= states.count("finished") < 7, states
+    with pytest.raises(ModelFileError, match="unfinished report"):
+        check_out_dir(out, replace(opts, seed=2))
+    doc = reproduce(out, opts)
+    for name, run in whole["runs"].items():
+        for key in ("evaluations", "archive_size", "hypervolume", "front"):
+            assert doc["runs"][name][key] == run[key], (name, key)
+
+
+def test_reproduce_interrupted_says_how_to_continue(monkeypatch, tmp_path, capsys):
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr("hexa_pin.report.reproduce.reproduce", interrupted)
+    assert main(["reproduce", "--quick", "--quiet", "--out", str(tmp_path / "r")]) == 130
+    assert "the same command again continues it" in capsys.readouterr().err

@@ -43,7 +43,8 @@ def register(sub: Any) -> None:
                    "with each (default both)")
     p.add_argument("--workers", type=positive_int, default=2,
                    help="evaluation processes for the optimisation (default 2)")
-    p.add_argument("--force", action="store_true", help="replace a report already in --out")
+    p.add_argument("--force", action="store_true", help="replace a report already in --out "
+                   "(without it, an interrupted report continues)")
     p.add_argument("--quiet", action="store_true", help="no progress display")
     p.set_defaults(func=run)
 
@@ -82,10 +83,17 @@ def run(args: argparse.Namespace) -> int:
         interferences=INTERFERENCE_MODES if args.interference == BOTH else (args.interference,),
         workers=args.workers, force=args.force,
     )
-    check_out_dir(args.out, args.force)
+    check_out_dir(args.out, opts)
     progress = _Progress() if not args.quiet and sys.stderr.isatty() else None
     try:
         doc = reproduce(args.out, opts, progress)
+    except KeyboardInterrupt:
+        if progress is not None:
+            progress.close()
+        print(f"hexa-pin reproduce: interrupted; {args.out} keeps its finished runs and the "
+              "last checkpoint of the one under way: the same command again continues it",
+              file=sys.stderr)
+        return 130
     finally:
         if progress is not None:
             progress.close()

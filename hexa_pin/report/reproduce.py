@@ -30,7 +30,10 @@ from hexa_pin.files import atomic_write_bytes, jsonable
 from hexa_pin.indices import IndexSettings
 from hexa_pin.optim.run import (
     HISTORY_FILE,
+    RUN_FILE,
     RunConfig,
+    load_config,
+    resume_run,
     settings_dict,
     start_run,
 )
@@ -40,8 +43,6 @@ REPORT_FILE = "REPORT.md"
 JSON_FILE = "report.json"
 RUNS_DIR = "runs"
 FIGURES_DIR = "figures"
-#: Anything of these in --out means another report lives there.
-REPORT_MARKERS = (REPORT_FILE, JSON_FILE, RUNS_DIR)
 
 #: Bees Algorithm evaluations of one Table 1 iteration (70 sites x 30 recruits + 80 scouts).
 BEES_ITERATION = 2180
@@ -85,14 +86,42 @@ class ReproduceOptions:
 Progress = Callable[[str, int, int], None]  # stage, done, total
 
 
-def check_out_dir(out: Path, force: bool) -> None:
+def check_out_dir(out: Path, opts: ReproduceOptions) -> None:
+    """Refuse an --out that holds a finished report, or an unfinished one made with other
+    options; an unfinished one made with these is continued (its runs resume)."""
     if out.exists() and not out.is_dir():
         raise InvalidInputError(f"--out {out} exists and is not a folder")
-    present = [m for m in REPORT_MARKERS if (out / m).exists()]
-    if present and not force:
+    if opts.force:
+        return
+    present = [m for m in (REPORT_FILE, JSON_FILE) if (out / m).exists()]
+    if present:
         raise ModelFileError(
             f"--out {out} holds another report ({', '.join(present)}); use --force to replace it"
         )
+    for layout, mode, interference in run_list(opts):
+        run_dir = out / RUNS_DIR / run_name(layout, mode, interference)
+        if not (run_dir / RUN_FILE).exists():  # not started: started afresh
+            continue
+        try:
+            same = load_config(run_dir).digest() == run_config(opts, layout, mode,
+                                                                 interference).digest()
+        except ModelFileError:
+            same = False
+        if not same:
+            raise ModelFileError(
+                f"--out {out} holds an unfinished report whose run {run_dir.name} was made "
+                "with other options or is unreadable; give the options it was started with to "
+                "continue it, or --force to replace it"
+            )
+
+
+def run_config(opts: ReproduceOptions, layout: str, mode: str, interference: str) -> RunConfig:
+    """The optimisation run of one layout, working mode and set of interference pairs."""
+    settings = IndexSettings(layout=layout, mode=mode, grid=opts.preset.grid,
+                             limits=ConstraintLimits(interference=interference))
+    return RunConfig(seed=opts.seed, evaluations=opts.preset.evaluations,
+                     settings=settings_dict(settings),
+                     algorithm_params=dict(opts.preset.algorithm_params))
 
 
 def combo_name(layout: str, mode: str) -> str:
@@ -185,11 +214,7 @@ def run_optimisations(out: Path, opts: ReproduceOptions,
         runner_ctx = process_runner(opts.workers)
     with runner_ctx as runner:
         for layout, mode, interference in todo:
-            settings = IndexSettings(layout=layout, mode=mode, grid=opts.preset.grid,
-                                     limits=ConstraintLimits(interference=interference))
-            config = RunConfig(seed=opts.seed, evaluations=opts.preset.evaluations,
-                               settings=settings_dict(settings),
-                               algorithm_params=dict(opts.preset.algorithm_params))
+            config = run_config(opts, layout, mode, interference)
             name = run_name(layout, mode, interference)
             run_dir = out / RUNS_DIR / name
             base = offset
@@ -198,7 +223,10 @@ def run_optimisations(out: Path, opts: ReproduceOptions,
                 if progress:
                     progress("optimise", base + int(state.algorithm.evaluator.n_eval), total)
 
-            summary = start_run(config, run_dir, force=True, runner=runner, progress=tick)
+            if (run_dir / RUN_FILE).exists():  # an interrupted report's: checked to be ours
+                summary = resume_run(run_dir, runner=runner, progress=tick)
+            else:
+                summary = start_run(config, run_dir, force=True, runner=runner, progress=tick)
             assert summary is not None
             offset += opts.preset.evaluations
             entry: dict[str, Any] = {
@@ -259,7 +287,7 @@ def reproduce(out: Path | str, opts: ReproduceOptions,
     from hexa_pin.report.markdown import render
 
     out = Path(out)
-    check_out_dir(out, opts.force)
+    check_out_dir(out, opts)
     if opts.force:
         clear_previous(out)
     out.mkdir(parents=True, exist_ok=True)
