@@ -138,9 +138,31 @@ def test_design_from_a_run(tmp_path: Path, servers: list) -> None:
     assert (design.density, design.link_radius) == (7800.0, 0.02)
 
 
+def test_a_run_over_a_box_is_viewed_over_its_box(tmp_path: Path, servers: list, capsys) -> None:
+    from hexa_pin.indices import IndexSettings, global_indices, settings_for
+    from hexa_pin.workspace import Workspace
+
+    box = ((-0.02, -0.03, 0.27), (0.03, 0.02, 0.32))
+    run_dir = _fake_run(tmp_path / "run", "radial")
+    meta = json.loads((run_dir / "run.json").read_text())
+    meta["config"] = {"settings": {"box": box, "length": 0.3}}
+    (run_dir / "run.json").write_text(json.dumps(meta))
+    argv = ["view", "--from", str(run_dir), "--rank", "1", "--color", "inv_kJ",
+            "--pose", "0.01,0,0.3", "--html", str(tmp_path / "box.html")]
+    assert main(argv) == 0
+    shown = capsys.readouterr().out.splitlines()[0].split(": ")[1].split(" .. ")
+    design = Design.from_gamma(PAPER_DESIGN_60)
+    scored = global_indices(design, Workspace.box(*box, 7), settings_for(design, length=0.3))
+    assert [float(v) for v in shown] == [round(scored.min_inv_kJ, 4), round(scored.max_inv_kJ, 4)]
+    default = global_indices(design, Workspace.box(*box, 7), IndexSettings())
+    assert abs(default.min_inv_kJ - scored.min_inv_kJ) > 0.01  # the run's length counts
+    path = sweep_path(*(np.array(c) for c in box))
+    np.testing.assert_allclose([path.min(axis=0), path.max(axis=0)], box)
+
+
 def test_sweep_visits_every_corner_of_the_cube() -> None:
     centre = np.array([0.0, 0.0, 0.3])
-    path = sweep_path(centre, 0.1)
+    path = sweep_path(centre - 0.05, centre + 0.05)
     corners = {tuple(c) for c in np.round(centre + 0.05 * np.array(
         [[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)]), 12)}
     assert corners <= {tuple(p) for p in np.round(path, 12)}

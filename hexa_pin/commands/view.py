@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import itertools
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -20,9 +21,10 @@ from hexa_pin.commands._run_design import add_run_args, design_from_run_or_args
 from hexa_pin.design import Design
 from hexa_pin.errors import InvalidInputError
 from hexa_pin.geometry import Geometry
+from hexa_pin.indices import IndexSettings, local_indices, settings_for
 from hexa_pin.kinematics import leg_state, require_regular, rotation_from_rpy_deg
 from hexa_pin.model.mjcf import check_output_path
-from hexa_pin.workspace import PAPER_CENTER, PAPER_SIDE, Workspace
+from hexa_pin.workspace import Workspace
 
 Array = NDArray[np.float64]
 
@@ -39,9 +41,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     add_run_args(p)
     p.add_argument("--pose", default="0,0,0.30", metavar="x,y,z", help="platform centre [m]")
     p.add_argument("--rpy", default="0,0,0", metavar="r,p,y", help="platform roll,pitch,yaw [deg]")
-    p.add_argument("--sweep", choices=("workspace",), help="animate a path through the cube")
+    p.add_argument("--sweep", choices=("workspace",),
+                   help="animate a path through the workspace: the run's box, or the paper's cube")
     p.add_argument("--color", choices=COLOUR_CHOICES, default="none",
-                   help="colour the workspace points and the platform by a local index")
+                   help="colour the workspace points and the platform by a local index, "
+                   "scored as the run scored it (or with the defaults)")
     p.add_argument("--html", metavar="FILE", help="write a self-contained static scene")
     p.add_argument("--force", action="store_true", help="overwrite an existing --html FILE")
     p.add_argument("--duration", type=float, metavar="S",
@@ -49,23 +53,36 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
-def sweep_path(centre: Array, side: float, steps: int = SWEEP_STEPS) -> Array:
-    """Positions (N, 3): centre -> the cube's eight corners in a Gray-code tour -> centre."""
+def sweep_path(lower: Array, upper: Array, steps: int = SWEEP_STEPS) -> Array:
+    """Positions (N, 3): centre -> the box's eight corners in a Gray-code tour -> centre."""
     gray = [(0, 0, 0), (1, 0, 0), (1, 1, 0), (0, 1, 0), (0, 1, 1), (1, 1, 1), (1, 0, 1), (0, 0, 1)]
-    corners = [centre + side * (np.array(c, float) - 0.5) for c in gray]
+    corners = [lower + (upper - lower) * np.array(c, float) for c in gray]
+    centre = (lower + upper) / 2.0
     stops = [centre, *corners, centre]
     t = np.linspace(0.0, 1.0, steps, endpoint=False)[:, None]
     legs = [a + t * (b - a) for a, b in itertools.pairwise(stops)]
     return np.vstack([*legs, centre[None, :]])
 
 
-def local_index(design: Design, positions: Array, rotation: Array | None, name: str) -> Array:
-    from hexa_pin.indices import local_indices, settings_for
-
+def local_index(design: Design, settings: IndexSettings, positions: Array,
+                rotation: Array | None, name: str) -> Array:
     geom = Geometry.of(design)
     state = leg_state(geom, positions, rotation)
-    values = local_indices(geom, state, settings_for(design))
-    return np.asarray(getattr(values, name))
+    return np.asarray(getattr(local_indices(geom, state, settings), name))
+
+
+def scoring(args: argparse.Namespace, design: Design) -> IndexSettings:
+    """The run's settings for a design taken from it (its workspace among them), else the
+    defaults for the design (the paper's cube)."""
+    if args.run is None:
+        return settings_for(design)
+    from hexa_pin.optim.run import load_config
+
+    run = load_config(args.run).build_settings()
+    if not isinstance(run, IndexSettings):  # a run scored by another evaluator
+        return settings_for(design)
+    return replace(run, layout=design.layout, mode=design.mode, link_radius=design.link_radius,
+                   plate_thickness=design.plate_thickness, density=design.density)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -77,8 +94,10 @@ def run(args: argparse.Namespace) -> int:
         check_output_path(html, args.force, "--html")
     if args.duration is not None and not args.duration >= 0.0:
         raise InvalidInputError(f"--duration={args.duration} must be >= 0 s")
-    centre, side = np.array(PAPER_CENTER), PAPER_SIDE
-    positions = sweep_path(centre, side) if args.sweep else position[None, :]
+    settings = scoring(args, design)
+    lower, upper = settings.workspace().bounds
+    centre = (lower + upper) / 2.0
+    positions = sweep_path(lower, upper) if args.sweep else position[None, :]
     geom = Geometry.of(design)
     state = leg_state(geom, positions, rotation)
     require_regular(state, geom, positions)  # one-line error (exit 2) if unreachable/singular
@@ -88,16 +107,17 @@ def run(args: argparse.Namespace) -> int:
     poses = ms.poses_from_state(state, positions)
     with ms.running_visualizer() as server:
         scene = ms.HexaScene(server.vis, design)
-        scene.draw_cube(centre, side)
+        scene.draw_box(lower, upper)
         reach = design.r_B + design.l1
         scene.frame_camera(np.array([0.0, 0.0, 0.45 * centre[2]]), 2.8 * reach)
         if args.color != "none":
-            grid = Workspace.paper_cube(COLOUR_GRID).positions
-            values = local_index(design, grid, None, args.color)
+            grid = Workspace.box(lower, upper, COLOUR_GRID).positions
+            values = local_index(design, settings, grid, None, args.color)
             scene.draw_points(args.color, grid, values)
-            print(f"{args.color} over the cube: {np.min(values):.4f} .. {np.max(values):.4f}")
+            print(f"{args.color} over the workspace box: "
+                  f"{np.min(values):.4f} .. {np.max(values):.4f}")
             if not args.sweep:  # a sweep's platform moves through many values
-                here = local_index(design, position[None, :], rotation, args.color)[0]
+                here = local_index(design, settings, position[None, :], rotation, args.color)[0]
                 scene.colour_platform(ms.colour_of(here, 0.0, float(np.max(values)) or 1.0))
                 print(f"{args.color} at the pose: {here:.4f}")
         if args.sweep:

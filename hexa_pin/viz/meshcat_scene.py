@@ -37,7 +37,7 @@ ARM_COLOUR = 0x2F5FD0
 PLATFORM_COLOUR = 0x3AA655
 BASE_COLOUR = 0x8C8C96
 JOINT_COLOUR = 0x202020
-CUBE_COLOUR = 0x606060
+BOX_COLOUR = 0x606060
 
 #: Seconds to wait for the server to exit after SIGTERM before killing it.
 SERVER_STOP_TIMEOUT = 5.0
@@ -159,15 +159,15 @@ class HexaScene:
             g.Cylinder(self.design.plate_thickness, self.design.r_P), _material(colour)
         )
 
-    def draw_cube(self, centre: Array, side: float) -> None:
-        """The workspace cube's twelve edges as line segments."""
-        c = np.asarray(centre, float)
-        corners = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)])
+    def draw_box(self, lower: Array, upper: Array) -> None:
+        """The workspace box's twelve edges as line segments."""
+        lo, hi = np.asarray(lower, float), np.asarray(upper, float)
+        corners = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)])
         edges = [(a, b) for a in range(8) for b in range(a + 1, 8)
                  if np.sum(corners[a] != corners[b]) == 1]
-        pts = np.array([c + 0.5 * side * corners[i] for e in edges for i in e]).T
-        self.vis["workspace"]["cube"].set_object(
-            g.LineSegments(g.PointsGeometry(pts), g.LineBasicMaterial(color=CUBE_COLOUR))
+        pts = np.array([lo + (hi - lo) * corners[i] for e in edges for i in e]).T
+        self.vis["workspace"]["box"].set_object(
+            g.LineSegments(g.PointsGeometry(pts), g.LineBasicMaterial(color=BOX_COLOUR))
         )
 
     def draw_points(self, name: str, points: Array, values: Array, size: float = 0.006) -> None:
