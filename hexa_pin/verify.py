@@ -26,7 +26,7 @@ from hexa_pin.dynamics import mass_matrix_from_state
 from hexa_pin.errors import HexaPinError, InvalidInputError, UnreachablePoseError
 from hexa_pin.geometry import Geometry
 from hexa_pin.kinematics import inverse_kinematics, leg_state
-from hexa_pin.workspace import PAPER_CENTER, PAPER_SIDE
+from hexa_pin.workspace import PAPER_BOX
 
 Array = NDArray[np.float64]
 
@@ -52,8 +52,6 @@ ENERGY_TOL = 1e-9
 CLOSURE_TOL = 1e-12
 
 #: Workspace cube of the paper, base frame [m].
-WORKSPACE_LOWER = np.asarray(PAPER_CENTER) - PAPER_SIDE / 2.0
-WORKSPACE_UPPER = np.asarray(PAPER_CENTER) + PAPER_SIDE / 2.0
 #: Sampled poses keep the serial measure (kinematics.LegState; ~ sine of how far a leg is
 #: from stretched/folded) above POSE_MIN_SERIAL (about 3 degrees) and the parallel measure
 #: above POSE_MIN_PARALLEL: the checks compare regular poses, and near singularities every
@@ -147,7 +145,7 @@ def sample_poses(
     got_x, got_R = [], []
     count = 0
     for _ in range(POSE_BATCHES):
-        x = rng.uniform(WORKSPACE_LOWER, WORKSPACE_UPPER, size=(2 * n, 3))
+        x = rng.uniform(*PAPER_BOX, size=(2 * n, 3))
         R = random_rotations(rng, 2 * n, orientation_deg)
         state = leg_state(geom, x, R)
         ok = state.reachable & (state.serial_measure(geom) >= POSE_MIN_SERIAL)

@@ -27,6 +27,13 @@ DEFAULT_GRID = 9
 
 PAPER_CENTER = (0.0, 0.0, 0.30)
 PAPER_SIDE = 0.10
+#: The paper's cube as a box: its lower and upper corners [m].
+PAPER_BOX: tuple[tuple[float, float, float], tuple[float, float, float]] = (
+    (PAPER_CENTER[0] - PAPER_SIDE / 2, PAPER_CENTER[1] - PAPER_SIDE / 2,
+     PAPER_CENTER[2] - PAPER_SIDE / 2),
+    (PAPER_CENTER[0] + PAPER_SIDE / 2, PAPER_CENTER[1] + PAPER_SIDE / 2,
+     PAPER_CENTER[2] + PAPER_SIDE / 2),
+)
 
 #: Poses per design beyond which a workspace is refused: the evaluation holds about
 #: `BYTES_PER_POSE` of intermediates per pose, and this cap keeps one design under ~2 GiB.
@@ -142,7 +149,5 @@ class Workspace:
         cls, n: int = DEFAULT_GRID, max_tilt_deg: float = 0.0, tilt_steps: int = 1
     ) -> Workspace:
         """The paper's cube: side 0.1 m, z from 0.25 to 0.35 m, n points per axis."""
-        c = np.asarray(PAPER_CENTER)
-        half = PAPER_SIDE / 2.0
-        ws = cls.box(c - half, c + half, n, max_tilt_deg, tilt_steps)
+        ws = cls.box(*PAPER_BOX, n, max_tilt_deg, tilt_steps)
         return cls(ws.positions, ws.rotations, ws.grid, f"paper cube, {n}^3 grid")

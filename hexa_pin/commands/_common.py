@@ -15,7 +15,7 @@ from hexa_pin.design import LAYOUTS, MODES, PAPER_DESIGN_60, Design, parse_gamma
 from hexa_pin.dynamics import MASS_MODELS
 from hexa_pin.errors import InvalidInputError
 from hexa_pin.files import jsonable
-from hexa_pin.workspace import DEFAULT_GRID, PAPER_CENTER, PAPER_SIDE, check_box
+from hexa_pin.workspace import DEFAULT_GRID, PAPER_BOX, check_box
 
 DEFAULT_GAMMA = ",".join(repr(v) for v in PAPER_DESIGN_60)
 #: Tilt values per axis when --tilt is given without --tilt-steps.
@@ -91,14 +91,12 @@ def add_index_args(parser: argparse.ArgumentParser) -> None:
     """Workspace, index and constraint options of `indices` and `optimize`. Each defaults to
     None, standing for the IndexSettings default, so that `optimize --resume` can check the
     options given against the run's and leave the others alone."""
-    lo = [c - PAPER_SIDE / 2 for c in PAPER_CENTER]
-    hi = [c + PAPER_SIDE / 2 for c in PAPER_CENTER]
     g = parser.add_argument_group("workspace and indices")
     g.add_argument("--grid", type=positive_int,
                    help=f"points per axis of the workspace's box (default {DEFAULT_GRID})")
     g.add_argument("--box", metavar="XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX",
                    help="the box of platform positions [m] (default: the paper's cube, "
-                   f"{','.join(f'{v:g}' for v in lo + hi)})")
+                   f"{','.join(f'{v:g}' for v in (*PAPER_BOX[0], *PAPER_BOX[1]))})")
     g.add_argument("--tilt", type=float, metavar="DEG",
                    help="also tilt the platform about x and y up to DEG (default 0)")
     g.add_argument("--tilt-steps", type=positive_int,

@@ -26,7 +26,7 @@ from hexa_pin.geometry import Geometry
 from hexa_pin.indices import IndexSettings, evaluate_gammas, global_indices
 from hexa_pin.kinematics import leg_state
 from hexa_pin.report import paper
-from hexa_pin.workspace import PAPER_CENTER, PAPER_SIDE, Workspace
+from hexa_pin.workspace import PAPER_BOX, Workspace
 
 Array = NDArray[np.float64]
 
@@ -195,13 +195,10 @@ def plane_maps(design: Design, settings: IndexSettings, n: int = MAP_GRID,
                planes: tuple[float, ...] | None = None) -> PlaneMaps:
     """Local indices at identity orientation on n × n points of three planes z = const: the
     paper's planes over its cube, or the bottom, middle and top of the settings' box."""
-    if settings.box is None:
-        lower = np.asarray(PAPER_CENTER) - PAPER_SIDE / 2.0
-        upper = np.asarray(PAPER_CENTER) + PAPER_SIDE / 2.0
-        planes = planes or paper.MAP_PLANES_Z
-    else:
-        lower, upper = (np.asarray(corner) for corner in settings.box)
-        planes = planes or (lower[2], (lower[2] + upper[2]) / 2.0, upper[2])
+    lower, upper = (np.asarray(c) for c in (settings.box or PAPER_BOX))
+    if planes is None:
+        planes = paper.MAP_PLANES_Z if settings.box is None else (
+            lower[2], (lower[2] + upper[2]) / 2.0, upper[2])
     x, y = np.linspace(lower[0], upper[0], n), np.linspace(lower[1], upper[1], n)
     xs, ys = np.meshgrid(x, y, indexing="ij")
     pos = np.concatenate([np.stack([xs, ys, np.full_like(xs, z)], -1).reshape(-1, 3)
