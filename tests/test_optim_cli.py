@@ -107,7 +107,17 @@ def test_a_box_and_tilts_reach_the_run_its_resume_check_and_its_maps(
     assert main(["optimize", "--resume", str(out), "--box=-0.03,-0.03,0.27,0.03,0.03,0.34",
                  "--quiet"]) == 2
     assert "settings.box" in one_line_error(capsys)
-    maps = plane_maps(Design.from_gamma(load_pareto(out).gammas[0]), settings, n=3)
+    capsys.readouterr()
+    # A front design scored by `indices --from` as the run scored it: the run's own eta.
+    assert main(["indices", "--from", str(out), "--rank", "1", "--json"]) == 0
+    scored = json.loads(capsys.readouterr().out)
+    front = load_pareto(out)
+    assert scored["poses"] == 8 * 4 and scored["box"] == [list(c) for c in settings.box]
+    assert abs(scored["eta_J"] - front.eta_J[0]) <= ETA_AGREEMENT
+    assert abs(scored["eta_M"] - front.eta_M[0]) <= ETA_AGREEMENT
+    assert main(["indices", "--from", str(out), "--rank", "1", "--tilt", "0", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["poses"] == 8  # an option given wins
+    maps = plane_maps(Design.from_gamma(front.gammas[0]), settings, n=3)
     assert np.allclose(maps.z, [0.27, 0.30, 0.33]) and np.allclose(maps.x, [-0.03, 0.0, 0.03])
 
 

@@ -5,7 +5,8 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -15,6 +16,7 @@ from hexa_pin.design import LAYOUTS, MODES, PAPER_DESIGN_60, Design, parse_gamma
 from hexa_pin.dynamics import MASS_MODELS
 from hexa_pin.errors import InvalidInputError
 from hexa_pin.files import jsonable
+from hexa_pin.indices import IndexSettings
 from hexa_pin.workspace import DEFAULT_GRID, PAPER_BOX, check_box
 
 DEFAULT_GAMMA = ",".join(repr(v) for v in PAPER_DESIGN_60)
@@ -123,14 +125,17 @@ def index_options(args: argparse.Namespace) -> dict[str, Any]:
         kw["box"] = (tuple(lower.tolist()), tuple(upper.tolist()))
     if args.interference is not None:
         kw["limits"] = ConstraintLimits(interference=args.interference)
-    if args.tilt_steps is not None and not (args.tilt or 0.0) > 0.0:
-        raise InvalidInputError(f"--tilt-steps {args.tilt_steps} needs --tilt DEG > 0")
     return kw
 
 
-def index_settings_fields(args: argparse.Namespace) -> dict[str, Any]:
-    """`index_options`, with the tilt steps a tilt implies when they are not given."""
-    kw = index_options(args)
-    if kw.get("max_tilt_deg", 0.0) > 0.0:
-        kw.setdefault("tilt_steps", DEFAULT_TILT_STEPS)
-    return kw
+def apply_index_options(base: IndexSettings, options: Mapping[str, Any]) -> IndexSettings:
+    """`base` with the options given (`index_options`). A tilt given without its steps gets
+    DEFAULT_TILT_STEPS, unless `base` tilts in steps already (a run's, say)."""
+    fields = dict(options)
+    tilt = fields.get("max_tilt_deg", base.max_tilt_deg)
+    if "tilt_steps" in fields and not tilt > 0.0:
+        raise InvalidInputError(f"--tilt-steps {fields['tilt_steps']} needs --tilt DEG > 0")
+    if fields.get("max_tilt_deg", 0.0) > 0.0 and "tilt_steps" not in fields \
+            and base.tilt_steps == 1:
+        fields["tilt_steps"] = DEFAULT_TILT_STEPS
+    return replace(base, **fields)

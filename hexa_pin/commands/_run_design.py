@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import argparse
+from dataclasses import replace
 
 from hexa_pin.commands._common import design_from_args, positive_int
 from hexa_pin.design import Design
 from hexa_pin.errors import InvalidInputError
+from hexa_pin.indices import IndexSettings, settings_for
 
 #: Design fields a run's settings may fix; otherwise the command-line values apply.
 PHYSICAL = ("link_radius", "plate_thickness", "density")
@@ -44,3 +46,17 @@ def design_from_run_or_args(args: argparse.Namespace) -> Design:
     settings = front.config.get("settings") or {}
     physical = {k: settings.get(k, getattr(args, k)) for k in PHYSICAL}
     return front.designs[args.rank - 1].replace(**physical)
+
+
+def settings_of_run_or_design(args: argparse.Namespace, design: Design) -> IndexSettings:
+    """How a design is scored: as its run scored it (workspace, mass model, limits...) when
+    it comes from `--from RUN`, else with the defaults for the design."""
+    if args.run is not None:
+        from hexa_pin.optim.run import load_config
+
+        run = load_config(args.run).build_settings()
+        if isinstance(run, IndexSettings):  # not a run scored by another evaluator
+            return replace(run, layout=design.layout, mode=design.mode,
+                           link_radius=design.link_radius,
+                           plate_thickness=design.plate_thickness, density=design.density)
+    return settings_for(design)

@@ -9,11 +9,16 @@ from collections.abc import Iterable
 from hexa_pin.commands._common import (
     add_design_args,
     add_index_args,
-    design_from_args,
-    index_settings_fields,
+    apply_index_options,
+    index_options,
     print_json,
 )
-from hexa_pin.indices import global_indices, settings_for
+from hexa_pin.commands._run_design import (
+    add_run_args,
+    design_from_run_or_args,
+    settings_of_run_or_design,
+)
+from hexa_pin.indices import global_indices
 
 _UNITS = {
     "reach": "",
@@ -38,14 +43,15 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg,
         "constraint's worst margin (>= 0 holds) for one design.",
     )
     add_design_args(p)
+    add_run_args(p)
     add_index_args(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    design = design_from_args(args)
-    settings = settings_for(design, **index_settings_fields(args))
+    design = design_from_run_or_args(args)
+    settings = apply_index_options(settings_of_run_or_design(args, design), index_options(args))
     result = global_indices(design, settings=settings)
     summary = result.summary()
     if args.json:

@@ -27,7 +27,7 @@ from hexa_pin.optim.run import (
     start_run,
 )
 
-from ._common import add_index_args, index_options, index_settings_fields, positive_int
+from ._common import add_index_args, apply_index_options, index_options, positive_int
 
 
 def register(subparsers: Any) -> None:
@@ -122,7 +122,7 @@ def _config(args: argparse.Namespace) -> RunConfig:
     kw: dict[str, Any] = {
         k: getattr(args, k) for k in ("layout", "mode") if getattr(args, k) is not None
     }
-    settings = IndexSettings(**kw, **index_settings_fields(args))
+    settings = apply_index_options(IndexSettings(**kw), index_options(args))
     lower, upper = parse_bounds(args.bounds)
     return RunConfig(
         algorithm=algorithm,

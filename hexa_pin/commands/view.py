@@ -10,18 +10,21 @@ from __future__ import annotations
 import argparse
 import itertools
 import time
-from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 from numpy.typing import NDArray
 
 from hexa_pin.commands._common import add_design_args, parse_vector
-from hexa_pin.commands._run_design import add_run_args, design_from_run_or_args
+from hexa_pin.commands._run_design import (
+    add_run_args,
+    design_from_run_or_args,
+    settings_of_run_or_design,
+)
 from hexa_pin.design import Design
 from hexa_pin.errors import InvalidInputError
 from hexa_pin.geometry import Geometry
-from hexa_pin.indices import IndexSettings, local_indices, settings_for
+from hexa_pin.indices import IndexSettings, local_indices
 from hexa_pin.kinematics import leg_state, require_regular, rotation_from_rpy_deg
 from hexa_pin.model.mjcf import check_output_path
 from hexa_pin.workspace import Workspace
@@ -71,20 +74,6 @@ def local_index(design: Design, settings: IndexSettings, positions: Array,
     return np.asarray(getattr(local_indices(geom, state, settings), name))
 
 
-def scoring(args: argparse.Namespace, design: Design) -> IndexSettings:
-    """The run's settings for a design taken from it (its workspace among them), else the
-    defaults for the design (the paper's cube)."""
-    if args.run is None:
-        return settings_for(design)
-    from hexa_pin.optim.run import load_config
-
-    run = load_config(args.run).build_settings()
-    if not isinstance(run, IndexSettings):  # a run scored by another evaluator
-        return settings_for(design)
-    return replace(run, layout=design.layout, mode=design.mode, link_radius=design.link_radius,
-                   plate_thickness=design.plate_thickness, density=design.density)
-
-
 def run(args: argparse.Namespace) -> int:
     design = design_from_run_or_args(args)
     position = parse_vector(args.pose, 3, "--pose")
@@ -94,7 +83,7 @@ def run(args: argparse.Namespace) -> int:
         check_output_path(html, args.force, "--html")
     if args.duration is not None and not args.duration >= 0.0:
         raise InvalidInputError(f"--duration={args.duration} must be >= 0 s")
-    settings = scoring(args, design)
+    settings = settings_of_run_or_design(args, design)
     lower, upper = settings.workspace().bounds
     centre = (lower + upper) / 2.0
     positions = sweep_path(lower, upper) if args.sweep else position[None, :]
