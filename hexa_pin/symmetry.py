@@ -23,7 +23,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.spatial import cKDTree
 
 from hexa_pin.geometry import Geometry
 from hexa_pin.workspace import Workspace
@@ -83,6 +82,8 @@ def mirror_classes(ws: Workspace) -> MirrorClasses:
     mirrored = _pose_features(
         ws.positions @ MIRROR, None if ws.rotations is None else MIRROR @ ws.rotations @ MIRROR
     )
+    from scipy.spatial import cKDTree  # here: scipy.spatial costs 0.2 s to import
+
     dist, image = cKDTree(feats).query(mirrored, distance_upper_bound=POSE_TOL)
     index = np.arange(ws.size)
     partner = np.where(dist <= POSE_TOL, image, index)  # image = size where none was found
