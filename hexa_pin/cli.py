@@ -13,7 +13,7 @@ import importlib
 import io
 import os
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import NoReturn
 
 from hexa_pin import __version__
@@ -62,8 +62,16 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    return pipe_safe(lambda: _run(argv))
+
+
+def pipe_safe(run: Callable[[], int]) -> int:
+    """`run()`'s exit status, or EXIT_PIPE_CLOSED without a traceback if stdout's reader left.
+
+    The tools' scripts end through it too, so `python tools/... --json | head` behaves alike.
+    """
     try:
-        status = _run(argv)
+        status = run()
         sys.stdout.flush()  # here, not at exit, where a closed pipe would print a traceback
         return status
     except BrokenPipeError:

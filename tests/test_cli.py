@@ -2,6 +2,7 @@
 
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 
@@ -16,10 +17,21 @@ def test_a_negative_seed_is_one_line_exit_2_and_writes_nothing(capsys, tmp_path,
     assert "-1 must be" in err and ">= 0" in err and len(err.strip().splitlines()) == 1, err
     assert not (tmp_path / "out").exists()
 
-def test_a_reader_closing_the_pipe_early_gets_no_traceback():
+TOOLS = Path(__file__).resolve().parents[1] / "tools"
+
+
+@pytest.mark.parametrize(
+    "command",
+    [
+        ["-m", "hexa_pin.cli", "indices", "--grid", "3", "--json"],
+        [str(TOOLS / "mjcf_agreement.py"), "--designs", "0", "--poses", "2"],
+    ],
+    ids=["cli", "tool"],
+)
+def test_a_reader_closing_the_pipe_early_gets_no_traceback(command):
     # The read end is closed before the command writes, so its first write meets EPIPE for sure.
     proc = subprocess.Popen(
-        [sys.executable, "-m", "hexa_pin.cli", "indices", "--grid", "3", "--json"],
+        [sys.executable, *command],
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
     )

@@ -31,6 +31,7 @@ import time  # noqa: E402
 
 import numpy as np  # noqa: E402
 
+from hexa_pin.cli import pipe_safe  # noqa: E402
 from hexa_pin.commands._common import positive_int, seed_int  # noqa: E402
 from hexa_pin.design import PAPER_DESIGN_60, PAPER_LOWER, PAPER_UPPER, Design  # noqa: E402
 from hexa_pin.fast import fast_local  # noqa: E402
@@ -155,4 +156,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    raise SystemExit(pipe_safe(main))

@@ -29,6 +29,7 @@ from typing import Any
 
 import numpy as np
 
+from hexa_pin.cli import pipe_safe
 from hexa_pin.commands._common import positive_int, seed_int
 from hexa_pin.files import atomic_write_bytes
 from hexa_pin.optim.archive import nondominated
@@ -231,4 +232,4 @@ def plot(runs: list[dict[str, Any]], variants: list[str], grid_e: np.ndarray, pa
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    raise SystemExit(pipe_safe(main))

@@ -10,10 +10,10 @@ from this table.
 from __future__ import annotations
 
 import argparse
-import sys
 
 import numpy as np
 
+from hexa_pin.cli import pipe_safe
 from hexa_pin.commands._common import int_at_least
 from hexa_pin.design import LAYOUTS, MODES
 from hexa_pin.indices import IndexSettings, evaluate_gammas
@@ -61,4 +61,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    raise SystemExit(pipe_safe(main))

@@ -13,6 +13,7 @@ import argparse
 
 import numpy as np
 
+from hexa_pin.cli import pipe_safe
 from hexa_pin.commands._common import int_at_least, positive_int, seed_int
 from hexa_pin.design import PAPER_DESIGN_60, Design, random_designs
 from hexa_pin.errors import SingularPoseError, UnreachablePoseError
@@ -66,4 +67,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    raise SystemExit(pipe_safe(main))

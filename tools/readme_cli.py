@@ -16,6 +16,8 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
+from hexa_pin.cli import pipe_safe
+
 START = "<!-- cli-reference:start -->"
 END = "<!-- cli-reference:end -->"
 COLUMNS = 100
@@ -95,4 +97,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    raise SystemExit(pipe_safe(main))
