@@ -72,6 +72,6 @@ def run(args: argparse.Namespace) -> int:
         unit = _UNITS.get(name, "")
         shown = math.degrees(value) if unit == "deg" else value
         status = "ok" if value >= 0 else "FAILS"
-        print(f"  {name:<16} {shown:+.6g} {unit:<3} {status}")
+        print(f"  {name:<16} {shown:>+12.6g} {unit:<3}  {status}")
     print("feasible" if result.feasible else f"infeasible: {', '.join(result.failing)}")
     return 0
