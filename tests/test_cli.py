@@ -2,9 +2,9 @@
 
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
+from conftest import TOOLS
 
 from hexa_pin.cli import EXIT_PIPE_CLOSED, main
 
@@ -16,8 +16,6 @@ def test_a_negative_seed_is_one_line_exit_2_and_writes_nothing(capsys, tmp_path,
     err = capsys.readouterr().err
     assert "-1 must be" in err and ">= 0" in err and len(err.strip().splitlines()) == 1, err
     assert not (tmp_path / "out").exists()
-
-TOOLS = Path(__file__).resolve().parents[1] / "tools"
 
 
 @pytest.mark.parametrize(

@@ -16,7 +16,7 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
-from hexa_pin.cli import pipe_safe
+from hexa_pin.cli import build_parser, pipe_safe
 
 START = "<!-- cli-reference:start -->"
 END = "<!-- cli-reference:end -->"
@@ -46,8 +46,6 @@ def _subparsers(parser: argparse.ArgumentParser) -> dict[str, argparse.ArgumentP
 
 def reference() -> str:
     """The CLI reference as Markdown (without the markers)."""
-    from hexa_pin.cli import build_parser
-
     with _columns(COLUMNS):
         parser = build_parser()
         parts = [("hexa-pin", parser.format_help())]
