@@ -128,22 +128,33 @@ def _pair_clearance(start: Array, end: Array, pairs: tuple[tuple[int, int], ...]
     return np.min(dist, axis=-1)
 
 
+def joint_angle_margins(
+    n_arm: Array, n_rod: Array, n_plate: Array, limits: ConstraintLimits
+) -> dict[str, Array]:
+    """Worst universal- and spherical-joint margins [rad] over the legs, at each pose (...,).
+
+    From unit directions (..., 6, 3) of the arms (motor to elbow) and the rods (elbow to
+    platform), and the platform's unit normal facing the base (..., 3).
+    """
+    universal = _angle(n_arm, n_rod) - math.radians(limits.universal_min_deg)
+    spherical = _angle(n_rod, n_plate[..., None, :]) - math.radians(limits.spherical_min_deg)
+    return {
+        "universal_joint": np.min(universal, axis=-1),
+        "spherical_joint": np.min(spherical, axis=-1),
+    }
+
+
 def pose_margins(geom: Geometry, state: LegState, limits: ConstraintLimits) -> dict[str, Array]:
     """Geometric margins at each pose (...,), worst over the legs or link pairs.
 
     `reach` is dimensionless (1 - |c|/sqrt(a²+b²)), angles are [rad], clearances [m].
     The index margins (singularity avoidance) are added by `hexa_pin.indices`.
     """
-    n_arm = _unit(state.U - geom.base)
-    n_rod = _unit(state.lam)
     n_plate = -state.rotation[..., :, 2]  # platform normal facing the base
-    universal = _angle(n_arm, n_rod) - math.radians(limits.universal_min_deg)
-    spherical = _angle(n_rod, n_plate[..., None, :]) - math.radians(limits.spherical_min_deg)
     diameter = 2.0 * geom.link_radius
     out = {
         "reach": np.min(state.reach_margin, axis=-1),
-        "universal_joint": np.min(universal, axis=-1),
-        "spherical_joint": np.min(spherical, axis=-1),
+        **joint_angle_margins(_unit(state.U - geom.base), _unit(state.lam), n_plate, limits),
         "rod_clearance": _pair_clearance(state.U, state.P, limits.rod_pairs) - diameter,
     }
     if limits.check_arms:

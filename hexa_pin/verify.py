@@ -3,7 +3,9 @@
 Each pose is checked for J (analytic vs the null space of Pinocchio's constraint Jacobian,
 and vs central differences of the IK), M (`exact` and `paper` vs Sᵀ M S), forward dynamics
 (constraintDynamics at zero velocity, gravity off, unit motor torques vs M_exact⁻¹), and
-kinetic energy (½ θ̇ᵀ M θ̇ vs the sum over Pinocchio's bodies at a random θ̇).
+kinetic energy (½ θ̇ᵀ M θ̇ vs the sum over Pinocchio's bodies at a random θ̇), and the
+constraint margins (joint angles from the model's frames, link clearances from coal on the
+links' capsules; `hexa_pin.model.margins`), which are compared in absolute terms.
 
 Relative error of a pose = max|A - B| / max|B| over the matrix (or vector) entries, B the
 reference (Pinocchio, or the analytic J for finite differences); each key reports the worst
@@ -21,6 +23,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from hexa_pin.constraints import ConstraintLimits, pose_margins
 from hexa_pin.design import Design
 from hexa_pin.dynamics import mass_matrix_from_state
 from hexa_pin.errors import HexaPinError, InvalidInputError, UnreachablePoseError
@@ -50,6 +53,15 @@ FORWARD_DYNAMICS_TOL = 1e-8
 ENERGY_TOL = 1e-9
 #: Assembled configurations close every loop to rounding of ~1 m coordinates.
 CLOSURE_TOL = 1e-12
+#: Joint-angle margins [rad], analytic vs the model's frames: both exact (observed ~1e-15).
+JOINT_ANGLES_TOL = 1e-12
+#: Link-clearance margins [m], analytic vs coal's capsule distances. Coal's capsule-capsule
+#: distance takes axes within about 1e-4 rad of parallel as parallel and is then off by up
+#: to 1.8e-6 m; beyond 1e-4 rad it is exact to 3e-16 m, and the analytic segment distance
+#: is exact to 7e-16 m throughout (both against rational arithmetic on 60 000 pairs:
+#: `python tools/capsule_distances.py --pairs 60000`). A wrong link end or radius moves a
+#: clearance by millimetres.
+CLEARANCES_TOL = 1e-5
 
 #: Workspace cube of the paper, base frame [m].
 #: Sampled poses keep the serial measure (kinematics.LegState; ~ sine of how far a leg is
@@ -69,6 +81,8 @@ class Tolerances:
     forward_dynamics: float = FORWARD_DYNAMICS_TOL
     energy: float = ENERGY_TOL
     closure: float = CLOSURE_TOL
+    joint_angles: float = JOINT_ANGLES_TOL
+    clearances: float = CLEARANCES_TOL
 
 
 @dataclass(frozen=True)
@@ -82,6 +96,8 @@ class PoseErrors:
     forward_dynamics: Array
     energy: Array
     closure: Array
+    joint_angles: Array
+    clearances: Array
     departures_paper: dict[str, Array]
     departures_exact: dict[str, Array]
 
@@ -99,6 +115,8 @@ class VerifyReport:
     forward_dynamics_max_rel_err: float
     energy_max_rel_err: float
     closure_residual_max: float
+    joint_angles_max_abs_err: float
+    clearances_max_abs_err: float
     departures_paper: dict[str, float]
     departures_exact: dict[str, float]
     neglected_term_ratio: float | None
@@ -207,6 +225,7 @@ def check_design(
 ) -> PoseErrors:
     """All per-pose checks of one design at poses (x, R)."""
     from hexa_pin.model import constrained as cc
+    from hexa_pin.model.margins import pinocchio_margins
     from hexa_pin.model.pinocchio_model import assemble, build_hexa, platform_twist_map
 
     geom = Geometry.of(design)
@@ -255,6 +274,12 @@ def check_design(
         if progress is not None:
             progress(1)
     scale = np.max(np.abs(M_p), axis=(-1, -2))
+    limits = ConstraintLimits()
+    margins_p = pinocchio_margins(hexa, qs, limits)
+    margins_a = pose_margins(geom, state, limits)
+
+    def worst_diff(keys: Sequence[str]) -> Array:
+        return np.max([np.abs(margins_p[k] - margins_a[k]) for k in keys], axis=0)
 
     def dep(model: str) -> dict[str, Array]:
         return {
@@ -269,6 +294,8 @@ def check_design(
         forward_dynamics=fwd,
         energy=energy,
         closure=closure,
+        joint_angles=worst_diff(["universal_joint", "spherical_joint"]),
+        clearances=worst_diff(["rod_clearance", "arm_clearance"]),
         departures_paper=dep("paper"),
         departures_exact=dep("exact"),
     )
@@ -331,6 +358,8 @@ def verify(
         "forward_dynamics_max_rel_err": _worst([r.forward_dynamics for r in results]),
         "energy_max_rel_err": _worst([r.energy for r in results]),
         "closure_residual_max": _worst([r.closure for r in results]),
+        "joint_angles_max_abs_err": _worst([r.joint_angles for r in results]),
+        "clearances_max_abs_err": _worst([r.clearances for r in results]),
     }
     limits = {
         "jacobian_max_rel_err": tol.jacobian,
@@ -339,6 +368,8 @@ def verify(
         "forward_dynamics_max_rel_err": tol.forward_dynamics,
         "energy_max_rel_err": tol.energy,
         "closure_residual_max": tol.closure,
+        "joint_angles_max_abs_err": tol.joint_angles,
+        "clearances_max_abs_err": tol.clearances,
     }
     failures = tuple(
         f"{key}={report_fields[key]:.3g} > {limit:g}"

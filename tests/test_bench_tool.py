@@ -10,7 +10,7 @@ import pytest
 PIN_TOL = 1e-10
 
 
-def test_four_routes_timed_and_in_agreement(tool, capsys: pytest.CaptureFixture[str]) -> None:
+def test_every_route_timed_and_in_agreement(tool, capsys: pytest.CaptureFixture[str]) -> None:
     bench_indices = tool("bench_indices")
 
     args = ["--designs", "3", "--grid", "3", "--pin-poses", "4", "--repeats", "1", "--json"]
@@ -21,6 +21,7 @@ def test_four_routes_timed_and_in_agreement(tool, capsys: pytest.CaptureFixture[
         "us_per_workspace_pose_mirror",
         "us_per_pose_numpy",
         "us_per_pose_pinocchio",
+        "us_per_pose_pinocchio_whole_job",
     ):
         assert out[key] > 0.0
     assert out["ms_pinocchio_model_build"] > 0.0
@@ -30,5 +31,9 @@ def test_four_routes_timed_and_in_agreement(tool, capsys: pytest.CaptureFixture[
     assert out["ratio_pinocchio_over_mirror"] == pytest.approx(
         out["us_per_pose_pinocchio"] / out["us_per_workspace_pose_mirror"]
     )
+    assert out["ratio_pinocchio_whole_job_over_numba"] == pytest.approx(
+        out["us_per_pose_pinocchio_whole_job"] / out["us_per_pose_numba"]
+    )
+    assert out["us_per_pose_pinocchio_with_build"] > out["us_per_pose_pinocchio_whole_job"]
     # the two routes score the same poses: the benchmark times equal work
     assert out["pinocchio_vs_numba_max_abs_diff"] <= PIN_TOL

@@ -9,11 +9,13 @@ Routes, all single-threaded (BLAS pinned to one thread before numpy loads):
 - the numpy reference (`backend="numpy"`), on a tenth of the designs, every pose;
 - the Pinocchio route: J and M from the closed-chain model (`pinocchio_jacobian_and_mass`:
   assembly, constraint Jacobian, null space, crba) and the same two SVDs, for the paper's
-  design 60 over the grid (or its first --pin-poses poses).
+  design 60 over the grid (or its first --pin-poses poses);
+- the same, and the constraints measured on the model (`pinocchio_margins`: joint angles
+  from its frames, clearances from coal's capsule distances): the kernel's whole job.
 Each keeps its best of --repeats rounds in which the routes take turns. The Pinocchio model
 is built outside that timing; building one for a new design (rendering the xacro, building
-the closed chain) is timed on its own, on fresh designs, and also shown spread over the
-grid's poses, since scoring a new design that way needs both.
+the closed chain and the links' capsules) is timed on its own, on fresh designs, and also
+shown spread over the grid's poses, since scoring a new design that way needs both.
 """
 
 from __future__ import annotations
@@ -38,8 +40,10 @@ from hexa_pin.fast import fast_local  # noqa: E402
 from hexa_pin.geometry import Geometry  # noqa: E402
 from hexa_pin.indices import IndexSettings, evaluate_gammas, inverse_condition  # noqa: E402
 from hexa_pin.kinematics import homogenise  # noqa: E402
+from hexa_pin.model.margins import LinkCollisions, link_collisions, pinocchio_margins  # noqa: E402
 from hexa_pin.model.pinocchio_model import (  # noqa: E402
     HexaModel,
+    assemble,
     build_hexa,
     pinocchio_jacobian_and_mass,
 )
@@ -61,6 +65,16 @@ def _best_of(fns, repeats: int) -> list[float]:
 def pinocchio_route(hexa: HexaModel, positions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     J, M = pinocchio_jacobian_and_mass(hexa, positions)
     return inverse_condition(homogenise(J, hexa.design.r_P)), inverse_condition(M @ J)
+
+
+def pinocchio_whole_job(hexa: HexaModel, links: LinkCollisions, positions: np.ndarray) -> None:
+    """The indices and every margin the kernel computes (reach is the assembly's IK)."""
+    pinocchio_route(hexa, positions)
+    pinocchio_margins(hexa, assemble(hexa, positions), collisions=links)
+
+
+def _build(design: Design) -> None:
+    link_collisions(build_hexa(design), IndexSettings().limits)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -88,15 +102,17 @@ def main(argv: list[str] | None = None) -> int:
     d = Design.from_gamma(PAPER_DESIGN_60)
     pos = ws.positions[: args.pin_poses]  # None: all of them
     hexa = build_hexa(d)
-    pinocchio_route(hexa, pos[:2])  # first-call costs
+    links = link_collisions(hexa, settings.limits)
+    pinocchio_whole_job(hexa, links, pos[:2])  # first-call costs
     fresh = iter(rng.uniform(PAPER_LOWER, PAPER_UPPER, (args.repeats, 5)))
-    (t_build,) = _best_of([lambda: build_hexa(Design.from_gamma(next(fresh)))], args.repeats)
-    t_fast, t_mirror, t_numpy, t_pin = _best_of(
+    (t_build,) = _best_of([lambda: _build(Design.from_gamma(next(fresh)))], args.repeats)
+    t_fast, t_mirror, t_numpy, t_pin, t_job = _best_of(
         [
             lambda: evaluate_gammas(gammas, settings, mirror=False),
             lambda: evaluate_gammas(gammas, settings),
             lambda: evaluate_gammas(few, settings, backend="numpy", mirror=False),
             lambda: pinocchio_route(hexa, pos),
+            lambda: pinocchio_whole_job(hexa, links, pos),
         ],
         args.repeats,
     )
@@ -104,7 +120,8 @@ def main(argv: list[str] | None = None) -> int:
     t_mirror /= poses
     t_numpy /= few_poses
     t_pin /= len(pos)
-    t_pin_built = t_pin + t_build / grid_poses
+    t_job /= len(pos)
+    t_pin_built = t_job + t_build / grid_poses
     kJ_pin, kM_pin = pinocchio_route(hexa, pos)
     kJ, kM, _ = fast_local(Geometry.stack([d]), pos, None, settings)
     agree = float(max(np.abs(kJ[0] - kJ_pin).max(), np.abs(kM[0] - kM_pin).max()))
@@ -120,6 +137,9 @@ def main(argv: list[str] | None = None) -> int:
         "ms_pinocchio_model_build": t_build * 1e3,
         "ratio_pinocchio_over_numba": t_pin / t_fast,
         "ratio_pinocchio_over_mirror": t_pin / t_mirror,
+        "us_per_pose_pinocchio_whole_job": t_job * 1e6,
+        "ratio_pinocchio_whole_job_over_numba": t_job / t_fast,
+        "ratio_pinocchio_whole_job_over_mirror": t_job / t_mirror,
         "us_per_pose_pinocchio_with_build": t_pin_built * 1e6,
         "ratio_pinocchio_with_build_over_numba": t_pin_built / t_fast,
         "ratio_pinocchio_with_build_over_mirror": t_pin_built / t_mirror,
@@ -145,6 +165,10 @@ def main(argv: list[str] | None = None) -> int:
     print(
         f"| Pinocchio route (J, M + SVDs), every pose | {t_pin * 1e6:.0f} | "
         f"{t_pin / t_fast:.0f}× | {t_pin / t_mirror:.0f}× |"
+    )
+    print(
+        f"| … and the constraints on the model, coal's distances (the kernel's whole job) | "
+        f"{t_job * 1e6:.0f} | {t_job / t_fast:.0f}× | {t_job / t_mirror:.0f}× |"
     )
     print(
         f"| … and its model built per design ({t_build * 1e3:.0f} ms) over {grid_poses} poses "

@@ -136,7 +136,12 @@ def _verification(v: Mapping[str, Any]) -> list[str]:
         ("M paper (eq. 39) vs Pinocchio", v["mass_paper_max_rel_err"], None),
         ("forward dynamics", v["forward_dynamics_max_rel_err"], tol["forward_dynamics"]),
         ("kinetic energy", v["energy_max_rel_err"], tol["energy"]),
+        ("joint-angle margins [rad], absolute", v.get("joint_angles_max_abs_err"),
+         tol.get("joint_angles")),
+        ("link clearances (coal) [m], absolute", v.get("clearances_max_abs_err"),
+         tol.get("clearances")),
     ]
+    rows = [r for r in rows if r[1] is not None]  # a report written before these checks
     out = ["## The analytic model against Pinocchio", "",
            f"{v['poses']} poses of the paper's design 60, {v['designs']} layout-mode(s) (those "
            f"with reachable, regular poses in the workspace; layouts {', '.join(v['layouts'])}): "

@@ -1,0 +1,105 @@
+"""The design constraints measured on the Pinocchio model: a check of `hexa_pin.constraints`.
+
+The analytic margins come from the IK's points (base joint, elbow, platform joint). Here
+the same margins come from the model a user gets: joint angles from the frames of the
+assembled configuration (arm and rod links run along their local x, the platform's normal
+is its -z), and link clearances from coal's distances between the links' collision shapes,
+placed by Pinocchio. The URDF gives a link a solid cylinder; the constraint is on the
+distance between two link axes against the link diameter, which is the distance between
+capsules of the link's radius on those axes, so each cylinder is swapped for that capsule,
+same radius, axis and placement. Reach has no counterpart: a pose the IK cannot reach cannot
+be assembled.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import coal
+import numpy as np
+import pinocchio as pin
+from numpy.typing import ArrayLike, NDArray
+
+from hexa_pin.constraints import ALL_PAIRS, ConstraintLimits, joint_angle_margins
+from hexa_pin.errors import ModelFileError
+from hexa_pin.model.pinocchio_model import LEGS, PLATFORM_JOINT, HexaModel
+from hexa_pin.model.urdf import render_urdf
+
+Array = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class LinkCollisions:
+    """The arms' and rods' capsules of one model, and the link pairs checked (Pinocchio's
+    mutable geometry objects)."""
+
+    geometry: pin.GeometryModel
+    data: pin.GeometryData
+    rod_pairs: slice  # of the collision pairs, in `limits.rod_pairs` order
+    arm_pairs: slice  # empty unless `limits.check_arms`
+
+
+def link_collisions(hexa: HexaModel, limits: ConstraintLimits) -> LinkCollisions:
+    """Capsules for the URDF's arm and rod cylinders, with the pairs `limits` checks."""
+    geometry = pin.buildGeomFromUrdfString(hexa.model, render_urdf(hexa.design), pin.COLLISION)
+    ids = {}
+    for k, obj in enumerate(geometry.geometryObjects):
+        link = obj.name.rsplit("_", 1)[0]  # Pinocchio names a link's k-th shape `link_k`
+        if not link.startswith(("arm_", "rod_")):
+            continue
+        shape = obj.geometry
+        if not isinstance(shape, coal.Cylinder):
+            raise ModelFileError(f"collision shape of {link} is {type(shape).__name__}, "
+                                 "expected the cylinder the xacro writes")
+        obj.geometry = coal.Capsule(shape.radius, 2.0 * shape.halfLength)
+        ids[link] = k
+    arm_pairs = ALL_PAIRS if limits.check_arms else ()
+    for kind, pairs in (("rod", limits.rod_pairs), ("arm", arm_pairs)):
+        for i, j in pairs:
+            geometry.addCollisionPair(
+                pin.CollisionPair(ids[f"{kind}_{LEGS[i]}"], ids[f"{kind}_{LEGS[j]}"])
+            )
+    n_rod = len(limits.rod_pairs)
+    return LinkCollisions(
+        geometry=geometry,
+        data=geometry.createData(),
+        rod_pairs=slice(0, n_rod),
+        arm_pairs=slice(n_rod, n_rod + len(arm_pairs)),
+    )
+
+
+def pinocchio_margins(
+    hexa: HexaModel,
+    qs: ArrayLike,
+    limits: ConstraintLimits | None = None,
+    collisions: LinkCollisions | None = None,
+) -> dict[str, Array]:
+    """Joint-angle and clearance margins (N,) at assembled configurations qs (N, nq).
+
+    Same keys, units and worst-over-legs/pairs reduction as `constraints.pose_margins`,
+    less `reach`. Pass `collisions` (built for the same limits) to score more poses
+    without building the capsules again.
+    """
+    limits = limits or ConstraintLimits()
+    col = collisions or link_collisions(hexa, limits)
+    m = hexa.model
+    data = m.createData()
+    arms = [m.getJointId(f"motor_{i}") for i in LEGS]
+    rods = [m.getJointId(f"ujoint_{i}_b") for i in LEGS]
+    plate = m.getJointId(PLATFORM_JOINT)
+    q_all = np.asarray(qs, dtype=float).reshape(-1, m.nq)
+    n = len(q_all)
+    n_arm, n_rod = np.empty((n, 6, 3)), np.empty((n, 6, 3))
+    n_plate = np.empty((n, 3))
+    dist = np.empty((n, len(col.geometry.collisionPairs)))
+    for k, q in enumerate(q_all):
+        pin.computeDistances(m, data, col.geometry, col.data, q)  # runs forward kinematics
+        n_arm[k] = [data.oMi[j].rotation[:, 0] for j in arms]
+        n_rod[k] = [data.oMi[j].rotation[:, 0] for j in rods]
+        n_plate[k] = -data.oMi[plate].rotation[:, 2]
+        dist[k] = [r.min_distance for r in col.data.distanceResults]
+    out = joint_angle_margins(n_arm, n_rod, n_plate, limits)
+    out["rod_clearance"] = dist[:, col.rod_pairs].min(axis=-1)
+    if limits.check_arms:
+        out["arm_clearance"] = dist[:, col.arm_pairs].min(axis=-1)
+    return out
