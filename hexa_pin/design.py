@@ -247,3 +247,25 @@ def random_designs(
     """`count` designs drawn uniformly in the box [lower, upper] (user units)."""
     gammas = rng.uniform(lower, upper, size=(count, len(GAMMA_NAMES)))
     return [Design.from_gamma(g, layout=layout) for g in gammas]
+
+
+def check_bounds(lower: Sequence[float], upper: Sequence[float]) -> tuple[NDArray, NDArray]:
+    """Validated copies of a variable box in user units; raises InvalidInputError."""
+    lo = np.asarray(lower, dtype=float).copy()
+    hi = np.asarray(upper, dtype=float).copy()
+    n = len(GAMMA_NAMES)
+    if lo.shape != (n,) or hi.shape != (n,):
+        raise InvalidInputError(f"bounds need {n} values {GAMMA_NAMES}, got {lo.shape}/{hi.shape}")
+    for name, a, b in zip(GAMMA_NAMES, lo, hi, strict=True):
+        if not (math.isfinite(a) and math.isfinite(b)):
+            raise InvalidInputError(f"bounds of {name}={a!r}:{b!r} must be finite")
+        if not a < b:
+            raise InvalidInputError(f"bounds of {name}={a:g}:{b:g}: need lower < upper")
+        if name == "theta_P":
+            if not (0.0 < a and b <= THETA_P_MAX_DEG):
+                raise InvalidInputError(
+                    f"bounds of theta_P={a:g}:{b:g} deg must lie in (0, {THETA_P_MAX_DEG:g}]"
+                )
+        elif a <= 0.0:
+            raise InvalidInputError(f"bounds of {name}={a:g}:{b:g} m must be > 0")
+    return lo, hi

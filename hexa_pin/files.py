@@ -10,11 +10,25 @@ from typing import Any
 
 import numpy as np
 
+from hexa_pin.errors import InvalidInputError
+
 
 def _umask() -> int:
     mask = os.umask(0)
     os.umask(mask)
     return mask
+
+
+def check_output_path(path: Path, force: bool, option: str) -> None:
+    """Refuse an output whose folder is missing, that is a folder, or exists without force."""
+    path = Path(path)
+    if not path.parent.is_dir():
+        folder = str(path.parent)
+        raise InvalidInputError(f"{option} {str(path)!r}: folder {folder!r} does not exist")
+    if path.is_dir():
+        raise InvalidInputError(f"{option} {str(path)!r} is a folder; give a file name")
+    if path.exists() and not force:
+        raise InvalidInputError(f"{option} {str(path)!r} exists; pass --force to overwrite it")
 
 
 def atomic_write_bytes(path: Path | str, data: bytes) -> None:

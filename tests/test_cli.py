@@ -38,3 +38,21 @@ def test_a_reader_closing_the_pipe_early_gets_no_traceback(command):
     err = proc.stderr.read().decode()
     assert proc.wait() == EXIT_PIPE_CLOSED, err
     assert err == "", err
+
+
+#: Packages every command but its own run can do without: together ~0.4 s of start-up.
+HEAVY_AT_STARTUP = ("pinocchio", "pymoo", "scipy.spatial", "matplotlib", "meshcat", "mujoco")
+
+
+def test_help_loads_no_heavy_package():
+    # blocked, an import of any of them fails: `--help` (and so every command's parser) must
+    # stay clear of them, or each call pays their import before doing anything
+    code = (
+        "import sys\n"
+        f"for name in {HEAVY_AT_STARTUP!r}: sys.modules[name] = None\n"
+        "from hexa_pin.cli import main\n"
+        "sys.exit(main(['--help']))\n"
+    )
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    assert "reproduce" in run.stdout and "optimize" in run.stdout

@@ -1,4 +1,4 @@
-"""µs per pose of the index-and-constraint evaluation, four routes, one process, one run.
+"""µs per pose of the index-and-constraint evaluation, five routes, one process, one run.
 
     python tools/bench_indices.py [--designs 200] [--grid 9] [--pin-poses N] [--json]
 

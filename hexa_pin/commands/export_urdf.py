@@ -10,6 +10,7 @@ from hexa_pin.commands._common import add_design_args
 from hexa_pin.commands._run_design import add_run_args, design_from_run_or_args
 from hexa_pin.design import Design
 from hexa_pin.errors import InvalidInputError
+from hexa_pin.files import check_output_path
 
 
 def register(sub: Any) -> None:
@@ -37,7 +38,7 @@ def design_for(args: argparse.Namespace) -> Design:
 
 
 def run(args: argparse.Namespace) -> int:
-    from hexa_pin.model.mjcf import check_output_path, write_mjcf
+    from hexa_pin.model.mjcf import write_mjcf
     from hexa_pin.model.urdf import write_model
 
     design = design_for(args)

@@ -23,10 +23,10 @@ from hexa_pin.commands._run_design import (
 )
 from hexa_pin.design import Design
 from hexa_pin.errors import InvalidInputError
+from hexa_pin.files import check_output_path
 from hexa_pin.geometry import Geometry
 from hexa_pin.indices import IndexSettings, local_indices
 from hexa_pin.kinematics import leg_state, require_regular, rotation_from_rpy_deg
-from hexa_pin.model.mjcf import check_output_path
 from hexa_pin.workspace import Workspace
 
 Array = NDArray[np.float64]

@@ -26,6 +26,7 @@ from scipy.spatial.transform import Rotation
 
 from hexa_pin.design import Design
 from hexa_pin.errors import InvalidInputError
+from hexa_pin.files import check_output_path
 from hexa_pin.geometry import Geometry
 from hexa_pin.kinematics import check_positions, check_rotations, leg_state, require_regular
 
@@ -215,18 +216,6 @@ def assembled_pose(
         phi = np.arccos(np.clip(n_a @ h[i], -1.0, 1.0))
         ujoint[i] = (np.arctan2(ref.u_axis[i] @ n_a, w @ n_a), phi - phi0)
     return AssembledPose(new.theta, ujoint, slide, ball)
-
-
-def check_output_path(path: Path, force: bool, option: str) -> None:
-    """Refuse an output whose folder is missing, that is a folder, or exists without force."""
-    path = Path(path)
-    if not path.parent.is_dir():
-        folder = str(path.parent)
-        raise InvalidInputError(f"{option} {str(path)!r}: folder {folder!r} does not exist")
-    if path.is_dir():
-        raise InvalidInputError(f"{option} {str(path)!r} is a folder; give a file name")
-    if path.exists() and not force:
-        raise InvalidInputError(f"{option} {str(path)!r} exists; pass --force to overwrite it")
 
 
 def write_mjcf(

@@ -6,11 +6,29 @@ a one-word swap. `start_run`/`resume_run` add an output folder, checkpoints and 
 `load_pareto` reads a finished run back.
 """
 
-from hexa_pin.optim.bees import PAPER_NGH, BeesAlgorithm
-from hexa_pin.optim.problem import HexaProblem
-from hexa_pin.optim.results import ParetoFront, load_pareto
-from hexa_pin.optim.run import RunConfig, resume_run, start_run
+from __future__ import annotations
 
+import importlib
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from hexa_pin.optim.bees import PAPER_NGH, BeesAlgorithm
+    from hexa_pin.optim.problem import HexaProblem
+    from hexa_pin.optim.results import ParetoFront, load_pareto
+    from hexa_pin.optim.run import RunConfig, resume_run, start_run
+
+# Loaded on first use: pymoo takes 0.3 s to import, and the CLI reads the run files' names
+# and defaults from `hexa_pin.optim.run` for every command, `--help` included.
+_HOME = {
+    "PAPER_NGH": "bees",
+    "BeesAlgorithm": "bees",
+    "HexaProblem": "problem",
+    "ParetoFront": "results",
+    "load_pareto": "results",
+    "RunConfig": "run",
+    "resume_run": "run",
+    "start_run": "run",
+}
 __all__ = [
     "PAPER_NGH",
     "BeesAlgorithm",
@@ -21,3 +39,9 @@ __all__ = [
     "resume_run",
     "start_run",
 ]
+
+
+def __getattr__(name: str) -> Any:
+    if name not in _HOME:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    return getattr(importlib.import_module(f"{__name__}.{_HOME[name]}"), name)

@@ -30,8 +30,7 @@ import numpy as np
 from numpy.typing import NDArray
 from pymoo.core.problem import Problem
 
-from hexa_pin.design import GAMMA_NAMES, PAPER_LOWER, PAPER_UPPER, THETA_P_MAX_DEG
-from hexa_pin.errors import InvalidInputError
+from hexa_pin.design import GAMMA_NAMES, PAPER_LOWER, PAPER_UPPER, check_bounds
 
 #: Rows per evaluation task. Fixed so that the split of a batch never depends on the number
 #: of workers (bit-identical results); large enough that a task's overhead (pickling the
@@ -77,28 +76,6 @@ def margin_scale(name: str, scales: Sequence[tuple[str, float]] = DEFAULT_MARGIN
         if key in lowered:
             return scale
     return FALLBACK_SCALE
-
-
-def check_bounds(lower: Sequence[float], upper: Sequence[float]) -> tuple[NDArray, NDArray]:
-    """Validated copies of a variable box in user units; raises InvalidInputError."""
-    lo = np.asarray(lower, dtype=float).copy()
-    hi = np.asarray(upper, dtype=float).copy()
-    n = len(GAMMA_NAMES)
-    if lo.shape != (n,) or hi.shape != (n,):
-        raise InvalidInputError(f"bounds need {n} values {GAMMA_NAMES}, got {lo.shape}/{hi.shape}")
-    for name, a, b in zip(GAMMA_NAMES, lo, hi, strict=True):
-        if not (math.isfinite(a) and math.isfinite(b)):
-            raise InvalidInputError(f"bounds of {name}={a!r}:{b!r} must be finite")
-        if not a < b:
-            raise InvalidInputError(f"bounds of {name}={a:g}:{b:g}: need lower < upper")
-        if name == "theta_P":
-            if not (0.0 < a and b <= THETA_P_MAX_DEG):
-                raise InvalidInputError(
-                    f"bounds of theta_P={a:g}:{b:g} deg must lie in (0, {THETA_P_MAX_DEG:g}]"
-                )
-        elif a <= 0.0:
-            raise InvalidInputError(f"bounds of {name}={a:g}:{b:g} m must be > 0")
-    return lo, hi
 
 
 def _evaluate_chunk(evaluator: Evaluator, settings: Any, gammas: NDArray) -> tuple:

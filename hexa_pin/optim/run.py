@@ -36,15 +36,17 @@ import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from hexa_pin.design import GAMMA_NAMES, PAPER_LOWER, PAPER_UPPER, Design
+from hexa_pin.design import GAMMA_NAMES, PAPER_LOWER, PAPER_UPPER, Design, check_bounds
 from hexa_pin.errors import InvalidInputError, ModelFileError
 from hexa_pin.files import atomic_write_bytes
-from hexa_pin.optim.archive import FrontArchive
-from hexa_pin.optim.problem import HexaProblem, check_bounds
+
+if TYPE_CHECKING:  # pymoo behind these takes 0.3 s to import: not for `hexa-pin --help`
+    from hexa_pin.optim.archive import FrontArchive
+    from hexa_pin.optim.problem import HexaProblem
 
 RUN_FILE = "run.json"
 CHECKPOINT_FILE = "checkpoint.pkl"
@@ -178,6 +180,8 @@ def algorithm_parameters(config: RunConfig) -> dict[str, Any]:
 
 
 def make_problem(config: RunConfig, runner: Any = None) -> HexaProblem:
+    from hexa_pin.optim.problem import HexaProblem
+
     return HexaProblem(
         evaluator=_resolve(config.evaluator),
         settings=config.build_settings(),
@@ -413,6 +417,8 @@ def start_run(
     out.mkdir(parents=True, exist_ok=True)
     for name in present:
         (out / name).unlink()
+    from hexa_pin.optim.archive import FrontArchive
+
     state = RunState(algorithm, FrontArchive.empty(len(GAMMA_NAMES)), [])
     _write_run_json(out, config, "running")
     _loop(out, config, state, progress, stop_after)
