@@ -41,7 +41,7 @@ MAX_POSES = 250_000
 BYTES_PER_POSE = 8_000
 
 
-def _tilts(max_tilt_deg: float, steps: int) -> Array:
+def tilt_set(max_tilt_deg: float, steps: int) -> Array:
     """Rotations R = Ry(b) Rx(a) for a, b on a `steps` grid in [-max, max] (both axes)."""
     if steps < 1:
         raise InvalidInputError(f"tilt steps={steps} must be >= 1")
@@ -56,6 +56,13 @@ def _tilts(max_tilt_deg: float, steps: int) -> Array:
             ry = np.array([[cb, 0, sb], [0, 1, 0], [-sb, 0, cb]])
             out.append(ry @ rx)
     return np.array(out)
+
+
+def worst_over_note(orientations: int, max_tilt_deg: float) -> str:
+    """How a map over tilted poses reads, for its labels: "" at identity orientation alone."""
+    if orientations <= 1:
+        return ""
+    return f", worst over {orientations} orientations (tilts up to {max_tilt_deg:g} deg)"
 
 
 def check_box(lower: ArrayLike, upper: ArrayLike) -> tuple[Array, Array]:
@@ -139,7 +146,7 @@ class Workspace:
         grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
         if max_tilt_deg <= 0.0:
             return cls(grid, None, tuple(int(c) for c in counts), "box")
-        rots = _tilts(max_tilt_deg, tilt_steps)
+        rots = tilt_set(max_tilt_deg, tilt_steps)
         positions = np.repeat(grid, len(rots), axis=0)
         rotations = np.tile(rots, (grid.shape[0], 1, 1))
         return cls(positions, rotations, (*map(int, counts), len(rots)), "box with tilts")

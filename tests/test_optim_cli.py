@@ -8,6 +8,7 @@ import signal
 import subprocess
 import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -119,6 +120,14 @@ def test_a_box_and_tilts_reach_the_run_its_resume_check_and_its_maps(
     assert json.loads(capsys.readouterr().out)["poses"] == 8  # an option given wins
     maps = plane_maps(Design.from_gamma(front.gammas[0]), settings, n=3)
     assert np.allclose(maps.z, [0.27, 0.30, 0.33]) and np.allclose(maps.x, [-0.03, 0.0, 0.03])
+    # the maps of a tilted run show what it scored: the worst of its 4 orientations per point
+    assert maps.orientations == 4 and maps.summary()["max_tilt_deg"] == 4.0
+    flat = plane_maps(Design.from_gamma(front.gammas[0]), replace(settings, max_tilt_deg=0.0), n=3)
+    assert not np.allclose(maps.inv_kJ, flat.inv_kJ)  # 2 steps: ±4°, identity is not one
+    from hexa_pin.viz.figures import map_figure
+
+    title = map_figure(maps, "inv_kJ").get_suptitle()
+    assert "worst over 4 orientations (tilts up to 4 deg)" in title
 
 
 def test_kill_between_iterations_then_resume(tmp_path: Path) -> None:

@@ -213,3 +213,26 @@ def test_sigterm_stops_the_server_too() -> None:
     if alive:  # don't leave it behind when the test fails
         os.kill(servers[0], signal.SIGKILL)
     assert not alive, "meshcat server left running"
+
+
+def test_a_tilted_run_colours_each_point_by_its_worst_orientation(
+    tmp_path: Path, servers: list, capsys
+) -> None:
+    from hexa_pin.indices import position_indices, settings_for
+    from hexa_pin.workspace import Workspace
+
+    run_dir = _fake_run(tmp_path / "run", "radial")
+    meta = json.loads((run_dir / "run.json").read_text())
+    meta["config"] = {"settings": {"max_tilt_deg": 6.0, "tilt_steps": 3}}
+    (run_dir / "run.json").write_text(json.dumps(meta))
+    argv = ["view", "--from", str(run_dir), "--rank", "1", "--color", "inv_kM",
+            "--html", str(tmp_path / "tilted.html")]
+    assert main(argv) == 0
+    first = capsys.readouterr().out.splitlines()[0]
+    assert "worst over 9 orientations (tilts up to 6 deg)" in first
+    design = Design.from_gamma(PAPER_DESIGN_60)
+    settings = settings_for(design, max_tilt_deg=6.0, tilt_steps=3)
+    grid = Workspace.box(*settings.workspace().bounds, 7).positions
+    _, worst = position_indices(design, grid, settings)
+    assert [float(v) for v in first.split(": ")[1].split(" .. ")] == [
+        round(float(worst.min()), 4), round(float(worst.max()), 4)]

@@ -16,8 +16,9 @@ def register(sub: Any) -> None:
         help="figures of a run: front, parameters along it, workspace maps, hypervolume",
         description="Write PNG and SVG figures for the run in RUN_DIR: its Pareto front with "
         "the paper's Table 2 points (Fig. 6), each design parameter along the front "
-        "(Figs. 7-11), 1/k_J and 1/k_M on the planes z = 0.25, 0.30, 0.35 m for one design "
-        "(Figs. 12-13) and the hypervolume against evaluations.",
+        "(Figs. 7-11), 1/k_J and 1/k_M of one design on three planes z = const of the run's "
+        "workspace (the paper's 0.25, 0.30, 0.35 m for its cube; at each point the worst of "
+        "a tilted run's orientations; Figs. 12-13) and the hypervolume against evaluations.",
     )
     p.add_argument("run_dir", type=Path, metavar="RUN_DIR", help="a run folder (optimize --out)")
     p.add_argument("--out", type=Path, default=None, metavar="DIR",

@@ -25,9 +25,9 @@ from hexa_pin.design import Design
 from hexa_pin.errors import InvalidInputError
 from hexa_pin.files import check_output_path
 from hexa_pin.geometry import Geometry
-from hexa_pin.indices import IndexSettings, local_indices
+from hexa_pin.indices import IndexSettings, local_indices, position_indices
 from hexa_pin.kinematics import leg_state, require_regular, rotation_from_rpy_deg
-from hexa_pin.workspace import Workspace
+from hexa_pin.workspace import Workspace, worst_over_note
 
 Array = NDArray[np.float64]
 
@@ -101,9 +101,12 @@ def run(args: argparse.Namespace) -> int:
         scene.frame_camera(np.array([0.0, 0.0, 0.45 * centre[2]]), 2.8 * reach)
         if args.color != "none":
             grid = Workspace.box(lower, upper, COLOUR_GRID).positions
-            values = local_index(design, settings, grid, None, args.color)
+            by_name = dict(zip(("inv_kJ", "inv_kM"), position_indices(design, grid, settings),
+                               strict=True))
+            values = by_name[args.color]
             scene.draw_points(args.color, grid, values)
-            print(f"{args.color} over the workspace box: "
+            over = worst_over_note(settings.orientations, settings.max_tilt_deg)
+            print(f"{args.color} over the workspace box{over}: "
                   f"{np.min(values):.4f} .. {np.max(values):.4f}")
             if not args.sweep:  # a sweep's platform moves through many values
                 here = local_index(design, settings, position[None, :], rotation, args.color)[0]

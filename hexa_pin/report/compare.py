@@ -23,10 +23,10 @@ from numpy.typing import NDArray
 from hexa_pin.constraints import ALL_PAIRS, ConstraintLimits, segment_distance
 from hexa_pin.design import GAMMA_NAMES, PAPER_LOWER, PAPER_UPPER, Design
 from hexa_pin.geometry import Geometry
-from hexa_pin.indices import IndexSettings, evaluate_gammas, global_indices
+from hexa_pin.indices import IndexSettings, evaluate_gammas, position_indices
 from hexa_pin.kinematics import leg_state
 from hexa_pin.report import paper
-from hexa_pin.workspace import PAPER_BOX, Workspace
+from hexa_pin.workspace import PAPER_BOX, Workspace, worst_over_note
 
 Array = NDArray[np.float64]
 
@@ -160,6 +160,12 @@ class PlaneMaps:
     y: Array  # (n,) [m]
     inv_kJ: Array
     inv_kM: Array
+    orientations: int = 1  # the worst over this many platform orientations at each point
+    max_tilt_deg: float = 0.0
+
+    @property
+    def orientation_note(self) -> str:
+        return worst_over_note(self.orientations, self.max_tilt_deg)
 
     @property
     def centre(self) -> int:
@@ -175,6 +181,8 @@ class PlaneMaps:
         centres_m = k_m[:, c, c]
         return {
             "z": self.z.tolist(),
+            "orientations": self.orientations,
+            "max_tilt_deg": self.max_tilt_deg,
             "centre_inv_kJ": k_j[:, c, c].tolist(),
             "centre_inv_kM": centres_m.tolist(),
             "min_inv_kJ": float(k_j[zi, ix, iy]),
@@ -193,8 +201,9 @@ class PlaneMaps:
 
 def plane_maps(design: Design, settings: IndexSettings, n: int = MAP_GRID,
                planes: tuple[float, ...] | None = None) -> PlaneMaps:
-    """Local indices at identity orientation on n × n points of three planes z = const: the
-    paper's planes over its cube, or the bottom, middle and top of the settings' box."""
+    """Local indices on n × n points of three planes z = const: the paper's planes over its
+    cube, or the bottom, middle and top of the settings' box. At identity orientation, as in
+    the paper, or the worst over the settings' tilts when they have some."""
     lower, upper = (np.asarray(c) for c in (settings.box or PAPER_BOX))
     if planes is None:
         planes = paper.MAP_PLANES_Z if settings.box is None else (
@@ -203,11 +212,11 @@ def plane_maps(design: Design, settings: IndexSettings, n: int = MAP_GRID,
     xs, ys = np.meshgrid(x, y, indexing="ij")
     pos = np.concatenate([np.stack([xs, ys, np.full_like(xs, z)], -1).reshape(-1, 3)
                           for z in planes])
-    ws = Workspace(pos, None, (n, n, len(planes)), "map planes")
-    g = global_indices(design, ws, settings)
+    inv_kJ, inv_kM = position_indices(design, pos, settings)
     shape = (len(planes), n, n)
     return PlaneMaps(design, np.asarray(planes, float), x, y,
-                     g.inv_kJ.reshape(shape), g.inv_kM.reshape(shape))
+                     inv_kJ.reshape(shape), inv_kM.reshape(shape),
+                     orientations=settings.orientations, max_tilt_deg=settings.max_tilt_deg)
 
 
 def design_maps(layout: str, mode: str, var: Variant, base: IndexSettings = BASE_SETTINGS,

@@ -115,7 +115,8 @@ def map_figure(maps: PlaneMaps, index: str, title: str = "") -> Figure:
     np.atleast_1d(axes)[0].set_ylabel("y [m]")
     if mesh is not None:
         fig.colorbar(mesh, ax=list(np.atleast_1d(axes)), label=label)
-    fig.suptitle(title or f"{label} on three planes (paper Fig. {12 if index == 'inv_kJ' else 13})")
+    default = f"{label} on three planes (paper Fig. {12 if index == 'inv_kJ' else 13})"
+    fig.suptitle((title or default) + maps.orientation_note)
     return fig
 
 
