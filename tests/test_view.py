@@ -104,6 +104,7 @@ def _fake_run(folder: Path, layout: str) -> Path:
         (["--from", "RUNDIR", "--rank", "99"], "outside the front"),
         (["--from", "EMPTYDIR", "--rank", "1"], "pareto.csv"),
         (["--rank", "1"], "--from"),
+        (["--color", "inv_kJ", "--color-grid", "0"], "--color-grid: 0 must be >= 1"),
     ],
 )
 def test_bad_input_is_one_line_and_exit_2(
@@ -226,13 +227,13 @@ def test_a_tilted_run_colours_each_point_by_its_worst_orientation(
     meta["config"] = {"settings": {"max_tilt_deg": 6.0, "tilt_steps": 3}}
     (run_dir / "run.json").write_text(json.dumps(meta))
     argv = ["view", "--from", str(run_dir), "--rank", "1", "--color", "inv_kM",
-            "--html", str(tmp_path / "tilted.html")]
+            "--color-grid", "5", "--html", str(tmp_path / "tilted.html")]
     assert main(argv) == 0
     first = capsys.readouterr().out.splitlines()[0]
     assert "worst over 9 orientations (tilts up to 6 deg)" in first
     design = Design.from_gamma(PAPER_DESIGN_60)
     settings = settings_for(design, max_tilt_deg=6.0, tilt_steps=3)
-    grid = Workspace.box(*settings.workspace().bounds, 7).positions
+    grid = Workspace.box(*settings.workspace().bounds, 5).positions
     _, worst = position_indices(design, grid, settings)
     assert [float(v) for v in first.split(": ")[1].split(" .. ")] == [
         round(float(worst.min()), 4), round(float(worst.max()), 4)]

@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
-from hexa_pin.commands._common import add_design_args, parse_vector
+from hexa_pin.commands._common import add_design_args, parse_vector, positive_int
 from hexa_pin.commands._run_design import (
     add_run_args,
     design_from_run_or_args,
@@ -34,7 +34,8 @@ Array = NDArray[np.float64]
 COLOUR_CHOICES = ("none", "inv_kJ", "inv_kM")
 #: Key frames per edge of the sweep's path; at 30 fps one edge takes half a second.
 SWEEP_STEPS = 15
-#: Grid points per axis of the dexterity point cloud drawn with `--color`.
+#: Grid points per axis of the dexterity point cloud drawn with `--color` (343 points: a
+#: cloud the eye can still read through).
 COLOUR_GRID = 7
 
 
@@ -49,6 +50,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--color", choices=COLOUR_CHOICES, default="none",
                    help="colour the workspace points and the platform by a local index, "
                    "scored as the run scored it (or with the defaults)")
+    p.add_argument("--color-grid", type=positive_int, default=COLOUR_GRID, metavar="N",
+                   help=f"points per axis of that cloud (default {COLOUR_GRID})")
     p.add_argument("--html", metavar="FILE", help="write a self-contained static scene")
     p.add_argument("--force", action="store_true", help="overwrite an existing --html FILE")
     p.add_argument("--duration", type=float, metavar="S",
@@ -100,7 +103,7 @@ def run(args: argparse.Namespace) -> int:
         reach = design.r_B + design.l1
         scene.frame_camera(np.array([0.0, 0.0, 0.45 * centre[2]]), 2.8 * reach)
         if args.color != "none":
-            grid = Workspace.box(lower, upper, COLOUR_GRID).positions
+            grid = Workspace.box(lower, upper, args.color_grid).positions
             by_name = dict(zip(("inv_kJ", "inv_kM"), position_indices(design, grid, settings),
                                strict=True))
             values = by_name[args.color]
