@@ -45,6 +45,7 @@ from hexa_pin.model.pinocchio_model import (  # noqa: E402
     HexaModel,
     assemble,
     build_hexa,
+    jacobian_and_mass_at,
     pinocchio_jacobian_and_mass,
 )
 
@@ -62,15 +63,20 @@ def _best_of(fns, repeats: int) -> list[float]:
     return best
 
 
-def pinocchio_route(hexa: HexaModel, positions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    J, M = pinocchio_jacobian_and_mass(hexa, positions)
+def _indices(hexa: HexaModel, J: np.ndarray, M: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return inverse_condition(homogenise(J, hexa.design.r_P)), inverse_condition(M @ J)
 
 
+def pinocchio_route(hexa: HexaModel, positions: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    return _indices(hexa, *pinocchio_jacobian_and_mass(hexa, positions))
+
+
 def pinocchio_whole_job(hexa: HexaModel, links: LinkCollisions, positions: np.ndarray) -> None:
-    """The indices and every margin the kernel computes (reach is the assembly's IK)."""
-    pinocchio_route(hexa, positions)
-    pinocchio_margins(hexa, assemble(hexa, positions), collisions=links)
+    """The indices and every margin the kernel computes (reach is the assembly's IK), from
+    one assembly of the poses."""
+    qs = assemble(hexa, positions)
+    _indices(hexa, *jacobian_and_mass_at(hexa, qs))
+    pinocchio_margins(hexa, qs, collisions=links)
 
 
 def _build(design: Design) -> None:

@@ -180,7 +180,12 @@ def pinocchio_jacobian_and_mass(
     built into a model first (`build_hexa`); pass the model to score more poses without that.
     """
     hexa = design if isinstance(design, HexaModel) else build_hexa(design)
-    qs = assemble(hexa, positions, rotations).reshape(-1, hexa.model.nq)
+    return jacobian_and_mass_at(hexa, assemble(hexa, positions, rotations))
+
+
+def jacobian_and_mass_at(hexa: HexaModel, configurations: ArrayLike) -> tuple[Array, Array]:
+    """J (N, 6, 6) and M (N, 6, 6) at assembled configurations (N, nq)."""
+    qs = np.asarray(configurations, dtype=float).reshape(-1, hexa.model.nq)
     J = np.empty((len(qs), 6, 6))
     M = np.empty((len(qs), 6, 6))
     for k, q in enumerate(qs):
