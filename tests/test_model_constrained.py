@@ -15,7 +15,7 @@ import pinocchio as pin
 import pytest
 from conftest import assert_close
 
-from hexa_pin.errors import ConvergenceError, ModelFileError
+from hexa_pin.errors import ConvergenceError, ModelFileError, SingularPoseError
 from hexa_pin.model import constrained as cc
 
 #: Two exact methods on a well-conditioned 6-DOF arm: rounding only (observed ~1e-14).
@@ -48,6 +48,22 @@ def ur5():
 def consistent_state(chain, q0, rng):
     S = cc.null_space_map(chain, q0)
     return S, S @ rng.normal(size=S.shape[1])
+
+
+def test_a_singular_dependent_block_is_refused_and_a_regular_one_solved():
+    rng = np.random.default_rng(4)
+    Jc = rng.normal(size=(3, 5))
+    independent = [1, 3]
+    S = cc.null_space_from_jacobian(Jc, independent)
+    assert np.max(np.abs(Jc @ S)) < 1e-14 and np.allclose(S[independent], np.eye(2))
+    near = Jc.copy()
+    near[:, 4] = near[:, 0] + near[:, 2] + 1e-15  # the dependent columns 0, 2, 4: rank 2
+    with pytest.raises(SingularPoseError, match=r"dependent block is singular \(rcond"):
+        cc.null_space_from_jacobian(near, independent)
+    exact = Jc.copy()
+    exact[:, 2] = 0.0  # exactly singular: LU stops at a zero pivot
+    with pytest.raises(SingularPoseError, match=r"rcond 0 "):
+        cc.null_space_from_jacobian(exact, independent)
 
 
 def test_closure_and_null_space(ur5):

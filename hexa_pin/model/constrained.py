@@ -37,7 +37,10 @@ PROJECTION_MAX_ITER = 100
 #: small enough to keep quadratic convergence, large enough to cross near-singular steps.
 PROJECTION_DAMPING = 1e-12
 #: The dependent block of the constraint Jacobian counts as singular (a parallel or
-#: constraint singularity) when its reciprocal condition number falls below this.
+#: constraint singularity) when its reciprocal condition number falls below this: LAPACK's
+#: 1-norm estimate from the LU factors the solve needs anyway, which is within a factor of
+#: the block's size (18 for the Hexa) of the 2-norm one and, unlike an SVD, costs next to
+#: nothing. At 1e-12 either means singular to rounding.
 DEPENDENT_RCOND = 1e-12
 
 
@@ -183,14 +186,19 @@ def null_space_from_jacobian(Jc: Array, independent: Indices) -> Array:
     Raises `SingularPoseError` when the dependent block is singular (the independent rates
     no longer fix the motion).
     """
+    from scipy.linalg import lapack
+
     ind = np.asarray(independent)
-    dep = np.setdiff1d(np.arange(Jc.shape[1]), ind)
+    free = np.ones(Jc.shape[1], dtype=bool)
+    free[ind] = False
+    dep = np.flatnonzero(free)
     Jd = Jc[:, dep]
     if Jd.shape[0] != Jd.shape[1]:
         raise InvalidInputError(
             f"{Jd.shape[0]} closure equations for {Jd.shape[1]} dependent rates: need as many"
         )
-    rcond = 1.0 / np.linalg.cond(Jd)
+    lu, piv, info = lapack.dgetrf(Jd)
+    rcond = lapack.dgecon(lu, np.linalg.norm(Jd, 1))[0] if info == 0 else 0.0
     if not rcond > DEPENDENT_RCOND:
         raise SingularPoseError(
             f"constraint Jacobian's dependent block is singular (rcond {rcond:.3g} "
@@ -198,7 +206,7 @@ def null_space_from_jacobian(Jc: Array, independent: Indices) -> Array:
         )
     S = np.zeros((Jc.shape[1], len(ind)))
     S[ind, np.arange(len(ind))] = 1.0
-    S[dep] = -np.linalg.solve(Jd, Jc[:, ind])
+    S[dep] = -lapack.dgetrs(lu, piv, Jc[:, ind])[0]
     return S
 
 
@@ -233,7 +241,9 @@ def frame_twist_map(chain: ClosedChain, q: Array, S: Array, frame_id: int) -> Ar
 def joint_space_mass(chain: ClosedChain, q: Array) -> Array:
     """M(q) of the tree (nv, nv), symmetrised (crba fills the upper triangle)."""
     M = np.array(pin.crba(chain.model, chain.data, q))
-    return np.triu(M) + np.triu(M, 1).T
+    lower = np.tril_indices(chain.model.nv, -1)
+    M[lower] = M.T[lower]
+    return M
 
 
 def reduced_mass(chain: ClosedChain, q: Array, S: Array) -> Array:
