@@ -84,20 +84,23 @@ def pinocchio_margins(
     col = collisions or link_collisions(hexa, limits)
     m = hexa.model
     data = m.createData()
-    arms = [m.getJointId(f"motor_{i}") for i in LEGS]
-    rods = [m.getJointId(f"ujoint_{i}_b") for i in LEGS]
-    plate = m.getJointId(PLATFORM_JOINT)
+    # the joints whose frames carry the directions: arms, rods (x axes), platform (z axis)
+    frames = [m.getJointId(f"motor_{i}") for i in LEGS]
+    frames += [m.getJointId(f"ujoint_{i}_b") for i in LEGS]
+    frames.append(m.getJointId(PLATFORM_JOINT))
     q_all = np.asarray(qs, dtype=float).reshape(-1, m.nq)
     n = len(q_all)
-    n_arm, n_rod = np.empty((n, 6, 3)), np.empty((n, 6, 3))
-    n_plate = np.empty((n, 3))
-    dist = np.empty((n, len(col.geometry.collisionPairs)))
-    for k, q in enumerate(q_all):
+    rotations = np.empty((n, len(frames), 3, 3))
+    results = col.data.distanceResults
+    dist = np.empty((n, len(results)))
+    placements = data.oMi
+    for k, q in enumerate(q_all):  # element by element: a quarter faster than via lists
         pin.computeDistances(m, data, col.geometry, col.data, q)  # runs forward kinematics
-        n_arm[k] = [data.oMi[j].rotation[:, 0] for j in arms]
-        n_rod[k] = [data.oMi[j].rotation[:, 0] for j in rods]
-        n_plate[k] = -data.oMi[plate].rotation[:, 2]
-        dist[k] = [r.min_distance for r in col.data.distanceResults]
+        for f, j in enumerate(frames):
+            rotations[k, f] = placements[j].rotation
+        dist[k] = np.fromiter((r.min_distance for r in results), float, len(results))
+    n_arm, n_rod = rotations[:, :6, :, 0], rotations[:, 6:12, :, 0]
+    n_plate = -rotations[:, 12, :, 2]
     out = joint_angle_margins(n_arm, n_rod, n_plate, limits)
     out["rod_clearance"] = dist[:, col.rod_pairs].min(axis=-1)
     if limits.check_arms:
