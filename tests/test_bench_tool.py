@@ -37,3 +37,4 @@ def test_every_route_timed_and_in_agreement(tool, capsys: pytest.CaptureFixture[
     assert out["us_per_pose_pinocchio_with_build"] > out["us_per_pose_pinocchio_whole_job"]
     # the two routes score the same poses: the benchmark times equal work
     assert out["pinocchio_vs_numba_max_abs_diff"] <= PIN_TOL
+    assert out["pinocchio_whole_job_vs_numba_margins_max_abs_diff"] <= PIN_TOL

@@ -71,12 +71,14 @@ def pinocchio_route(hexa: HexaModel, positions: np.ndarray) -> tuple[np.ndarray,
     return _indices(hexa, *pinocchio_jacobian_and_mass(hexa, positions))
 
 
-def pinocchio_whole_job(hexa: HexaModel, links: LinkCollisions, positions: np.ndarray) -> None:
+def pinocchio_whole_job(
+    hexa: HexaModel, links: LinkCollisions, positions: np.ndarray
+) -> dict[str, np.ndarray]:
     """The indices and every margin the kernel computes (reach is the assembly's IK), from
     one assembly of the poses."""
     qs = assemble(hexa, positions)
-    _indices(hexa, *jacobian_and_mass_at(hexa, qs))
-    pinocchio_margins(hexa, qs, collisions=links)
+    inv_kJ, inv_kM = _indices(hexa, *jacobian_and_mass_at(hexa, qs))
+    return {**pinocchio_margins(hexa, qs, collisions=links), "inv_kJ": inv_kJ, "inv_kM": inv_kM}
 
 
 def _build(design: Design) -> None:
@@ -129,8 +131,15 @@ def main(argv: list[str] | None = None) -> int:
     t_job /= len(pos)
     t_pin_built = t_job + t_build / grid_poses
     kJ_pin, kM_pin = pinocchio_route(hexa, pos)
-    kJ, kM, _ = fast_local(Geometry.stack([d]), pos, None, settings)
+    kJ, kM, margins = fast_local(Geometry.stack([d]), pos, None, settings)
     agree = float(max(np.abs(kJ[0] - kJ_pin).max(), np.abs(kM[0] - kM_pin).max()))
+    # the whole job is the same job: its geometric margins are the kernel's (less reach)
+    job = pinocchio_whole_job(hexa, links, pos)
+    names = settings.constraint_names
+    margins_agree = max(
+        float(np.abs(margins[0, :, names.index(k)] - v).max())
+        for k, v in job.items() if k not in ("inv_kJ", "inv_kM")
+    )
 
     out = {
         "machine": f"{platform.processor() or platform.machine()}, 1 thread",
@@ -151,6 +160,7 @@ def main(argv: list[str] | None = None) -> int:
         "ratio_pinocchio_with_build_over_mirror": t_pin_built / t_mirror,
         "ratio_numpy_over_numba": t_numpy / t_fast,
         "pinocchio_vs_numba_max_abs_diff": agree,
+        "pinocchio_whole_job_vs_numba_margins_max_abs_diff": margins_agree,
     }
     if args.json:
         json.dump(out, sys.stdout, indent=2)
@@ -181,7 +191,10 @@ def main(argv: list[str] | None = None) -> int:
         f"| {t_pin_built * 1e6:.0f} | {t_pin_built / t_fast:.0f}× | "
         f"{t_pin_built / t_mirror:.0f}× |"
     )
-    print(f"largest |1/k| difference, Pinocchio vs compiled, {len(pos)} poses: {agree:.1e}")
+    print(
+        f"largest |1/k| difference, Pinocchio vs compiled, {len(pos)} poses: {agree:.1e}; "
+        f"largest margin difference, whole job vs compiled: {margins_agree:.1e} (rad, m)"
+    )
     return 0
 
 
