@@ -26,7 +26,7 @@ from hexa_pin.errors import InvalidInputError
 from hexa_pin.geometry import Geometry
 from hexa_pin.kinematics import SINGULAR_TOL, LegState, homogenise, leg_state
 from hexa_pin.symmetry import MirrorClasses, is_mirror_symmetric, mirror_classes
-from hexa_pin.workspace import DEFAULT_GRID, Workspace, check_box, tilt_set
+from hexa_pin.workspace import DEFAULT_GRID, Workspace, check_box, orientation_count
 
 Array = NDArray[np.float64]
 
@@ -86,7 +86,7 @@ class IndexSettings:
     @property
     def orientations(self) -> int:
         """Platform orientations per position: the tilt grid's, or identity alone."""
-        return self.tilt_steps**2 if self.max_tilt_deg > 0.0 else 1
+        return orientation_count(self.max_tilt_deg, self.tilt_steps)
 
     @property
     def constraint_names(self) -> tuple[str, ...]:
@@ -252,14 +252,11 @@ def position_indices(
     orientations (identity alone when they have no tilts): what a map of the workspace shows,
     since the singularity limits hold pose by pose."""
     settings = settings or settings_for(design)
-    pos = np.asarray(positions, dtype=float).reshape(-1, 3)
-    rots = (tilt_set(settings.max_tilt_deg, settings.tilt_steps)
-            if settings.max_tilt_deg > 0.0 else np.eye(3)[None])
-    n, r = len(pos), len(rots)
-    ws = Workspace(np.repeat(pos, r, axis=0), np.tile(rots, (n, 1, 1)))  # the memory cap
+    ws = Workspace.tilted(positions, settings.max_tilt_deg, settings.tilt_steps)
     geom = Geometry.of(design)
     local = local_indices(geom, leg_state(geom, ws.positions, ws.rotations), settings)
-    return local.inv_kJ.reshape(n, r).min(axis=1), local.inv_kM.reshape(n, r).min(axis=1)
+    shape = (-1, settings.orientations)  # position-major
+    return local.inv_kJ.reshape(shape).min(axis=1), local.inv_kM.reshape(shape).min(axis=1)
 
 
 @dataclass(frozen=True)

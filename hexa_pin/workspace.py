@@ -58,6 +58,11 @@ def tilt_set(max_tilt_deg: float, steps: int) -> Array:
     return np.array(out)
 
 
+def orientation_count(max_tilt_deg: float, steps: int) -> int:
+    """Platform orientations per position: the tilt grid's, or identity alone without tilt."""
+    return steps**2 if max_tilt_deg > 0.0 else 1
+
+
 def worst_over_note(orientations: int, max_tilt_deg: float) -> str:
     """How a map over tilted poses reads, for its labels: "" at identity orientation alone."""
     if orientations <= 1:
@@ -129,7 +134,7 @@ class Workspace:
         counts = (n, n, n) if isinstance(n, int) else tuple(n)
         if len(counts) != 3 or any(int(c) < 1 for c in counts):
             raise InvalidInputError(f"grid={n!r}: need one or three integers >= 1")
-        total = int(np.prod(counts)) * (tilt_steps**2 if max_tilt_deg > 0 else 1)
+        total = int(np.prod(counts)) * orientation_count(max_tilt_deg, tilt_steps)
         if total > MAX_POSES:
             raise InvalidInputError(
                 f"grid={counts} with {tilt_steps}x{tilt_steps} tilts is {total} poses, over "
@@ -144,12 +149,26 @@ class Workspace:
                 for k, (a, c) in enumerate(zip(axes, counts, strict=True))
             ]
         grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, 3)
+        return cls.tilted(grid, max_tilt_deg, tilt_steps, tuple(int(c) for c in counts), "box")
+
+    @classmethod
+    def tilted(
+        cls,
+        positions: ArrayLike,
+        max_tilt_deg: float = 0.0,
+        tilt_steps: int = 1,
+        grid: tuple[int, ...] = (),
+        description: str = "",
+    ) -> Workspace:
+        """Every position (N, 3) at every orientation of the tilt set, position-major
+        (N × R poses); the positions alone, at identity orientation, without tilt."""
+        pos = np.asarray(positions, dtype=float).reshape(-1, 3)
         if max_tilt_deg <= 0.0:
-            return cls(grid, None, tuple(int(c) for c in counts), "box")
+            return cls(pos, None, grid, description)
         rots = tilt_set(max_tilt_deg, tilt_steps)
-        positions = np.repeat(grid, len(rots), axis=0)
-        rotations = np.tile(rots, (grid.shape[0], 1, 1))
-        return cls(positions, rotations, (*map(int, counts), len(rots)), "box with tilts")
+        return cls(np.repeat(pos, len(rots), axis=0), np.tile(rots, (len(pos), 1, 1)),
+                   (*grid, len(rots)) if grid else (),
+                   f"{description} with tilts" if description else "")
 
     @classmethod
     def paper_cube(

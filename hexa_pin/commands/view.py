@@ -104,9 +104,8 @@ def run(args: argparse.Namespace) -> int:
         scene.frame_camera(np.array([0.0, 0.0, 0.45 * centre[2]]), 2.8 * reach)
         if args.color != "none":
             grid = Workspace.box(lower, upper, args.color_grid).positions
-            by_name = dict(zip(("inv_kJ", "inv_kM"), position_indices(design, grid, settings),
-                               strict=True))
-            values = by_name[args.color]
+            inv_kJ, inv_kM = position_indices(design, grid, settings)
+            values = inv_kJ if args.color == "inv_kJ" else inv_kM
             scene.draw_points(args.color, grid, values)
             over = worst_over_note(settings.orientations, settings.max_tilt_deg)
             print(f"{args.color} over the workspace box{over}: "

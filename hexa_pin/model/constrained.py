@@ -23,6 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
+from scipy.linalg import lapack
 
 from hexa_pin.errors import ConvergenceError, InvalidInputError, ModelFileError, SingularPoseError
 
@@ -186,8 +187,6 @@ def null_space_from_jacobian(Jc: Array, independent: Indices) -> Array:
     Raises `SingularPoseError` when the dependent block is singular (the independent rates
     no longer fix the motion).
     """
-    from scipy.linalg import lapack
-
     ind = np.asarray(independent)
     free = np.ones(Jc.shape[1], dtype=bool)
     free[ind] = False
