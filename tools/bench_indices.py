@@ -81,8 +81,8 @@ def pinocchio_whole_job(
     return {**pinocchio_margins(hexa, qs, collisions=links), "inv_kJ": inv_kJ, "inv_kM": inv_kM}
 
 
-def _build(design: Design) -> None:
-    link_collisions(build_hexa(design), IndexSettings().limits)
+def _build(design: Design, settings: IndexSettings) -> None:
+    link_collisions(build_hexa(design), settings.limits)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -113,7 +113,7 @@ def main(argv: list[str] | None = None) -> int:
     links = link_collisions(hexa, settings.limits)
     pinocchio_whole_job(hexa, links, pos[:2])  # first-call costs
     fresh = iter(rng.uniform(PAPER_LOWER, PAPER_UPPER, (args.repeats, 5)))
-    (t_build,) = _best_of([lambda: _build(Design.from_gamma(next(fresh)))], args.repeats)
+    (t_build,) = _best_of([lambda: _build(Design.from_gamma(next(fresh)), settings)], args.repeats)
     t_fast, t_mirror, t_numpy, t_pin, t_job = _best_of(
         [
             lambda: evaluate_gammas(gammas, settings, mirror=False),
@@ -130,16 +130,14 @@ def main(argv: list[str] | None = None) -> int:
     t_pin /= len(pos)
     t_job /= len(pos)
     t_pin_built = t_job + t_build / grid_poses
-    kJ_pin, kM_pin = pinocchio_route(hexa, pos)
-    kJ, kM, margins = fast_local(Geometry.stack([d]), pos, None, settings)
-    agree = float(max(np.abs(kJ[0] - kJ_pin).max(), np.abs(kM[0] - kM_pin).max()))
-    # the whole job is the same job: its geometric margins are the kernel's (less reach)
+    # the Pinocchio routes do the kernel's job: the same 1/k and geometric margins (less reach)
     job = pinocchio_whole_job(hexa, links, pos)
+    kJ, kM, margins = fast_local(Geometry.stack([d]), pos, None, settings)
+    agree = float(max(np.abs(kJ[0] - job.pop("inv_kJ")).max(),
+                      np.abs(kM[0] - job.pop("inv_kM")).max()))
     names = settings.constraint_names
-    margins_agree = max(
-        float(np.abs(margins[0, :, names.index(k)] - v).max())
-        for k, v in job.items() if k not in ("inv_kJ", "inv_kM")
-    )
+    margins_agree = max(float(np.abs(margins[0, :, names.index(k)] - v).max())
+                        for k, v in job.items())
 
     out = {
         "machine": f"{platform.processor() or platform.machine()}, 1 thread",
