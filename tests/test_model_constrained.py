@@ -66,6 +66,19 @@ def test_a_singular_dependent_block_is_refused_and_a_regular_one_solved():
         cc.null_space_from_jacobian(exact, independent)
 
 
+def test_null_spaces_of_other_index_sets_share_nothing_they_should_not():
+    # the index splits are worked out once per set and shared: another set must get its
+    # own, and a caller writing into its S must not change the next one
+    rng = np.random.default_rng(5)
+    Jc = rng.normal(size=(3, 5))
+    for independent in ([1, 3], [0, 4], np.array([4, 0])):
+        S = cc.null_space_from_jacobian(Jc, independent)
+        assert np.max(np.abs(Jc @ S)) < 1e-14
+        assert np.allclose(S[independent], np.eye(2))
+        S[:] = np.nan
+    assert np.isfinite(cc.null_space_from_jacobian(Jc, [1, 3])).all()
+
+
 def test_closure_and_null_space(ur5):
     chain, q = ur5
     assert np.max(np.abs(cc.closure_residual(chain, q))) < 1e-15

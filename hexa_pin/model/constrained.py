@@ -17,6 +17,7 @@ coincide) and a set of actuated joints. On it:
 from __future__ import annotations
 
 import contextlib
+import functools
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 
@@ -61,9 +62,43 @@ class ClosedChain:
         return sum(int(c.residualSize()) for c in self.constraints)
 
     def dependent_v(self, independent_v: Indices) -> NDArray[np.intp]:
-        mask = np.ones(self.model.nv, dtype=bool)
-        mask[np.asarray(independent_v, dtype=np.intp)] = False
-        return np.flatnonzero(mask)
+        return _split(self.model.nv, _key(independent_v)).dependent
+
+
+@dataclass(frozen=True)
+class _Split:
+    """The velocity coordinates split into independent and dependent ones, and the identity
+    rows of a null-space map at the independent ones."""
+
+    independent: NDArray[np.intp]
+    dependent: NDArray[np.intp]
+    identity: Array  # (nv, n_ind)
+
+
+def _key(indices: Indices) -> tuple[int, ...]:
+    return tuple(np.asarray(indices, dtype=np.intp).ravel().tolist())
+
+
+# The verification computes these once per pose for the same few index sets: worked out
+# every time, they cost more than the LU solve they serve.
+@functools.cache
+def _split(nv: int, independent: tuple[int, ...]) -> _Split:
+    ind = np.asarray(independent, dtype=np.intp)
+    mask = np.ones(nv, dtype=bool)
+    mask[ind] = False
+    identity = np.zeros((nv, len(ind)))
+    identity[ind, np.arange(len(ind))] = 1.0
+    dependent = np.flatnonzero(mask)
+    for shared in (ind, dependent, identity):
+        shared.flags.writeable = False
+    return _Split(ind, dependent, identity)
+
+
+@functools.cache
+def _strict_lower(n: int) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+    rows, cols = np.tril_indices(n, -1)
+    rows.flags.writeable = cols.flags.writeable = False
+    return rows, cols
 
 
 def closed_chain(
@@ -187,25 +222,21 @@ def null_space_from_jacobian(Jc: Array, independent: Indices) -> Array:
     Raises `SingularPoseError` when the dependent block is singular (the independent rates
     no longer fix the motion).
     """
-    ind = np.asarray(independent)
-    free = np.ones(Jc.shape[1], dtype=bool)
-    free[ind] = False
-    dep = np.flatnonzero(free)
-    Jd = Jc[:, dep]
+    split = _split(Jc.shape[1], _key(independent))
+    Jd = Jc.take(split.dependent, axis=1)
     if Jd.shape[0] != Jd.shape[1]:
         raise InvalidInputError(
             f"{Jd.shape[0]} closure equations for {Jd.shape[1]} dependent rates: need as many"
         )
     lu, piv, info = lapack.dgetrf(Jd)
-    rcond = lapack.dgecon(lu, np.linalg.norm(Jd, 1))[0] if info == 0 else 0.0
+    rcond = lapack.dgecon(lu, lapack.dlange("1", Jd))[0] if info == 0 else 0.0
     if not rcond > DEPENDENT_RCOND:
         raise SingularPoseError(
             f"constraint Jacobian's dependent block is singular (rcond {rcond:.3g} "
             f"<= {DEPENDENT_RCOND:g}): the independent rates do not fix the motion"
         )
-    S = np.zeros((Jc.shape[1], len(ind)))
-    S[ind, np.arange(len(ind))] = 1.0
-    S[dep] = -lapack.dgetrs(lu, piv, Jc[:, ind])[0]
+    S = split.identity.copy()
+    S[split.dependent] = -lapack.dgetrs(lu, piv, Jc.take(split.independent, axis=1))[0]
     return S
 
 
@@ -240,7 +271,7 @@ def frame_twist_map(chain: ClosedChain, q: Array, S: Array, frame_id: int) -> Ar
 def joint_space_mass(chain: ClosedChain, q: Array) -> Array:
     """M(q) of the tree (nv, nv), symmetrised (crba fills the upper triangle)."""
     M = np.array(pin.crba(chain.model, chain.data, q))
-    lower = np.tril_indices(chain.model.nv, -1)
+    lower = _strict_lower(chain.model.nv)
     M[lower] = M.T[lower]
     return M
 

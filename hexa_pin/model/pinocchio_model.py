@@ -186,10 +186,10 @@ def pinocchio_jacobian_and_mass(
 def jacobian_and_mass_at(hexa: HexaModel, configurations: ArrayLike) -> tuple[Array, Array]:
     """J (N, 6, 6) and M (N, 6, 6) at assembled configurations (N, nq)."""
     qs = np.asarray(configurations, dtype=float).reshape(-1, hexa.model.nq)
-    J = np.empty((len(qs), 6, 6))
+    twist = np.empty((len(qs), 6, 6))
     M = np.empty((len(qs), 6, 6))
     for k, q in enumerate(qs):
         S = cc.null_space_map(hexa.chain, q)
-        J[k] = np.linalg.inv(platform_twist_map(hexa, q, S))
+        twist[k] = platform_twist_map(hexa, q, S)
         M[k] = cc.reduced_mass(hexa.chain, q, S)
-    return J, M
+    return np.linalg.inv(twist).astype(float, copy=False), M
