@@ -158,6 +158,21 @@ class Design:
         """The design vector in user units: `[r_B, r_P, theta_P_deg, l1, l2]`."""
         return (self.r_B, self.r_P, math.degrees(self.theta_P), self.l1, self.l2)
 
+    def outside(
+        self,
+        lower: Sequence[float] | NDArray[np.float64] = PAPER_LOWER,
+        upper: Sequence[float] | NDArray[np.float64] = PAPER_UPPER,
+    ) -> tuple[str, ...]:
+        """The γ values outside a box in user units (default: the paper's ranges, eq. 65),
+        each as `name=value not in [lo, hi] unit`; empty when γ is inside it."""
+        return tuple(
+            f"{name}={value:g} not in [{lo:g}, {hi:g}] {unit}"
+            for name, value, lo, hi, unit in zip(
+                GAMMA_NAMES, self.gamma, lower, upper, GAMMA_UNITS, strict=True
+            )
+            if not lo <= value <= hi
+        )
+
     def replace(self, **changes: object) -> Design:
         """A copy with some fields changed (re-validated)."""
         kwargs = {f.name: getattr(self, f.name) for f in fields(self) if f.init}

@@ -181,6 +181,11 @@ class GlobalIndices:
         """Names of the constraints that fail somewhere in the workspace."""
         return tuple(k for k, v in self.margins.items() if v < 0.0)
 
+    @property
+    def failing_poses(self) -> dict[str, int]:
+        """How many of the workspace's poses each failing constraint fails at."""
+        return {k: int(np.count_nonzero(self.pose_margins[k] < 0.0)) for k in self.failing}
+
     def summary(self) -> dict[str, object]:
         return {
             "gamma": list(self.design.gamma),
@@ -199,7 +204,9 @@ class GlobalIndices:
             "max_inv_kM": self.max_inv_kM,
             "feasible": self.feasible,
             "failing": list(self.failing),
+            "failing_poses": self.failing_poses,
             "margins": dict(self.margins),
+            "outside_paper_ranges": list(self.design.outside()),
         }
 
 

@@ -3,8 +3,11 @@ import json
 import pytest
 
 from hexa_pin.cli import main
+from hexa_pin.design import Design
+from hexa_pin.indices import IndexSettings, global_indices
 
 GAMMA = "0.1912,0.1498,119.9891,0.25,0.4162"
+GAMMA_VALUES = [float(v) for v in GAMMA.split(",")]
 
 
 def test_indices_json_has_the_documented_keys(capsys):
@@ -17,6 +20,30 @@ def test_indices_json_has_the_documented_keys(capsys):
     assert out["min_inv_kJ"] <= out["eta_J"] <= out["max_inv_kJ"]
     assert out["feasible"] is False and "rod_clearance" in out["failing"]
     assert abs(out["theta_B_deg"] - 85.4484) < 1e-4
+
+
+def test_failing_constraints_say_at_how_many_poses(capsys):
+    # the paper's design 60 with every link pair checked: its rods 2-3 meet at every pose
+    argv = ["indices", "--gamma", GAMMA, "--grid", "5"]
+    assert main([*argv, "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    r = global_indices(Design.from_gamma(GAMMA_VALUES), settings=IndexSettings(grid=5))
+    assert out["failing_poses"] == {
+        k: int((r.pose_margins[k] < 0).sum()) for k in r.failing
+    }
+    assert out["failing_poses"]["rod_clearance"] == 125
+    assert 0 < out["failing_poses"]["inv_kJ"] < 125 and out["outside_paper_ranges"] == []
+    assert main(argv) == 0
+    text = capsys.readouterr().out
+    assert f"FAILS at {out['failing_poses']['inv_kJ']} of 125 poses" in text
+    assert "outside the paper's ranges" not in text
+
+
+def test_a_design_outside_the_papers_ranges_is_scored_with_a_note(capsys):
+    assert main(["indices", "--gamma", "0.25,0.12,60,0.2,0.5", "--grid", "3"]) == 0
+    text = capsys.readouterr().out
+    assert "note: outside the paper's ranges (eq. 65)" in text
+    assert "l2=0.5 not in [0.2, 0.45] m" in text and "r_B=" not in text.split("note:")[1]
 
 
 def test_indices_over_a_box_with_tilts(capsys):

@@ -40,7 +40,8 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg,
         "indices",
         help="global dexterity indices and constraint margins of a design",
         description="Evaluate eta_J, eta_M, their extremes over the workspace and every "
-        "constraint's worst margin (>= 0 holds) for one design.",
+        "constraint's worst margin (>= 0 holds) for one design, with the number of poses "
+        "at which each failing constraint fails.",
     )
     add_design_args(p)
     add_run_args(p)
@@ -68,10 +69,16 @@ def run(args: argparse.Namespace) -> int:
     print(f"eta_M   {result.eta_M:.4f}   (1/k_M in [{result.min_inv_kM:.4f}, "
           f"{result.max_inv_kM:.4f}])")
     print("constraint margins (worst over the workspace, >= 0 holds):")
+    failing = result.failing_poses
     for name, value in result.margins.items():
         unit = _UNITS.get(name, "")
         shown = math.degrees(value) if unit == "deg" else value
-        status = "ok" if value >= 0 else "FAILS"
+        status = f"FAILS at {failing[name]} of {ws.size} poses" if name in failing else "ok"
         print(f"  {name:<16} {shown:>+12.6g} {unit:<3}  {status}")
     print("feasible" if result.feasible else f"infeasible: {', '.join(result.failing)}")
+    outside = design.outside()
+    if outside:
+        # allowed (any valid design can be scored), but the optimiser never goes there
+        print(f"note: outside the paper's ranges (eq. 65), where the optimiser searches: "
+              f"{'; '.join(outside)}")
     return 0
