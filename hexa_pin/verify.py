@@ -53,6 +53,10 @@ FORWARD_DYNAMICS_TOL = 1e-8
 ENERGY_TOL = 1e-9
 #: Assembled configurations close every loop to rounding of ~1 m coordinates.
 CLOSURE_TOL = 1e-12
+#: Reach margins, analytic (eq. 13's 1 - |c|/sqrt(a²+b²)) vs the elbow circle of the model's
+#: points, at the poses and at the same poses lifted out of reach, relative to max(1, |margin|)
+#: (it is large and negative far out of reach): both exact (observed ~1e-15 and ~1e-14).
+REACH_TOL = 1e-12
 #: Joint-angle margins [rad], analytic vs the model's frames: both exact (observed ~1e-15).
 JOINT_ANGLES_TOL = 1e-12
 #: Link-clearance margins [m], analytic vs coal's capsule distances. Coal's capsule-capsule
@@ -81,6 +85,7 @@ class Tolerances:
     forward_dynamics: float = FORWARD_DYNAMICS_TOL
     energy: float = ENERGY_TOL
     closure: float = CLOSURE_TOL
+    reach: float = REACH_TOL
     joint_angles: float = JOINT_ANGLES_TOL
     clearances: float = CLEARANCES_TOL
 
@@ -96,6 +101,7 @@ class PoseErrors:
     forward_dynamics: Array
     energy: Array
     closure: Array
+    reach: Array
     joint_angles: Array
     clearances: Array
     departures_paper: dict[str, Array]
@@ -115,6 +121,7 @@ class VerifyReport:
     forward_dynamics_max_rel_err: float
     energy_max_rel_err: float
     closure_residual_max: float
+    reach_max_err: float
     joint_angles_max_abs_err: float
     clearances_max_abs_err: float
     departures_paper: dict[str, float]
@@ -226,7 +233,12 @@ def check_design(
     """All per-pose checks of one design at poses (x, R)."""
     from hexa_pin.model import constrained as cc
     from hexa_pin.model.margins import pinocchio_margins
-    from hexa_pin.model.pinocchio_model import assemble, build_hexa, platform_twist_map
+    from hexa_pin.model.pinocchio_model import (
+        assemble,
+        build_hexa,
+        place_platform,
+        platform_twist_map,
+    )
 
     geom = Geometry.of(design)
     state = leg_state(geom, x, R)
@@ -277,6 +289,10 @@ def check_design(
     limits = ConstraintLimits()
     margins_p = pinocchio_margins(hexa, qs, limits)
     margins_a = pose_margins(geom, state, limits)
+    # the same poses lifted beyond every rod's reach: the model's reach needs no closed legs
+    lifted = x + np.array([0.0, 0.0, design.l1 + design.l2])
+    reach_p = pinocchio_margins(hexa, place_platform(hexa, lifted, R), limits)["reach"]
+    reach_a = pose_margins(geom, leg_state(geom, lifted, R), limits)["reach"]
 
     def worst_diff(keys: Sequence[str]) -> Array:
         return np.max([np.abs(margins_p[k] - margins_a[k]) for k in keys], axis=0)
@@ -294,6 +310,8 @@ def check_design(
         forward_dynamics=fwd,
         energy=energy,
         closure=closure,
+        reach=np.maximum(worst_diff(["reach"]),
+                         np.abs(reach_p - reach_a) / np.maximum(1.0, np.abs(reach_a))),
         joint_angles=worst_diff(["universal_joint", "spherical_joint"]),
         clearances=worst_diff(["rod_clearance", "arm_clearance"]),
         departures_paper=dep("paper"),
@@ -358,6 +376,7 @@ def verify(
         "forward_dynamics_max_rel_err": _worst([r.forward_dynamics for r in results]),
         "energy_max_rel_err": _worst([r.energy for r in results]),
         "closure_residual_max": _worst([r.closure for r in results]),
+        "reach_max_err": _worst([r.reach for r in results]),
         "joint_angles_max_abs_err": _worst([r.joint_angles for r in results]),
         "clearances_max_abs_err": _worst([r.clearances for r in results]),
     }
@@ -368,6 +387,7 @@ def verify(
         "forward_dynamics_max_rel_err": tol.forward_dynamics,
         "energy_max_rel_err": tol.energy,
         "closure_residual_max": tol.closure,
+        "reach_max_err": tol.reach,
         "joint_angles_max_abs_err": tol.joint_angles,
         "clearances_max_abs_err": tol.clearances,
     }

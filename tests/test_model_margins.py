@@ -5,14 +5,15 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from conftest import sample_poses
+from scipy.spatial.transform import Rotation
 
 from hexa_pin.constraints import ConstraintLimits, pose_margins
 from hexa_pin.design import PAPER_DESIGN_60, Design
 from hexa_pin.geometry import Geometry
 from hexa_pin.kinematics import leg_state
 from hexa_pin.model.margins import link_collisions, pinocchio_margins
-from hexa_pin.model.pinocchio_model import assemble, build_hexa
-from hexa_pin.verify import CLEARANCES_TOL, JOINT_ANGLES_TOL
+from hexa_pin.model.pinocchio_model import assemble, build_hexa, place_platform
+from hexa_pin.verify import CLEARANCES_TOL, JOINT_ANGLES_TOL, REACH_TOL
 
 TILT_DEG = 10.0
 POSES = 12
@@ -49,11 +50,24 @@ def test_margins_on_the_model_equal_the_analytic_ones(designs, interference):
         hexa = build_hexa(design)
         got = pinocchio_margins(hexa, assemble(hexa, x, R), limits)
         want = _analytic(design, x, R, limits)
-        assert set(got) == set(want) - {"reach"}
-        for key in ("universal_joint", "spherical_joint"):
+        assert set(got) == set(want)
+        for key in ("reach", "universal_joint", "spherical_joint"):
             assert np.max(np.abs(got[key] - want[key])) <= JOINT_ANGLES_TOL, key
         for key in set(got) & {"rod_clearance", "arm_clearance"}:
             assert np.max(np.abs(got[key] - want[key])) <= CLEARANCE_EXACT_TOL, key
+
+
+def test_reach_on_the_model_holds_out_of_reach_too(designs):
+    # the platform alone placed, legs open: poses far out of reach as well as within it
+    rng = np.random.default_rng(8)
+    x = rng.uniform([-0.3, -0.3, 0.0], [0.3, 0.3, 0.8], (300, 3))
+    R = Rotation.from_rotvec(rng.normal(scale=0.1, size=(300, 3))).as_matrix()
+    for design in designs:
+        got = pinocchio_margins(build_hexa(design), place_platform(build_hexa(design), x, R))
+        want = _analytic(design, x, R, ConstraintLimits())["reach"]
+        assert 0.1 < np.mean(want < 0.0) < 0.99  # both sides of the reach boundary
+        err = np.abs(got["reach"] - want) / np.maximum(1.0, np.abs(want))
+        assert err.max() <= REACH_TOL
 
 
 def test_interfering_rods_are_measured_through_the_overlap():

@@ -10,8 +10,9 @@ Routes, all single-threaded (BLAS pinned to one thread before numpy loads):
 - the Pinocchio route: J and M from the closed-chain model (`pinocchio_jacobian_and_mass`:
   assembly, constraint Jacobian, null space, crba) and the same two SVDs, for the paper's
   design 60 over the grid (or its first --pin-poses poses);
-- the same, and the constraints measured on the model (`pinocchio_margins`: joint angles
-  from its frames, clearances from coal's capsule distances): the kernel's whole job.
+- the same, and the constraints measured on the model (`pinocchio_margins`: reach from its
+  elbow circles, joint angles from its frames, clearances from coal's capsule distances):
+  the kernel's whole job.
 Each keeps its best of --repeats rounds in which the routes take turns. The Pinocchio model
 is built outside that timing; building one for a new design (rendering the xacro, building
 the closed chain and the links' capsules) is timed on its own, on fresh designs, and also
@@ -74,8 +75,7 @@ def pinocchio_route(hexa: HexaModel, positions: np.ndarray) -> tuple[np.ndarray,
 def pinocchio_whole_job(
     hexa: HexaModel, links: LinkCollisions, positions: np.ndarray
 ) -> dict[str, np.ndarray]:
-    """The indices and every margin the kernel computes (reach is the assembly's IK), from
-    one assembly of the poses."""
+    """The indices and every margin the kernel computes, from one assembly of the poses."""
     qs = assemble(hexa, positions)
     inv_kJ, inv_kM = _indices(hexa, *jacobian_and_mass_at(hexa, qs))
     return {**pinocchio_margins(hexa, qs, collisions=links), "inv_kJ": inv_kJ, "inv_kM": inv_kM}
@@ -130,7 +130,7 @@ def main(argv: list[str] | None = None) -> int:
     t_pin /= len(pos)
     t_job /= len(pos)
     t_pin_built = t_job + t_build / grid_poses
-    # the Pinocchio routes do the kernel's job: the same 1/k and geometric margins (less reach)
+    # the Pinocchio routes do the kernel's job: the same 1/k and geometric margins
     job = pinocchio_whole_job(hexa, links, pos)
     kJ, kM, margins = fast_local(Geometry.stack([d]), pos, None, settings)
     agree = float(max(np.abs(kJ[0] - job.pop("inv_kJ")).max(),

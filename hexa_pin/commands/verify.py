@@ -98,6 +98,7 @@ def _table(report: VerifyReport) -> str:
         ("forward dynamics", report.forward_dynamics_max_rel_err, tol.forward_dynamics),
         ("kinetic energy", report.energy_max_rel_err, tol.energy),
         ("closure residual [m]", report.closure_residual_max, tol.closure),
+        ("reach margins", report.reach_max_err, tol.reach),
         ("joint-angle margins [rad]", report.joint_angles_max_abs_err, tol.joint_angles),
         ("link clearances (coal) [m]", report.clearances_max_abs_err, tol.clearances),
     ]

@@ -7,8 +7,10 @@ is its -z), and link clearances from coal's distances between the links' collisi
 placed by Pinocchio. The URDF gives a link a solid cylinder; the constraint is on the
 distance between two link axes against the link diameter, which is the distance between
 capsules of the link's radius on those axes, so each cylinder is swapped for that capsule,
-same radius, axis and placement. Reach has no counterpart: a pose the IK cannot reach cannot
-be assembled.
+same radius, axis and placement. Reach comes from the model's points as well: the elbow
+turns on a circle about the motor axis, and a rod of length l2 reaches the platform joint P
+from it iff |P - U|² = l2² has a solution on that circle, which needs only the platform's
+placement, not closed legs, so it is measured at unreachable poses too (`place_platform`).
 """
 
 from __future__ import annotations
@@ -74,11 +76,12 @@ def pinocchio_margins(
     limits: ConstraintLimits | None = None,
     collisions: LinkCollisions | None = None,
 ) -> dict[str, Array]:
-    """Joint-angle and clearance margins (N,) at assembled configurations qs (N, nq).
+    """Every constraint margin but the singularity limits, (N,) at configurations qs (N, nq).
 
-    Same keys, units and worst-over-legs/pairs reduction as `constraints.pose_margins`,
-    less `reach`. Pass `collisions` (built for the same limits) to score more poses
-    without building the capsules again.
+    Same keys, units and worst-over-legs/pairs reduction as `constraints.pose_margins`.
+    `reach` holds for any configuration that places the platform (`place_platform`), the
+    others only for assembled ones. Pass `collisions` (built for the same limits) to score
+    more poses without building the capsules again.
     """
     limits = limits or ConstraintLimits()
     col = collisions or link_collisions(hexa, limits)
@@ -91,6 +94,7 @@ def pinocchio_margins(
     q_all = np.asarray(qs, dtype=float).reshape(-1, m.nq)
     n = len(q_all)
     rotations = np.empty((n, len(frames), 3, 3))
+    origins = np.empty((n, len(frames), 3))
     results = col.data.distanceResults
     dist = np.empty((n, len(results)))
     placements = data.oMi
@@ -98,11 +102,44 @@ def pinocchio_margins(
         pin.computeDistances(m, data, col.geometry, col.data, q)  # runs forward kinematics
         for f, j in enumerate(frames):
             rotations[k, f] = placements[j].rotation
+            origins[k, f] = placements[j].translation
         dist[k] = np.fromiter((r.min_distance for r in results), float, len(results))
     n_arm, n_rod = rotations[:, :6, :, 0], rotations[:, 6:12, :, 0]
     n_plate = -rotations[:, 12, :, 2]
-    out = joint_angle_margins(n_arm, n_rod, n_plate, limits)
+    out = {"reach": reach_margins(hexa, rotations, origins).min(axis=-1)}
+    out.update(joint_angle_margins(n_arm, n_rod, n_plate, limits))
     out["rod_clearance"] = dist[:, col.rod_pairs].min(axis=-1)
     if limits.check_arms:
         out["arm_clearance"] = dist[:, col.arm_pairs].min(axis=-1)
     return out
+
+
+def reach_margins(hexa: HexaModel, rotations: Array, origins: Array) -> Array:
+    """1 - |cos| (..., 6) of the elbow angle that closes each leg, from the placements
+    (..., 13, 3, 3) and (..., 13, 3) of the motor joints, the rods' joints (at the elbows)
+    and the platform joint, in that order; < 0 where no angle closes it.
+
+    The elbow U turns on a circle of centre C and radius r about the motor axis h; the rod
+    reaches P where |P - U|² = l2², i.e. where the cosine of the angle between U - C and the
+    in-plane part (length ρ) of w = P - C is (|w|² + r² - l2²) / (2 r ρ).
+    """
+    m = hexa.model
+    tips = np.stack([m.frames[m.getFrameId(f"rod_tip_{i}")].placement.translation for i in LEGS])
+    anchors = np.stack(
+        [m.frames[m.getFrameId(f"platform_anchor_{i}")].placement.translation for i in LEGS]
+    )
+    base, axis = origins[..., :6, :], rotations[..., :6, :, 2]  # motors turn about local z
+    elbow = origins[..., 6:12, :]
+    anchor = origins[..., 12, None, :] + np.einsum("...ij,lj->...li", rotations[..., 12, :, :],
+                                                   anchors)
+    rod_length = np.linalg.norm(tips, axis=-1)  # the tip's offset from the rod's own joint
+
+    def along(v: Array) -> Array:
+        return np.einsum("...k,...k->...", v, axis)[..., None] * axis
+
+    centre = base + along(elbow - base)
+    w = anchor - centre
+    r = np.linalg.norm(elbow - centre, axis=-1)
+    rho = np.linalg.norm(w - along(w), axis=-1)
+    cosine = (np.einsum("...k,...k->...", w, w) + r**2 - rod_length**2) / (2.0 * r * rho)
+    return 1.0 - np.abs(cosine)

@@ -18,7 +18,14 @@ from numpy.typing import ArrayLike, NDArray
 
 from hexa_pin.design import Design
 from hexa_pin.errors import ModelFileError
-from hexa_pin.kinematics import LegState, as_geometry, check_positions, leg_state, require_regular
+from hexa_pin.kinematics import (
+    LegState,
+    as_geometry,
+    check_positions,
+    check_rotations,
+    leg_state,
+    require_regular,
+)
 from hexa_pin.model import constrained as cc
 from hexa_pin.model.closures import ClosureSpec, hexa_closures, parse_closures
 from hexa_pin.model.urdf import closures_path_for, render_urdf
@@ -126,20 +133,34 @@ def assemble(hexa: HexaModel, positions: ArrayLike, rotations: ArrayLike | None 
 
     Raises `UnreachablePoseError` / `SingularPoseError` like the analytic kinematics.
     """
-    from scipy.spatial.transform import Rotation
-
     g = as_geometry(hexa.design)
     x = check_positions(positions)
     state = leg_state(g, x, rotations)
     require_regular(state, g, x)
     a, b = ujoint_angles(hexa, state)
-    q = np.broadcast_to(hexa.neutral(), (*x.shape[:-1], hexa.model.nq)).copy()
+    q = _with_platform(hexa, x, state.rotation)
     q[..., hexa.motor_q] = state.theta
     q[..., hexa.ujoint_a_q] = a
     q[..., hexa.ujoint_b_q] = b
+    return q
+
+
+def place_platform(
+    hexa: HexaModel, positions: ArrayLike, rotations: ArrayLike | None = None
+) -> Array:
+    """Configurations (..., nq) with the platform at the poses and the legs at rest, open:
+    for what needs only the platform's placement (the reach margin), reachable or not."""
+    x = check_positions(positions)
+    return _with_platform(hexa, x, check_rotations(rotations, x.shape[:-1]))
+
+
+def _with_platform(hexa: HexaModel, x: Array, rotation: Array) -> Array:
+    from scipy.spatial.transform import Rotation
+
+    q = np.broadcast_to(hexa.neutral(), (*x.shape[:-1], hexa.model.nq)).copy()
     k = hexa.platform_q
     q[..., k : k + 3] = x
-    rot = np.broadcast_to(state.rotation, (*x.shape[:-1], 3, 3)).reshape(-1, 3, 3)
+    rot = np.broadcast_to(rotation, (*x.shape[:-1], 3, 3)).reshape(-1, 3, 3)
     q[..., k + 3 : k + 7] = Rotation.from_matrix(rot).as_quat().reshape(*x.shape[:-1], 4)
     return q
 

@@ -136,6 +136,8 @@ def _verification(v: Mapping[str, Any]) -> list[str]:
         ("M paper (eq. 39) vs Pinocchio", v["mass_paper_max_rel_err"], None),
         ("forward dynamics", v["forward_dynamics_max_rel_err"], tol["forward_dynamics"]),
         ("kinetic energy", v["energy_max_rel_err"], tol["energy"]),
+        ("reach margins, relative to max(1, margin)", v.get("reach_max_err"),
+         tol.get("reach")),
         ("joint-angle margins [rad], absolute", v.get("joint_angles_max_abs_err"),
          tol.get("joint_angles")),
         ("link clearances (coal) [m], absolute", v.get("clearances_max_abs_err"),
