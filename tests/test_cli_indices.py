@@ -1,6 +1,7 @@
 import json
 
 import pytest
+from tolerances import FOUR_DECIMALS_TOL
 
 from hexa_pin.cli import main
 from hexa_pin.design import Design
@@ -19,7 +20,7 @@ def test_indices_json_has_the_documented_keys(capsys):
     assert out["grid"] == [5, 5, 5]
     assert out["min_inv_kJ"] <= out["eta_J"] <= out["max_inv_kJ"]
     assert out["feasible"] is False and "rod_clearance" in out["failing"]
-    assert abs(out["theta_B_deg"] - 85.4484) < 1e-4
+    assert abs(out["theta_B_deg"] - 85.4484) < FOUR_DECIMALS_TOL
 
 
 def test_failing_constraints_say_at_how_many_poses(capsys):

@@ -2,17 +2,23 @@ import math
 
 import numpy as np
 import pytest
+from tolerances import FOUR_DECIMALS_TOL
 
 from hexa_pin import PAPER_DESIGN_60, Design
 from hexa_pin.design import PAPER_LOWER, PAPER_UPPER, parse_gamma
 from hexa_pin.errors import HexaPinError, InvalidDesignError, InvalidInputError
 
+#: Eq. 2 makes the chords equal through θ_B = 2 asin(r_P sin(θ_P/2) / r_B); norms of point
+#: differences on the two rings then agree to a few ulps of ~0.26 m (to the bit, as seen).
+CHORD_TOL = 1e-14
+
 
 def test_hexa_condition_equal_chords():
     d = Design.from_gamma(PAPER_DESIGN_60)
     b, p = d.base_points, d.platform_points
-    assert np.linalg.norm(b[0] - b[1]) == pytest.approx(np.linalg.norm(p[0] - p[1]), rel=1e-14)
-    assert math.degrees(d.theta_B) == pytest.approx(85.4484, abs=1e-4)
+    chord = np.linalg.norm(p[0] - p[1])
+    assert np.linalg.norm(b[0] - b[1]) == pytest.approx(chord, rel=CHORD_TOL)
+    assert math.degrees(d.theta_B) == pytest.approx(85.4484, abs=FOUR_DECIMALS_TOL)
 
 
 def test_angles_and_frames():

@@ -21,6 +21,12 @@ from hexa_pin.kinematics import leg_state
 #: the test tells the two models apart.
 FD_H = 1e-4
 ENERGY_FD_TOL = 2e-8
+#: The spin gap is the difference of two M's with entries up to ~2 kg m²: rounding leaves a
+#: few eps·|M| ≈ 1e-15 in its eigenvalues, which may then dip just below 0.
+GAP_PSD_TOL = 1e-15
+#: "Small": the rod spin is 2e-6 to 2e-4 of max|M| on these designs (measured); 1e-3 says
+#: the paper's model misses a correction only, not a term of M's own size.
+SPIN_GAP_SMALL = 1e-3
 
 
 def _frames(design, x, R):
@@ -108,8 +114,8 @@ def test_paper_model_misses_only_a_small_positive_term(designs):
         pos, rot = sample_poses(d, rng, 20, 5.0)
         gap = mass_matrix(d, pos, rot) - mass_matrix(d, pos, rot, model="paper")
         # the rod spin energy is a sum of squares: the gap is positive semi-definite
-        assert np.linalg.eigvalsh(gap).min() > -1e-15
-        assert 0 < np.abs(gap).max() < 1e-3 * np.abs(mass_matrix(d, pos, rot)).max()
+        assert np.linalg.eigvalsh(gap).min() > -GAP_PSD_TOL
+        assert 0 < np.abs(gap).max() < SPIN_GAP_SMALL * np.abs(mass_matrix(d, pos, rot)).max()
 
 
 def test_spin_term_grows_with_link_radius_squared():

@@ -20,6 +20,15 @@ from hexa_pin.workspace import MAX_POSES, Workspace
 #: order (and the SVD by different algorithms): they agree to ~1e-12 on 1/k and margins of
 #: order 1; 1e-10 is the issue's bar and still 100× above what was seen.
 FAST_TOL = 1e-10
+#: L-BFGS-B's ftol and gtol: it stops only when f's relative decrease and projected gradient
+#: are this small, so its best of five starts is as close to the true distance as it gets.
+MINIMIZE_TOL = 1e-14
+#: The closed form may exceed a distance the optimiser found (an upper bound of the true
+#: one) by rounding of O(1) coordinates only (4e-16 seen).
+SEGMENT_ROUNDING = 1e-12
+#: L-BFGS-B on the non-smooth norm may stop above the true minimum (7e-14 seen): generous
+#: room, so this side only catches a distance shorter than any pair of points by > 1e-6.
+OPTIMISER_GAP = 1e-6
 
 
 def _gammas(n, seed):
@@ -95,11 +104,11 @@ def test_segment_distance_against_numerical_minimum():
             return np.linalg.norm(a1 + st[0] * (b1 - a1) - a2 - st[1] * (b2 - a2))
 
         best = min(
-            minimize(f, s0, bounds=[(0, 1), (0, 1)], method="L-BFGS-B", tol=1e-14).fun
+            minimize(f, s0, bounds=[(0, 1), (0, 1)], method="L-BFGS-B", tol=MINIMIZE_TOL).fun
             for s0 in ([0.5, 0.5], [0, 0], [1, 1], [0, 1], [1, 0])
         )
-        assert d[k] <= best + 1e-12
-        assert d[k] >= best - 1e-6
+        assert d[k] <= best + SEGMENT_ROUNDING
+        assert d[k] >= best - OPTIMISER_GAP
 
 
 def test_paper_interference_pairs_ignore_meeting_joints():

@@ -22,6 +22,18 @@ FD_STEP = 1e-6
 FD_TOL = 1e-7
 #: IK then FK returns the pose to Newton's tolerance, amplified by J's condition (< 1e3 here).
 ROUND_TRIP_TOL = 1e-10
+#: |P_i - U_i| - l2 [m] at the FK's pose, elbows from the given motor angles: Newton stops at
+#: FK_TOL on the closures, and rounding of ~0.4 m lengths adds ulps (9e-15 seen).
+LEG_LENGTH_TOL = 1e-12
+#: Eq. 13's half-angle form and the code's atan2 + acos are two closed forms of one angle:
+#: they differ by rounding only (6e-14 rad seen at these poses).
+EQ13_TOL = 1e-12
+#: The two working modes are the two roots of eq. 13, 2 acos(c/ρ) apart: over 2.4 rad at
+#: these regular poses, so 1e-3 rad tells "different roots" from rounding.
+MODES_APART_RAD = 1e-3
+#: The serial measure falls like √(distance to the reach boundary): 0.37 at 1e-2 m below it,
+#: 3.7e-7 at 1e-14 m. 1e-6 separates "vanishing" at the last sample from the first.
+VANISHING_MEASURE = 1e-6
 
 
 def fd_jacobian(design, pos, rot, h=FD_STEP):
@@ -58,9 +70,12 @@ def test_ik_then_fk_returns_the_pose(designs, tilt):
         x, R = forward_kinematics(d, theta, position0=pos + 0.003, rotation0=None)
         assert np.abs(x - pos).max() < ROUND_TRIP_TOL
         assert np.abs(R - rot).max() < ROUND_TRIP_TOL
-        # and the closures hold
-        lam = leg_state(d, x, R).lam
-        assert np.abs(np.linalg.norm(lam, axis=-1) - d.l2).max() < 1e-12
+        # and the closures hold with the motor angles FK was given (elbows from theta, not
+        # from a new IK at the pose FK found)
+        ct, st = np.cos(theta)[..., None], np.sin(theta)[..., None]
+        elbows = d.base_points + d.l1 * (ct * d.arm_directions + st * np.array([0, 0, 1.0]))
+        anchors = x[:, None, :] + np.einsum("nij,kj->nki", R, d.platform_points)
+        assert np.abs(np.linalg.norm(anchors - elbows, axis=-1) - d.l2).max() < LEG_LENGTH_TOL
 
 
 def test_minus_mode_is_the_minus_sign_of_eq_13(layout):
@@ -74,9 +89,9 @@ def test_minus_mode_is_the_minus_sign_of_eq_13(layout):
     c = (np.einsum("...k,...k", D, D) + d.l1**2 - d.l2**2) / (2 * d.l1)
     theta13 = 2 * np.arctan((b - np.sqrt(a**2 + b**2 - c**2)) / (a + c))
     wrapped = np.angle(np.exp(1j * (theta13 - s.theta)))
-    assert np.abs(wrapped).max() < 1e-12
+    assert np.abs(wrapped).max() < EQ13_TOL
     plus = Design.from_gamma([0.2, 0.13, 100, 0.22, 0.38], layout=layout, mode="plus")
-    assert np.abs(leg_state(plus, pos, rot).theta - s.theta).min() > 1e-3
+    assert np.abs(leg_state(plus, pos, rot).theta - s.theta).min() > MODES_APART_RAD
 
 
 def test_radial_minus_is_knee_out():
@@ -105,7 +120,7 @@ def test_serial_measure_vanishes_at_the_reach_boundary():
     zs = lo - np.logspace(-2, -14, 13)
     measure = leg_state(d, np.stack([0 * zs, 0 * zs, zs], -1)).serial_measure(g)
     assert np.all(np.diff(measure) < 0)
-    assert measure[-1] < 1e-6 < measure[0]
+    assert measure[-1] < VANISHING_MEASURE < measure[0]
 
 
 def _with(state, **changes):

@@ -22,6 +22,10 @@ from hexa_pin.mujoco_check import (
 
 mujoco = pytest.importorskip("mujoco")
 
+#: The file writes every number with repr (round-trip digits) and MuJoCo parses them into
+#: doubles, so masses and motor refs come back to the bit (as seen); 1e-15 is a few ulps.
+READ_BACK_TOL = 1e-15
+
 
 def _designs(layout: str) -> list[Design]:
     rng = np.random.default_rng(6)
@@ -76,9 +80,9 @@ def test_file_structure_suits_both_parsers() -> None:
     model = mujoco.MjModel.from_xml_string(mjcf_string(design))
     assert model.nv == 24 and model.neq == 6
     masses = {model.body(i).name: float(model.body_mass[i]) for i in range(model.nbody)}
-    assert masses["arm_1"] == pytest.approx(design.arm_mass, rel=1e-15)
-    assert masses["rod_6"] == pytest.approx(design.rod_mass, rel=1e-15)
-    assert masses["platform"] == pytest.approx(design.platform_mass, rel=1e-15)
+    assert masses["arm_1"] == pytest.approx(design.arm_mass, rel=READ_BACK_TOL)
+    assert masses["rod_6"] == pytest.approx(design.rod_mass, rel=READ_BACK_TOL)
+    assert masses["platform"] == pytest.approx(design.platform_mass, rel=READ_BACK_TOL)
 
 
 def test_motor_qpos_is_the_papers_motor_angle() -> None:
@@ -86,7 +90,7 @@ def test_motor_qpos_is_the_papers_motor_angle() -> None:
     model = mujoco.MjModel.from_xml_string(mjcf_string(design))
     theta = assembled_pose(design, (0.0, 0.0, 0.3)).motor
     qpos0 = [model.qpos0[model.joint(f"motor_{k}").qposadr[0]] for k in range(1, 7)]
-    np.testing.assert_allclose(qpos0, theta, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(qpos0, theta, rtol=0, atol=READ_BACK_TOL)
 
 
 def test_unreachable_reference_pose_is_refused() -> None:

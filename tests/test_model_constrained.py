@@ -20,6 +20,25 @@ from hexa_pin.model import constrained as cc
 
 #: Two exact methods on a well-conditioned 6-DOF arm: rounding only (observed ~1e-14).
 EXACT_TOL = 1e-9
+#: |Jc S| for S from an LU solve of the dependent block: rounding of O(1) Jacobian entries
+#: times |S| up to ~10 (1.2e-15 seen on the random blocks, 2e-17 on the UR5).
+NULL_SPACE_TOL = 1e-14
+#: The anchor is placed where FK puts tool0 at q0, by the same computation: the gap is zero
+#: to the last bit of ~1 m coordinates (exactly 0 seen).
+ANCHORED_GAP_TOL = 1e-15
+#: J q̈ + J̇ q̇ [m/s²] for q̈ from a 3×3 solve of the dependent rows: rounding of O(1) terms
+#: (5e-16 seen).
+ACCEL_CLOSURE_TOL = 1e-12
+#: Central second difference of the gap with step DRIFT_FD_STEP: truncation ~h² |d⁴gap/dt⁴|,
+#: rounding ~eps/h² ~ 1e-8 (4e-7 relative seen).
+DRIFT_FD_STEP = 1e-4
+DRIFT_FD_TOL = 1e-5
+#: computeKineticEnergy (spatial inertias times joint twists) and the sum of ½ (m v_c² +
+#: ωᵀ I_c ω) over bodies are one energy two ways: rounding only (equal to the bit as seen).
+ENERGY_SUM_TOL = 1e-12
+#: `project` stops once every gap is below `constrained.PROJECTION_TOL` (1e-13 m); the check
+#: allows ten times that, so it tests that the loop closed, not the stopping rule's value.
+PROJECTED_GAP_TOL = 10 * cc.PROJECTION_TOL
 ACTUATED = ("wrist_1_joint", "wrist_2_joint", "wrist_3_joint")
 
 
@@ -55,7 +74,7 @@ def test_a_singular_dependent_block_is_refused_and_a_regular_one_solved():
     Jc = rng.normal(size=(3, 5))
     independent = [1, 3]
     S = cc.null_space_from_jacobian(Jc, independent)
-    assert np.max(np.abs(Jc @ S)) < 1e-14 and np.allclose(S[independent], np.eye(2))
+    assert np.max(np.abs(Jc @ S)) < NULL_SPACE_TOL and np.allclose(S[independent], np.eye(2))
     near = Jc.copy()
     near[:, 4] = near[:, 0] + near[:, 2] + 1e-15  # the dependent columns 0, 2, 4: rank 2
     with pytest.raises(SingularPoseError, match=r"dependent block is singular \(rcond"):
@@ -73,7 +92,7 @@ def test_null_spaces_of_other_index_sets_share_nothing_they_should_not():
     Jc = rng.normal(size=(3, 5))
     for independent in ([1, 3], [0, 4], np.array([4, 0])):
         S = cc.null_space_from_jacobian(Jc, independent)
-        assert np.max(np.abs(Jc @ S)) < 1e-14
+        assert np.max(np.abs(Jc @ S)) < NULL_SPACE_TOL
         assert np.allclose(S[independent], np.eye(2))
         S[:] = np.nan
     assert np.isfinite(cc.null_space_from_jacobian(Jc, [1, 3])).all()
@@ -81,11 +100,11 @@ def test_null_spaces_of_other_index_sets_share_nothing_they_should_not():
 
 def test_closure_and_null_space(ur5):
     chain, q = ur5
-    assert np.max(np.abs(cc.closure_residual(chain, q))) < 1e-15
+    assert np.max(np.abs(cc.closure_residual(chain, q))) < ANCHORED_GAP_TOL
     S = cc.null_space_map(chain, q)
     assert S.shape == (6, 3)
-    assert np.max(np.abs(cc.constraint_jacobian(chain, q) @ S)) < 1e-14
-    assert np.max(np.abs(cc.closure_jacobian(chain, q) @ S)) < 1e-14
+    assert np.max(np.abs(cc.constraint_jacobian(chain, q) @ S)) < NULL_SPACE_TOL
+    assert np.max(np.abs(cc.closure_jacobian(chain, q) @ S)) < NULL_SPACE_TOL
     assert np.allclose(S[chain.actuated_v], np.eye(3))
 
 
@@ -123,7 +142,7 @@ def test_actuator_forces_reproduce_the_motion(ur5):
     du = rng.normal(size=3)
     a = cc.consistent_acceleration(chain, q, v, du, chain.actuated_v)
     J = cc.closure_jacobian(chain, q)
-    assert np.max(np.abs(J @ a + cc.acceleration_drift(chain, q, v))) < 1e-12
+    assert np.max(np.abs(J @ a + cc.acceleration_drift(chain, q, v))) < ACCEL_CLOSURE_TOL
     tau_a = cc.actuator_forces(chain, q, v, a)
     back = cc.constrained_accelerations(chain, q, v, cc.actuated_torque_vector(chain, tau_a))
     assert_close(back, a, EXACT_TOL, "constraintDynamics(τ_a)")
@@ -133,10 +152,10 @@ def test_acceleration_drift_is_the_second_derivative_of_the_gap(ur5):
     chain, q = ur5
     rng = np.random.default_rng(4)
     _, v = consistent_state(chain, q, rng)
-    h = 1e-4  # central second difference: truncation ~h², rounding ~eps/h² ~ 1e-8
+    h = DRIFT_FD_STEP
     gap = [cc.closure_residual(chain, pin.integrate(chain.model, q, s * h * v)) for s in (-1, 0, 1)]
     second = (gap[0] - 2 * gap[1] + gap[2]) / h**2
-    assert_close(second, cc.acceleration_drift(chain, q, v), 1e-5, "d²gap/dt² at q̈ = 0")
+    assert_close(second, cc.acceleration_drift(chain, q, v), DRIFT_FD_TOL, "d²gap/dt² at q̈ = 0")
 
 
 def test_energy_three_ways(ur5):
@@ -147,7 +166,8 @@ def test_energy_three_ways(ur5):
     reduced = 0.5 * u @ cc.reduced_mass(chain, q, S) @ u
     bodies = cc.kinetic_energy(chain, q, v)
     assert abs(bodies - reduced) <= EXACT_TOL * reduced
-    assert abs(pin.computeKineticEnergy(chain.model, chain.data, q, v) - bodies) <= 1e-12 * bodies
+    pinocchio = pin.computeKineticEnergy(chain.model, chain.data, q, v)
+    assert abs(pinocchio - bodies) <= ENERGY_SUM_TOL * bodies
 
 
 def test_projection_closes_the_loop_with_actuators_locked(ur5):
@@ -155,7 +175,7 @@ def test_projection_closes_the_loop_with_actuators_locked(ur5):
     rng = np.random.default_rng(6)
     start = q + 0.05 * rng.normal(size=6)
     closed = cc.project(chain, start, locked_v=chain.actuated_v)
-    assert np.max(np.abs(cc.closure_residual(chain, closed))) <= 1e-12
+    assert np.max(np.abs(cc.closure_residual(chain, closed))) <= PROJECTED_GAP_TOL
     assert np.array_equal(closed[chain.actuated_v], start[chain.actuated_v])
 
 

@@ -33,6 +33,18 @@ TILT_DEG = 5.0
 POSES = 6
 #: IK then FK by projection: the projection stops at 1e-13 m gaps, so poses agree to ~1e-12.
 FK_TOL = 1e-10
+#: Universal-joint axes from Pinocchio's composed placements: their right angles and h vs
+#: the design's, a few ulps of unit vectors (4e-16 seen).
+AXES_TOL = 1e-14
+#: The platform frame's Jacobian times S vs the free flyer's rows of S turned into base axes:
+#: one twist two ways, rounding only (equal to the bit as seen).
+TWIST_MAP_TOL = 1e-12
+#: Σ over bodies of Sᵀ J_jᵀ I_j J_j S vs Sᵀ M S with M from crba: one matrix by two exact
+#: algorithms, rounding only (5e-16 seen).
+BODY_SUM_TOL = 1e-13
+#: Analytic rod velocities vs Pinocchio's rod bodies, both exact. Pinocchio's spin n·ω is a
+#: part ~c = h·n (down to 1e-3 here) of ω, so it keeps fewer digits: 5e-13 seen, the rest 3e-15.
+ROD_VELOCITY_TOL = 1e-10
 
 
 def test_assembled_configurations_close_every_loop(designs):
@@ -56,8 +68,8 @@ def test_universal_joint_axes_are_normal_to_the_rod(designs):
             h = d.oMi[m.getJointId(f"ujoint_{i}_a")].rotation[:, 2]
             second = d.oMi[m.getJointId(f"ujoint_{i}_b")].rotation
             rod = second[:, 0]
-            assert abs(h @ second[:, 1]) < 1e-14 and abs(rod @ second[:, 1]) < 1e-14
-            np.testing.assert_allclose(h, design.hinge_axes[i - 1], atol=1e-14)
+            assert abs(h @ second[:, 1]) < AXES_TOL and abs(rod @ second[:, 1]) < AXES_TOL
+            np.testing.assert_allclose(h, design.hinge_axes[i - 1], atol=AXES_TOL)
 
 
 def test_jacobian_and_mass_match_the_analytic_model(designs):
@@ -101,7 +113,7 @@ def test_twist_map_from_the_free_flyer_agrees():
         _, rot = platform_pose(hexa, q)
         local = S[hexa.platform_v : hexa.platform_v + 6]
         base = np.vstack([rot @ local[:3], rot @ local[3:]])
-        assert_close(platform_twist_map(hexa, q, S), base, 1e-12, "twist maps")
+        assert_close(platform_twist_map(hexa, q, S), base, TWIST_MAP_TOL, "twist maps")
 
 
 def test_forward_dynamics_and_energy(designs):
@@ -144,7 +156,7 @@ def test_body_masses_sum_to_the_reduced_mass():
     q = assemble(hexa, [0.01, 0.02, 0.3])
     S = cc.null_space_map(hexa.chain, q)
     parts = cc.body_reduced_masses(hexa.chain, q, S)
-    assert_close(parts.sum(axis=0), cc.reduced_mass(hexa.chain, q, S), 1e-13, "Σ bodies")
+    assert_close(parts.sum(axis=0), cc.reduced_mass(hexa.chain, q, S), BODY_SUM_TOL, "Σ bodies")
 
 
 def test_unreachable_pose_raises():
@@ -175,7 +187,8 @@ def test_rod_velocities_term_by_term(layout):
             local = pin.getJointJacobian(m, d, j, pin.ReferenceFrame.LOCAL) @ S
             omega = rot @ local[3:]
             spin = rot[:, 0] @ omega
-            assert_close(spin, maps["spin"][k, i], 1e-10, "rod spin")
-            assert_close(omega - np.outer(rot[:, 0], spin), maps["w_perp"][k, i], 1e-10, "ω⊥")
+            assert_close(spin, maps["spin"][k, i], ROD_VELOCITY_TOL, "rod spin")
+            w_perp = omega - np.outer(rot[:, 0], spin)
+            assert_close(w_perp, maps["w_perp"][k, i], ROD_VELOCITY_TOL, "ω⊥")
             centre = rot @ (local[:3] + np.cross(local[3:].T, [design.l2 / 2, 0, 0]).T)
-            assert_close(centre, maps["v_rod"][k, i], 1e-10, "rod centre velocity")
+            assert_close(centre, maps["v_rod"][k, i], ROD_VELOCITY_TOL, "rod centre velocity")

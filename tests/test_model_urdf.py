@@ -23,6 +23,19 @@ from hexa_pin.model.urdf import (
 #: Links that carry no mass on purpose: the universal-joint crosses (massless joints, as in
 #: the paper) and the frame links that only name the closure points.
 MASSLESS_PREFIXES = ("cross_", "rod_tip_", "platform_anchor_", "base")
+#: xacro re-derives the joint angles and their cos/sin from the repr'd γ (θ_P through degrees
+#: and back); Pinocchio turns rpy into matrices and composes frames: a few ulps of 0.1-0.3 m
+#: points and unit axes (6e-16 seen).
+FRAME_TOL = 1e-15
+#: xacro computes the masses as ρ π r² l from the repr'd inputs, as `Design` does, and prints
+#: them with full digits: equal to the bit as seen.
+URDF_MASS_TOL = 1e-14
+#: eigvalsh's rounding relative to the largest moment: for a rod the two transverse moments
+#: are equal (b = c), and a + b >= c then holds by the axial moment a alone.
+EIGVALSH_ROUNDING = 1e-12
+#: The xacro's defaults are design 60's γ in the same decimals as PAPER_DESIGN_60's repr, so
+#: both renders give the same numbers (equal to the bit as seen); a changed default fails.
+DEFAULTS_TOL = 1e-12
 
 
 def several_designs() -> list[Design]:
@@ -43,17 +56,17 @@ def test_urdf_matches_design(design):
     data = model.createData()
     pin.framesForwardKinematics(model, data, pin.neutral(model))
     anchors = [data.oMf[model.getFrameId(f"platform_anchor_{i}")].translation for i in range(1, 7)]
-    np.testing.assert_allclose(anchors, design.platform_points, atol=1e-15)
+    np.testing.assert_allclose(anchors, design.platform_points, atol=FRAME_TOL)
     for i in range(1, 7):
         placement = model.jointPlacements[model.getJointId(f"motor_{i}")]
-        np.testing.assert_allclose(placement.translation, design.base_points[i - 1], atol=1e-15)
+        np.testing.assert_allclose(placement.translation, design.base_points[i - 1], atol=FRAME_TOL)
         axes = placement.rotation
-        np.testing.assert_allclose(axes[:, 0], design.arm_directions[i - 1], atol=1e-15)
-        np.testing.assert_allclose(axes[:, 2], design.hinge_axes[i - 1], atol=1e-15)
+        np.testing.assert_allclose(axes[:, 0], design.arm_directions[i - 1], atol=FRAME_TOL)
+        np.testing.assert_allclose(axes[:, 2], design.hinge_axes[i - 1], atol=FRAME_TOL)
     masses = {model.names[j]: model.inertias[j].mass for j in range(1, model.njoints)}
-    assert masses["platform_joint"] == pytest.approx(design.platform_mass, rel=1e-14)
-    assert masses["motor_1"] == pytest.approx(design.arm_mass, rel=1e-14)
-    assert masses["ujoint_1_b"] == pytest.approx(design.rod_mass, rel=1e-14)
+    assert masses["platform_joint"] == pytest.approx(design.platform_mass, rel=URDF_MASS_TOL)
+    assert masses["motor_1"] == pytest.approx(design.arm_mass, rel=URDF_MASS_TOL)
+    assert masses["ujoint_1_b"] == pytest.approx(design.rod_mass, rel=URDF_MASS_TOL)
     assert masses["ujoint_1_a"] == 0.0
 
 
@@ -76,7 +89,8 @@ def test_every_massive_link_is_physical():
             eig = np.linalg.eigvalsh(link.inertial.inertia)
             assert np.all(eig > 0.0), link.name
             a, b, c = eig
-            assert a + b >= c * (1 - 1e-12), f"{link.name} violates the triangle inequality"
+            triangle = a + b >= c * (1 - EIGVALSH_ROUNDING)
+            assert triangle, f"{link.name} violates the triangle inequality"
         assert {j.type for j in robot.robot.joints} == {"revolute", "fixed", "floating"}
 
 
@@ -86,8 +100,8 @@ def test_standalone_xacro_defaults_are_design_60():
     ours = pin.buildModelFromXML(render_urdf(Design.from_gamma(PAPER_DESIGN_60)))
     for j in range(1, ours.njoints):
         assert bare.names[j] == ours.names[j]
-        assert bare.jointPlacements[j].isApprox(ours.jointPlacements[j], 1e-12)
-        assert bare.inertias[j].isApprox(ours.inertias[j], 1e-12)
+        assert bare.jointPlacements[j].isApprox(ours.jointPlacements[j], DEFAULTS_TOL)
+        assert bare.inertias[j].isApprox(ours.inertias[j], DEFAULTS_TOL)
 
 
 def test_xacro_rejects_unknown_layout():

@@ -22,6 +22,12 @@ BUDGET = 2000
 #: BUDGET evaluations. Measured over seeds 0-4 and both selections: 0.77-0.89; uniform random
 #: sampling of the same budget: 0.54-0.70. So a broken neighbourhood search fails this.
 HV_SHARE = 0.72
+#: G is the same division -margin / scale the test does (scales 0.2 and 30° in radians):
+#: equal to the bit as seen; 1e-15 allows a few ulps of difference in the scale.
+G_SCALE_TOL = 1e-15
+#: rec - x re-subtracts x from a draw within x ± ngh: rounding of ulp(x), up to 1.4e-14 for
+#: θ_P near 120°.
+NEIGHBOURHOOD_ROUNDING = 1e-12
 
 
 def stub_problem(**kw: object) -> HexaProblem:
@@ -41,8 +47,10 @@ def test_problem_signs_and_scales() -> None:
     np.testing.assert_array_equal(out["F"], -np.column_stack([ref.eta_J, ref.eta_M]))
     np.testing.assert_array_equal(out["G"] <= 0.0, ref.margins >= 0.0)
     # inv_kJ scaled by its 0.2 limit, the joint angle by 30°
-    np.testing.assert_allclose(out["G"][:, 0], -ref.margins[:, 0] / 0.2, rtol=1e-15)
-    np.testing.assert_allclose(out["G"][:, 1], -ref.margins[:, 1] / np.radians(30.0), rtol=1e-15)
+    np.testing.assert_allclose(out["G"][:, 0], -ref.margins[:, 0] / 0.2, rtol=G_SCALE_TOL)
+    np.testing.assert_allclose(
+        out["G"][:, 1], -ref.margins[:, 1] / np.radians(30.0), rtol=G_SCALE_TOL
+    )
 
 
 def test_chunked_real_evaluation_is_exact() -> None:
@@ -126,7 +134,7 @@ def test_recruits_stay_in_their_neighbourhoods() -> None:
     rec = recruits.get("X")[: SMALL["n_sites"] * SMALL["n_recruits"]].reshape(
         SMALL["n_sites"], SMALL["n_recruits"], 5
     )
-    assert np.all(np.abs(rec - x[:, None, :]) <= np.asarray(alg.ngh) + 1e-12)
+    assert np.all(np.abs(rec - x[:, None, :]) <= np.asarray(alg.ngh) + NEIGHBOURHOOD_ROUNDING)
     assert np.all((rec >= PAPER_LOWER) & (rec <= PAPER_UPPER))
     assert len(recruits) == SMALL["n_sites"] * SMALL["n_recruits"] + 20
 

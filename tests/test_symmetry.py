@@ -13,6 +13,12 @@ from hexa_pin.workspace import Workspace
 #: their 1/k and margins agree to ~1e-13 (1/k_M of near-singular poses, where M J's
 #: conditioning amplifies rounding, is the worst); this leaves a factor 100.
 MIRROR_TOL = 1e-11
+#: The grid's middle y [m], linspace's middle value of [-0.05, 0.05], is 0 or a few 1e-17 m
+#: off (see `symmetry.POSE_TOL`); the next plane of poses is 0.1/(n - 1) m away.
+ON_PLANE_TOL = 1e-15
+#: y → -y moves the poses on the faces y = ±0.05 m by 0.1 m: a largest move above 0.09 m
+#: says the mirrored workspace is another set of poses, not the same one.
+MIRROR_MOVES_M = 0.09
 
 
 def _gammas(n, seed):
@@ -26,8 +32,8 @@ def test_paper_cube_is_scored_on_half_its_planes():
         assert c.weights.sum() == ws.size
         assert c.poses.size == n * n * ((n + 1) // 2)
         # the pose of lower index of each pair, in the meshgrid's order: y <= 0
-        assert np.all(ws.positions[c.poses, 1] <= 1e-15)
-        on_plane = np.abs(ws.positions[c.poses, 1]) < 1e-15
+        assert np.all(ws.positions[c.poses, 1] <= ON_PLANE_TOL)
+        on_plane = np.abs(ws.positions[c.poses, 1]) < ON_PLANE_TOL
         assert np.array_equal(c.weights == 1.0, on_plane)
 
 
@@ -62,7 +68,7 @@ def test_mirrored_poses_score_alike(layout):
         for name, m in a.pose_margins.items():
             assert np.abs(m - b.pose_margins[name]).max() <= MIRROR_TOL, name
     # and it is not vacuous: the mirrored workspace is a different set of poses
-    assert np.abs(ws.positions[:, 1] - mirrored.positions[:, 1]).max() > 0.09
+    assert np.abs(ws.positions[:, 1] - mirrored.positions[:, 1]).max() > MIRROR_MOVES_M
 
 
 @pytest.mark.parametrize(

@@ -12,9 +12,22 @@ from hexa_pin.cli import main
 from hexa_pin.design import PAPER_DESIGN_60, Design
 from hexa_pin.errors import InvalidInputError
 from hexa_pin.model.closures import parse_closures
-from hexa_pin.verify import FD_STEP, Tolerances, fd_jacobian, rel_err, sample_poses, verify
+from hexa_pin.verify import (
+    FD_STEP,
+    FD_TOL,
+    JACOBIAN_TOL,
+    MASS_EXACT_TOL,
+    Tolerances,
+    fd_jacobian,
+    rel_err,
+    sample_poses,
+    verify,
+)
 
 GAMMA = ",".join(str(v) for v in PAPER_DESIGN_60)
+#: The paper's M misses the rod spin, ~4e-6 of M on design 60 at these poses: a reported
+#: error above 1e-7 is that omission measured, not a value clamped to a tolerance.
+PAPER_MODEL_ERR_FLOOR = 1e-7
 KEYS = {
     "poses", "jacobian_max_rel_err", "jacobian_fd_max_rel_err", "mass_exact_max_rel_err",
     "mass_paper_max_rel_err", "forward_dynamics_max_rel_err", "energy_max_rel_err",
@@ -35,7 +48,7 @@ def test_fd_jacobian_step_is_stated_and_matches():
     from hexa_pin.kinematics import jacobian
 
     assert FD_STEP == 1e-7
-    assert np.max(rel_err(fd_jacobian(design, x, R), jacobian(design, x, R))) < 1e-6
+    assert np.max(rel_err(fd_jacobian(design, x, R), jacobian(design, x, R))) < FD_TOL
 
 
 def test_same_seed_same_report():
@@ -58,8 +71,9 @@ def test_cli_json_for_one_design(capsys):
     out = json.loads(capsys.readouterr().out)
     assert code == 0 and KEYS <= out.keys()
     assert out["poses"] == 12 and out["passed"] is True
-    assert out["jacobian_max_rel_err"] <= 1e-9 and out["mass_exact_max_rel_err"] <= 1e-9
-    assert out["mass_paper_max_rel_err"] > 1e-7  # measured, not clamped
+    assert out["jacobian_max_rel_err"] <= JACOBIAN_TOL
+    assert out["mass_exact_max_rel_err"] <= MASS_EXACT_TOL
+    assert out["mass_paper_max_rel_err"] > PAPER_MODEL_ERR_FLOOR
 
 
 def test_cli_random_designs_both_layouts_table(capsys):

@@ -18,6 +18,16 @@ from hexa_pin.design import PAPER_DESIGN_60, Design
 
 ms = pytest.importorskip("hexa_pin.viz.meshcat_scene")
 
+#: Homogenising J with the run's length 0.3 m instead of r_P moves design 60's min 1/k_J over
+#: the test's box by ~0.07: a change above 0.01 shows the run's length was used.
+LENGTH_EFFECT = 0.01
+#: Sweep points a + t (b - a) meet the corners to rounding (exactly, as seen); rounding both
+#: to 12 decimals, far from any rounding boundary of these coordinates, lets sets match them.
+CORNER_DECIMALS = 12
+#: A step along an edge is 0.1/15 m up to the rounding of a + t (b - a) (6e-15 relative
+#: seen); a jump would be a whole edge or more.
+SWEEP_STEP_TOL = 1e-7
+
 
 @pytest.fixture
 def servers(monkeypatch: pytest.MonkeyPatch) -> list:
@@ -156,7 +166,7 @@ def test_a_run_over_a_box_is_viewed_over_its_box(tmp_path: Path, servers: list, 
     scored = global_indices(design, Workspace.box(*box, 7), settings_for(design, length=0.3))
     assert [float(v) for v in shown] == [round(scored.min_inv_kJ, 4), round(scored.max_inv_kJ, 4)]
     default = global_indices(design, Workspace.box(*box, 7), IndexSettings())
-    assert abs(default.min_inv_kJ - scored.min_inv_kJ) > 0.01  # the run's length counts
+    assert abs(default.min_inv_kJ - scored.min_inv_kJ) > LENGTH_EFFECT
     path = sweep_path(*(np.array(c) for c in box))
     np.testing.assert_allclose([path.min(axis=0), path.max(axis=0)], box)
 
@@ -165,12 +175,12 @@ def test_sweep_visits_every_corner_of_the_cube() -> None:
     centre = np.array([0.0, 0.0, 0.3])
     path = sweep_path(centre - 0.05, centre + 0.05)
     corners = {tuple(c) for c in np.round(centre + 0.05 * np.array(
-        [[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)]), 12)}
-    assert corners <= {tuple(p) for p in np.round(path, 12)}
+        [[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)]), CORNER_DECIMALS)}
+    assert corners <= {tuple(p) for p in np.round(path, CORNER_DECIMALS)}
     np.testing.assert_allclose(path[0], centre)
     np.testing.assert_allclose(path[-1], centre)
     steps = np.linalg.norm(np.diff(path, axis=0), axis=1)
-    assert steps.max() <= 0.1 / 15 * 1.0000001  # no jumps: the animation moves smoothly
+    assert steps.max() <= 0.1 / 15 * (1 + SWEEP_STEP_TOL)  # no jumps: it moves smoothly
 
 
 def _children(pid: int) -> list[int]:
