@@ -60,11 +60,11 @@ REACH_TOL = 1e-12
 #: Joint-angle margins [rad], analytic vs the model's frames: both exact (observed ~1e-15).
 JOINT_ANGLES_TOL = 1e-12
 #: Link-clearance margins [m], analytic vs coal's capsule distances. Coal's capsule-capsule
-#: distance takes axes within about 1e-4 rad of parallel as parallel and is then off by up
-#: to 1.8e-6 m; beyond 1e-4 rad it is exact to 3e-16 m, and the analytic segment distance
-#: is exact to 7e-16 m throughout (both against rational arithmetic on 60 000 pairs:
-#: `python tools/capsule_distances.py --pairs 60000`). A wrong link end or radius moves a
-#: clearance by millimetres.
+#: distance takes two links as parallel when (L1 L2 sin θ)² <= 100 ε m⁴ (within ~1e-6 to
+#: 1e-4 rad, by length) and is then off by up to 1.8e-6 m; elsewhere it is exact to 3e-16 m,
+#: and the analytic segment distance is exact to 7e-16 m throughout (both against rational
+#: arithmetic on 60 000 pairs: `python tools/capsule_distances.py --pairs 60000`). A wrong
+#: link end or radius moves a clearance by millimetres.
 CLEARANCES_TOL = 1e-5
 
 #: Workspace cube of the paper, base frame [m].

@@ -17,8 +17,9 @@ from hexa_pin.verify import CLEARANCES_TOL, JOINT_ANGLES_TOL, REACH_TOL
 
 TILT_DEG = 10.0
 POSES = 12
-#: Coal's capsule distance is exact but for link axes within ~1e-4 rad of parallel
-#: (`verify.CLEARANCES_TOL`); these poses have none (asserted), so rounding is the bound.
+#: Coal's capsule distance is exact but where it takes two links as parallel, within ~1e-6
+#: to 1e-4 rad (`verify.CLEARANCES_TOL`); these poses have none (asserted), so rounding is
+#: the bound.
 CLEARANCE_EXACT_TOL = 1e-12
 PARALLEL_RAD = 1e-3
 
@@ -101,8 +102,11 @@ SEGMENT_EXACT_TOL = 1e-15
 
 def test_segment_distance_is_exact_where_coal_takes_links_as_parallel(tool):
     rows = tool("capsule_distances").measure(pairs=440, seed=1)
-    assert all(n > 0 for n, _, _ in rows.values())
-    assert max(ours for _, _, ours in rows.values()) <= SEGMENT_EXACT_TOL
-    # coal, a reference only away from parallel: what verify's CLEARANCES_TOL allows for
-    assert max(c for k, (_, c, _) in rows.items() if k >= -4) <= CLEARANCE_EXACT_TOL
-    assert max(c for _, c, _ in rows.values()) <= CLEARANCES_TOL
+    assert all(n > 0 for n, _, _, _ in rows.values())
+    assert max(ours for _, _, ours, _ in rows.values()) <= SEGMENT_EXACT_TOL
+    # coal, a reference only away from parallel: exact wherever it solves for both ends,
+    # and within what verify's CLEARANCES_TOL allows for where it takes the pair as parallel
+    assert np.nanmax([solved for _, _, _, solved in rows.values()]) <= CLEARANCE_EXACT_TOL
+    assert max(c for k, (_, c, _, _) in rows.items() if k >= -4) <= CLEARANCE_EXACT_TOL
+    assert max(c for _, c, _, _ in rows.values()) <= CLEARANCES_TOL
+    assert max(c for _, c, _, _ in rows.values()) > CLEARANCE_EXACT_TOL  # and it is not

@@ -6,7 +6,11 @@
 model, and the size of its tolerance (`hexa_pin.verify.CLEARANCES_TOL`) comes from here:
 pairs of capsules of the Hexa's sizes whose axes are 1e-12 to 1e-1 rad from parallel,
 measured against the exact distance (rational arithmetic on the same float inputs, so the
-only rounding left is the final square root). Prints the worst error of each by angle.
+only rounding left is the final square root). Prints the worst error of each by angle, and
+coal's worst among the pairs it does not take as parallel: its capsule-capsule distance
+(`src/distance/capsule_capsule.cpp`, after Ericson's closest points of two segments) takes
+them as parallel when |d1|²|d2|² - (d1·d2)² = (L1 L2 sin θ)² is at most 100 ε, an absolute
+threshold in m⁴, and then fixes one end of a segment instead of solving for it.
 """
 
 from __future__ import annotations
@@ -25,6 +29,14 @@ from hexa_pin.constraints import segment_distance
 RADIUS = 0.01  # [m] the paper's link radius
 LENGTHS = (0.05, 0.8)  # [m] link lengths, about the paper's ranges of l1 and l2
 DECADES = range(-12, -1)  # log10 of the angle between the axes [rad]
+#: coal's threshold on a e - b², as in its capsule-capsule distance (100 machine epsilons)
+COAL_PARALLEL = 100 * np.finfo(float).eps
+
+
+def coal_takes_as_parallel(d1: np.ndarray, d2: np.ndarray) -> bool:
+    """Whether coal's capsule-capsule distance treats these segment directions as parallel."""
+    a, b, e = float(d1 @ d1), float(d1 @ d2), float(d2 @ d2)
+    return max(a * e - b * b, 0.0) <= COAL_PARALLEL
 
 
 def _exact_sq(a1, b1, a2, b2) -> Fraction:
@@ -68,9 +80,10 @@ def _placement(a: np.ndarray, b: np.ndarray) -> coal.Transform3s:
 
 def measure(pairs: int, seed: int) -> dict[int, list[float]]:
     """Per decade of the angle between the axes: [pairs, worst coal error, worst hexa-pin
-    error], errors against the exact distance [m]."""
+    error, worst coal error where coal does not take the pair as parallel (NaN if it takes
+    every pair of the decade as parallel)], errors against the exact distance [m]."""
     rng = np.random.default_rng(seed)
-    worst = {k: [0, 0.0, 0.0] for k in DECADES}
+    worst = {k: [0, 0.0, 0.0, math.nan] for k in DECADES}
     request = coal.DistanceRequest()
     for _ in range(pairs):
         length = rng.uniform(*LENGTHS)
@@ -92,6 +105,8 @@ def measure(pairs: int, seed: int) -> dict[int, list[float]]:
         row[0] += 1
         row[1] = max(row[1], abs(result.min_distance - exact))
         row[2] = max(row[2], abs(ours - exact))
+        if not coal_takes_as_parallel(d1, d2):
+            row[3] = np.fmax(row[3], abs(result.min_distance - exact))
     return worst
 
 
@@ -103,10 +118,11 @@ def main(argv: list[str] | None = None) -> int:
     worst = measure(args.pairs, args.seed)
     print(f"{args.pairs} capsule pairs, radius {RADIUS} m, lengths {LENGTHS[0]}-{LENGTHS[1]} m; "
           "worst |distance - exact| [m]")
-    print("| angle between axes [rad] | pairs | coal | hexa-pin |")
-    print("|---|---|---|---|")
-    for k, (n, e_coal, e_ours) in worst.items():
-        print(f"| 1e{k}–1e{k + 1} | {n} | {e_coal:.1e} | {e_ours:.1e} |")
+    print("| angle between axes [rad] | pairs | coal | coal, not taken as parallel | hexa-pin |")
+    print("|---|---|---|---|---|")
+    for k, (n, e_coal, e_ours, e_solved) in worst.items():
+        solved = "none" if math.isnan(e_solved) else f"{e_solved:.1e}"
+        print(f"| 1e{k}–1e{k + 1} | {n} | {e_coal:.1e} | {solved} | {e_ours:.1e} |")
     return 0
 
 
