@@ -18,8 +18,9 @@ from conftest import assert_close
 from hexa_pin.errors import ConvergenceError, ModelFileError, SingularPoseError
 from hexa_pin.model import constrained as cc
 
-#: Two exact methods on a well-conditioned 6-DOF arm: rounding only (observed ~1e-14).
-EXACT_TOL = 1e-9
+#: Two exact methods on a well-conditioned 6-DOF arm: rounding only (4e-16 seen; 1e-12
+#: leaves room for another BLAS's summation order, not for a wrong term).
+EXACT_TOL = 1e-12
 #: |Jc S| for S from an LU solve of the dependent block: rounding of O(1) Jacobian entries
 #: times |S| up to ~10 (1.2e-15 seen on the random blocks, 2e-17 on the UR5).
 NULL_SPACE_TOL = 1e-14
