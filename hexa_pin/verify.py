@@ -236,8 +236,8 @@ def check_design(
     from hexa_pin.model.pinocchio_model import (
         assemble,
         build_hexa,
+        null_space_and_twist_map,
         place_platform,
-        platform_twist_map,
     )
 
     geom = Geometry.of(design)
@@ -264,8 +264,8 @@ def check_design(
     zero_v = np.zeros(chain.model.nv)
     for k, q in enumerate(qs):
         closure[k] = np.max(np.abs(cc.closure_residual(chain, q)))
-        S = cc.null_space_map(chain, q)
-        J_p[k] = np.linalg.inv(platform_twist_map(hexa, q, S))
+        S, twist = null_space_and_twist_map(hexa, q)
+        J_p[k] = np.linalg.inv(twist)
         M_p[k] = cc.reduced_mass(chain, q, S)
         per_body = cc.body_reduced_masses(chain, q, S)
         for g, joints in groups.items():

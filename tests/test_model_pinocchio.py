@@ -17,6 +17,7 @@ from hexa_pin.model.pinocchio_model import (
     assemble,
     build_hexa,
     forward_kinematics,
+    null_space_and_twist_map,
     pinocchio_jacobian_and_mass,
     platform_pose,
     platform_twist_map,
@@ -108,12 +109,17 @@ def test_twist_map_from_the_free_flyer_agrees():
     design = Design.from_gamma(PAPER_DESIGN_60, layout="tangential")
     hexa = build_hexa(design)
     x, R = sample_poses(design, np.random.default_rng(4), 3, TILT_DEG)
-    for q in assemble(hexa, x, R):
+    qs = assemble(hexa, x, R)
+    # the one-pass maps, poses in turn: a Jacobian left over from the pose before would show
+    one_pass = [null_space_and_twist_map(hexa, q) for q in qs]
+    for q, (S_one, twist) in zip(qs, one_pass, strict=True):
         S = cc.null_space_map(hexa.chain, q)
         _, rot = platform_pose(hexa, q)
         local = S[hexa.platform_v : hexa.platform_v + 6]
         base = np.vstack([rot @ local[:3], rot @ local[3:]])
         assert_close(platform_twist_map(hexa, q, S), base, TWIST_MAP_TOL, "twist maps")
+        np.testing.assert_array_equal(S_one, S)
+        assert_close(twist, base, TWIST_MAP_TOL, "twist map, one pass")
 
 
 def test_forward_dynamics_and_energy(designs):

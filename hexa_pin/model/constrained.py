@@ -258,6 +258,18 @@ def null_space_map(
     return null_space_from_jacobian(constraint_jacobian(chain, q), ind)
 
 
+def null_space_and_frame_jacobian(
+    chain: ClosedChain, q: Array, frame_id: int, independent_v: Indices | None = None
+) -> tuple[Array, Array]:
+    """`null_space_map` and a frame's Jacobian (6, nv) in LOCAL_WORLD_ALIGNED axes at q, from
+    one pass of the joint Jacobians (the constraint Jacobian's leaves them in the data;
+    getFrameJacobian places the frame from its joint itself)."""
+    m, d = chain.model, chain.data
+    S = null_space_map(chain, q, independent_v)
+    lwa = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+    return S, np.asarray(pin.getFrameJacobian(m, d, frame_id, lwa))
+
+
 def frame_twist_map(chain: ClosedChain, q: Array, S: Array, frame_id: int) -> Array:
     """(6, n): [velocity of the frame origin; angular velocity], world axes, per unit u."""
     m, d = chain.model, chain.data

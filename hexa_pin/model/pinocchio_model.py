@@ -192,6 +192,13 @@ def platform_twist_map(hexa: HexaModel, q: Array, S: Array) -> Array:
     return cc.frame_twist_map(hexa.chain, q, S, hexa.platform_frame)
 
 
+def null_space_and_twist_map(hexa: HexaModel, q: Array) -> tuple[Array, Array]:
+    """S (nv, 6) of the actuated rates and the platform's twist map S's rates give (6, 6)
+    = J⁻¹ at q, from one pass of the joint Jacobians."""
+    S, Jf = cc.null_space_and_frame_jacobian(hexa.chain, q, hexa.platform_frame)
+    return S, Jf @ S
+
+
 def pinocchio_jacobian_and_mass(
     design: Design | HexaModel, positions: ArrayLike, rotations: ArrayLike | None = None
 ) -> tuple[Array, Array]:
@@ -210,7 +217,6 @@ def jacobian_and_mass_at(hexa: HexaModel, configurations: ArrayLike) -> tuple[Ar
     twist = np.empty((len(qs), 6, 6))
     M = np.empty((len(qs), 6, 6))
     for k, q in enumerate(qs):
-        S = cc.null_space_map(hexa.chain, q)
-        twist[k] = platform_twist_map(hexa, q, S)
+        S, twist[k] = null_space_and_twist_map(hexa, q)
         M[k] = cc.reduced_mass(hexa.chain, q, S)
     return np.linalg.inv(twist).astype(float, copy=False), M
