@@ -49,7 +49,7 @@ def test_trapezoid_profile():
     p = trapezoid(0.2, 1.0, 10.0, 101)
     assert p.s[0] == 0.0 and p.s[-1] == pytest.approx(0.2, abs=PROFILE_END_TOL)
     assert p.ds[0] == 0.0 and p.ds[-1] == pytest.approx(0.0, abs=SPEED_ROUNDING_TOL)
-    assert np.max(p.ds) == pytest.approx(1.0)
+    assert np.max(p.ds) == 1.0  # the cruise samples hold the speed itself
     assert np.all(np.diff(p.s) >= 0.0)
     short = trapezoid(0.01, 1.0, 10.0, 11)  # too short to cruise: triangular
     assert np.max(short.ds) <= np.sqrt(0.01 * 10.0) + SPEED_ROUNDING_TOL

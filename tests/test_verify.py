@@ -31,14 +31,15 @@ PAPER_MODEL_ERR_FLOOR = 1e-7
 KEYS = {
     "poses", "jacobian_max_rel_err", "jacobian_fd_max_rel_err", "mass_exact_max_rel_err",
     "mass_paper_max_rel_err", "forward_dynamics_max_rel_err", "energy_max_rel_err",
-    "closure_residual_max", "neglected_term_ratio", "passed", "tolerances",
+    "closure_residual_max", "reach_max_err", "joint_angles_max_abs_err",
+    "clearances_max_abs_err", "neglected_term_ratio", "passed", "tolerances",
 }
 
 
 def test_rel_err_is_max_over_max():
     a = np.array([[1.0, 2.0], [3.0, 4.0]])
     b = np.array([[1.0, 2.0], [3.0, 8.0]])
-    assert rel_err(a, b) == pytest.approx(0.5)
+    assert rel_err(a, b) == 0.5  # 4 / 8, exactly
     assert rel_err(a[0], b[0], core=1) == 0.0
 
 
