@@ -35,6 +35,12 @@ GAMMA_UNITS: tuple[str, ...] = ("m", "m", "deg", "m", "m")
 PAPER_LOWER = np.array([0.15, 0.10, 20.0, 0.15, 0.20])
 PAPER_UPPER = np.array([0.30, 0.15, 120.0, 0.25, 0.45])
 
+#: Upper bounds of the physical values: far beyond any Hexa (the paper's is about 1 m across,
+#: its densest material osmium's 22.6 t/m³), yet where squares and masses of lengths stay far
+#: from overflow. A value above them is a unit mistake, refused before it turns into inf.
+MAX_LENGTH = 100.0  # [m]
+MAX_DENSITY = 1e5  # [kg/m³]
+
 #: θ_P may not exceed 120°: beyond it the joints of neighbouring pairs cross on the platform.
 THETA_P_MAX_DEG = 120.0
 
@@ -99,8 +105,11 @@ class Design:
             ):
                 raise InvalidDesignError(f"{f.name}={value!r} must be a finite number")
             object.__setattr__(self, f.name, float(value))
-            if f.name != "theta_P" and value <= 0.0:
-                raise InvalidDesignError(f"{f.name}={value!r} must be > 0")
+            if f.name == "theta_P":
+                continue
+            limit, unit = (MAX_DENSITY, "kg/m^3") if f.name == "density" else (MAX_LENGTH, "m")
+            if not 0.0 < value <= limit:
+                raise InvalidDesignError(f"{f.name}={value!r} {unit} is outside (0, {limit:g}]")
         if self.layout not in LAYOUTS:
             raise InvalidDesignError(f"layout={self.layout!r} is not one of {LAYOUTS}")
         if self.mode not in MODES:
@@ -134,7 +143,12 @@ class Design:
         **physical: float,
     ) -> Design:
         """Build from `[r_B, r_P, theta_P_deg, l1, l2]` (lengths in m, θ_P in degrees)."""
-        values = np.asarray(gamma, dtype=float).ravel()
+        try:
+            values = np.asarray(gamma, dtype=float).ravel()
+        except (TypeError, ValueError):
+            raise InvalidDesignError(
+                f"gamma needs {len(GAMMA_NAMES)} numbers {GAMMA_NAMES}, got {gamma!r}"
+            ) from None
         if values.size != len(GAMMA_NAMES):
             raise InvalidDesignError(
                 f"gamma needs {len(GAMMA_NAMES)} values {GAMMA_NAMES}, got {values.size}"

@@ -22,6 +22,8 @@ def _umask() -> int:
 def check_output_path(path: Path, force: bool, option: str) -> None:
     """Refuse an output whose folder is missing, that is a folder, or exists without force."""
     path = Path(path)
+    if not path.name or path.name in (".", ".."):
+        raise InvalidInputError(f"{option} {str(path)!r} has no file name; give one, e.g. x.urdf")
     if not path.parent.is_dir():
         folder = str(path.parent)
         raise InvalidInputError(f"{option} {str(path)!r}: folder {folder!r} does not exist")
@@ -29,6 +31,32 @@ def check_output_path(path: Path, force: bool, option: str) -> None:
         raise InvalidInputError(f"{option} {str(path)!r} is a folder; give a file name")
     if path.exists() and not force:
         raise InvalidInputError(f"{option} {str(path)!r} exists; pass --force to overwrite it")
+
+
+def write_output(path: Path, text: str, force: bool, option: str) -> Path:
+    """`atomic_write_text` of a user-named output, checked first (`check_output_path`); a
+    failing write is one InvalidInputError naming the option, the path and the reason."""
+    path = Path(path)
+    check_output_path(path, force, option)
+    try:
+        atomic_write_text(path, text)
+    except OSError as exc:
+        raise InvalidInputError(f"{option} {str(path)!r}: cannot write ({exc.strerror})") from None
+    return path
+
+
+def output_folder(path: Path, option: str) -> Path:
+    """Create a user-named output folder (and its parents) if missing; a file in the way or a
+    folder that cannot be made is one InvalidInputError naming the option and the reason."""
+    path = Path(path)
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        where = exc.filename or path
+        raise InvalidInputError(
+            f"{option} {str(path)!r}: cannot make the folder {str(where)!r} ({exc.strerror})"
+        ) from None
+    return path
 
 
 def atomic_write_bytes(path: Path | str, data: bytes) -> None:

@@ -20,13 +20,13 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hexa_pin.constraints import CONSTRAINT_NAMES, ConstraintLimits, pose_margins
-from hexa_pin.design import Design
+from hexa_pin.design import LAYOUTS, MODES, Design
 from hexa_pin.dynamics import MASS_MODELS, mass_matrix_from_state
 from hexa_pin.errors import InvalidInputError
 from hexa_pin.geometry import Geometry
 from hexa_pin.kinematics import SINGULAR_TOL, LegState, homogenise, leg_state
 from hexa_pin.symmetry import MirrorClasses, is_mirror_symmetric, mirror_classes
-from hexa_pin.workspace import DEFAULT_GRID, Workspace, check_box, orientation_count
+from hexa_pin.workspace import DEFAULT_GRID, Workspace, check_box, check_tilts, orientation_count
 
 Array = NDArray[np.float64]
 
@@ -70,6 +70,11 @@ class IndexSettings:
             raise InvalidInputError(f"mass_model={self.mass_model!r} is not one of {MASS_MODELS}")
         if self.grid < 1:
             raise InvalidInputError(f"grid={self.grid} must be >= 1")
+        if self.layout not in LAYOUTS:
+            raise InvalidInputError(f"layout={self.layout!r} is not one of {LAYOUTS}")
+        if self.mode not in MODES:
+            raise InvalidInputError(f"mode={self.mode!r} is not one of {MODES}")
+        check_tilts(self.max_tilt_deg, self.tilt_steps)
         for name in ("length", "dynamic_length"):
             v = getattr(self, name)
             if v is not None and not (math.isfinite(v) and v > 0):

@@ -67,6 +67,13 @@ JOINT_ANGLES_TOL = 1e-12
 #: link end or radius moves a clearance by millimetres.
 CLEARANCES_TOL = 1e-5
 
+#: Poses verify checks at most: each costs about a millisecond of Pinocchio and a few kB of
+#: per-pose records, so the cap is minutes and well under a GiB.
+MAX_VERIFY_POSES = 100_000
+#: Designs verify checks at most: each renders and builds its own model (~25 ms) and checks
+#: at least one pose, so the cap is about a minute.
+MAX_VERIFY_DESIGNS = 1_000
+
 #: Workspace cube of the paper, base frame [m].
 #: Sampled poses keep the serial measure (kinematics.LegState; ~ sine of how far a leg is
 #: from stretched/folded) above POSE_MIN_SERIAL (about 3 degrees) and the parallel measure
@@ -336,6 +343,16 @@ def verify(
     """Check `designs` at `poses` sampled poses in all (split evenly, at least 1 each)."""
     if not designs:
         raise InvalidInputError("verify needs at least one design")
+    if not 1 <= poses <= MAX_VERIFY_POSES:
+        raise InvalidInputError(f"poses={poses} is outside [1, {MAX_VERIFY_POSES}]")
+    if len(designs) > MAX_VERIFY_DESIGNS:
+        raise InvalidInputError(
+            f"{len(designs)} designs is over the cap of {MAX_VERIFY_DESIGNS} (each builds its "
+            "own Pinocchio model); pass fewer"
+        )
+    for name, value in (motion or {}).items():
+        if not (math.isfinite(value) and value > 0.0):
+            raise InvalidInputError(f"{name}={value!r} of the move must be a finite number > 0")
     if not (math.isfinite(orientation_deg) and 0.0 <= orientation_deg <= 90.0):
         raise InvalidInputError(f"orientation={orientation_deg!r} deg must be in [0, 90]")
     tol = tolerances or Tolerances()

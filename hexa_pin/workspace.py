@@ -41,12 +41,21 @@ MAX_POSES = 250_000
 BYTES_PER_POSE = 8_000
 
 
+def check_tilts(max_tilt_deg: float, steps: int) -> None:
+    """A tilt in [0, 90) deg and its steps per axis: >= 1, and >= 2 for a tilt > 0 (one step
+    is the untilted pose alone, which a tilt given would silently not mean)."""
+    if not 0.0 <= max_tilt_deg < 90.0:  # NaN fails too
+        raise InvalidInputError(f"max tilt={max_tilt_deg} deg is outside [0, 90) deg")
+    if steps < 1 or (max_tilt_deg > 0.0 and steps < 2):
+        least = 2 if max_tilt_deg > 0.0 else 1
+        raise InvalidInputError(
+            f"tilt steps={steps} must be >= {least} for a tilt of {max_tilt_deg:g} deg"
+        )
+
+
 def tilt_set(max_tilt_deg: float, steps: int) -> Array:
     """Rotations R = Ry(b) Rx(a) for a, b on a `steps` grid in [-max, max] (both axes)."""
-    if steps < 1:
-        raise InvalidInputError(f"tilt steps={steps} must be >= 1")
-    if not 0.0 <= max_tilt_deg < 90.0:
-        raise InvalidInputError(f"max tilt={max_tilt_deg} deg is outside [0, 90) deg")
+    check_tilts(max_tilt_deg, steps)
     angles = np.deg2rad(np.linspace(-max_tilt_deg, max_tilt_deg, steps)) if steps > 1 else [0.0]
     out = []
     for b in angles:
@@ -60,6 +69,7 @@ def tilt_set(max_tilt_deg: float, steps: int) -> Array:
 
 def orientation_count(max_tilt_deg: float, steps: int) -> int:
     """Platform orientations per position: the tilt grid's, or identity alone without tilt."""
+    check_tilts(max_tilt_deg, steps)
     return steps**2 if max_tilt_deg > 0.0 else 1
 
 
@@ -136,10 +146,15 @@ class Workspace:
             raise InvalidInputError(f"grid={n!r}: need one or three integers >= 1")
         total = int(np.prod(counts)) * orientation_count(max_tilt_deg, tilt_steps)
         if total > MAX_POSES:
+            orientations = orientation_count(max_tilt_deg, tilt_steps)
+            positions = int(np.prod(counts))
+            advice = (f"use at most {int((MAX_POSES / positions) ** 0.5)} tilt steps"
+                      if orientations > 1 and positions <= MAX_POSES else
+                      f"use at most {int((MAX_POSES / orientations) ** (1 / 3))} points per axis")
             raise InvalidInputError(
-                f"grid={counts} with {tilt_steps}x{tilt_steps} tilts is {total} poses, over "
+                f"grid={counts} with {orientations} orientation(s) is {total} poses, over "
                 f"the cap of {MAX_POSES} (~{MAX_POSES * BYTES_PER_POSE / 2**30:.1f} GiB per "
-                f"design); use at most {int(MAX_POSES ** (1 / 3))} points per axis"
+                f"design); {advice}"
             )
         lo, hi = check_box(lower, upper)
         axes = [np.linspace(lo[k], hi[k], int(counts[k])) for k in range(3)]

@@ -102,6 +102,10 @@ def test_no_overwrite_without_force(tmp_path: Path, capsys) -> None:
         (["--mjcf", "OUT"], "is a folder"),
         (["--gamma", "0.1912,0.1498,119.9891,0.25,0.4162", "--from", "RUN", "--rank", "1"],
          "not both"),
+        # an MJCF whose reference pose is out of reach: refused before the URDF is written
+        (["--gamma", "1,0.15,120,0.25,0.4", "--mjcf", "OUT/h.xml"], "unreachable"),
+        (["--mjcf", "OUT/h.urdf", "--force"], "is the same file as the -o output"),
+        (["--mjcf", "OUT/h.closures.yaml"], "is the same file as the closures output"),
     ],
 )
 def test_bad_input_is_one_line_exit_2_and_writes_nothing(

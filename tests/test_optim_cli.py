@@ -221,6 +221,12 @@ def test_bad_input(tmp_path: Path, capsys: pytest.CaptureFixture, bad: list[str]
     assert not (tmp_path / "x" / "run.json").exists()
 
 
+def test_an_output_folder_that_cannot_be_made_is_one_line(tmp_path, capsys) -> None:
+    (tmp_path / "a_file").write_text("")
+    assert main(["optimize", "--out", str(tmp_path / "a_file" / "sub"), *SMALL]) == 2
+    assert "cannot make the folder" in one_line_error(capsys)
+
+
 def test_argparse_rejects_bad_numbers(tmp_path: Path) -> None:
     assert main(["optimize", "--out", str(tmp_path), "--evaluations", "0"]) == 2
     assert main(["optimize", "--out", str(tmp_path), "--algorithm", "cmaes"]) == 2

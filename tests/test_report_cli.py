@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import json
+import shutil
 from dataclasses import replace
 
 import pytest
@@ -109,13 +110,24 @@ def test_plot_writes_figures_for_a_run(quick, tmp_path, capsys):
         (["plot", "no/such/run"], "no/such/run"),
         (["plot", "{run}", "--rank", "100000"], "--rank 100000"),
         (["plot", "{run}", "--gamma", "1,2"], "--gamma"),
+        (["plot", "{run}", "--map-grid", "100000"], "over the cap of 250000; use at most 288"),
+        (["plot", "{run}", "--out", "{file}"], "cannot make the folder"),
+        (["plot", "{binary}"], "is not a UTF-8 CSV file"),
+        (["reproduce", "--quick", "--out", "{file}/sub"], "cannot make the folder"),
     ],
 )
 def test_bad_input_is_one_line_and_exit_2(quick, tmp_path, capsys, argv, needle):
     _, out, doc = quick
     name = next(n for n, r in doc["runs"].items() if r["archive_size"] > 0)
-    argv = [a.replace("{run}", str(out / "runs" / name)) for a in argv]
-    if argv[0] == "reproduce":
+    a_file = tmp_path / "a_file"
+    a_file.write_text("")
+    binary = tmp_path / "binary"  # a run folder whose front is not text
+    shutil.copytree(out / "runs" / name, binary)
+    (binary / "pareto.csv").write_bytes(bytes(range(128, 256)))
+    subs = {"{run}": str(out / "runs" / name), "{file}": str(a_file), "{binary}": str(binary)}
+    for key, value in subs.items():
+        argv = [a.replace(key, value) for a in argv]
+    if argv[0] == "reproduce" and "--out" not in argv:
         argv += ["--out", str(tmp_path / "r")]
     capsys.readouterr()
     assert main(argv) == 2

@@ -107,11 +107,13 @@ BAD = [
     (["--gamma", "0.2,0.15,100,0.25"], "5 comma-separated"),
     (["--gamma", "0.2,0.15,abc,0.25,0.4"], "theta_P='abc' is not a number"),
     (["--gamma", "0.2,nan,100,0.25,0.4"], "r_P=nan"),
-    (["--gamma", "0.2,0.15,100,-0.25,0.4"], "l1=-0.25 must be > 0"),
+    (["--gamma", "0.2,0.15,100,-0.25,0.4"], "l1=-0.25 m is outside (0, 100]"),
     (["--gamma", "0.2,0.15,0,0.25,0.4"], "outside (0, 120]"),
     (["--gamma", "0.2,0.15,130,0.25,0.4"], "outside (0, 120]"),
     (["--gamma", "0.05,0.15,120,0.25,0.4"], "no theta_B"),
     (["--gamma", GAMMA, "--layout", "diagonal"], "layout='diagonal'"),
+    (["--gamma", "0.2,0.15,100,0.25,1e308"], "l2=1e+308 m is outside (0, 100]"),
+    (["--gamma", GAMMA, "--density", "1e308"], "density=1e+308 kg/m^3 is outside (0, 100000]"),
 ]
 
 
@@ -124,6 +126,21 @@ def test_bad_input_is_one_line_exit_2(command, extra, match, tmp_path, capsys):
     assert err.count("\n") == 1 and "Traceback" not in err
     assert match in err
     assert not list(tmp_path.iterdir())
+
+
+@pytest.mark.parametrize(
+    ("extra", "match"),
+    [
+        (["--speed", "0"], "speed=0.0 of the move must be a finite number > 0"),
+        (["--accel", "nan"], "accel=nan of the move"),
+        (["--poses", "10000000"], "poses=10000000 is outside [1, 100000]"),
+        (["--designs", "600"], "1200 designs is over the cap of 1000"),
+    ],
+)
+def test_verify_refuses_what_it_cannot_do_in_one_line(extra, match, capsys):
+    assert main(["verify", *extra]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and match in err, err
 
 
 def test_unreachable_design_is_exit_2(capsys):

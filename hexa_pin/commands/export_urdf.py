@@ -17,9 +17,9 @@ def register(sub: Any) -> None:
     p = sub.add_parser(
         "export-urdf",
         help="write the URDF of a design and its closures YAML",
-        description="Render models/hexa.urdf.xacro for a design and write OUT (URDF) and "
-        "OUT's stem + .closures.yaml (the six 3D loop closures and the actuated joints), "
-        "atomically.",
+        description="Render models/hexa.urdf.xacro for a design and write OUT (URDF) and, "
+        "beside it, OUT less any .urdf suffix + .closures.yaml (the six 3D loop closures and "
+        "the actuated joints), atomically; nothing is written if any output is refused.",
     )
     add_design_args(p)
     add_run_args(p)
@@ -38,12 +38,25 @@ def design_for(args: argparse.Namespace) -> Design:
 
 
 def run(args: argparse.Namespace) -> int:
-    from hexa_pin.model.mjcf import write_mjcf
-    from hexa_pin.model.urdf import write_model
+    from hexa_pin.model.mjcf import mjcf_string, write_mjcf
+    from hexa_pin.model.urdf import closures_path_for, write_model
 
     design = design_for(args)
+    check_output_path(args.output, args.force, "-o")
+    outputs = {"-o": args.output, "closures": closures_path_for(args.output)}
     if args.mjcf is not None:  # refuse before writing anything
         check_output_path(args.mjcf, args.force, "--mjcf")
+        outputs["--mjcf"] = args.mjcf
+        seen: dict[Path, str] = {}
+        for option, path in outputs.items():
+            other = seen.setdefault(Path(path).resolve(), option)
+            if other != option:
+                raise InvalidInputError(
+                    f"{option} {str(path)!r} is the same file as the {other} output; "
+                    "give each output its own name"
+                )
+        # an MJCF needs an assembled reference pose: find out it has one before writing
+        mjcf_string(design)
     try:
         urdf_path, yaml_path = write_model(design, args.output, force=args.force)
     except OSError as exc:

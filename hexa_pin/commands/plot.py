@@ -7,6 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from hexa_pin.commands._common import parse_vector, positive_int
+from hexa_pin.files import output_folder
 from hexa_pin.report import paper
 
 
@@ -58,7 +59,7 @@ def run(args: argparse.Namespace) -> int:
                                link_radius=settings.link_radius,
                                plate_thickness=settings.plate_thickness, density=settings.density)
     maps = plane_maps(design, settings, args.map_grid)
-    out = args.out if args.out is not None else run_dir / "figures"
+    out = output_folder(args.out if args.out is not None else run_dir / "figures", "--out")
     paths = write_run_figures(run_dir, out, maps=maps,
                               label=f"{settings.layout}, {settings.mode}")
     print(f"{len(paths)} files -> {out}")

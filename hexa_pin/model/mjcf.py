@@ -25,7 +25,6 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.spatial.transform import Rotation
 
 from hexa_pin.design import Design
-from hexa_pin.errors import InvalidInputError
 from hexa_pin.files import check_output_path
 from hexa_pin.geometry import Geometry
 from hexa_pin.kinematics import check_positions, check_rotations, leg_state, require_regular
@@ -226,13 +225,9 @@ def write_mjcf(
     rotation: ArrayLike | None = None,
 ) -> Path:
     """Write the MJCF of `design` atomically; refuse to overwrite unless `force`."""
-    from hexa_pin.files import atomic_write_text
+    from hexa_pin.files import write_output
 
     path = Path(path)
     check_output_path(path, force, "--mjcf")
     text = mjcf_string(design, position, rotation, model_name=path.stem or "hexa")
-    try:
-        atomic_write_text(path, text)
-    except OSError as exc:
-        raise InvalidInputError(f"--mjcf {str(path)!r}: cannot write ({exc.strerror})") from None
-    return path
+    return write_output(path, text, force, "--mjcf")

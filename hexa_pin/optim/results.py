@@ -54,6 +54,8 @@ def load_pareto(run_dir: Path | str) -> ParetoFront:
         raise ModelFileError(f"{run_dir} has no {PARETO_FILE} (run status: {status})") from None
     except OSError as exc:
         raise ModelFileError(f"cannot read {path}: {exc.strerror}") from None
+    except (UnicodeDecodeError, csv.Error) as exc:
+        raise ModelFileError(f"{path} is not a UTF-8 CSV file ({exc})") from None
     if not rows or tuple(rows[0]) != PARETO_HEADER:
         raise ModelFileError(f"{path}: header must be {','.join(PARETO_HEADER)}")
     if len(rows) == 1:

@@ -42,7 +42,7 @@ import numpy as np
 
 from hexa_pin.design import GAMMA_NAMES, PAPER_LOWER, PAPER_UPPER, Design, check_bounds
 from hexa_pin.errors import InvalidInputError, ModelFileError
-from hexa_pin.files import atomic_write_bytes
+from hexa_pin.files import atomic_write_bytes, output_folder
 
 if TYPE_CHECKING:  # pymoo behind these takes 0.3 s to import: not for `hexa-pin --help`
     from hexa_pin.optim.archive import FrontArchive
@@ -414,7 +414,7 @@ def start_run(
         termination=("n_eval", config.evaluations),
         seed=config.seed,
     )
-    out.mkdir(parents=True, exist_ok=True)
+    output_folder(out, "--out")
     for name in present:
         (out / name).unlink()
     from hexa_pin.optim.archive import FrontArchive

@@ -22,11 +22,12 @@ from numpy.typing import NDArray
 
 from hexa_pin.constraints import ALL_PAIRS, ConstraintLimits, segment_distance
 from hexa_pin.design import GAMMA_NAMES, PAPER_LOWER, PAPER_UPPER, Design
+from hexa_pin.errors import InvalidInputError
 from hexa_pin.geometry import Geometry
 from hexa_pin.indices import IndexSettings, evaluate_gammas, position_indices
 from hexa_pin.kinematics import leg_state
 from hexa_pin.report import paper
-from hexa_pin.workspace import PAPER_BOX, Workspace, worst_over_note
+from hexa_pin.workspace import MAX_POSES, PAPER_BOX, Workspace, worst_over_note
 
 Array = NDArray[np.float64]
 
@@ -205,6 +206,13 @@ def plane_maps(design: Design, settings: IndexSettings, n: int = MAP_GRID,
     cube, or the bottom, middle and top of the settings' box. At identity orientation, as in
     the paper, or the worst over the settings' tilts when they have some."""
     lower, upper = (np.asarray(c) for c in (settings.box or PAPER_BOX))
+    count = 3 * n * n * settings.orientations  # checked before anything is allocated
+    if count > MAX_POSES:
+        most = int(math.sqrt(MAX_POSES / (3 * settings.orientations)))
+        raise InvalidInputError(
+            f"map grid {n}: 3 planes of {n}x{n} points with {settings.orientations} "
+            f"orientation(s) is {count} poses, over the cap of {MAX_POSES}; use at most {most}"
+        )
     if planes is None:
         planes = paper.MAP_PLANES_Z if settings.box is None else (
             lower[2], (lower[2] + upper[2]) / 2.0, upper[2])

@@ -26,7 +26,7 @@ from hexa_pin import __version__
 from hexa_pin.constraints import INTERFERENCE_MODES, ConstraintLimits
 from hexa_pin.design import LAYOUTS, MODES, Design
 from hexa_pin.errors import InvalidInputError, ModelFileError
-from hexa_pin.files import atomic_write_bytes, jsonable
+from hexa_pin.files import atomic_write_bytes, jsonable, output_folder
 from hexa_pin.indices import IndexSettings
 from hexa_pin.optim.run import (
     HISTORY_FILE,
@@ -252,6 +252,8 @@ def read_history(run_dir: Path) -> tuple[list[float], list[float]]:
             rows = list(csv.DictReader(handle))
     except FileNotFoundError:
         raise ModelFileError(f"{run_dir} has no {HISTORY_FILE}") from None
+    except (OSError, UnicodeDecodeError, csv.Error) as exc:
+        raise ModelFileError(f"cannot read {path} as a UTF-8 CSV file ({exc})") from None
     try:
         return ([float(r["evaluations"]) for r in rows], [float(r["hypervolume"]) for r in rows])
     except (KeyError, ValueError) as exc:
@@ -290,7 +292,7 @@ def reproduce(out: Path | str, opts: ReproduceOptions,
     check_out_dir(out, opts)
     if opts.force:
         clear_previous(out)
-    out.mkdir(parents=True, exist_ok=True)
+    output_folder(out, "--out")
     t0 = time.perf_counter()
     timings: dict[str, float] = {}
 
