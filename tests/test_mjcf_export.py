@@ -124,3 +124,18 @@ def test_bad_input_is_one_line_exit_2_and_writes_nothing(
     assert code == 2
     assert len(captured) == 1 and needle in captured[-1], captured
     assert list(out.iterdir()) == []
+
+
+def test_design_options_given_with_from_take_precedence(run_60: Path, capsys) -> None:
+    # a front design with another link radius scores as that design given by --gamma does
+    gamma = ",".join(str(v) for v in PAPER_DESIGN_60)
+    scored = {}
+    for source in (["--from", str(run_60), "--rank", "60"], ["--gamma", gamma]):
+        assert main(["indices", *source, "--grid", "3", "--link-radius", "0.005", "--json"]) == 0
+        scored[source[0]] = json.loads(capsys.readouterr().out)
+    assert scored["--from"]["eta_M"] == scored["--gamma"]["eta_M"]
+    assert main(["indices", "--from", str(run_60), "--rank", "60", "--grid", "3", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["eta_M"] != scored["--from"]["eta_M"]
+    assert main(["indices", "--from", str(run_60), "--rank", "60", "--grid", "3",
+                 "--layout", "tangential", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["layout"] == "tangential"

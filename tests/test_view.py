@@ -141,8 +141,9 @@ def test_design_from_a_run(tmp_path: Path, servers: list) -> None:
     out = tmp_path / "run.html"
     assert main(["view", "--from", str(run_dir), "--rank", "1", "--html", str(out)]) == 0
     assert out.exists()
-    args = argparse.Namespace(run=str(run_dir), rank=1, gamma=None, link_radius=0.02,
-                              plate_thickness=0.01, density=2700.0)
+    # density not given: the run's; the link radius given: it takes precedence
+    args = argparse.Namespace(run=str(run_dir), rank=1, gamma=None, layout=None, mode=None,
+                              link_radius=0.02, plate_thickness=None, density=None)
     design = _run_design.design_from_run_or_args(args)
     assert design.layout == "tangential" and design.gamma == Design.from_gamma(
         PAPER_DESIGN_60).gamma

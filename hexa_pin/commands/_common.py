@@ -24,7 +24,16 @@ DEFAULT_GAMMA = ",".join(repr(v) for v in PAPER_DESIGN_60)
 DEFAULT_TILT_STEPS = 3
 
 
-def add_design_args(parser: argparse.ArgumentParser, gamma_required: bool = False) -> None:
+#: The design options besides --gamma; None when not given, so that a design from a run
+#: (`--from`) keeps its own values unless one is given.
+DESIGN_OPTIONS = ("layout", "mode", "link_radius", "plate_thickness", "density")
+
+
+def add_design_args(
+    parser: argparse.ArgumentParser,
+    gamma_required: bool = False,
+    layouts: tuple[str, ...] = LAYOUTS,
+) -> None:
     """--gamma, --layout, --mode and the physical parameters of a design."""
     g = parser.add_argument_group("design")
     g.add_argument(
@@ -34,23 +43,24 @@ def add_design_args(parser: argparse.ArgumentParser, gamma_required: bool = Fals
         help="design vector: lengths [m], theta_P [deg] (default: the paper's design 60, "
         f"{DEFAULT_GAMMA})",
     )
-    g.add_argument("--layout", default="radial", help=f"arm layout: {' | '.join(LAYOUTS)}")
-    g.add_argument("--mode", default="minus", help=f"IK working mode: {' | '.join(MODES)}")
-    g.add_argument("--link-radius", type=float, default=0.01, help="arm/rod radius [m]")
-    g.add_argument("--plate-thickness", type=float, default=0.01, help="platform [m]")
-    g.add_argument("--density", type=float, default=2700.0, help="[kg/m^3]")
+    d = Design.from_gamma(parse_gamma(DEFAULT_GAMMA))
+    g.add_argument("--layout", help=f"arm layout: {' | '.join(layouts)} (default {d.layout})")
+    g.add_argument("--mode", help=f"IK working mode: {' | '.join(MODES)} (default {d.mode})")
+    g.add_argument("--link-radius", type=float,
+                   help=f"arm/rod radius [m] (default {d.link_radius:g})")
+    g.add_argument("--plate-thickness", type=float,
+                   help=f"platform [m] (default {d.plate_thickness:g})")
+    g.add_argument("--density", type=float, help=f"[kg/m^3] (default {d.density:g})")
+
+
+def given_design_options(args: argparse.Namespace) -> dict[str, Any]:
+    """The design options given on the command line (`DESIGN_OPTIONS`), by field name."""
+    return {k: getattr(args, k) for k in DESIGN_OPTIONS if getattr(args, k, None) is not None}
 
 
 def design_from_args(args: argparse.Namespace) -> Design:
     text = args.gamma if args.gamma is not None else DEFAULT_GAMMA
-    return Design.from_gamma(
-        parse_gamma(text),
-        layout=args.layout,
-        mode=args.mode,
-        link_radius=args.link_radius,
-        plate_thickness=args.plate_thickness,
-        density=args.density,
-    )
+    return Design.from_gamma(parse_gamma(text), **given_design_options(args))
 
 
 def int_at_least(low: int) -> Callable[[str], int]:

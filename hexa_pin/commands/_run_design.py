@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from dataclasses import replace
 
-from hexa_pin.commands._common import design_from_args, positive_int
+from hexa_pin.commands._common import design_from_args, given_design_options, positive_int
 from hexa_pin.design import Design
 from hexa_pin.errors import InvalidInputError
 from hexa_pin.indices import IndexSettings, settings_for
@@ -25,7 +25,8 @@ def add_run_args(parser: argparse.ArgumentParser) -> None:
 def design_from_run_or_args(args: argparse.Namespace) -> Design:
     """The design named by `--from/--rank`, else by the design arguments.
 
-    From a run, layout and mode are the run's, and so are the physical data it recorded.
+    From a run, layout and mode are the run's, and so are the physical data it recorded,
+    unless one of the design options is given: it takes precedence.
     """
     if args.run is None:
         if args.rank is not None:
@@ -44,8 +45,9 @@ def design_from_run_or_args(args: argparse.Namespace) -> Design:
         )
     # the physical data the run was scored with, where it recorded them
     settings = front.config.get("settings") or {}
-    physical = {k: settings.get(k, getattr(args, k)) for k in PHYSICAL}
-    return front.designs[args.rank - 1].replace(**physical)
+    changes = {k: settings[k] for k in PHYSICAL if k in settings}
+    changes.update(given_design_options(args))
+    return front.designs[args.rank - 1].replace(**changes)
 
 
 def settings_of_run_or_design(args: argparse.Namespace, design: Design) -> IndexSettings:

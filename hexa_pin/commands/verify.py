@@ -10,12 +10,12 @@ import numpy as np
 
 from hexa_pin.commands._common import (
     add_design_args,
-    design_from_args,
+    given_design_options,
     positive_int,
     print_json,
     seed_int,
 )
-from hexa_pin.design import LAYOUTS, Design, random_designs
+from hexa_pin.design import LAYOUTS, Design, parse_gamma, random_designs
 from hexa_pin.errors import InvalidInputError
 from hexa_pin.kinematics import inverse_kinematics
 from hexa_pin.model.motion import DEFAULT_ACCEL, DEFAULT_SPEED
@@ -46,8 +46,7 @@ def register(sub: Any) -> None:
         "pose, worst pose) between the analytic model and Pinocchio's closed chain. Exit 1 "
         "when a tolerance is exceeded.",
     )
-    add_design_args(p)
-    p.set_defaults(layout=None)
+    add_design_args(p, layouts=(*LAYOUTS, BOTH))
     p.add_argument("--designs", type=positive_int, default=4,
                    help="random designs per layout when --gamma is not given (default 4)")
     p.add_argument("--poses", type=positive_int, default=200, help="poses in all (default 200)")
@@ -65,21 +64,19 @@ def register(sub: Any) -> None:
 
 
 def _designs(args: argparse.Namespace, rng: np.random.Generator) -> list[Design]:
-    layout = args.layout
-    if args.gamma is not None:
-        if layout in (None, BOTH):
-            args.layout = "radial" if layout is None else layout
-        return [design_from_args(args)]
-    layouts = LAYOUTS if layout in (None, BOTH) else (layout,)
+    given = given_design_options(args)
+    layout = given.pop("layout", None)
     if layout not in (None, BOTH, *LAYOUTS):
         raise InvalidInputError(f"--layout={layout!r} is not one of {(*LAYOUTS, BOTH)}")
-    physical = {"link_radius": args.link_radius, "plate_thickness": args.plate_thickness,
-                "density": args.density}
+    if args.gamma is not None:
+        one = "radial" if layout in (None, BOTH) else layout
+        return [Design.from_gamma(parse_gamma(args.gamma), layout=one, **given)]
+    layouts = LAYOUTS if layout in (None, BOTH) else (layout,)
     out: list[Design] = []
     for lay in layouts:
         found = 0
         for _ in range(MAX_DRAWS * args.designs):
-            d = random_designs(rng, 1, layout=lay)[0].replace(mode=args.mode, **physical)
+            d = random_designs(rng, 1, layout=lay)[0].replace(**given)
             if inverse_kinematics(d, PAPER_CENTER)[1]:
                 out.append(d)
                 found += 1
