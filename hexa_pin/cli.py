@@ -93,9 +93,13 @@ def _discard_stdout() -> None:
 def _run(argv: Sequence[str] | None) -> int:
     parser = build_parser()
     try:
-        args = parser.parse_args(argv)
+        args, extra = parser.parse_known_args(argv)
     except SystemExit as exc:  # argparse: --help (0) or a usage error (2)
         return int(exc.code or 0)
+    if extra:  # argparse would blame the top-level parser: name the subcommand's
+        print(f"hexa-pin {args.command}: error: unrecognized arguments: {' '.join(extra)} "
+              f"(see hexa-pin {args.command} --help)", file=sys.stderr)
+        return 2
     try:
         return int(args.func(args))
     except HexaPinError as exc:

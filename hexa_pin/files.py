@@ -23,7 +23,7 @@ def check_output_path(path: Path, force: bool, option: str) -> None:
     """Refuse an output whose folder is missing, that is a folder, or exists without force."""
     path = Path(path)
     if not path.name or path.name in (".", ".."):
-        raise InvalidInputError(f"{option} {str(path)!r} has no file name; give one, e.g. x.urdf")
+        raise InvalidInputError(f"{option} {str(path)!r} has no file name; give one")
     if not path.parent.is_dir():
         folder = str(path.parent)
         raise InvalidInputError(f"{option} {str(path)!r}: folder {folder!r} does not exist")

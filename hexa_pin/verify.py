@@ -374,7 +374,13 @@ def verify(
         if used >= poses:
             break
     if not results:
-        raise UnreachablePoseError("no design reached any pose of the workspace cube")
+        gamma = ",".join(f"{v:.6g}" for v in designs[0].gamma)
+        which = (f"the design gamma={gamma} reaches no" if len(designs) == 1
+                 else f"none of the {len(designs)} designs reaches a")
+        raise UnreachablePoseError(
+            f"{which} regular pose of the workspace cube (z = 0.25-0.35 m, away from "
+            "singularities): no pose to verify"
+        )
     from hexa_pin.model.motion import straight_move_torques
 
     motion_args = dict(motion or {})

@@ -18,6 +18,14 @@ def test_a_negative_seed_is_one_line_exit_2_and_writes_nothing(capsys, tmp_path,
     assert not (tmp_path / "out").exists()
 
 
+@pytest.mark.parametrize("command", ["indices", "verify", "plot"])
+def test_an_unknown_option_names_its_subcommand(capsys, command):
+    assert main([command, "RUN", "--bogus"] if command == "plot" else [command, "--bogus"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err == (f"hexa-pin {command}: error: unrecognized arguments: --bogus "
+                   f"(see hexa-pin {command} --help)")
+
+
 @pytest.mark.parametrize(
     "command",
     [

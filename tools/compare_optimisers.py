@@ -91,7 +91,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--evaluations", type=positive_int, default=20_000, help="budget per run")
     ap.add_argument("--seeds", type=positive_int, default=5, help="runs per variant")
     ap.add_argument("--first-seed", type=seed_int, default=11,
-                    help="seeds FIRST..FIRST+N-1 (default 11: not the seeds 1-5 tuned on)")
+                    help="seeds FIRST..FIRST+N-1 (default 11: not the seeds 1-6 tuned on)")
     ap.add_argument("--grid", type=positive_int, default=3, help="workspace points per axis")
     ap.add_argument(
         "--variants",

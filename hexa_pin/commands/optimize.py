@@ -11,12 +11,14 @@ import contextlib
 import math
 import sys
 from collections.abc import Iterator
+from pathlib import Path
 from typing import Any
 
 from hexa_pin.design import GAMMA_NAMES, LAYOUTS, MODES, PAPER_LOWER, PAPER_UPPER
 from hexa_pin.errors import InvalidInputError
 from hexa_pin.optim.run import (
     ALGORITHMS,
+    CHECKPOINT_FILE,
     DEFAULT_EVALUATIONS,
     PARETO_FILE,
     RunConfig,
@@ -47,7 +49,9 @@ def register(subparsers: Any) -> None:
         "--evaluations",
         type=positive_int,
         default=None,
-        help=f"evaluation budget, infeasible designs counted (default {DEFAULT_EVALUATIONS})",
+        help="evaluation budget, infeasible designs counted; the run stops after the "
+        "iteration that reaches it, so it may spend up to one iteration more "
+        f"(default {DEFAULT_EVALUATIONS})",
     )
     p.add_argument("--layout", choices=LAYOUTS, default=None, help="arm layout (default radial)")
     p.add_argument("--mode", choices=MODES, default=None, help="IK working mode (default minus)")
@@ -214,8 +218,12 @@ def run(args: argparse.Namespace) -> int:
                 summary = start_run(config, args.out, force=args.force, runner=runner,
                                     progress=progress)
     except KeyboardInterrupt:
-        print(f"hexa-pin optimize: interrupted; {out} holds the last iteration's checkpoint: "
-              f"continue with hexa-pin optimize --resume {out}", file=sys.stderr)
+        if (Path(out) / CHECKPOINT_FILE).exists():
+            print(f"hexa-pin optimize: interrupted; {out} holds the last iteration's "
+                  f"checkpoint: continue with hexa-pin optimize --resume {out}", file=sys.stderr)
+        else:
+            print(f"hexa-pin optimize: interrupted before the first checkpoint; "
+                  f"hexa-pin optimize --resume {out} starts it afresh", file=sys.stderr)
         return 130
     finally:
         if progress is not None:

@@ -81,7 +81,7 @@ def run(args: argparse.Namespace) -> int:
     design = design_from_run_or_args(args)
     position = parse_vector(args.pose, 3, "--pose")
     rotation = rotation_from_rpy_deg(parse_vector(args.rpy, 3, "--rpy"))
-    html = Path(args.html) if args.html else None
+    html = Path(args.html) if args.html is not None else None
     if html is not None:
         check_output_path(html, args.force, "--html")
     if args.duration is not None and not args.duration >= 0.0:
@@ -128,7 +128,8 @@ def run(args: argparse.Namespace) -> int:
                 raise InvalidInputError(message) from None
             print(f"wrote {html}")
             return 0
-        print(f"meshcat: {server.url}  (Ctrl-C to stop)", flush=True)
+        until = "Ctrl-C to stop" if args.duration is None else f"for {args.duration:g} s"
+        print(f"meshcat: {server.url}  ({until})", flush=True)
         try:
             _block(args.duration)
         except KeyboardInterrupt:

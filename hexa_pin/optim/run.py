@@ -460,8 +460,9 @@ def resume_run(
         for part in key.split("."):
             have = have.get(part) if isinstance(have, dict) else None
         if have != want:
+            theirs = "the default" if have is None else repr(have)
             raise ModelFileError(
-                f"--resume {out}: {key}={want!r} differs from the run's {have!r}; "
+                f"--resume {out}: {key}={want!r} differs from the run's {theirs}; "
                 f"drop the option or start a new run"
             )
     data = _read_run_json(out)
