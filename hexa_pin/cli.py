@@ -92,6 +92,12 @@ def _discard_stdout() -> None:
 
 def _run(argv: Sequence[str] | None) -> int:
     parser = build_parser()
+    words = list(sys.argv[1:] if argv is None else argv)
+    if words and words[0].startswith("-") and words[0] not in ("-h", "--help", "--version"):
+        # argparse would only say that COMMAND is missing
+        print(f"hexa-pin: error: unrecognized option {words[0]}: give a COMMAND first "
+              "(see hexa-pin --help)", file=sys.stderr)
+        return 2
     try:
         args, extra = parser.parse_known_args(argv)
     except SystemExit as exc:  # argparse: --help (0) or a usage error (2)

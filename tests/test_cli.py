@@ -18,6 +18,14 @@ def test_a_negative_seed_is_one_line_exit_2_and_writes_nothing(capsys, tmp_path,
     assert not (tmp_path / "out").exists()
 
 
+def test_an_unknown_option_before_any_command_is_named(capsys):
+    assert main(["--bogus"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err == "hexa-pin: error: unrecognized option --bogus: give a COMMAND first (see " \
+        "hexa-pin --help)"
+    assert main(["--version"]) == 0
+
+
 @pytest.mark.parametrize("command", ["indices", "verify", "plot"])
 def test_an_unknown_option_names_its_subcommand(capsys, command):
     assert main([command, "RUN", "--bogus"] if command == "plot" else [command, "--bogus"]) == 2
