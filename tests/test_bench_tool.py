@@ -5,9 +5,7 @@ from __future__ import annotations
 import json
 
 import pytest
-
-#: The issue's bar for the kernel against the Pinocchio route (as in test_indices_pinocchio).
-PIN_TOL = 1e-10
+from tolerances import PIN_TOL
 
 
 def test_every_route_timed_and_in_agreement(tool, capsys: pytest.CaptureFixture[str]) -> None:

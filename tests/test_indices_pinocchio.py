@@ -2,15 +2,12 @@
 
 import numpy as np
 from conftest import sample_poses
+from tolerances import PIN_TOL
 
 from hexa_pin.fast import fast_local
 from hexa_pin.geometry import Geometry
 from hexa_pin.indices import inverse_condition, settings_for
 from hexa_pin.model.pinocchio_model import pinocchio_jacobian_and_mass
-
-#: Both routes are exact to rounding; J from Pinocchio passes through an inverse of the
-#: twist map (condition < 1e3 here), so 1/k agrees to ~1e-13. The issue's bar is 1e-10.
-PIN_TOL = 1e-10
 
 
 def test_fast_indices_equal_pinocchio_route(designs):

@@ -5,3 +5,7 @@ from __future__ import annotations
 #: Design 60's θ_B is checked against 85.4484°, the value to four decimals (computed
 #: 85.448411°): 1e-4° absorbs that rounding; a wrong eq. 2 moves θ_B by whole degrees.
 FOUR_DECIMALS_TOL = 1e-4
+#: The fast path against the Pinocchio route (1/k and margins): both exact to rounding; J
+#: from Pinocchio passes through an inverse of the twist map (condition < 1e3 here), so 1/k
+#: agrees to ~1e-13. 1e-10 is the bar the kernel is held to.
+PIN_TOL = 1e-10
