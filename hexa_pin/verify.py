@@ -4,8 +4,9 @@ Each pose is checked for J (analytic vs the null space of Pinocchio's constraint
 and vs central differences of the IK), M (`exact` and `paper` vs Sᵀ M S), forward dynamics
 (constraintDynamics at zero velocity, gravity off, unit motor torques vs M_exact⁻¹), and
 kinetic energy (½ θ̇ᵀ M θ̇ vs the sum over Pinocchio's bodies at a random θ̇), and the
-constraint margins (joint angles from the model's frames, link clearances from coal on the
-links' capsules; `hexa_pin.model.margins`), which are compared in absolute terms.
+constraint margins (reach from the model's elbow circles, also out of reach, joint angles
+from its frames, link clearances from coal on the links' capsules; `hexa_pin.model.margins`),
+which are compared in absolute terms (reach relative to max(1, |margin|)).
 
 Relative error of a pose = max|A - B| / max|B| over the matrix (or vector) entries, B the
 reference (Pinocchio, or the analytic J for finite differences); each key reports the worst
@@ -29,6 +30,7 @@ from hexa_pin.dynamics import mass_matrix_from_state
 from hexa_pin.errors import HexaPinError, InvalidInputError, UnreachablePoseError
 from hexa_pin.geometry import Geometry
 from hexa_pin.kinematics import inverse_kinematics, leg_state
+from hexa_pin.model.motion import check_move
 from hexa_pin.workspace import PAPER_BOX
 
 Array = NDArray[np.float64]
@@ -239,7 +241,7 @@ def check_design(
 ) -> PoseErrors:
     """All per-pose checks of one design at poses (x, R)."""
     from hexa_pin.model import constrained as cc
-    from hexa_pin.model.margins import pinocchio_margins
+    from hexa_pin.model.margins import pinocchio_margins, pinocchio_reach
     from hexa_pin.model.pinocchio_model import (
         assemble,
         build_hexa,
@@ -298,7 +300,7 @@ def check_design(
     margins_a = pose_margins(geom, state, limits)
     # the same poses lifted beyond every rod's reach: the model's reach needs no closed legs
     lifted = x + np.array([0.0, 0.0, design.l1 + design.l2])
-    reach_p = pinocchio_margins(hexa, place_platform(hexa, lifted, R), limits)["reach"]
+    reach_p = pinocchio_reach(hexa, place_platform(hexa, lifted, R))
     reach_a = pose_margins(geom, leg_state(geom, lifted, R), limits)["reach"]
 
     def worst_diff(keys: Sequence[str]) -> Array:
@@ -350,9 +352,8 @@ def verify(
             f"{len(designs)} designs is over the cap of {MAX_VERIFY_DESIGNS} (each builds its "
             "own Pinocchio model); pass fewer"
         )
-    for name, value in (motion or {}).items():
-        if not (math.isfinite(value) and value > 0.0):
-            raise InvalidInputError(f"{name}={value!r} of the move must be a finite number > 0")
+    # up front: a design that cannot make the move is skipped below, a bad move must not be
+    check_move(**{k: v for k, v in (motion or {}).items() if k in ("speed", "accel")})
     if not (math.isfinite(orientation_deg) and 0.0 <= orientation_deg <= 90.0):
         raise InvalidInputError(f"orientation={orientation_deg!r} deg must be in [0, 90]")
     tol = tolerances or Tolerances()

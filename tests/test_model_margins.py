@@ -11,7 +11,7 @@ from hexa_pin.constraints import ConstraintLimits, pose_margins
 from hexa_pin.design import PAPER_DESIGN_60, Design
 from hexa_pin.geometry import Geometry
 from hexa_pin.kinematics import leg_state
-from hexa_pin.model.margins import link_collisions, pinocchio_margins
+from hexa_pin.model.margins import link_collisions, pinocchio_margins, pinocchio_reach
 from hexa_pin.model.pinocchio_model import assemble, build_hexa, place_platform
 from hexa_pin.verify import CLEARANCES_TOL, JOINT_ANGLES_TOL, REACH_TOL
 
@@ -69,6 +69,10 @@ def test_reach_on_the_model_holds_out_of_reach_too(designs):
         assert 0.1 < np.mean(want < 0.0) < 0.99  # both sides of the reach boundary
         err = np.abs(got["reach"] - want) / np.maximum(1.0, np.abs(want))
         assert err.max() <= REACH_TOL
+        # reach alone (what verify uses out of reach) is the same computation, without coal
+        hexa = build_hexa(design)
+        np.testing.assert_array_equal(pinocchio_reach(hexa, place_platform(hexa, x, R)),
+                                      got["reach"])
 
 
 def test_interfering_rods_are_measured_through_the_overlap():

@@ -6,7 +6,7 @@ import argparse
 import json
 import sys
 from collections.abc import Callable, Mapping
-from dataclasses import replace
+from dataclasses import fields, replace
 from typing import Any
 
 import numpy as np
@@ -43,14 +43,14 @@ def add_design_args(
         help="design vector: lengths [m], theta_P [deg] (default: the paper's design 60, "
         f"{DEFAULT_GAMMA})",
     )
-    d = Design.from_gamma(parse_gamma(DEFAULT_GAMMA))
-    g.add_argument("--layout", help=f"arm layout: {' | '.join(layouts)} (default {d.layout})")
-    g.add_argument("--mode", help=f"IK working mode: {' | '.join(MODES)} (default {d.mode})")
+    d = {f.name: f.default for f in fields(Design)}  # what an option not given leaves
+    g.add_argument("--layout", help=f"arm layout: {' | '.join(layouts)} (default {d['layout']})")
+    g.add_argument("--mode", help=f"IK working mode: {' | '.join(MODES)} (default {d['mode']})")
     g.add_argument("--link-radius", type=float,
-                   help=f"arm/rod radius [m] (default {d.link_radius:g})")
+                   help=f"arm/rod radius [m] (default {d['link_radius']:g})")
     g.add_argument("--plate-thickness", type=float,
-                   help=f"platform [m] (default {d.plate_thickness:g})")
-    g.add_argument("--density", type=float, help=f"[kg/m^3] (default {d.density:g})")
+                   help=f"platform [m] (default {d['plate_thickness']:g})")
+    g.add_argument("--density", type=float, help=f"[kg/m^3] (default {d['density']:g})")
 
 
 def given_design_options(args: argparse.Namespace) -> dict[str, Any]:

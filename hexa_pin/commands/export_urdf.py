@@ -10,7 +10,7 @@ from hexa_pin.commands._common import add_design_args
 from hexa_pin.commands._run_design import add_run_args, design_from_run_or_args
 from hexa_pin.design import Design
 from hexa_pin.errors import InvalidInputError
-from hexa_pin.files import check_output_path
+from hexa_pin.files import check_output_path, write_output
 
 
 def register(sub: Any) -> None:
@@ -38,7 +38,7 @@ def design_for(args: argparse.Namespace) -> Design:
 
 
 def run(args: argparse.Namespace) -> int:
-    from hexa_pin.model.mjcf import mjcf_string, write_mjcf
+    from hexa_pin.model.mjcf import mjcf_string
     from hexa_pin.model.urdf import closures_path_for, write_model
 
     design = design_for(args)
@@ -56,12 +56,12 @@ def run(args: argparse.Namespace) -> int:
                     "give each output its own name"
                 )
         # an MJCF needs an assembled reference pose: find out it has one before writing
-        mjcf_string(design)
+        mjcf_text = mjcf_string(design, model_name=args.mjcf.stem or "hexa")
     try:
         urdf_path, yaml_path = write_model(design, args.output, force=args.force)
     except OSError as exc:
         raise InvalidInputError(f"-o {str(args.output)!r}: cannot write ({exc.strerror})") from None
     print(f"wrote {urdf_path} and {yaml_path}")
     if args.mjcf is not None:
-        print(f"wrote {write_mjcf(design, args.mjcf, force=args.force)}")
+        print(f"wrote {write_output(args.mjcf, mjcf_text, args.force, '--mjcf')}")
     return 0

@@ -23,7 +23,7 @@ from hexa_pin.commands._run_design import (
 )
 from hexa_pin.design import Design
 from hexa_pin.errors import InvalidInputError
-from hexa_pin.files import check_output_path
+from hexa_pin.files import check_output_path, write_output
 from hexa_pin.geometry import Geometry
 from hexa_pin.indices import IndexSettings, local_indices, position_indices
 from hexa_pin.kinematics import leg_state, require_regular, rotation_from_rpy_deg
@@ -119,14 +119,7 @@ def run(args: argparse.Namespace) -> int:
         else:
             scene.show(poses[0])
         if html is not None:
-            from hexa_pin.files import atomic_write_text
-
-            try:
-                atomic_write_text(html, server.vis.static_html())
-            except OSError as exc:
-                message = f"--html {str(html)!r}: cannot write ({exc.strerror})"
-                raise InvalidInputError(message) from None
-            print(f"wrote {html}")
+            print(f"wrote {write_output(html, server.vis.static_html(), args.force, '--html')}")
             return 0
         until = "Ctrl-C to stop" if args.duration is None else f"for {args.duration:g} s"
         print(f"meshcat: {server.url}  ({until})", flush=True)

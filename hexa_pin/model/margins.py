@@ -15,6 +15,7 @@ placement, not closed legs, so it is measured at unreachable poses too (`place_p
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import coal
@@ -79,32 +80,21 @@ def pinocchio_margins(
     """Every constraint margin but the singularity limits, (N,) at configurations qs (N, nq).
 
     Same keys, units and worst-over-legs/pairs reduction as `constraints.pose_margins`.
-    `reach` holds for any configuration that places the platform (`place_platform`), the
-    others only for assembled ones. Pass `collisions` (built for the same limits) to score
-    more poses without building the capsules again.
+    `reach` holds for any configuration that places the platform (`place_platform`; for
+    reach alone, `pinocchio_reach`), the others only for assembled ones. Pass `collisions`
+    (built for the same limits) to score more poses without building the capsules again.
     """
     limits = limits or ConstraintLimits()
     col = collisions or link_collisions(hexa, limits)
-    m = hexa.model
-    data = m.createData()
-    # the joints whose frames carry the directions: arms, rods (x axes), platform (z axis)
-    frames = [m.getJointId(f"motor_{i}") for i in LEGS]
-    frames += [m.getJointId(f"ujoint_{i}_b") for i in LEGS]
-    frames.append(m.getJointId(PLATFORM_JOINT))
-    q_all = np.asarray(qs, dtype=float).reshape(-1, m.nq)
-    n = len(q_all)
-    homogeneous = np.empty((n, len(frames), 4, 4))
     results = col.data.distanceResults
+    n = len(np.asarray(qs).reshape(-1, hexa.model.nq))
     dist = np.empty((n, len(results)))
-    placements = data.oMi
-    # element by element, one 4 x 4 matrix per joint: half the time of reading its rotation
-    # and translation apart, and a quarter less than going through lists
-    for k, q in enumerate(q_all):
-        pin.computeDistances(m, data, col.geometry, col.data, q)  # runs forward kinematics
-        for f, j in enumerate(frames):
-            homogeneous[k, f] = placements[j].homogeneous
+
+    def distances(k: int, q: Array, data: pin.Data) -> None:
+        pin.computeDistances(hexa.model, data, col.geometry, col.data, q)  # runs FK
         dist[k] = np.fromiter((r.min_distance for r in results), float, len(results))
-    rotations, origins = homogeneous[..., :3, :3], homogeneous[..., :3, 3]
+
+    rotations, origins = _placements(hexa, qs, distances)
     n_arm, n_rod = rotations[:, :6, :, 0], rotations[:, 6:12, :, 0]
     n_plate = -rotations[:, 12, :, 2]
     out = {"reach": reach_margins(hexa, rotations, origins).min(axis=-1)}
@@ -113,6 +103,39 @@ def pinocchio_margins(
     if limits.check_arms:
         out["arm_clearance"] = dist[:, col.arm_pairs].min(axis=-1)
     return out
+
+
+def pinocchio_reach(hexa: HexaModel, qs: ArrayLike) -> Array:
+    """The reach margin (N,) alone, worst over the legs, at configurations that place the
+    platform (`place_platform`): forward kinematics only, no collision shapes."""
+
+    def kinematics(k: int, q: Array, data: pin.Data) -> None:
+        pin.forwardKinematics(hexa.model, data, q)
+
+    return reach_margins(hexa, *_placements(hexa, qs, kinematics)).min(axis=-1)
+
+
+def _placements(
+    hexa: HexaModel, qs: ArrayLike, at_pose: Callable[[int, Array, pin.Data], None]
+) -> tuple[Array, Array]:
+    """Rotations (N, 13, 3, 3) and origins (N, 13, 3) of the joints whose frames carry the
+    margins (motors, rods, platform: `reach_margins`' order) after `at_pose(k, q, data)`,
+    which must run forward kinematics, at each configuration."""
+    m = hexa.model
+    data = m.createData()
+    joints = [m.getJointId(f"motor_{i}") for i in LEGS]
+    joints += [m.getJointId(f"ujoint_{i}_b") for i in LEGS]
+    joints.append(m.getJointId(PLATFORM_JOINT))
+    q_all = np.asarray(qs, dtype=float).reshape(-1, m.nq)
+    homogeneous = np.empty((len(q_all), len(joints), 4, 4))
+    placements = data.oMi
+    # element by element, one 4 x 4 matrix per joint: half the time of reading its rotation
+    # and translation apart, and a quarter less than going through lists
+    for k, q in enumerate(q_all):
+        at_pose(k, q, data)
+        for f, j in enumerate(joints):
+            homogeneous[k, f] = placements[j].homogeneous
+    return homogeneous[..., :3, :3], homogeneous[..., :3, 3]
 
 
 def reach_margins(hexa: HexaModel, rotations: Array, origins: Array) -> Array:

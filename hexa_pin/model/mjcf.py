@@ -228,6 +228,6 @@ def write_mjcf(
     from hexa_pin.files import write_output
 
     path = Path(path)
-    check_output_path(path, force, "--mjcf")
+    check_output_path(path, force, "--mjcf")  # before building the text, which may refuse
     text = mjcf_string(design, position, rotation, model_name=path.stem or "hexa")
     return write_output(path, text, force, "--mjcf")

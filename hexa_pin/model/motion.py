@@ -52,14 +52,19 @@ class Profile:
     dds: Array
 
 
+def check_move(**values: float) -> None:
+    """Refuse any of a move's sizes (distance, speed, accel) that is not finite and > 0."""
+    for name, value in values.items():
+        if not (math.isfinite(value) and value > 0.0):
+            raise InvalidInputError(f"{name}={value!r} of the move must be a finite number > 0")
+
+
 def trapezoid(distance: float, speed: float, accel: float, samples: int) -> Profile:
     """Rest-to-rest profile over `distance` with cruise `speed` and ramps of ±`accel`.
 
     Too short a move for the cruise speed gets a triangular profile (peak sqrt(d a)).
     """
-    for name, value in (("distance", distance), ("speed", speed), ("accel", accel)):
-        if not (math.isfinite(value) and value > 0.0):
-            raise InvalidInputError(f"{name}={value!r} must be a finite number > 0")
+    check_move(distance=distance, speed=speed, accel=accel)
     if samples < 3:
         raise InvalidInputError(f"samples={samples} must be >= 3")
     peak = min(speed, math.sqrt(distance * accel))
