@@ -112,8 +112,11 @@ def measure(pairs: int, seed: int) -> dict[int, list[float]]:
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--pairs", type=positive_int, default=6000)
-    p.add_argument("--seed", type=seed_int, default=0)
+    p.add_argument(
+        "--pairs", type=positive_int, default=6000,
+        help="random pairs, angles spread over the decades (default 6000)",
+    )
+    p.add_argument("--seed", type=seed_int, default=0, help="of the random pairs (default 0)")
     args = p.parse_args(argv)
     worst = measure(args.pairs, args.seed)
     print(f"{args.pairs} capsule pairs, radius {RADIUS} m, lengths {LENGTHS[0]}-{LENGTHS[1]} m; "

@@ -38,9 +38,12 @@ def convergence(grids: list[int], layout: str, mode: str) -> dict[int, np.ndarra
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--max-grid", type=int_at_least(3), default=21)
-    p.add_argument("--layout", choices=LAYOUTS, default="radial")
-    p.add_argument("--mode", choices=MODES, default="minus")
+    p.add_argument(
+        "--max-grid", type=int_at_least(3), default=21,
+        help="finest grid, points per axis; Δ is taken from it (default 21)",
+    )
+    p.add_argument("--layout", choices=LAYOUTS, default="radial", help="(default radial)")
+    p.add_argument("--mode", choices=MODES, default="minus", help="IK working mode (default minus)")
     args = p.parse_args(argv)
     grids = list(range(3, args.max_grid + 1, 2))
     table = convergence(grids, args.layout, args.mode)

@@ -45,8 +45,10 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--designs", type=int_at_least(0), default=10,
                         help="random designs per layout, beside the paper's design 60")
-    parser.add_argument("--poses", type=positive_int, default=20)
-    parser.add_argument("--seed", type=seed_int, default=0)
+    parser.add_argument(
+        "--poses", type=positive_int, default=20, help="random poses per design (default 20)"
+    )
+    parser.add_argument("--seed", type=seed_int, default=0, help="of designs and poses (default 0)")
     args = parser.parse_args(argv)
     rng = np.random.default_rng(args.seed)
     every = []
