@@ -25,6 +25,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hexa_pin.constraints import ALL_PAIRS, CONSTRAINT_NAMES
+from hexa_pin.errors import InvalidInputError
 from hexa_pin.kinematics import SINGULAR_TOL
 from hexa_pin.lanes import LANES, fdiv, fsqrt, slp_vectorizer, stack_buffer
 
@@ -44,6 +45,13 @@ Array = NDArray[np.float64]
 JACOBI_EPS = 1e-15
 JACOBI_GAP_EPS = 1e-16
 JACOBI_MAX_SWEEPS = 40
+#: After each sweep, a carried squared norm is recomputed from its column if it has fallen
+#: below this fraction of its value when last computed. Carried as α - tγ, it keeps an
+#: absolute error of a few ε times that value, so a column collapsing toward a small
+#: singular value has its rotations steered by rounding: without the recompute 1/k was off
+#: by 4e-11 at condition 4e8 and 9e-10 at 1e10, against LAPACK's 1e-16. Above the fraction
+#: the relative error stays near 1e-14; the check costs ~1 % of the kernel.
+JACOBI_RENORM = 1e-2
 
 #: The 15 column pairs of a 6×6 matrix in round-robin order: 5 rounds of 3 disjoint pairs.
 #: The three rotations of a round touch different columns, so the CPU overlaps their
@@ -91,9 +99,20 @@ W = LANES
 _W3 = 3 * W
 _W6 = 6 * W
 _W9 = 9 * W
+_W12 = 12 * W
 _W18 = 18 * W
 _W36 = 36 * W
 _W72 = 72 * W
+
+
+@nb.njit(**_JIT, inline="always")
+def _squared_norm(work: Array, c: int, out: Array) -> None:
+    """out[w] = |work[c, :, w]|²."""
+    for w in range(W):
+        out[w] = 0.0
+    for r in range(6):
+        for w in range(W):
+            out[w] += work[c, r, w] * work[c, r, w]
 
 
 @nb.njit(**_JIT, inline="always")
@@ -102,10 +121,12 @@ def _inverse_condition(a: Array, out: Array, work: Array, norms: Array, aux: Arr
 
     The columns are stored as the rows of `work`. Squared column norms are carried through
     each rotation (α' = α - tγ, β' = β + tγ) instead of recomputed, so a rotation costs one
-    dot product. All lanes rotate together, each by its own angle; a lane whose pair is
-    already orthogonal gets the identity rotation, so its result is exactly what it would be
-    alone, and the sweeps stop when no lane rotates. A pair no lane rotates is not looked at
-    again until one of its columns moves (`_COLUMN_PAIRS`).
+    dot product, and recomputed after a sweep in which one fell below JACOBI_RENORM of its
+    last computed value (`norms` rows 6-11 hold those). All lanes rotate together, each by
+    its own angle; a lane whose pair is already orthogonal gets the identity rotation, so its
+    result is exactly what it would be alone, and the sweeps stop when no lane rotates. A
+    pair no lane rotates is not looked at again until one of its columns moves
+    (`_COLUMN_PAIRS`).
     """
     gam = aux[0]
     cs = aux[1]
@@ -119,6 +140,8 @@ def _inverse_condition(a: Array, out: Array, work: Array, norms: Array, aux: Arr
             for w in range(W):
                 work[c, r, w] = a[r, c, w]
                 norms[c, w] += a[r, c, w] * a[r, c, w]
+        for w in range(W):
+            norms[6 + c, w] = norms[c, w]
     clean = 0  # pairs found orthogonal whose columns have not moved since (_COLUMN_PAIRS)
     for _ in range(JACOBI_MAX_SWEEPS):
         moved = 0.0
@@ -177,21 +200,63 @@ def _inverse_condition(a: Array, out: Array, work: Array, norms: Array, aux: Arr
                         work[q, r, w] = sn[w] * wp + cs[w] * wq
         if moved == 0.0:
             break
+        # a column that has lost most of its norm gets it recomputed, and its pairs, judged
+        # with the carried value, are looked at again; checked per sweep, since the same
+        # check per rotation cost 10 % of the kernel
+        for c in range(6):
+            shrunk = 0.0
+            for w in range(W):
+                shrunk = min(shrunk, norms[c, w] - JACOBI_RENORM * norms[6 + c, w])
+            if shrunk < 0.0:
+                clean &= ~_COLUMN_PAIRS[c]
+                _squared_norm(work, c, gam)
+                for w in range(W):
+                    norms[c, w] = gam[w]
+                    norms[6 + c, w] = gam[w]
     # recompute the norms at the end: the carried ones drift by rounding
     for w in range(W):
         al[w] = np.inf
         be[w] = 0.0
     for c in range(6):
-        for w in range(W):
-            gam[w] = 0.0
-        for r in range(6):
-            for w in range(W):
-                gam[w] += work[c, r, w] * work[c, r, w]
+        _squared_norm(work, c, gam)
         for w in range(W):
             al[w] = min(al[w], gam[w])
             be[w] = max(be[w], gam[w])
     for w in range(W):
         out[w] = fsqrt(fdiv(al[w], be[w])) if be[w] > 0.0 else 0.0
+
+
+@nb.njit(**_JIT)
+def _inverse_condition_blocks(a: Array, out: Array) -> None:
+    work = nb.carray(stack_buffer(_W36), (6, 6, W))
+    norms = nb.carray(stack_buffer(_W12), (12, W))
+    aux = nb.carray(stack_buffer(_W6), (6, W))
+    blk = nb.carray(stack_buffer(_W36), (6, 6, W))
+    res = nb.carray(stack_buffer(W), (W,))
+    for b in range(a.shape[0]):
+        # into a stack buffer first, as the kernel's matrices are
+        for r in range(6):
+            for c in range(6):
+                for w in range(W):
+                    blk[r, c, w] = a[b, r, c, w]
+        _inverse_condition(blk, res, work, norms, aux)
+        for w in range(W):
+            out[b, w] = res[w]
+
+
+def inverse_condition_blocks(a: Array) -> Array:
+    """σ_min/σ_max of 6×6 matrices (B, 6, 6, LANES), by the kernel's own lane Jacobi SVD.
+
+    The kernel's SVD on its own: tested against LAPACK, and timed apart from the rest of the
+    kernel by tools/bench_indices.py.
+    """
+    a = np.ascontiguousarray(a, dtype=float)
+    if a.ndim != 4 or a.shape[1:] != (6, 6, W):
+        raise InvalidInputError(f"matrices must have shape (B, 6, 6, {W}), got {a.shape}")
+    out = np.empty((a.shape[0], W))
+    with slp_vectorizer():  # as for the kernel: takes effect when numba compiles
+        _inverse_condition_blocks(a, out)
+    return out
 
 
 @nb.njit(**_JIT, inline="always")
@@ -421,7 +486,7 @@ def pose_kernel(
     MJ = nb.carray(stack_buffer(_W36), (6, 6, W))
     work = nb.carray(stack_buffer(_W36), (6, 6, W))
     jq = nb.carray(stack_buffer(_W6), (6, W))
-    norms = nb.carray(stack_buffer(_W6), (6, W))
+    norms = nb.carray(stack_buffer(_W12), (12, W))
     aux = nb.carray(stack_buffer(_W6), (6, W))
     dd = nb.carray(stack_buffer(_W6), (6, W))
     inv_dd = nb.carray(stack_buffer(_W6), (6, W))

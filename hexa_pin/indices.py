@@ -144,18 +144,27 @@ class LocalIndices:
     margins: dict[str, Array]
 
 
-def local_indices(geom: Geometry, state: LegState, settings: IndexSettings) -> LocalIndices:
-    """Local indices and every constraint margin at each pose of `state`."""
+def index_matrices(
+    geom: Geometry, state: LegState, settings: IndexSettings
+) -> tuple[NDArray[np.bool_], Array, Array]:
+    """The regular poses of `state`, and at each pose the two matrices whose inverse
+    condition numbers are the local indices: the homogenised J and M J (those of J = I at
+    irregular poses, where the indices are 0 anyway)."""
     regular = regular_mask(geom, state)
     clean = _sanitised(state, regular)
     J = clean.J
     length = geom.r_P if settings.length is None else np.full_like(geom.r_P, settings.length)
     length = np.broadcast_to(length, state.theta.shape[:-1])
-    inv_kJ = np.where(regular, inverse_condition(homogenise(J, length)), 0.0)
-    M = mass_matrix_from_state(geom, clean, settings.mass_model)
-    MJ = M @ J
+    MJ = mass_matrix_from_state(geom, clean, settings.mass_model) @ J
     if settings.dynamic_length is not None:
         MJ = homogenise(MJ, settings.dynamic_length)
+    return regular, homogenise(J, length), MJ
+
+
+def local_indices(geom: Geometry, state: LegState, settings: IndexSettings) -> LocalIndices:
+    """Local indices and every constraint margin at each pose of `state`."""
+    regular, Jd, MJ = index_matrices(geom, state, settings)
+    inv_kJ = np.where(regular, inverse_condition(Jd), 0.0)
     inv_kM = np.where(regular, inverse_condition(MJ), 0.0)
     margins = pose_margins(geom, state, settings.limits)
     margins["inv_kJ"] = inv_kJ - settings.limits.min_inv_kJ

@@ -20,6 +20,7 @@ def test_every_route_timed_and_in_agreement(tool, capsys: pytest.CaptureFixture[
         "us_per_pose_numpy",
         "us_per_pose_pinocchio",
         "us_per_pose_pinocchio_whole_job",
+        "us_per_pose_two_svds_alone",
     ):
         assert out[key] > 0.0
     assert out["ms_pinocchio_model_build"] > 0.0
@@ -33,6 +34,11 @@ def test_every_route_timed_and_in_agreement(tool, capsys: pytest.CaptureFixture[
         out["us_per_pose_pinocchio_whole_job"] / out["us_per_pose_numba"]
     )
     assert out["us_per_pose_pinocchio_with_build"] > out["us_per_pose_pinocchio_whole_job"]
+    assert out["us_per_pose_numba_without_svds"] == pytest.approx(
+        out["us_per_pose_numba"] - out["us_per_pose_two_svds_alone"]
+    )
     # the two routes score the same poses: the benchmark times equal work
     assert out["pinocchio_vs_numba_max_abs_diff"] <= PIN_TOL
     assert out["pinocchio_whole_job_vs_numba_margins_max_abs_diff"] <= PIN_TOL
+    # the SVDs timed alone are the kernel's, on the kernel's matrices
+    assert out["svds_alone_vs_numba_max_abs_diff"] <= PIN_TOL

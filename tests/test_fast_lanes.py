@@ -9,9 +9,10 @@ import pytest
 
 from hexa_pin.constraints import segment_distance
 from hexa_pin.design import PAPER_LOWER, PAPER_UPPER
-from hexa_pin.fast import _segments_min_sq, fast_local
+from hexa_pin.errors import InvalidInputError
+from hexa_pin.fast import _segments_min_sq, fast_local, inverse_condition_blocks
 from hexa_pin.geometry import Geometry
-from hexa_pin.indices import IndexSettings
+from hexa_pin.indices import IndexSettings, inverse_condition
 from hexa_pin.lanes import LANES, fdiv, fsqrt, slp_vectorizer, stack_buffer
 from hexa_pin.workspace import Workspace
 
@@ -24,6 +25,11 @@ LANE_TOL = 1e-14
 #: points on the segments, so neither is below the minimum; on unit-size segments rounding
 #: alone puts them ~1e-15 apart, a wrong clamp or candidate by far more (3.9e-7 seen).
 SEGMENT_TOL = 1e-13
+
+#: The kernel's Jacobi SVD against LAPACK's: both backward stable, so σ_min/σ_max (in
+#: [0, 1]) agree to a few ε; 9e-16 seen. Carried column norms never recomputed put it off by
+#: 4e-11 on these matrices; a sweep stopped early moves it by far more.
+SVD_TOL = 1e-14
 
 
 def test_each_pose_scores_as_if_alone():
@@ -140,3 +146,32 @@ def test_segment_distance_matches_the_reference(sin2s: list[float | None]) -> No
     pts = pts[rng.permutation(len(pts))]
     ref = segment_distance(pts[:, 0], pts[:, 1], pts[:, 2], pts[:, 3])
     assert np.abs(_kernel_segments(pts) - ref).max() <= SEGMENT_TOL
+
+
+def _hard_matrices(rng: np.random.Generator, n: int) -> np.ndarray:
+    """6×6 matrices U diag(σ) Vᵀ whose singular values are spread (σ_min down to 1e-9),
+    repeated (the Hexa's centred poses have double ones) or equal, as (n, 6, 6)."""
+    u = np.linalg.qr(rng.normal(size=(n, 6, 6)))[0]
+    v = np.linalg.qr(rng.normal(size=(n, 6, 6)))[0]
+    kind = rng.integers(0, 4, n)
+    s = np.exp(rng.uniform(np.log(1e-9), 0.0, (n, 6)))
+    s[kind == 1, 1:3] = s[kind == 1, :1]  # a triple singular value
+    s[kind == 2, 4] = s[kind == 2, 5]  # double smallest
+    s[kind == 3] = 1.0  # orthogonal
+    return np.einsum("nij,nj,nkj->nik", u, s, v)
+
+
+def test_the_kernels_svd_equals_lapack():
+    # the two SVDs are most of the kernel's time; they are checked here alone, on matrices
+    # harder than the Hexa's, the lanes of a block each of a different kind
+    rng = np.random.default_rng(5)
+    a = np.concatenate([_hard_matrices(rng, 40 * LANES), rng.normal(size=(8 * LANES, 6, 6))])
+    a = a[rng.permutation(len(a))]
+    blocks = a.reshape(-1, LANES, 6, 6).transpose(0, 2, 3, 1)
+    got = inverse_condition_blocks(blocks).ravel()
+    assert np.abs(got - inverse_condition(a)).max() <= SVD_TOL
+
+
+def test_the_kernels_svd_refuses_another_shape():
+    with pytest.raises(InvalidInputError, match=r"\(B, 6, 6, 8\)"):
+        inverse_condition_blocks(np.zeros((2, 6, 6, 4)))

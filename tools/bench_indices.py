@@ -12,7 +12,10 @@ Routes, all single-threaded (BLAS pinned to one thread before numpy loads):
   design 60 over the grid (or its first --pin-poses poses);
 - the same, and the constraints measured on the model (`pinocchio_margins`: reach from its
   elbow circles, joint angles from its frames, clearances from coal's capsule distances):
-  the kernel's whole job.
+  the kernel's whole job;
+- the kernel's two SVDs alone (`inverse_condition_blocks`) on the kernel's own J_d and M J
+  matrices of the same designs, in the kernel's blocks: the kernel less that is what it
+  would cost with SVDs for free, and bounds the ratios any faster exact SVD could give.
 Each keeps its best of --repeats rounds in which the routes take turns. The Pinocchio model
 is built outside that timing; building one for a new design (rendering the xacro, building
 the closed chain and the links' capsules) is timed on its own, on fresh designs, and also
@@ -37,10 +40,16 @@ import numpy as np  # noqa: E402
 from hexa_pin.cli import pipe_safe  # noqa: E402
 from hexa_pin.commands._common import positive_int, seed_int  # noqa: E402
 from hexa_pin.design import PAPER_DESIGN_60, PAPER_LOWER, PAPER_UPPER, Design  # noqa: E402
-from hexa_pin.fast import fast_local  # noqa: E402
+from hexa_pin.fast import fast_local, inverse_condition_blocks  # noqa: E402
 from hexa_pin.geometry import Geometry  # noqa: E402
-from hexa_pin.indices import IndexSettings, evaluate_gammas, inverse_condition  # noqa: E402
-from hexa_pin.kinematics import homogenise  # noqa: E402
+from hexa_pin.indices import (  # noqa: E402
+    IndexSettings,
+    evaluate_gammas,
+    index_matrices,
+    inverse_condition,
+)
+from hexa_pin.kinematics import homogenise, leg_state  # noqa: E402
+from hexa_pin.lanes import LANES  # noqa: E402
 from hexa_pin.model.margins import LinkCollisions, link_collisions, pinocchio_margins  # noqa: E402
 from hexa_pin.model.pinocchio_model import (  # noqa: E402
     HexaModel,
@@ -81,21 +90,53 @@ def pinocchio_whole_job(
     return {**pinocchio_margins(hexa, qs, collisions=links), "inv_kJ": inv_kJ, "inv_kM": inv_kM}
 
 
+def kernel_matrices(gammas: np.ndarray, settings: IndexSettings) -> tuple[np.ndarray, np.ndarray]:
+    """The J_d and M J the kernel takes the SVDs of, at every pose of each design, laid out
+    in its blocks as (B, 6, 6, LANES): a design's last block repeats its last pose, and an
+    irregular pose has the identity. From the numpy reference, a few designs at a time."""
+    ws = settings.workspace()
+    order = np.minimum(np.arange(-(-ws.size // LANES) * LANES), ws.size - 1)
+    rot = None if ws.rotations is None else ws.rotations[order]
+    out: tuple[list[np.ndarray], list[np.ndarray]] = ([], [])
+    for chunk in np.array_split(gammas, -(-len(gammas) // 20)):
+        geom = Geometry.from_gammas(chunk, settings.layout, settings.mode).expand(1)
+        regular, *mats = index_matrices(geom, leg_state(geom, ws.positions[order], rot), settings)
+        for a, acc in zip(mats, out, strict=True):
+            a = np.where(regular[..., None, None], a, np.eye(6))
+            acc.append(a.reshape(-1, LANES, 6, 6).transpose(0, 2, 3, 1))
+    return np.concatenate(out[0]), np.concatenate(out[1])
+
+
+def svds_alone(Jd: np.ndarray, MJ: np.ndarray, per_design: int) -> None:
+    """The kernel's two SVDs on `kernel_matrices`, a design at a time as the kernel meets
+    them: all in one call the matrices (85 MB at the defaults) stream from memory, which
+    the kernel's never do, and take ~15 % longer."""
+    for i in range(0, len(Jd), per_design):
+        inverse_condition_blocks(Jd[i : i + per_design])
+        inverse_condition_blocks(MJ[i : i + per_design])
+
+
 def _build(design: Design, settings: IndexSettings) -> None:
     link_collisions(build_hexa(design), settings.limits)
 
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--designs", type=positive_int, default=200)
-    p.add_argument("--grid", type=positive_int, default=9)
+    p.add_argument(
+        "--designs", type=positive_int, default=200,
+        help="random designs in the paper's ranges for the kernel's routes (default 200)",
+    )
+    p.add_argument("--grid", type=positive_int, default=9, help="poses per axis (default 9)")
     p.add_argument(
         "--pin-poses", type=positive_int, default=None,
         help="Pinocchio route poses (default: the grid)",
     )
-    p.add_argument("--repeats", type=positive_int, default=3)
-    p.add_argument("--seed", type=seed_int, default=0)
-    p.add_argument("--json", action="store_true")
+    p.add_argument(
+        "--repeats", type=positive_int, default=3,
+        help="rounds, the routes taking turns; each keeps its best (default 3)",
+    )
+    p.add_argument("--seed", type=seed_int, default=0, help="of the random designs (default 0)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
     args = p.parse_args(argv)
 
     rng = np.random.default_rng(args.seed)
@@ -114,13 +155,16 @@ def main(argv: list[str] | None = None) -> int:
     pinocchio_whole_job(hexa, links, pos[:2])  # first-call costs
     fresh = iter(rng.uniform(PAPER_LOWER, PAPER_UPPER, (args.repeats, 5)))
     (t_build,) = _best_of([lambda: _build(Design.from_gamma(next(fresh)), settings)], args.repeats)
-    t_fast, t_mirror, t_numpy, t_pin, t_job = _best_of(
+    Jd, MJ = kernel_matrices(gammas, settings)
+    inverse_condition_blocks(Jd[:1])  # compile
+    t_fast, t_mirror, t_numpy, t_pin, t_job, t_svd = _best_of(
         [
             lambda: evaluate_gammas(gammas, settings, mirror=False),
             lambda: evaluate_gammas(gammas, settings),
             lambda: evaluate_gammas(few, settings, backend="numpy", mirror=False),
             lambda: pinocchio_route(hexa, pos),
             lambda: pinocchio_whole_job(hexa, links, pos),
+            lambda: svds_alone(Jd, MJ, -(-grid_poses // LANES)),
         ],
         args.repeats,
     )
@@ -129,12 +173,19 @@ def main(argv: list[str] | None = None) -> int:
     t_numpy /= few_poses
     t_pin /= len(pos)
     t_job /= len(pos)
+    t_svd /= poses
+    t_rest = t_fast - t_svd
     t_pin_built = t_job + t_build / grid_poses
     # the Pinocchio routes do the kernel's job: the same 1/k and geometric margins
     job = pinocchio_whole_job(hexa, links, pos)
     kJ, kM, margins = fast_local(Geometry.stack([d]), pos, None, settings)
     agree = float(max(np.abs(kJ[0] - job.pop("inv_kJ")).max(),
                       np.abs(kM[0] - job.pop("inv_kM")).max()))
+    # the SVDs alone compute the kernel's 1/k_J (irregular poses aside: 0 in the kernel)
+    geoms = Geometry.from_gammas(gammas, settings.layout, settings.mode)
+    kernel_kJ = fast_local(geoms, ws.positions, ws.rotations, settings)[0]
+    alone_kJ = inverse_condition_blocks(Jd).reshape(args.designs, -1)[:, :grid_poses]
+    svd_agree = float(np.abs(alone_kJ - kernel_kJ)[kernel_kJ > 0.0].max())
     names = settings.constraint_names
     margins_agree = max(float(np.abs(margins[0, :, names.index(k)] - v).max())
                         for k, v in job.items())
@@ -157,6 +208,12 @@ def main(argv: list[str] | None = None) -> int:
         "ratio_pinocchio_with_build_over_numba": t_pin_built / t_fast,
         "ratio_pinocchio_with_build_over_mirror": t_pin_built / t_mirror,
         "ratio_numpy_over_numba": t_numpy / t_fast,
+        "us_per_pose_two_svds_alone": t_svd * 1e6,
+        "us_per_pose_numba_without_svds": t_rest * 1e6,
+        # a tiny batch can time the SVDs alone above the kernel: no bound then
+        "ratio_pinocchio_over_numba_without_svds": t_pin / t_rest if t_rest > 0 else None,
+        "ratio_pinocchio_whole_job_over_numba_without_svds": t_job / t_rest if t_rest > 0 else None,
+        "svds_alone_vs_numba_max_abs_diff": svd_agree,
         "pinocchio_vs_numba_max_abs_diff": agree,
         "pinocchio_whole_job_vs_numba_margins_max_abs_diff": margins_agree,
     }
@@ -190,8 +247,23 @@ def main(argv: list[str] | None = None) -> int:
         f"{t_pin_built / t_mirror:.0f}× |"
     )
     print(
+        f"| the kernel's two SVDs alone, on its own matrices | {t_svd * 1e6:.2f} | "
+        f"{t_svd / t_fast:.2f}× | |"
+    )
+    print(
+        f"| the kernel less its SVDs (what free SVDs would leave) | {t_rest * 1e6:.2f} | "
+        f"{t_rest / t_fast:.2f}× | |"
+    )
+    print()  # ends the markdown table
+    if t_rest > 0:
+        print(
+            f"with SVDs for free, like for like: Pinocchio route / kernel {t_pin / t_rest:.0f}×, "
+            f"its whole job / kernel {t_job / t_rest:.0f}×"
+        )
+    print(
         f"largest |1/k| difference, Pinocchio vs compiled, {len(pos)} poses: {agree:.1e}; "
-        f"largest margin difference, whole job vs compiled: {margins_agree:.1e} (rad, m)"
+        f"largest margin difference, whole job vs compiled: {margins_agree:.1e} (rad, m); "
+        f"largest 1/k_J difference, SVDs alone vs kernel: {svd_agree:.1e}"
     )
     return 0
 
