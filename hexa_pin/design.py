@@ -35,11 +35,14 @@ GAMMA_UNITS: tuple[str, ...] = ("m", "m", "deg", "m", "m")
 PAPER_LOWER = np.array([0.15, 0.10, 20.0, 0.15, 0.20])
 PAPER_UPPER = np.array([0.30, 0.15, 120.0, 0.25, 0.45])
 
-#: Upper bounds of the physical values: far beyond any Hexa (the paper's is about 1 m across,
-#: its densest material osmium's 22.6 t/m³), yet where squares and masses of lengths stay far
-#: from overflow. A value above them is a unit mistake, refused before it turns into inf.
-MAX_LENGTH = 100.0  # [m]
-MAX_DENSITY = 1e5  # [kg/m³]
+#: Bounds of the physical values: far beyond any Hexa either way (the paper's is about 1 m
+#: across, its densest material osmium's 22.6 t/m³, the lightest solids ~1 kg/m³), yet where
+#: the products the indices take of lengths and masses (det J_X ∝ L⁹, the SVDs' squared
+#: column norms of M J ∝ (ρ L⁴)²) stay far from overflow and underflow: at density 1e-80
+#: kg/m³, or a design scaled by 1e-36, 1/k came out wrong or 0. A value outside them is a
+#: unit mistake, refused before it turns into inf or 0.
+MIN_LENGTH, MAX_LENGTH = 1e-4, 100.0  # [m]
+MIN_DENSITY, MAX_DENSITY = 1e-3, 1e5  # [kg/m³]
 
 #: θ_P may not exceed 120°: beyond it the joints of neighbouring pairs cross on the platform.
 THETA_P_MAX_DEG = 120.0
@@ -79,6 +82,15 @@ def parse_gamma(text: str) -> tuple[float, ...]:
     return tuple(values)
 
 
+def check_physical(name: str, value: float) -> None:
+    """Refuse a length [m] or, for `density`, a density [kg/m³] outside its bounds."""
+    lo, hi, unit = (
+        (MIN_DENSITY, MAX_DENSITY, "kg/m^3") if name == "density" else (MIN_LENGTH, MAX_LENGTH, "m")
+    )
+    if not lo <= value <= hi:
+        raise InvalidDesignError(f"{name}={value!r} {unit} is outside [{lo:g}, {hi:g}]")
+
+
 @dataclass(frozen=True)
 class Design:
     """One Hexa design. Lengths [m], angles [rad], density [kg/m³]. Checked on creation."""
@@ -105,11 +117,8 @@ class Design:
             ):
                 raise InvalidDesignError(f"{f.name}={value!r} must be a finite number")
             object.__setattr__(self, f.name, float(value))
-            if f.name == "theta_P":
-                continue
-            limit, unit = (MAX_DENSITY, "kg/m^3") if f.name == "density" else (MAX_LENGTH, "m")
-            if not 0.0 < value <= limit:
-                raise InvalidDesignError(f"{f.name}={value!r} {unit} is outside (0, {limit:g}]")
+            if f.name != "theta_P":
+                check_physical(f.name, float(value))
         if self.layout not in LAYOUTS:
             raise InvalidDesignError(f"layout={self.layout!r} is not one of {LAYOUTS}")
         if self.mode not in MODES:

@@ -384,6 +384,23 @@ def _segments_min_sq(
             out[w] = min(out[w], q)
 
 
+@nb.njit(**_JIT, inline="always")
+def _pseudo_angle(ux: float, uy: float, uz: float, vx: float, vy: float, vz: float) -> float:
+    """A function of the angle between two vectors, increasing from 0 at 0 to 2 at π:
+    t = s/(s + |c|) for c ≥ 0 and 2 - t for c < 0, with s = |u × v| and c = u · v.
+
+    It orders angles as atan2 does, to rounding, at a square root and a division. The
+    cosine, which is cheaper, is flat at 0 and π: it chose a leg 1.5e-8 rad off the worst.
+    """
+    cx = uy * vz - uz * vy
+    cy = uz * vx - ux * vz
+    cz = ux * vy - uy * vx
+    s = fsqrt(cx * cx + cy * cy + cz * cz)
+    c = ux * vx + uy * vy + uz * vz
+    t = fdiv(s, s + abs(c))
+    return t if c >= 0.0 else 2.0 - t
+
+
 @nb.njit(**_JIT)
 def _angle(ux: float, uy: float, uz: float, vx: float, vy: float, vz: float) -> float:
     """Angle between two vectors, by atan2 of |u × v| and u · v (accurate near 0 and π)."""
@@ -528,7 +545,10 @@ def pose_kernel(
         inv_len = 1.0 / scalars[d, 10]
         inv_rP = 1.0 / r_P
         inv_2l1 = 1.0 / (2.0 * l1)
-        inv_l1 = 1.0 / l1
+        # l1² - l2² as a product, so that l1 = l2 gives exactly 0 as in the numpy route: the
+        # kernel's contraction would turn l1 * l1 - l2 * l2 into an FMA that keeps l2²'s
+        # rounding error, and on the motor axis (ρ = 0) that decides reachability
+        dl2 = (l1 - l2) * (l1 + l2)
         inv_l2 = 1.0 / l2
         inv_l1l2 = 1.0 / (l1 * l2)
         it_l22 = i_t / (l2 * l2)
@@ -548,8 +568,8 @@ def pose_kernel(
             for w in range(W):
                 reach[w] = np.inf
                 serial[w] = np.inf
-                best_u[w] = -np.inf
-                best_s[w] = -np.inf
+                best_u[w] = np.inf
+                best_s[w] = np.inf
                 leg_u[w] = 0.0
                 leg_s[w] = 0.0
             for i in range(6):
@@ -568,15 +588,19 @@ def pose_kernel(
                     D2 = Pz - bz
                     a = D0 * ax + D1 * ay + D2 * az
                     b = D2
-                    c = (D0 * D0 + D1 * D1 + D2 * D2 + l1 * l1 - l2 * l2) * inv_2l1
-                    inv_rho = fdiv(1.0, fsqrt(a * a + b * b))
-                    ratio = c * inv_rho
+                    c = (D0 * D0 + D1 * D1 + D2 * D2 + dl2) * inv_2l1
+                    rho2 = a * a + b * b
+                    inv_rho = fdiv(1.0, fsqrt(rho2))
+                    # ρ = 0, the joint on the motor axis, as in `kinematics.leg_state`: c/ρ is
+                    # ±inf, or 0 for c = 0, and the direction φ is 0
+                    on_axis = rho2 == 0.0
+                    ratio = c * inv_rho if c != 0.0 else 0.0
                     reach[w] = min(reach[w], 1.0 - abs(ratio))
                     # θ = atan2(b, a) + branch·acos(ratio), through its cosine and sine only
                     cpsi = min(max(ratio, -1.0), 1.0)
                     spsi = fsqrt(1.0 - cpsi * cpsi)
-                    cphi = a * inv_rho
-                    sphi = b * inv_rho
+                    cphi = 1.0 if on_axis else a * inv_rho
+                    sphi = 0.0 if on_axis else b * inv_rho
                     ct = cphi * cpsi - branch * sphi * spsi
                     st = sphi * cpsi + branch * cphi * spsi
                     hx = l1 * ct * ax
@@ -613,19 +637,19 @@ def pose_kernel(
                     q = lx * dux + ly * duy + lz * duz
                     jq[i, w] = q
                     serial[w] = min(serial[w], abs(q) * inv_l1l2)
-                    # joint angles: the smallest angle has the largest cosine, so only the
-                    # worst leg's angle is computed (after the loop)
+                    # joint angles: only the worst leg's angle is computed (after the loop),
+                    # the leg found by the pseudo-angle
                     ll = lx * lx + ly * ly + lz * lz
                     inv_ln = fdiv(1.0, fsqrt(ll))
                     dd[i, w] = ll
                     inv_dd[i, w] = inv_ln * inv_ln
-                    cos_u = (hx * lx + hy * ly + hz * lz) * inv_l1 * inv_ln
-                    cos_s = -(R[0, 2, w] * lx + R[1, 2, w] * ly + R[2, 2, w] * lz) * inv_ln
-                    take_u = cos_u > best_u[w]
-                    best_u[w] = cos_u if take_u else best_u[w]
+                    q_u = _pseudo_angle(hx, hy, hz, lx, ly, lz)
+                    q_s = _pseudo_angle(lx, ly, lz, -R[0, 2, w], -R[1, 2, w], -R[2, 2, w])
+                    take_u = q_u < best_u[w]
+                    best_u[w] = q_u if take_u else best_u[w]
                     leg_u[w] = i if take_u else leg_u[w]
-                    take_s = cos_s > best_s[w]
-                    best_s[w] = cos_s if take_s else best_s[w]
+                    take_s = q_s < best_s[w]
+                    best_s[w] = q_s if take_s else best_s[w]
                     leg_s[w] = i if take_s else leg_s[w]
             # parallel measure: |det| / Π|rows| of J_X with rotation columns / r_P
             for w in range(W):

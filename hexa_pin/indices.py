@@ -20,7 +20,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hexa_pin.constraints import CONSTRAINT_NAMES, ConstraintLimits, pose_margins
-from hexa_pin.design import LAYOUTS, MODES, Design
+from hexa_pin.design import LAYOUTS, MODES, Design, check_physical
 from hexa_pin.dynamics import MASS_MODELS, mass_matrix_from_state
 from hexa_pin.errors import InvalidInputError
 from hexa_pin.geometry import Geometry
@@ -75,6 +75,8 @@ class IndexSettings:
         if self.mode not in MODES:
             raise InvalidInputError(f"mode={self.mode!r} is not one of {MODES}")
         check_tilts(self.max_tilt_deg, self.tilt_steps)
+        for name in ("link_radius", "plate_thickness", "density"):
+            check_physical(name, getattr(self, name))
         for name in ("length", "dynamic_length"):
             v = getattr(self, name)
             if v is not None and not (math.isfinite(v) and v > 0):

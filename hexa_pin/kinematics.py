@@ -139,7 +139,11 @@ def leg_state(
     l2 = g.l2[..., None]
     c = (np.einsum("...k,...k->...", D, D) + l1**2 - l2**2) / (2.0 * l1)
     rho = np.hypot(a, b)
-    ratio = c / rho
+    # ρ = 0: the platform joint is on the motor axis, at distance √(|D|² + l1²) from every
+    # point of the elbow circle: reachable at every θ if c = 0 (a serial singularity), at
+    # none otherwise. arctan2(0, 0) = 0 then picks θ = 0 or π.
+    degenerate = np.where(c == 0.0, 0.0, np.copysign(np.inf, c))
+    ratio = np.divide(c, rho, out=degenerate, where=rho > 0.0)
     margin = 1.0 - np.abs(ratio)
     theta = np.arctan2(b, a) + g.branch[..., None] * np.arccos(np.clip(ratio, -1.0, 1.0))
     theta = np.mod(theta + np.pi, 2.0 * np.pi) - np.pi

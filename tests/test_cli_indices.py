@@ -68,7 +68,7 @@ def test_indices_table(capsys):
         (["--gamma", "0.2,0.1,60"], "needs 5 comma-separated numbers"),
         (["--gamma", "0.2,0.1,sixty,0.2,0.3"], "theta_P='sixty' is not a number"),
         (["--gamma", "0.2,0.1,nan,0.2,0.3"], "theta_P=nan"),
-        (["--gamma", "0.2,0.1,60,0,0.3"], "l1=0.0 m is outside (0, 100]"),
+        (["--gamma", "0.2,0.1,60,0,0.3"], "l1=0.0 m is outside [0.0001, 100]"),
         (["--gamma", "0.2,0.1,150,0.2,0.3"], "outside (0, 120] deg"),
         (["--gamma", "0.1,0.15,120,0.2,0.3"], "no theta_B"),
         (["--layout", "diagonal"], "layout='diagonal'"),
@@ -81,7 +81,7 @@ def test_indices_table(capsys):
         (["--tilt=-5"], "max tilt=-5.0 deg is outside [0, 90) deg"),
         (["--tilt", "5", "--tilt-steps", "1"], "tilt steps=1 must be >= 2 for a tilt of 5 deg"),
         (["--tilt", "5", "--tilt-steps", "1000"], "use at most 18 tilt steps"),
-        (["--plate-thickness", "1e308"], "plate_thickness=1e+308 m is outside (0, 100]"),
+        (["--plate-thickness", "1e308"], "plate_thickness=1e+308 m is outside [0.0001, 100]"),
     ],
 )
 def test_bad_input_is_one_line_and_exit_2(capsys, argv, fragment):

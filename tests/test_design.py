@@ -58,6 +58,9 @@ def test_gamma_round_trip_and_frozen():
         ((0.2, 0.1, 60, 0.2, 0.3), {"layout": "spiral"}, "layout='spiral'"),
         ((0.2, 0.1, 60, 0.2, 0.3), {"mode": "up"}, "mode='up'"),
         ((0.2, 0.1, 60, 0.2, 0.3), {"density": 0.0}, "density"),
+        # so small that the indices' products of lengths and masses underflow
+        ((0.2, 0.1, 60, 0.2, 0.3), {"density": 1e-80}, "density=1e-80 kg/m^3 is outside [0.001,"),
+        ((2e-37, 1e-37, 60, 2e-37, 3e-37), {}, "r_B=2e-37 m is outside [0.0001, 100]"),
         ((0.2, 0.1, 60, 0.2), {}, "needs 5 values"),
     ],
 )
@@ -79,3 +82,15 @@ def test_paper_bounds_all_have_theta_B():
     corners = np.array(np.meshgrid(*zip(PAPER_LOWER, PAPER_UPPER, strict=True))).reshape(5, -1).T
     for g in corners:
         Design.from_gamma(g)
+
+
+def test_index_settings_refuse_the_same_physical_values():
+    from hexa_pin.indices import IndexSettings
+
+    for kwargs, fragment in (
+        ({"density": 1e-80}, "density=1e-80"),
+        ({"link_radius": 0.0}, "link_radius=0.0"),
+        ({"plate_thickness": 1e3}, "plate_thickness=1000.0"),
+    ):
+        with pytest.raises(InvalidDesignError, match=fragment):
+            IndexSettings(**kwargs)

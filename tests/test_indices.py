@@ -3,17 +3,20 @@ import pytest
 from scipy.optimize import minimize
 
 from hexa_pin import PAPER_DESIGN_60, Design
-from hexa_pin.constraints import ConstraintLimits, segment_distance
+from hexa_pin.constraints import CONSTRAINT_NAMES, ConstraintLimits, segment_distance
 from hexa_pin.design import PAPER_LOWER, PAPER_UPPER
 from hexa_pin.dynamics import mass_matrix
 from hexa_pin.errors import InvalidInputError
+from hexa_pin.fast import fast_local
+from hexa_pin.geometry import Geometry
 from hexa_pin.indices import (
     IndexSettings,
     evaluate_gammas,
     global_indices,
+    local_indices,
     settings_for,
 )
-from hexa_pin.kinematics import jacobian
+from hexa_pin.kinematics import jacobian, leg_state
 from hexa_pin.workspace import MAX_POSES, Workspace
 
 #: The compiled kernel and the numpy reference evaluate the same formulas in a different
@@ -133,6 +136,50 @@ def test_infeasible_designs_are_named_and_finite():
     r = global_indices(d, settings=settings_for(d, grid=5))
     assert "reach" in r.failing and not r.feasible
     assert np.all(np.isfinite(r.inv_kJ))
+
+
+@pytest.mark.parametrize(
+    "gamma",
+    [
+        (0.15, 0.15, 119.0, 0.2, 0.2),  # l1 = l2: at z = 0 each leg reaches at every θ
+        (0.2, 0.2, 60.0, 0.25, 0.4),  # l1 != l2: at z = 0 no leg reaches
+    ],
+)
+def test_platform_joints_on_the_motor_axes_score_alike_and_never_nan(gamma):
+    # r_P = r_B and θ_B = θ_P: at the box's z = 0 poses the platform joints lie on the motor
+    # axes (ρ = 0 in eq. 13), where the kernel gave NaN margins and the numpy route raised
+    settings = IndexSettings(box=((-0.05, -0.05, 0.0), (0.05, 0.05, 0.3)), grid=3)
+    g = np.array([gamma])
+    fast, ref = (evaluate_gammas(g, settings, backend=b) for b in ("numba", "numpy"))
+    assert not np.isnan(fast.margins).any() and not fast.feasible[0]
+    for a, b in ((fast.eta_J, ref.eta_J), (fast.eta_M, ref.eta_M), (fast.margins, ref.margins)):
+        assert np.allclose(a, b, rtol=0.0, atol=FAST_TOL)
+        assert np.array_equal(np.isinf(a), np.isinf(b))
+
+
+def test_the_worst_joint_angle_is_found_where_the_cosine_is_flat():
+    # A pose whose smallest spherical-joint angle is 2e-9 rad: near 0 the cosine cannot
+    # tell the legs apart, and the kernel, which computes only the worst leg's angle, took
+    # one 1.5e-8 rad off when it chose the leg by the cosine (found by a random search)
+    settings = IndexSettings(
+        layout="tangential", limits=ConstraintLimits(spherical_min_deg=0.0)
+    )
+    geom = Geometry.from_gammas(np.array([[0.2, 0.12, 60.0, 0.25, 0.35]]), "tangential")
+    pos = np.array([[0.33615383020451817, -1.6051513667942798e-09, -0.08491600352387181]])
+    rot = np.array(
+        [
+            [
+                [0.7660444430582997, -1.6216846319454418e-09, -0.6427876097588529],
+                [4.3002562220833545e-10, 1.0, -2.010408841210961e-09],
+                [0.6427876097588529, 1.2636473792505727e-09, 0.7660444430582997],
+            ]
+        ]
+    )
+    _, _, margins = fast_local(geom, pos, rot, settings)
+    ref = local_indices(geom.expand(1), leg_state(geom.expand(1), pos, rot), settings)
+    spherical = ref.margins["spherical_joint"][0, 0]
+    assert 1e-9 < spherical < 1e-8  # the case is still the one it was
+    assert abs(margins[0, 0, CONSTRAINT_NAMES.index("spherical_joint")] - spherical) <= FAST_TOL
 
 
 def test_workspace_grid_and_cap():

@@ -107,13 +107,13 @@ BAD = [
     (["--gamma", "0.2,0.15,100,0.25"], "5 comma-separated"),
     (["--gamma", "0.2,0.15,abc,0.25,0.4"], "theta_P='abc' is not a number"),
     (["--gamma", "0.2,nan,100,0.25,0.4"], "r_P=nan"),
-    (["--gamma", "0.2,0.15,100,-0.25,0.4"], "l1=-0.25 m is outside (0, 100]"),
+    (["--gamma", "0.2,0.15,100,-0.25,0.4"], "l1=-0.25 m is outside [0.0001, 100]"),
     (["--gamma", "0.2,0.15,0,0.25,0.4"], "outside (0, 120]"),
     (["--gamma", "0.2,0.15,130,0.25,0.4"], "outside (0, 120]"),
     (["--gamma", "0.05,0.15,120,0.25,0.4"], "no theta_B"),
     (["--gamma", GAMMA, "--layout", "diagonal"], "layout='diagonal'"),
-    (["--gamma", "0.2,0.15,100,0.25,1e308"], "l2=1e+308 m is outside (0, 100]"),
-    (["--gamma", GAMMA, "--density", "1e308"], "density=1e+308 kg/m^3 is outside (0, 100000]"),
+    (["--gamma", "0.2,0.15,100,0.25,1e308"], "l2=1e+308 m is outside [0.0001, 100]"),
+    (["--gamma", GAMMA, "--density", "1e308"], "density=1e+308 kg/m^3 is outside [0.001, 100000]"),
 ]
 
 
