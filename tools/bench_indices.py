@@ -17,9 +17,10 @@ Routes, all single-threaded (BLAS pinned to one thread before numpy loads):
   matrices of the same designs, in the kernel's blocks: the kernel less that is what it
   would cost with SVDs for free, and bounds the ratios any faster exact SVD could give.
 Each keeps its best of --repeats rounds in which the routes take turns. The Pinocchio model
-is built outside that timing; building one for a new design (rendering the xacro, building
-the closed chain and the links' capsules) is timed on its own, on fresh designs, and also
-shown spread over the grid's poses, since scoring a new design that way needs both.
+is built outside the routes' timing; building one for a new design (rendering the xacro,
+building the closed chain and the links' capsules) takes its turn in the same rounds, on a
+fresh design each round, and is also shown spread over the grid's poses, since scoring a
+new design that way needs both.
 """
 
 from __future__ import annotations
@@ -154,10 +155,9 @@ def main(argv: list[str] | None = None) -> int:
     links = link_collisions(hexa, settings.limits)
     pinocchio_whole_job(hexa, links, pos[:2])  # first-call costs
     fresh = iter(rng.uniform(PAPER_LOWER, PAPER_UPPER, (args.repeats, 5)))
-    (t_build,) = _best_of([lambda: _build(Design.from_gamma(next(fresh)), settings)], args.repeats)
     Jd, MJ = kernel_matrices(gammas, settings)
     inverse_condition_blocks(Jd[:1])  # compile
-    t_fast, t_mirror, t_numpy, t_pin, t_job, t_svd = _best_of(
+    t_fast, t_mirror, t_numpy, t_pin, t_job, t_svd, t_build = _best_of(
         [
             lambda: evaluate_gammas(gammas, settings, mirror=False),
             lambda: evaluate_gammas(gammas, settings),
@@ -165,6 +165,9 @@ def main(argv: list[str] | None = None) -> int:
             lambda: pinocchio_route(hexa, pos),
             lambda: pinocchio_whole_job(hexa, links, pos),
             lambda: svds_alone(Jd, MJ, -(-grid_poses // LANES)),
+            # a new design each round, taking its turn with the rest (timed apart, a burst
+            # of load on the machine once took it from 24 to 40 ms)
+            lambda: _build(Design.from_gamma(next(fresh)), settings),
         ],
         args.repeats,
     )
