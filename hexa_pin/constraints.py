@@ -96,18 +96,23 @@ def segment_distance(a1: Array, b1: Array, a2: Array, b2: Array) -> Array:
 
     The minimum is either at an interior stationary point of both parameters, or on a
     boundary, where it is a point-to-segment distance; take the least of the five.
+
+    The stationary s is (b f - c e)/(a e - b²), computed as (d1 × d2)·(d2 × r)/|d1 × d2|²:
+    the same in exact arithmetic, but a e - b² loses 1/sin² θ to cancellation where the
+    cross product loses 1/sin θ, so near-parallel segments keep their interior candidate
+    (crossing links had been taken as parallel below 1e-6 rad and their distance
+    overstated by up to 5e-7 of their length). t is the best for that s, so what error s
+    has runs along the segments, where the distance changes only at second order.
     """
     d1, d2, r = b1 - a1, b2 - a2, a1 - a2
-    a = np.sum(d1 * d1, -1)
     e = np.sum(d2 * d2, -1)
     b = np.sum(d1 * d2, -1)
-    c = np.sum(d1 * r, -1)
     f = np.sum(d2 * r, -1)
-    den = a * e - b * b
-    ok = den > 1e-12 * a * e  # not parallel
-    safe = np.where(ok, den, 1.0)
-    s = (b * f - c * e) / safe
-    t = (a * f - b * c) / safe
+    n = np.cross(d1, d2)
+    den = np.sum(n * n, -1)
+    ok = den > 0.0  # not parallel; for parallel segments the ends give the minimum
+    s = np.sum(n * np.cross(d2, r), -1) / np.where(ok, den, 1.0)
+    t = (b * s + f) / e
     inside = ok & (s >= 0) & (s <= 1) & (t >= 0) & (t <= 1)
     interior = np.linalg.norm(r + s[..., None] * d1 - t[..., None] * d2, axis=-1)
     best = np.minimum.reduce(

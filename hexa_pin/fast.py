@@ -356,16 +356,20 @@ def _segments_min_sq(
             a2x, a2y, a2z = S[j, 0, w], S[j, 1, w], S[j, 2, w]
             d1x, d1y, d1z = D[i, 0, w], D[i, 1, w], D[i, 2, w]
             d2x, d2y, d2z = D[j, 0, w], D[j, 1, w], D[j, 2, w]
-            a = dd[i, w]
-            e = dd[j, w]
-            rx, ry, rz, b, c, f, den = _pair_terms(S, D, dd, i, j, w)
-            inv_den = fdiv(1.0, den)
-            s = (b * f - c * e) * inv_den
-            t = (a * f - b * c) * inv_den
+            rx, ry, rz, b, _, f, _ = _pair_terms(S, D, dd, i, j, w)
+            # the stationary s through cross products and t the best for it, as in the
+            # reference: accurate however near parallel
+            nx = d1y * d2z - d1z * d2y
+            ny = d1z * d2x - d1x * d2z
+            nz = d1x * d2y - d1y * d2x
+            n2 = nx * nx + ny * ny + nz * nz
+            sn = nx * (d2y * rz - d2z * ry) + ny * (d2z * rx - d2x * rz)
+            s = fdiv(sn + nz * (d2x * ry - d2y * rx), n2)
+            t = (b * s + f) * inv_dd[j, w]
             vx = rx + s * d1x - t * d2x
             vy = ry + s * d1y - t * d2y
             vz = rz + s * d1z - t * d2z
-            inside = (den > 1e-12 * a * e) & (s >= 0.0) & (s <= 1.0) & (t >= 0.0) & (t <= 1.0)
+            inside = (n2 > 0.0) & (s >= 0.0) & (s <= 1.0) & (t >= 0.0) & (t <= 1.0)
             q = vx * vx + vy * vy + vz * vz if inside else np.inf
             q = min(q, _point_segment_sq(a1x, a1y, a1z, a2x, a2y, a2z, d2x, d2y, d2z, inv_dd[j, w]))
             q = min(

@@ -175,3 +175,32 @@ def test_the_kernels_svd_equals_lapack():
 def test_the_kernels_svd_refuses_another_shape():
     with pytest.raises(InvalidInputError, match=r"\(B, 6, 6, 8\)"):
         inverse_condition_blocks(np.zeros((2, 6, 6, 4)))
+
+
+def _crossing_pairs(rng: np.random.Generator, n: int, angle: float, gap: float) -> np.ndarray:
+    """n pairs of 0.4 m segments (n, 4, 3) as a1, b1, a2, b2, at `angle` to each other, whose
+    closest points are inside both, `gap` apart (their common normal through each one's
+    interior): links that cross, the case random placements almost never give."""
+    mid = rng.normal(size=(n, 3))
+    u = rng.normal(size=(n, 3))
+    u /= np.linalg.norm(u, axis=1, keepdims=True)
+    normal = np.cross(u, rng.normal(size=(n, 3)))
+    normal /= np.linalg.norm(normal, axis=1, keepdims=True)
+    u2 = math.cos(angle) * u + math.sin(angle) * np.cross(normal, u)
+    s1, s2 = rng.uniform(0.2, 0.8, (2, n, 1))
+    a1 = mid - 0.4 * s1 * u
+    a2 = mid + gap * normal - 0.4 * s2 * u2
+    return np.stack([a1, a1 + 0.4 * u, a2, a2 + 0.4 * u2], axis=1)
+
+
+@pytest.mark.parametrize("gap", [0.0, 1e-4])
+def test_crossing_near_parallel_segments_keep_their_interior_minimum(gap: float) -> None:
+    # taken as parallel below 1e-6 rad, they had lost their interior candidate: the distance
+    # of the end points overstated theirs by up to 5e-7 of their length
+    rng = np.random.default_rng(12)
+    pts = np.concatenate(
+        [_crossing_pairs(rng, 200, angle, gap) for angle in (1e-5, 1e-7, 1e-9, 1e-12, 1e-14)]
+    )
+    ref = segment_distance(pts[:, 0], pts[:, 1], pts[:, 2], pts[:, 3])
+    assert np.abs(ref - gap).max() <= SEGMENT_TOL
+    assert np.abs(_kernel_segments(pts) - gap).max() <= SEGMENT_TOL
