@@ -260,6 +260,22 @@ def inverse_condition_blocks(a: Array) -> Array:
 
 
 @nb.njit(**_JIT, inline="always")
+def _cross(
+    ux: float, uy: float, uz: float, vx: float, vy: float, vz: float
+) -> tuple[float, float, float]:
+    return uy * vz - uz * vy, uz * vx - ux * vz, ux * vy - uy * vx
+
+
+@nb.njit(**_JIT, inline="always")
+def _cross_norm_dot(
+    ux: float, uy: float, uz: float, vx: float, vy: float, vz: float
+) -> tuple[float, float]:
+    """|u × v| and u · v: the sine and cosine of the angle between u and v, times |u||v|."""
+    cx, cy, cz = _cross(ux, uy, uz, vx, vy, vz)
+    return fsqrt(cx * cx + cy * cy + cz * cz), ux * vx + uy * vy + uz * vz
+
+
+@nb.njit(**_JIT, inline="always")
 def _point_segment_sq(
     px: float,
     py: float,
@@ -359,12 +375,10 @@ def _segments_min_sq(
             rx, ry, rz, b, _, f, _ = _pair_terms(S, D, dd, i, j, w)
             # the stationary s through cross products and t the best for it, as in the
             # reference: accurate however near parallel
-            nx = d1y * d2z - d1z * d2y
-            ny = d1z * d2x - d1x * d2z
-            nz = d1x * d2y - d1y * d2x
+            nx, ny, nz = _cross(d1x, d1y, d1z, d2x, d2y, d2z)
+            mx, my, mz = _cross(d2x, d2y, d2z, rx, ry, rz)
             n2 = nx * nx + ny * ny + nz * nz
-            sn = nx * (d2y * rz - d2z * ry) + ny * (d2z * rx - d2x * rz)
-            s = fdiv(sn + nz * (d2x * ry - d2y * rx), n2)
+            s = fdiv(nx * mx + ny * my + nz * mz, n2)
             t = (b * s + f) * inv_dd[j, w]
             vx = rx + s * d1x - t * d2x
             vy = ry + s * d1y - t * d2y
@@ -396,11 +410,7 @@ def _pseudo_angle(ux: float, uy: float, uz: float, vx: float, vy: float, vz: flo
     It orders angles as atan2 does, to rounding, at a square root and a division. The
     cosine, which is cheaper, is flat at 0 and π: it chose a leg 1.5e-8 rad off the worst.
     """
-    cx = uy * vz - uz * vy
-    cy = uz * vx - ux * vz
-    cz = ux * vy - uy * vx
-    s = fsqrt(cx * cx + cy * cy + cz * cz)
-    c = ux * vx + uy * vy + uz * vz
+    s, c = _cross_norm_dot(ux, uy, uz, vx, vy, vz)
     t = fdiv(s, s + abs(c))
     return t if c >= 0.0 else 2.0 - t
 
@@ -408,10 +418,7 @@ def _pseudo_angle(ux: float, uy: float, uz: float, vx: float, vy: float, vz: flo
 @nb.njit(**_JIT)
 def _angle(ux: float, uy: float, uz: float, vx: float, vy: float, vz: float) -> float:
     """Angle between two vectors, by atan2 of |u × v| and u · v (accurate near 0 and π)."""
-    cx = uy * vz - uz * vy
-    cy = uz * vx - ux * vz
-    cz = ux * vy - uy * vx
-    return math.atan2(math.sqrt(cx * cx + cy * cy + cz * cz), ux * vx + uy * vy + uz * vz)
+    return math.atan2(*_cross_norm_dot(ux, uy, uz, vx, vy, vz))
 
 
 @nb.njit(**_JIT, inline="always")

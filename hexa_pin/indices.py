@@ -82,6 +82,12 @@ class IndexSettings:
             if v is not None and not (math.isfinite(v) and v > 0):
                 raise InvalidInputError(f"{name}={v} must be a positive length [m] or None")
 
+    def geometry(self, gammas: Array) -> Geometry:
+        """Designs (N, 5) in user units with these settings' layout, mode and bodies."""
+        return Geometry.from_gammas(
+            gammas, self.layout, self.mode, self.link_radius, self.plate_thickness, self.density
+        )
+
     def workspace(self) -> Workspace:
         if self.box is None:
             return Workspace.paper_cube(self.grid, self.max_tilt_deg, self.tilt_steps)
@@ -331,14 +337,7 @@ def evaluate_gammas(
     per_chunk = max(1, CHUNK_POSES // ws.size)
     for start in range(0, rows.size, per_chunk):
         idx = rows[start : start + per_chunk]
-        geom = Geometry.from_gammas(
-            g[idx],
-            settings.layout,
-            settings.mode,
-            settings.link_radius,
-            settings.plate_thickness,
-            settings.density,
-        )
+        geom = settings.geometry(g[idx])
         symmetric = mirror and is_mirror_symmetric(geom, settings.limits.rod_pairs)
         poses = pairs if symmetric else every
         positions, rotations = poses.positions(ws), poses.rotations(ws)

@@ -100,7 +100,7 @@ def kernel_matrices(gammas: np.ndarray, settings: IndexSettings) -> tuple[np.nda
     rot = None if ws.rotations is None else ws.rotations[order]
     out: tuple[list[np.ndarray], list[np.ndarray]] = ([], [])
     for chunk in np.array_split(gammas, -(-len(gammas) // 20)):
-        geom = Geometry.from_gammas(chunk, settings.layout, settings.mode).expand(1)
+        geom = settings.geometry(chunk).expand(1)
         regular, *mats = index_matrices(geom, leg_state(geom, ws.positions[order], rot), settings)
         for a, acc in zip(mats, out, strict=True):
             a = np.where(regular[..., None, None], a, np.eye(6))
@@ -185,8 +185,7 @@ def main(argv: list[str] | None = None) -> int:
     agree = float(max(np.abs(kJ[0] - job.pop("inv_kJ")).max(),
                       np.abs(kM[0] - job.pop("inv_kM")).max()))
     # the SVDs alone compute the kernel's 1/k_J (irregular poses aside: 0 in the kernel)
-    geoms = Geometry.from_gammas(gammas, settings.layout, settings.mode)
-    kernel_kJ = fast_local(geoms, ws.positions, ws.rotations, settings)[0]
+    kernel_kJ = fast_local(settings.geometry(gammas), ws.positions, ws.rotations, settings)[0]
     alone_kJ = inverse_condition_blocks(Jd).reshape(args.designs, -1)[:, :grid_poses]
     svd_agree = float(np.abs(alone_kJ - kernel_kJ)[kernel_kJ > 0.0].max())
     names = settings.constraint_names
