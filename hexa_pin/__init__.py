@@ -1,11 +1,12 @@
 """hexa-pin: verify, optimise and export designs of the 6-DOF Hexa parallel robot."""
 
 from hexa_pin.constraints import ConstraintLimits
-from hexa_pin.design import PAPER_DESIGN_60, Design
+from hexa_pin.design import Design
 from hexa_pin.dynamics import mass_matrix
 from hexa_pin.errors import HexaPinError
 from hexa_pin.indices import GlobalIndices, IndexSettings, evaluate_gammas, global_indices
 from hexa_pin.kinematics import forward_kinematics, inverse_kinematics, jacobian
+from hexa_pin.paper import PAPER_DESIGN_60
 from hexa_pin.workspace import Workspace
 
 __version__ = "0.1.0"

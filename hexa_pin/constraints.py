@@ -45,7 +45,19 @@ PAPER_ROD_PAIRS: tuple[tuple[int, int], ...] = tuple(
 
 @dataclass(frozen=True)
 class ConstraintLimits:
-    """Limits of eqs. 62-64. Angles [deg] at this edge, as the paper states them."""
+    """The limits of the paper's constraints (eqs. 62-64), at the user's edge in degrees.
+
+    Fields:
+        universal_min_deg, spherical_min_deg: the smallest angle [deg] allowed at the
+            elbow's universal joint and at the platform's spherical joint, in [0, 180].
+        min_inv_kJ, min_inv_kM: the singularity limits, the smallest local 1/k_J and
+            1/k_M allowed at any pose, in [0, 1].
+        interference: which link pairs must keep a link diameter apart, one of
+            INTERFERENCE_MODES ("all" pairs of rods and of arms, or the paper's rod pairs).
+
+    Raises:
+        InvalidInputError: a value outside its range or an unknown interference mode.
+    """
 
     universal_min_deg: float = 30.0
     spherical_min_deg: float = 90.0

@@ -22,18 +22,18 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hexa_pin.errors import InvalidDesignError, InvalidInputError
+from hexa_pin.paper import PAPER_LOWER, PAPER_UPPER
 
 Layout = Literal["radial", "tangential"]
 Mode = Literal["minus", "plus"]
 LAYOUTS: tuple[str, ...] = ("radial", "tangential")
 MODES: tuple[str, ...] = ("minus", "plus")
 
+#: The six legs as array indices 0..5 (the model files number them 1..6).
+LEGS = range(6)
+
 GAMMA_NAMES: tuple[str, ...] = ("r_B", "r_P", "theta_P", "l1", "l2")
 GAMMA_UNITS: tuple[str, ...] = ("m", "m", "deg", "m", "m")
-
-#: The paper's search ranges (eq. 65), user units (θ_P in degrees).
-PAPER_LOWER = np.array([0.15, 0.10, 20.0, 0.15, 0.20])
-PAPER_UPPER = np.array([0.30, 0.15, 120.0, 0.25, 0.45])
 
 #: Bounds of the physical values: far beyond any Hexa either way (the paper's is about 1 m
 #: across, its densest material osmium's 22.6 t/m³, the lightest solids ~1 kg/m³), yet where
@@ -46,9 +46,6 @@ MIN_DENSITY, MAX_DENSITY = 1e-3, 1e5  # [kg/m³]
 
 #: θ_P may not exceed 120°: beyond it the joints of neighbouring pairs cross on the platform.
 THETA_P_MAX_DEG = 120.0
-
-#: The paper's design 60 (Table 2), used throughout the docs and tests.
-PAPER_DESIGN_60 = (0.1912, 0.1498, 119.9891, 0.2500, 0.4162)
 
 _PAIR_OFFSETS_DEG = np.array([0.0, 0.0, 120.0, 120.0, -120.0, -120.0])
 _PAIR_SIGNS = np.array([-1.0, 1.0, -1.0, 1.0, -1.0, 1.0])
@@ -93,7 +90,24 @@ def check_physical(name: str, value: float) -> None:
 
 @dataclass(frozen=True)
 class Design:
-    """One Hexa design. Lengths [m], angles [rad], density [kg/m³]. Checked on creation."""
+    """One Hexa design: the paper's γ plus the physical data its mass model needs.
+
+    Fields:
+        r_B, r_P: radii [m] of the base's motor circle and the platform's joint circle.
+        theta_P: angle [rad] between the two platform joints of a pair, in (0, 120°].
+        l1, l2: arm and rod lengths [m].
+        layout: "radial" or "tangential" motor axes (the paper's two layouts).
+        mode: "minus" or "plus", the working mode (sign of the IK's square root, eq. 13).
+        link_radius, plate_thickness [m], density [kg/m³]: the solid links and plates the
+            mass model is built from (the paper gives none; MODEL.md says why these).
+        theta_B: derived, the base pair's angle [rad] from the equal chords
+            2 r_B sin(θ_B/2) = 2 r_P sin(θ_P/2) (eq. 2).
+
+    Raises:
+        InvalidDesignError: a non-finite or non-positive value, a length outside
+        [MIN_LENGTH, MAX_LENGTH], θ_P outside (0, 120°], or no θ_B for these radii.
+        Use `Design.from_gamma` for the paper's units (θ_P in degrees).
+    """
 
     r_B: float
     r_P: float
@@ -151,7 +165,9 @@ class Design:
         mode: Mode | str = "minus",
         **physical: float,
     ) -> Design:
-        """Build from `[r_B, r_P, theta_P_deg, l1, l2]` (lengths in m, θ_P in degrees)."""
+        """Build from the paper's γ = `[r_B, r_P, theta_P_deg, l1, l2]` (lengths [m], θ_P
+        [deg]); `physical` sets link_radius, plate_thickness [m] or density [kg/m³].
+        Raises InvalidDesignError for anything that is not five finite numbers of a design."""
         try:
             values = np.asarray(gamma, dtype=float).ravel()
         except (TypeError, ValueError):

@@ -11,7 +11,7 @@ angular-velocity map. Two models:
   rod), so its full angular velocity ω = A h_i + B u lies in their span. With n the rod
   direction and c = h_i·n, matching ω's normal part to ω_⊥ gives the spin
   ω·n = c (h_i·ω_⊥) / (1 - c²). Its energy is ½ I_axial (ω·n)².
-  The comparison with Pinocchio (`hexa_pin.verify`) finds no other omission.
+  The comparison with Pinocchio (`hexa_pin.checks.verify`) finds no other omission.
 """
 
 from __future__ import annotations
@@ -101,7 +101,22 @@ def mass_matrix(
     rotations: ArrayLike | None = None,
     model: MassModel | str = "exact",
 ) -> Array:
-    """M (..., 6, 6) with kinetic energy ½ θ̇ᵀ M θ̇. Raises on unreachable/singular poses."""
+    """The mass matrix in motor rates, from the bodies' kinetic energy (eqs. 26-49).
+
+    Args:
+        design: a Design, or a Geometry of many designs.
+        positions: (..., 3) platform centre [m]; rotations: (..., 3, 3) or None (identity).
+        model: "exact" (every body's energy, the rods' spin about their axis included) or
+            "paper" (the paper's eqs. 26-49 as printed, which drop that spin term).
+
+    Returns:
+        M (..., 6, 6) [kg m²], symmetric positive definite, with kinetic energy
+        T = ½ θ̇ᵀ M θ̇ for motor rates θ̇ [rad/s]; the paper's dynamic index is built on M J.
+
+    Raises:
+        UnreachablePoseError, SingularPoseError: at an unreachable or singular pose;
+        InvalidInputError for malformed poses or an unknown model.
+    """
     g = as_geometry(design)
     x = check_positions(positions)
     state = leg_state(g, x, rotations)

@@ -8,7 +8,8 @@ from __future__ import annotations
 
 
 class HexaPinError(Exception):
-    """Base class of every error hexa-pin raises on purpose."""
+    """Base class of every error hexa-pin raises on purpose; its message is one line that
+    names the offending value and the allowed range."""
 
 
 class InvalidDesignError(HexaPinError, ValueError):
@@ -37,3 +38,20 @@ class ModelFileError(HexaPinError):
 
 class VerificationError(HexaPinError):
     """A cross-check between two independent methods exceeded its tolerance."""
+
+
+class MissingDependencyError(HexaPinError):
+    """An optional package that a feature needs is not installed; the message says how."""
+
+
+def require(module: str, extra: str, feature: str) -> object:
+    """Import optional `module` for `feature`, or raise MissingDependencyError naming the
+    one-line install (`pip install "hexa-pin[extra]"`)."""
+    import importlib
+
+    try:
+        return importlib.import_module(module)
+    except ImportError:
+        raise MissingDependencyError(
+            f"{feature} needs {module.split('.')[0]}: pip install \"hexa-pin[{extra}]\""
+        ) from None

@@ -187,9 +187,21 @@ def require_regular(state: LegState, geom: Geometry, positions: Array) -> None:
 def inverse_kinematics(
     design: Design | Geometry, positions: ArrayLike, rotations: ArrayLike | None = None
 ) -> tuple[Array, NDArray[np.bool_]]:
-    """Motor angles (..., 6) [rad] and the reachable mask (...,) of each pose.
+    """Motor angles of the Hexa at platform poses: the closed-form IK of eq. 13.
 
-    Unreachable poses still get finite angles (the closest real solution); use the mask.
+    Args:
+        design: a Design, or a Geometry of many designs (batch axes broadcast with the poses).
+        positions: (..., 3) platform centre in base axes [m].
+        rotations: (..., 3, 3) platform orientation in base axes, or None for the identity.
+
+    Returns:
+        theta (..., 6) motor angles [rad] in the design's working mode, and the reachable
+        mask (...,). Unreachable poses still get finite angles (the closest real solution);
+        use the mask.
+
+    Raises:
+        InvalidInputError: positions or rotations of the wrong shape, not finite, or not
+        rotations.
     """
     state = leg_state(design, positions, rotations)
     return state.theta, state.reachable
@@ -198,7 +210,21 @@ def inverse_kinematics(
 def jacobian(
     design: Design | Geometry, positions: ArrayLike, rotations: ArrayLike | None = None
 ) -> Array:
-    """J (..., 6, 6) with θ̇ = J [v; ω]. Raises on unreachable or singular poses."""
+    """The Jacobian J = -J_q⁻¹ J_X of eqs. 14-25, mapping the platform twist to motor rates.
+
+    Args:
+        design: a Design, or a Geometry of many designs.
+        positions: (..., 3) platform centre [m]; rotations: (..., 3, 3) or None (identity).
+
+    Returns:
+        J (..., 6, 6) with θ̇ = J [v; ω]: v [m/s] the platform centre's velocity and ω
+        [rad/s] its angular velocity, both in base axes; θ̇ [rad/s].
+
+    Raises:
+        UnreachablePoseError, SingularPoseError: at a pose some leg cannot reach, or at a
+        serial or parallel singularity (measure below `SINGULAR_TOL`); InvalidInputError
+        for malformed poses.
+    """
     g = as_geometry(design)
     x = check_positions(positions)
     state = leg_state(g, x, rotations)
@@ -233,11 +259,21 @@ def forward_kinematics(
     tol: float = FK_TOL,
     max_iter: int = FK_MAX_ITER,
 ) -> tuple[Array, Array]:
-    """Platform pose (positions (..., 3), rotations (..., 3, 3)) for motor angles (..., 6).
+    """Platform pose for motor angles: Newton iteration on the six closures |P_i - U_i|² = l2².
 
-    Newton iteration on the six closures |P_i - U_i|² = l2², starting from the given pose
-    (by default the centre of the paper's workspace). Raises `ConvergenceError` when a pose
-    does not converge, e.g. from a start in another assembly mode.
+    Args:
+        design: the Design.
+        theta: (..., 6) motor angles [rad].
+        position0, rotation0: the start of the iteration, (3,) [m] and (3, 3) (default the
+            centre of the paper's workspace, identity); it selects the assembly mode.
+        tol: closure residual [m] at which a pose has converged; max_iter: Newton steps.
+
+    Returns:
+        positions (..., 3) [m] and rotations (..., 3, 3) in base axes.
+
+    Raises:
+        ConvergenceError: a pose does not converge, e.g. from a start in another assembly
+        mode; InvalidInputError for malformed angles.
     """
     g = Geometry.of(design)
     th = np.asarray(theta, dtype=float)

@@ -15,6 +15,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from hexa_pin.errors import InvalidInputError
 from hexa_pin.kinematics import check_positions, check_rotations
+from hexa_pin.paper import PAPER_BOX
 
 Array = NDArray[np.float64]
 
@@ -24,16 +25,6 @@ Array = NDArray[np.float64]
 #: (η_M) of their n = 21 values, about a tenth of the spread of the paper's front, while
 #: n = 11 would cost 1.8× more in the optimiser's inner loop.
 DEFAULT_GRID = 9
-
-PAPER_CENTER = (0.0, 0.0, 0.30)
-PAPER_SIDE = 0.10
-#: The paper's cube as a box: its lower and upper corners [m].
-PAPER_BOX: tuple[tuple[float, float, float], tuple[float, float, float]] = (
-    (PAPER_CENTER[0] - PAPER_SIDE / 2, PAPER_CENTER[1] - PAPER_SIDE / 2,
-     PAPER_CENTER[2] - PAPER_SIDE / 2),
-    (PAPER_CENTER[0] + PAPER_SIDE / 2, PAPER_CENTER[1] + PAPER_SIDE / 2,
-     PAPER_CENTER[2] + PAPER_SIDE / 2),
-)
 
 #: Poses per design beyond which a workspace is refused: the evaluation holds about
 #: `BYTES_PER_POSE` of intermediates per pose, and this cap keeps one design under ~2 GiB.
@@ -97,7 +88,19 @@ def check_box(lower: ArrayLike, upper: ArrayLike) -> tuple[Array, Array]:
 
 @dataclass(frozen=True)
 class Workspace:
-    """Poses: `positions` (N, 3) [m] and `rotations` (N, 3, 3) or None (identity)."""
+    """A set of platform poses over which global indices are averaged (eqs. 53, 60).
+
+    Fields:
+        positions: (N, 3) platform centres in base axes [m].
+        rotations: (N, 3, 3) orientations, or None for the identity at every pose.
+        grid: points per axis when the poses are a grid (for reports); description: text.
+
+    Build with `Workspace.paper_cube(n)` (the paper's 0.1 m cube, n points per axis) or
+    `Workspace.box(lower, upper, n)`, both optionally with tilts.
+
+    Raises:
+        InvalidInputError: poses of the wrong shape, not finite, or not rotations.
+    """
 
     positions: Array
     rotations: Array | None = None

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hexa_pin.design import PAPER_LOWER, PAPER_UPPER
+from hexa_pin.paper import PAPER_LOWER, PAPER_UPPER
 
 NAMES = ("inv_kJ", "universal_joint")
 U0_CAP = 0.9

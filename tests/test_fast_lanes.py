@@ -8,12 +8,13 @@ import numpy as np
 import pytest
 
 from hexa_pin.constraints import segment_distance
-from hexa_pin.design import PAPER_LOWER, PAPER_UPPER
 from hexa_pin.errors import InvalidInputError
-from hexa_pin.fast import _segments_min_sq, fast_local, inverse_condition_blocks
 from hexa_pin.geometry import Geometry
 from hexa_pin.indices import IndexSettings, inverse_condition
-from hexa_pin.lanes import LANES, fdiv, fsqrt, slp_vectorizer, stack_buffer
+from hexa_pin.indices.fast import fast_local
+from hexa_pin.kernel.kernel import _segments_min_sq, inverse_condition_blocks
+from hexa_pin.kernel.lanes import LANES, fdiv, fsqrt, slp_vectorizer, stack_buffer
+from hexa_pin.paper import PAPER_LOWER, PAPER_UPPER
 from hexa_pin.workspace import Workspace
 
 #: The same pose in another lane may meet differently contracted or reassociated

@@ -7,9 +7,10 @@ import xml.etree.ElementTree as ET
 import numpy as np
 import pytest
 
-from hexa_pin.design import PAPER_DESIGN_60, Design
+from hexa_pin.design import Design
 from hexa_pin.indices import settings_for
-from hexa_pin.report.compare import plane_maps
+from hexa_pin.indices.maps import plane_maps
+from hexa_pin.paper import PAPER_DESIGN_60
 from hexa_pin.viz import figures
 
 SVG = "{http://www.w3.org/2000/svg}"

@@ -4,10 +4,8 @@ from scipy.optimize import minimize
 
 from hexa_pin import PAPER_DESIGN_60, Design
 from hexa_pin.constraints import CONSTRAINT_NAMES, ConstraintLimits, segment_distance
-from hexa_pin.design import PAPER_LOWER, PAPER_UPPER
 from hexa_pin.dynamics import mass_matrix
 from hexa_pin.errors import InvalidInputError
-from hexa_pin.fast import fast_local
 from hexa_pin.geometry import Geometry
 from hexa_pin.indices import (
     IndexSettings,
@@ -16,7 +14,9 @@ from hexa_pin.indices import (
     local_indices,
     settings_for,
 )
+from hexa_pin.indices.fast import fast_local
 from hexa_pin.kinematics import jacobian, leg_state
+from hexa_pin.paper import PAPER_LOWER, PAPER_UPPER
 from hexa_pin.workspace import MAX_POSES, Workspace
 
 #: The compiled kernel and the numpy reference evaluate the same formulas in a different

@@ -4,9 +4,9 @@ import numpy as np
 from conftest import sample_poses
 from tolerances import PIN_TOL
 
-from hexa_pin.fast import fast_local
 from hexa_pin.geometry import Geometry
 from hexa_pin.indices import inverse_condition, settings_for
+from hexa_pin.indices.fast import fast_local
 from hexa_pin.model.pinocchio_model import pinocchio_jacobian_and_mass
 
 

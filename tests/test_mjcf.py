@@ -7,11 +7,7 @@ import xml.etree.ElementTree as ET
 import numpy as np
 import pytest
 
-from hexa_pin.design import PAPER_DESIGN_60, Design, random_designs
-from hexa_pin.dynamics import mass_matrix
-from hexa_pin.errors import UnreachablePoseError
-from hexa_pin.model.mjcf import assembled_pose, mjcf_string
-from hexa_pin.mujoco_check import (
+from hexa_pin.checks.mjcf_agreement import (
     CLOSURE_TOL,
     MJCF_REL_TOL,
     check_mjcf,
@@ -19,6 +15,11 @@ from hexa_pin.mujoco_check import (
     pinocchio_reduced,
     rotation_from_rpy_deg,
 )
+from hexa_pin.design import Design, random_designs
+from hexa_pin.dynamics import mass_matrix
+from hexa_pin.errors import UnreachablePoseError
+from hexa_pin.model.mjcf import assembled_pose, mjcf_string
+from hexa_pin.paper import PAPER_DESIGN_60
 
 mujoco = pytest.importorskip("mujoco")
 

@@ -9,8 +9,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from hexa_pin.checks.mjcf_agreement import MJCF_REL_TOL, mujoco_reduced, pinocchio_reduced
+from hexa_pin.checks.verify import JACOBIAN_TOL, MASS_EXACT_TOL
 from hexa_pin.cli import main
-from hexa_pin.design import PAPER_DESIGN_60, Design, random_designs
+from hexa_pin.design import Design, random_designs
 from hexa_pin.dynamics import mass_matrix
 from hexa_pin.kinematics import jacobian
 from hexa_pin.model import constrained as cc
@@ -22,8 +24,7 @@ from hexa_pin.model.pinocchio_model import (
     pinocchio_jacobian_and_mass,
     platform_twist_map,
 )
-from hexa_pin.mujoco_check import MJCF_REL_TOL, mujoco_reduced, pinocchio_reduced
-from hexa_pin.verify import JACOBIAN_TOL, MASS_EXACT_TOL
+from hexa_pin.paper import PAPER_DESIGN_60
 
 HEADER = "rank,eta_J,eta_M,r_B,r_P,theta_P_deg,l1,l2,theta_B_deg"
 POSES = np.array([[0.0, 0.0, 0.30], [0.03, -0.02, 0.27], [-0.04, 0.04, 0.34]])

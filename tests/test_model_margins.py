@@ -7,13 +7,14 @@ import pytest
 from conftest import sample_poses
 from scipy.spatial.transform import Rotation
 
+from hexa_pin.checks.margins import link_collisions, pinocchio_margins, pinocchio_reach
+from hexa_pin.checks.verify import CLEARANCES_TOL, JOINT_ANGLES_TOL, REACH_TOL
 from hexa_pin.constraints import ConstraintLimits, pose_margins
-from hexa_pin.design import PAPER_DESIGN_60, Design
+from hexa_pin.design import Design
 from hexa_pin.geometry import Geometry
 from hexa_pin.kinematics import leg_state
-from hexa_pin.model.margins import link_collisions, pinocchio_margins, pinocchio_reach
 from hexa_pin.model.pinocchio_model import assemble, build_hexa, place_platform
-from hexa_pin.verify import CLEARANCES_TOL, JOINT_ANGLES_TOL, REACH_TOL
+from hexa_pin.paper import PAPER_DESIGN_60
 
 TILT_DEG = 10.0
 POSES = 12

@@ -7,7 +7,14 @@ import pinocchio as pin
 import pytest
 from conftest import assert_close, sample_poses
 
-from hexa_pin.design import PAPER_DESIGN_60, Design
+from hexa_pin.checks.verify import (
+    CLOSURE_TOL,
+    ENERGY_TOL,
+    FORWARD_DYNAMICS_TOL,
+    JACOBIAN_TOL,
+    MASS_EXACT_TOL,
+)
+from hexa_pin.design import Design
 from hexa_pin.dynamics import mass_matrix
 from hexa_pin.errors import UnreachablePoseError
 from hexa_pin.kinematics import forward_kinematics as analytic_fk
@@ -22,13 +29,7 @@ from hexa_pin.model.pinocchio_model import (
     platform_pose,
     platform_twist_map,
 )
-from hexa_pin.verify import (
-    CLOSURE_TOL,
-    ENERGY_TOL,
-    FORWARD_DYNAMICS_TOL,
-    JACOBIAN_TOL,
-    MASS_EXACT_TOL,
-)
+from hexa_pin.paper import PAPER_DESIGN_60
 
 TILT_DEG = 5.0
 POSES = 6
@@ -90,7 +91,7 @@ def test_jacobian_and_mass_match_the_analytic_model(designs):
 
 def test_paper_mass_model_departs_only_in_the_rods():
     """The paper's M differs from SᵀMS (so the comparison can fail), and only in the rods."""
-    from hexa_pin.verify import check_design
+    from hexa_pin.checks.verify import check_design
 
     design = Design.from_gamma(PAPER_DESIGN_60)
     rng = np.random.default_rng(3)

@@ -8,7 +8,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from hexa_pin.design import PAPER_DESIGN_60, Design, random_designs
+from hexa_pin.design import Design, random_designs
 from hexa_pin.errors import ModelFileError
 from hexa_pin.model.closures import dump_closures, hexa_closures, parse_closures
 from hexa_pin.model.pinocchio_model import chain_from_files
@@ -19,6 +19,7 @@ from hexa_pin.model.urdf import (
     write_model,
     xacro_path,
 )
+from hexa_pin.paper import PAPER_DESIGN_60
 
 #: Links that carry no mass on purpose: the universal-joint crosses (massless joints, as in
 #: the paper) and the frame links that only name the closure points.

@@ -9,11 +9,11 @@ from pymoo.algorithms.moo.nsga2 import NSGA2
 from pymoo.indicators.hv import HV
 from pymoo.optimize import minimize
 
-from hexa_pin.design import PAPER_LOWER, PAPER_UPPER
 from hexa_pin.errors import InvalidInputError
 from hexa_pin.optim import BeesAlgorithm, HexaProblem
 from hexa_pin.optim.archive import constraint_dominates, nondominated
 from hexa_pin.optim.problem import CHUNK_ROWS
+from hexa_pin.paper import PAPER_LOWER, PAPER_UPPER
 
 SMALL = {"n_scouts": 30, "n_sites": 10, "n_recruits": 8}  # 110 evaluations per iteration
 BUDGET = 2000

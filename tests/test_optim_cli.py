@@ -92,8 +92,8 @@ def test_tuned_preset_and_paper_interference(tmp_path: Path) -> None:
 def test_a_box_and_tilts_reach_the_run_its_resume_check_and_its_maps(
     tmp_path: Path, capsys: pytest.CaptureFixture
 ) -> None:
-    from hexa_pin.optim.run import load_config
-    from hexa_pin.report.compare import plane_maps
+    from hexa_pin.indices.maps import plane_maps
+    from hexa_pin.optim.folder import load_config
 
     out = tmp_path / "box"
     box = "--box=-0.03,-0.03,0.27,0.03,0.03,0.33"

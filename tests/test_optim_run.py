@@ -12,8 +12,8 @@ from optim_stub import evaluate
 from hexa_pin.errors import ModelFileError
 from hexa_pin.optim import RunConfig, load_pareto, resume_run, start_run
 from hexa_pin.optim.archive import nondominated
+from hexa_pin.optim.folder import CHECKPOINT_FILE, PARETO_HEADER, RUN_FILE
 from hexa_pin.optim.parallel import process_runner
-from hexa_pin.optim.run import CHECKPOINT_FILE, PARETO_HEADER, RUN_FILE
 
 BEES_SMALL = {"n_scouts": 30, "n_sites": 10, "n_recruits": 8}
 
@@ -72,7 +72,7 @@ def test_pareto_csv_is_the_front(tmp_path: Path) -> None:
 
 
 def test_bees_archive_equals_driver_archive(tmp_path: Path) -> None:
-    from hexa_pin.optim.run import CHECKPOINT_FILE, load_checkpoint
+    from hexa_pin.optim.folder import CHECKPOINT_FILE, load_checkpoint
 
     cfg = config()
     start_run(cfg, tmp_path)

@@ -5,9 +5,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from hexa_pin.design import PAPER_DESIGN_60, Design
+from hexa_pin import paper
+from hexa_pin.design import Design
 from hexa_pin.indices import IndexSettings, evaluate_gammas, global_indices, settings_for
-from hexa_pin.report import claims, compare, paper
+from hexa_pin.indices.maps import PlaneMaps, plane_maps
+from hexa_pin.paper import PAPER_DESIGN_60
+from hexa_pin.report import claims, compare
 from hexa_pin.workspace import Workspace
 
 #: Two independent evaluations of the same local index (the map's batched numpy path and a
@@ -32,7 +35,7 @@ def test_paper_trend_statements_hold_on_table2():
 def test_plane_map_centre_equals_a_one_pose_evaluation():
     d = Design.from_gamma(PAPER_DESIGN_60, layout="tangential", mode="plus")
     s = settings_for(d)
-    maps = compare.plane_maps(d, s, n=5)
+    maps = plane_maps(d, s, n=5)
     for k, z in enumerate(paper.MAP_PLANES_Z):
         one = global_indices(d, Workspace(np.array([[0.0, 0.0, z]])), s)
         assert abs(maps.inv_kJ[k, 2, 2] - one.eta_J) <= SAME_NUMBER_TOL
@@ -48,7 +51,7 @@ def test_map_summary_finds_extremes():
     kj[2, 2, 2] = 0.9  # largest: centre of the last plane
     km = np.stack([np.full((5, 5), v) for v in (0.3, 0.2, 0.1)])
     axis = np.linspace(-0.05, 0.05, 5)
-    s = compare.PlaneMaps(d, np.array(paper.MAP_PLANES_Z), axis, axis, kj, km).summary()
+    s = PlaneMaps(d, np.array(paper.MAP_PLANES_Z), axis, axis, kj, km).summary()
     assert s["min_inv_kJ"] == 0.1 and s["min_inv_kJ_at_corner"] and s["min_inv_kJ_z"] == 0.25
     assert s["min_inv_kJ_xy"] == [-0.05, 0.05]
     assert s["max_inv_kJ_at_centre"] and s["max_inv_kJ_z"] == 0.35

@@ -10,8 +10,9 @@ from dataclasses import replace
 import pytest
 from test_figures import svg_counts
 
+from hexa_pin import paper
 from hexa_pin.cli import main
-from hexa_pin.report import compare, paper
+from hexa_pin.report import compare
 from hexa_pin.report.reproduce import QUICK, ReproduceOptions, check_out_dir
 from hexa_pin.viz.figures import FORMATS
 

@@ -3,10 +3,10 @@ import pytest
 
 from hexa_pin import Design
 from hexa_pin.constraints import ALL_PAIRS, PAPER_ROD_PAIRS, ConstraintLimits
-from hexa_pin.design import PAPER_LOWER, PAPER_UPPER
 from hexa_pin.geometry import Geometry
 from hexa_pin.indices import IndexSettings, evaluate_gammas, global_indices, settings_for
-from hexa_pin.symmetry import MIRROR, is_mirror_symmetric, mirror_classes
+from hexa_pin.indices.symmetry import MIRROR, is_mirror_symmetric, mirror_classes
+from hexa_pin.paper import PAPER_LOWER, PAPER_UPPER
 from hexa_pin.workspace import Workspace
 
 #: A pose and its mirror image are computed by different roundings of the same formulas:

@@ -1,4 +1,4 @@
-"""`hexa_pin.verify` and the `verify` / `export-urdf` commands, bad input included."""
+"""`hexa_pin.checks.verify` and the `verify` / `export-urdf` commands, bad input included."""
 
 from __future__ import annotations
 
@@ -8,11 +8,7 @@ import numpy as np
 import pytest
 
 import hexa_pin.commands.verify as verify_command
-from hexa_pin.cli import main
-from hexa_pin.design import PAPER_DESIGN_60, Design
-from hexa_pin.errors import InvalidInputError
-from hexa_pin.model.closures import parse_closures
-from hexa_pin.verify import (
+from hexa_pin.checks.verify import (
     FD_STEP,
     FD_TOL,
     JACOBIAN_TOL,
@@ -23,6 +19,11 @@ from hexa_pin.verify import (
     sample_poses,
     verify,
 )
+from hexa_pin.cli import main
+from hexa_pin.design import Design
+from hexa_pin.errors import InvalidInputError
+from hexa_pin.model.closures import parse_closures
+from hexa_pin.paper import PAPER_DESIGN_60
 
 GAMMA = ",".join(str(v) for v in PAPER_DESIGN_60)
 #: The paper's M misses the rod spin, ~4e-6 of M on design 60 at these poses: a reported
@@ -166,7 +167,7 @@ def test_command_modules_load_without_pinocchio():
 
     code = (
         "import sys; sys.modules['pinocchio'] = None\n"
-        "import hexa_pin.verify, hexa_pin.model.motion, hexa_pin.model.urdf\n"
+        "import hexa_pin.checks.verify, hexa_pin.checks.motion, hexa_pin.model.urdf\n"
         "import hexa_pin.commands.verify, hexa_pin.commands.export_urdf\n"
     )
     subprocess.run([sys.executable, "-c", code], check=True)

@@ -14,7 +14,8 @@ import pytest
 
 from hexa_pin.cli import main
 from hexa_pin.commands.view import sweep_path
-from hexa_pin.design import PAPER_DESIGN_60, Design
+from hexa_pin.design import Design
+from hexa_pin.paper import PAPER_DESIGN_60
 
 ms = pytest.importorskip("hexa_pin.viz.meshcat_scene")
 

@@ -3,9 +3,9 @@
     python tools/bench_indices.py [--designs 200] [--grid 9] [--pin-poses N] [--json]
 
 Routes, all single-threaded (BLAS pinned to one thread before numpy loads):
-- the compiled kernel (`hexa_pin.fast`) on every pose of --designs random designs;
+- the compiled kernel (`hexa_pin.kernel.kernel`) on every pose of --designs random designs;
 - the optimiser's loop (`evaluate_gammas`): the same kernel on one pose of each mirror pair
-  (`hexa_pin.symmetry`), timed per pose of the workspace;
+  (`hexa_pin.indices.symmetry`), timed per pose of the workspace;
 - the numpy reference (`backend="numpy"`), on a tenth of the designs, every pose;
 - the Pinocchio route: J and M from the closed-chain model (`pinocchio_jacobian_and_mass`:
   assembly, constraint Jacobian, null space, crba) and the same two SVDs, for the paper's
@@ -35,13 +35,14 @@ import json  # noqa: E402
 import platform  # noqa: E402
 import sys  # noqa: E402
 import time  # noqa: E402
+from typing import Any  # noqa: E402
 
 import numpy as np  # noqa: E402
 
+from hexa_pin.checks.margins import LinkCollisions, link_collisions, pinocchio_margins  # noqa: E402
 from hexa_pin.cli import pipe_safe  # noqa: E402
 from hexa_pin.commands._common import positive_int, seed_int  # noqa: E402
-from hexa_pin.design import PAPER_DESIGN_60, PAPER_LOWER, PAPER_UPPER, Design  # noqa: E402
-from hexa_pin.fast import fast_local, inverse_condition_blocks  # noqa: E402
+from hexa_pin.design import Design  # noqa: E402
 from hexa_pin.geometry import Geometry  # noqa: E402
 from hexa_pin.indices import (  # noqa: E402
     IndexSettings,
@@ -49,9 +50,10 @@ from hexa_pin.indices import (  # noqa: E402
     index_matrices,
     inverse_condition,
 )
+from hexa_pin.indices.fast import fast_local  # noqa: E402
+from hexa_pin.kernel.kernel import inverse_condition_blocks  # noqa: E402
+from hexa_pin.kernel.lanes import LANES  # noqa: E402
 from hexa_pin.kinematics import homogenise, leg_state  # noqa: E402
-from hexa_pin.lanes import LANES  # noqa: E402
-from hexa_pin.model.margins import LinkCollisions, link_collisions, pinocchio_margins  # noqa: E402
 from hexa_pin.model.pinocchio_model import (  # noqa: E402
     HexaModel,
     assemble,
@@ -59,6 +61,7 @@ from hexa_pin.model.pinocchio_model import (  # noqa: E402
     jacobian_and_mass_at,
     pinocchio_jacobian_and_mass,
 )
+from hexa_pin.paper import PAPER_DESIGN_60, PAPER_LOWER, PAPER_UPPER  # noqa: E402
 
 
 def _best_of(fns, repeats: int) -> list[float]:
@@ -121,7 +124,7 @@ def _build(design: Design, settings: IndexSettings) -> None:
     link_collisions(build_hexa(design), settings.limits)
 
 
-def main(argv: list[str] | None = None) -> int:
+def parse_args(argv: list[str] | None) -> argparse.Namespace:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument(
         "--designs", type=positive_int, default=200,
@@ -138,8 +141,11 @@ def main(argv: list[str] | None = None) -> int:
     )
     p.add_argument("--seed", type=seed_int, default=0, help="of the random designs (default 0)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
-    args = p.parse_args(argv)
+    return p.parse_args(argv)
 
+
+def measure(args: argparse.Namespace) -> dict[str, Any]:
+    """Every route timed in the same rounds, and how far the routes' outputs agree."""
     rng = np.random.default_rng(args.seed)
     gammas = rng.uniform(PAPER_LOWER, PAPER_UPPER, (args.designs, 5))
     settings = IndexSettings(grid=args.grid)
@@ -217,14 +223,28 @@ def main(argv: list[str] | None = None) -> int:
         "ratio_pinocchio_whole_job_over_numba_without_svds": t_job / t_rest if t_rest > 0 else None,
         "svds_alone_vs_numba_max_abs_diff": svd_agree,
         "pinocchio_vs_numba_max_abs_diff": agree,
+        "pinocchio_poses": len(pos),
         "pinocchio_whole_job_vs_numba_margins_max_abs_diff": margins_agree,
     }
-    if args.json:
-        json.dump(out, sys.stdout, indent=2)
-        print()
-        return 0
+    return out
+
+
+def print_table(out: dict[str, Any], grid_poses: int) -> None:
+    """The routes as a markdown table, then the like-for-like bound and the agreement."""
+    t_fast = out["us_per_pose_numba"] / 1e6
+    t_mirror = out["us_per_workspace_pose_mirror"] / 1e6
+    t_numpy = out["us_per_pose_numpy"] / 1e6
+    t_pin = out["us_per_pose_pinocchio"] / 1e6
+    t_job = out["us_per_pose_pinocchio_whole_job"] / 1e6
+    t_build = out["ms_pinocchio_model_build"] / 1e3
+    t_pin_built = out["us_per_pose_pinocchio_with_build"] / 1e6
+    t_svd = out["us_per_pose_two_svds_alone"] / 1e6
+    t_rest = out["us_per_pose_numba_without_svds"] / 1e6
+    agree = out["pinocchio_vs_numba_max_abs_diff"]
+    svd_agree = out["svds_alone_vs_numba_max_abs_diff"]
+    margins_agree = out["pinocchio_whole_job_vs_numba_margins_max_abs_diff"]
     print(
-        f"{args.designs} designs x {grid_poses} poses (grid {args.grid}), "
+        f"{out['designs']} designs x {grid_poses} poses (grid {out['grid']}), "
         "indices + all constraints, 1 thread"
     )
     print("| route | µs per pose | vs compiled | vs optimiser's loop |")
@@ -263,10 +283,21 @@ def main(argv: list[str] | None = None) -> int:
             f"its whole job / kernel {t_job / t_rest:.0f}×"
         )
     print(
-        f"largest |1/k| difference, Pinocchio vs compiled, {len(pos)} poses: {agree:.1e}; "
+        f"largest |1/k| difference, Pinocchio vs compiled, {out['pinocchio_poses']} poses: "
+        f"{agree:.1e}; "
         f"largest margin difference, whole job vs compiled: {margins_agree:.1e} (rad, m); "
         f"largest 1/k_J difference, SVDs alone vs kernel: {svd_agree:.1e}"
     )
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parse_args(argv)
+    out = measure(args)
+    if args.json:
+        json.dump(out, sys.stdout, indent=2)
+        print()
+        return 0
+    print_table(out, out["grid"] ** 3)
     return 0
 
 

@@ -3,7 +3,7 @@
     python tools/capsule_distances.py [--pairs 6000] [--seed 0]
 
 `verify` checks the link clearances against coal's capsule distances on the Pinocchio
-model, and the size of its tolerance (`hexa_pin.verify.CLEARANCES_TOL`) comes from here:
+model, and the size of its tolerance (`hexa_pin.checks.verify.CLEARANCES_TOL`) comes from here:
 pairs of capsules of the Hexa's sizes whose axes are 1e-12 to 1e-1 rad from parallel,
 measured against the exact distance (rational arithmetic on the same float inputs, so the
 only rounding left is the final square root). Prints the worst error of each by angle, and

@@ -62,8 +62,8 @@ assert {**_SMALL, "clip": True, "stlim": 20, "selection": "random_nd"} == TUNED_
 def one_run(variant: str, seed: int, budget: int, grid: int) -> dict[str, Any]:
     """Run one variant; return every evaluation's F and CV in order (first `budget`)."""
     from hexa_pin.indices import IndexSettings
+    from hexa_pin.optim.config import RunConfig, make_algorithm
     from hexa_pin.optim.problem import HexaProblem
-    from hexa_pin.optim.run import RunConfig, make_algorithm
 
     name, params = VARIANTS[variant]
     alg = make_algorithm(RunConfig(algorithm=name, algorithm_params=params))

@@ -12,12 +12,13 @@ from typing import Any
 import numpy as np
 
 from hexa_pin.constraints import INTERFERENCE_MODES, ConstraintLimits
-from hexa_pin.design import LAYOUTS, MODES, PAPER_DESIGN_60, Design, parse_gamma
+from hexa_pin.design import LAYOUTS, MODES, Design, parse_gamma
 from hexa_pin.dynamics import MASS_MODELS
 from hexa_pin.errors import InvalidInputError
 from hexa_pin.files import jsonable
 from hexa_pin.indices import IndexSettings
-from hexa_pin.workspace import DEFAULT_GRID, PAPER_BOX, check_box
+from hexa_pin.paper import PAPER_BOX, PAPER_DESIGN_60
+from hexa_pin.workspace import DEFAULT_GRID, check_box
 
 DEFAULT_GAMMA = ",".join(repr(v) for v in PAPER_DESIGN_60)
 #: Tilt values per axis when --tilt is given without --tilt-steps.

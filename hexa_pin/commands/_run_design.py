@@ -54,7 +54,7 @@ def settings_of_run_or_design(args: argparse.Namespace, design: Design) -> Index
     """How a design is scored: as its run scored it (workspace, mass model, limits...) when
     it comes from `--from RUN`, else with the defaults for the design."""
     if args.run is not None:
-        from hexa_pin.optim.run import load_config
+        from hexa_pin.optim.folder import load_config
 
         run = load_config(args.run).build_settings()
         if isinstance(run, IndexSettings):  # not a run scored by another evaluator

@@ -14,20 +14,12 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
-from hexa_pin.design import GAMMA_NAMES, LAYOUTS, MODES, PAPER_LOWER, PAPER_UPPER
+from hexa_pin.design import GAMMA_NAMES, LAYOUTS, MODES
 from hexa_pin.errors import InvalidInputError
-from hexa_pin.optim.run import (
-    ALGORITHMS,
-    CHECKPOINT_FILE,
-    DEFAULT_EVALUATIONS,
-    PARETO_FILE,
-    RunConfig,
-    RunState,
-    RunSummary,
-    resume_run,
-    settings_dict,
-    start_run,
-)
+from hexa_pin.optim.config import ALGORITHMS, DEFAULT_EVALUATIONS, RunConfig, settings_dict
+from hexa_pin.optim.folder import CHECKPOINT_FILE, PARETO_FILE, RunState
+from hexa_pin.optim.run import RunSummary, resume_run, start_run
+from hexa_pin.paper import PAPER_LOWER, PAPER_UPPER
 
 from ._common import add_index_args, apply_index_options, index_options, positive_int
 
@@ -202,7 +194,7 @@ class _Progress:
 def run(args: argparse.Namespace) -> int:
     show = not args.quiet and sys.stderr.isatty()
     if args.resume is not None:
-        from hexa_pin.optim.run import load_config
+        from hexa_pin.optim.folder import load_config
 
         config = load_config(args.resume)
         expect = _expected(args)

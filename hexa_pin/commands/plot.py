@@ -6,9 +6,9 @@ import argparse
 from pathlib import Path
 from typing import Any
 
+from hexa_pin import paper
 from hexa_pin.commands._common import parse_vector, positive_int
 from hexa_pin.files import output_folder
-from hexa_pin.report import paper
 
 
 def register(sub: Any) -> None:
@@ -37,9 +37,9 @@ def register(sub: Any) -> None:
 def run(args: argparse.Namespace) -> int:
     from hexa_pin.design import Design
     from hexa_pin.errors import InvalidInputError
+    from hexa_pin.indices.maps import plane_maps
+    from hexa_pin.optim.folder import load_config
     from hexa_pin.optim.results import load_pareto
-    from hexa_pin.optim.run import load_config
-    from hexa_pin.report.compare import plane_maps
     from hexa_pin.report.plots import write_run_figures
 
     run_dir: Path = args.run_dir

@@ -8,6 +8,8 @@ from typing import Any
 
 import numpy as np
 
+from hexa_pin.checks.motion import DEFAULT_ACCEL, DEFAULT_SPEED
+from hexa_pin.checks.verify import FD_STEP, VerifyReport, verify
 from hexa_pin.commands._common import (
     add_design_args,
     given_design_options,
@@ -18,9 +20,7 @@ from hexa_pin.commands._common import (
 from hexa_pin.design import LAYOUTS, Design, parse_gamma, random_designs
 from hexa_pin.errors import InvalidInputError
 from hexa_pin.kinematics import inverse_kinematics
-from hexa_pin.model.motion import DEFAULT_ACCEL, DEFAULT_SPEED
-from hexa_pin.verify import FD_STEP, VerifyReport, verify
-from hexa_pin.workspace import PAPER_CENTER
+from hexa_pin.paper import PAPER_CENTER
 
 BOTH = "both"
 #: Random designs are drawn until this many per wanted design reach the workspace centre.

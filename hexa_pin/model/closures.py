@@ -21,12 +21,13 @@ from typing import Any
 
 import yaml
 
-from hexa_pin.design import Design
+from hexa_pin.design import LEGS, Design
 from hexa_pin.errors import ModelFileError
 
 FORMAT = "hexa-pin closures 1"
 CLOSURE_TYPES: tuple[str, ...] = ("3D",)
-LEGS = range(1, 7)
+#: Leg numbers in the model files' names (`motor_1` .. `motor_6`).
+LEG_NUMBERS = tuple(i + 1 for i in LEGS)
 
 
 @dataclass(frozen=True)
@@ -50,7 +51,7 @@ class ClosureSpec:
 def hexa_closures(design: Design | None = None, urdf: str | None = None) -> ClosureSpec:
     """The six spherical joints and six motors of the Hexa URDF (`models/hexa.urdf.xacro`)."""
     closures = tuple(
-        PointClosure(f"leg_{i}", f"rod_tip_{i}", f"platform_anchor_{i}") for i in LEGS
+        PointClosure(f"leg_{i}", f"rod_tip_{i}", f"platform_anchor_{i}") for i in LEG_NUMBERS
     )
     meta: dict[str, Any] = {}
     if design is not None:
@@ -62,7 +63,7 @@ def hexa_closures(design: Design | None = None, urdf: str | None = None) -> Clos
             "plate_thickness": design.plate_thickness,
             "density": design.density,
         }
-    return ClosureSpec(closures, tuple(f"motor_{i}" for i in LEGS), urdf, meta)
+    return ClosureSpec(closures, tuple(f"motor_{i}" for i in LEG_NUMBERS), urdf, meta)
 
 
 def dump_closures(spec: ClosureSpec) -> str:

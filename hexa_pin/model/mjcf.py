@@ -18,14 +18,12 @@ never collide, and carry no mass.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.spatial.transform import Rotation
 
-from hexa_pin.design import Design
-from hexa_pin.files import check_output_path
+from hexa_pin.design import LEGS, Design
 from hexa_pin.geometry import Geometry
 from hexa_pin.kinematics import check_positions, check_rotations, leg_state, require_regular
 
@@ -34,7 +32,6 @@ Array = NDArray[np.float64]
 #: The default reference pose: the centre of the paper's workspace [m].
 DEFAULT_REFERENCE = (0.0, 0.0, 0.30)
 
-LEGS = range(6)
 
 
 def _f(values: ArrayLike) -> str:
@@ -215,19 +212,3 @@ def assembled_pose(
         phi = np.arccos(np.clip(n_a @ h[i], -1.0, 1.0))
         ujoint[i] = (np.arctan2(ref.u_axis[i] @ n_a, w @ n_a), phi - phi0)
     return AssembledPose(new.theta, ujoint, slide, ball)
-
-
-def write_mjcf(
-    design: Design,
-    path: Path,
-    force: bool = False,
-    position: ArrayLike = DEFAULT_REFERENCE,
-    rotation: ArrayLike | None = None,
-) -> Path:
-    """Write the MJCF of `design` atomically; refuse to overwrite unless `force`."""
-    from hexa_pin.files import write_output
-
-    path = Path(path)
-    check_output_path(path, force, "--mjcf")  # before building the text, which may refuse
-    text = mjcf_string(design, position, rotation, model_name=path.stem or "hexa")
-    return write_output(path, text, force, "--mjcf")

@@ -27,11 +27,10 @@ from hexa_pin.kinematics import (
     require_regular,
 )
 from hexa_pin.model import constrained as cc
-from hexa_pin.model.closures import ClosureSpec, hexa_closures, parse_closures
+from hexa_pin.model.closures import LEG_NUMBERS, ClosureSpec, hexa_closures, parse_closures
 from hexa_pin.model.urdf import closures_path_for, render_urdf
 
 Array = NDArray[np.float64]
-LEGS = range(1, 7)
 PLATFORM_FRAME = "platform"
 PLATFORM_JOINT = "platform_joint"
 
@@ -92,14 +91,14 @@ def build_hexa(design: Design) -> HexaModel:
     def q_index(name: str) -> int:
         return int(m.joints[m.getJointId(name)].idx_q)
 
-    motor_ids = [m.getJointId(f"motor_{i}") for i in LEGS]
+    motor_ids = [m.getJointId(f"motor_{i}") for i in LEG_NUMBERS]
     ff = m.joints[m.getJointId(PLATFORM_JOINT)]
     return HexaModel(
         design=design,
         chain=chain,
-        motor_q=np.array([q_index(f"motor_{i}") for i in LEGS]),
-        ujoint_a_q=np.array([q_index(f"ujoint_{i}_a") for i in LEGS]),
-        ujoint_b_q=np.array([q_index(f"ujoint_{i}_b") for i in LEGS]),
+        motor_q=np.array([q_index(f"motor_{i}") for i in LEG_NUMBERS]),
+        ujoint_a_q=np.array([q_index(f"ujoint_{i}_a") for i in LEG_NUMBERS]),
+        ujoint_b_q=np.array([q_index(f"ujoint_{i}_b") for i in LEG_NUMBERS]),
         platform_q=int(ff.idx_q),
         platform_v=int(ff.idx_v),
         platform_frame=int(m.getFrameId(PLATFORM_FRAME)),

@@ -71,6 +71,23 @@ def render_urdf(design: Design) -> str:
     return render_xacro(xacro_path(), xacro_args(design))
 
 
+def check_urdf(text: str, actuated: tuple[str, ...]) -> None:
+    """Read a URDF with a second parser (yourdfpy) before it is written: it must validate,
+    and its joints must include the closures' actuated ones. Raises ModelFileError."""
+    import io
+
+    import yourdfpy
+
+    try:
+        robot = yourdfpy.URDF.load(io.StringIO(text), build_scene_graph=False,
+                                   load_meshes=False)
+    except Exception as exc:  # yourdfpy raises whatever its XML layer raises
+        raise ModelFileError(f"the rendered URDF does not parse with yourdfpy: {exc}") from None
+    missing = sorted(set(actuated) - {j.name for j in robot.robot.joints})
+    if not robot.validate() or missing:
+        raise ModelFileError(f"the rendered URDF fails yourdfpy's checks (missing {missing})")
+
+
 def closures_path_for(urdf_path: Path) -> Path:
     """`hexa.urdf` -> `hexa.closures.yaml` (any other name gets the suffix appended)."""
     p = Path(urdf_path)
@@ -90,6 +107,7 @@ def write_model(design: Design, urdf_path: Path, force: bool = False) -> tuple[P
                 raise InvalidInputError(f"{str(p)!r} exists; pass --force to overwrite it")
     text = render_urdf(design)
     spec = hexa_closures(design, urdf=urdf_path.name)
+    check_urdf(text, spec.actuated_joints)
     atomic_write_text(urdf_path, text)
     atomic_write_text(yaml_path, dump_closures(spec))
     return urdf_path, yaml_path

@@ -13,19 +13,20 @@ from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
     from hexa_pin.optim.bees import PAPER_NGH, BeesAlgorithm
+    from hexa_pin.optim.config import RunConfig
     from hexa_pin.optim.problem import HexaProblem
     from hexa_pin.optim.results import ParetoFront, load_pareto
-    from hexa_pin.optim.run import RunConfig, resume_run, start_run
+    from hexa_pin.optim.run import resume_run, start_run
 
 # Loaded on first use: pymoo takes 0.3 s to import, and the CLI reads the run files' names
-# and defaults from `hexa_pin.optim.run` for every command, `--help` included.
+# and defaults from `hexa_pin.optim.config` and `.folder` for every command, `--help` included.
 _HOME = {
     "PAPER_NGH": "bees",
     "BeesAlgorithm": "bees",
     "HexaProblem": "problem",
     "ParetoFront": "results",
     "load_pareto": "results",
-    "RunConfig": "run",
+    "RunConfig": "config",
     "resume_run": "run",
     "start_run": "run",
 }

@@ -63,9 +63,10 @@ from pymoo.util.optimum import filter_optimum
 
 from hexa_pin.errors import InvalidInputError
 from hexa_pin.optim.archive import best_set, constraint_dominates, nondominated, order_front
+from hexa_pin.paper import TABLE1_NGH, TABLE1_RECRUITS, TABLE1_SCOUTS, TABLE1_SITES
 
 #: Table 1 neighbourhood in user units: 0.02 m for lengths, 2° for θ_P.
-PAPER_NGH: tuple[float, ...] = (0.02, 0.02, 2.0, 0.02, 0.02)
+PAPER_NGH: tuple[float, ...] = TABLE1_NGH
 
 SELECTIONS: tuple[str, ...] = ("random_nd", "dominance")
 STAGNATIONS: tuple[str, ...] = ("site", "archive")
@@ -95,9 +96,9 @@ class BeesAlgorithm(Algorithm):
 
     def __init__(
         self,
-        n_scouts: int = 150,
-        n_sites: int = 70,
-        n_recruits: int = 30,
+        n_scouts: int = TABLE1_SCOUTS,
+        n_sites: int = TABLE1_SITES,
+        n_recruits: int = TABLE1_RECRUITS,
         ngh: Sequence[float] = PAPER_NGH,
         selection: str = "random_nd",
         shrink: float = 1.0,

@@ -13,7 +13,7 @@ from concurrent.futures import ProcessPoolExecutor
 from contextlib import contextmanager
 from typing import Any
 
-from hexa_pin.errors import InvalidInputError
+from hexa_pin.errors import InvalidInputError, require
 
 #: Seconds to wait for a Dask scheduler before refusing the address.
 DASK_CONNECT_TIMEOUT_S = 10
@@ -41,12 +41,8 @@ class DaskRunner:
 @contextmanager
 def dask_runner(address: Any) -> Iterator[DaskRunner]:
     """A runner on the scheduler at `address` (or a `LocalCluster` object)."""
-    try:
-        from dask.distributed import Client
-    except ImportError:
-        raise InvalidInputError(
-            "--dask needs dask.distributed: pip install 'dask[distributed]'"
-        ) from None
+    distributed: Any = require("dask.distributed", "dask", "--dask")
+    Client = distributed.Client
     try:
         client = Client(address, timeout=DASK_CONNECT_TIMEOUT_S)
     except (OSError, TimeoutError, ValueError) as exc:

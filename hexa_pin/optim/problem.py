@@ -22,7 +22,7 @@ results are bit-identical for `workers=1`, `workers=N` and Dask.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import Executor
 from typing import Any, Protocol
 
@@ -30,7 +30,8 @@ import numpy as np
 from numpy.typing import NDArray
 from pymoo.core.problem import Problem
 
-from hexa_pin.design import GAMMA_NAMES, PAPER_LOWER, PAPER_UPPER, check_bounds
+from hexa_pin.design import GAMMA_NAMES, check_bounds
+from hexa_pin.paper import PAPER_LOWER, PAPER_UPPER
 
 #: Rows per evaluation task. Fixed so that the split of a batch never depends on the number
 #: of workers (bit-identical results); large enough that a task's overhead (pickling the
@@ -151,12 +152,3 @@ class HexaProblem(Problem):
         eta_j, eta_m, margins = self.evaluate_raw(x)
         out["F"] = -np.column_stack([eta_j, eta_m])
         out["G"] = -margins / self.scales
-
-
-def config_of_settings(settings: Any) -> Mapping[str, Any]:
-    """The fields of a (dataclass) settings object as a plain mapping, for run.json."""
-    import dataclasses
-
-    if dataclasses.is_dataclass(settings) and not isinstance(settings, type):
-        return {f.name: getattr(settings, f.name) for f in dataclasses.fields(settings)}
-    return {"repr": repr(settings)}

@@ -12,7 +12,7 @@ from numpy.typing import NDArray
 
 from hexa_pin.design import Design
 from hexa_pin.errors import HexaPinError, ModelFileError
-from hexa_pin.optim.run import PARETO_FILE, PARETO_HEADER, RUN_FILE, _read_run_json
+from hexa_pin.optim.folder import PARETO_FILE, PARETO_HEADER, RUN_FILE, _read_run_json
 
 
 @dataclass(frozen=True)

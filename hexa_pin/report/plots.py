@@ -7,10 +7,10 @@ from pathlib import Path
 
 import numpy as np
 
+from hexa_pin import paper
 from hexa_pin.design import GAMMA_NAMES
 from hexa_pin.errors import ModelFileError
-from hexa_pin.report import paper
-from hexa_pin.report.compare import PlaneMaps
+from hexa_pin.indices.maps import PlaneMaps
 from hexa_pin.viz import figures
 
 FRONT = "fig06_front"
@@ -36,8 +36,8 @@ def write_run_figures(
     points only, and ours for them) and its hypervolume figure; the parameter figures need
     a front and are skipped.
     """
+    from hexa_pin.optim.folder import read_history
     from hexa_pin.optim.results import load_pareto
-    from hexa_pin.report.reproduce import read_history
 
     suffix = f" ({label})" if label else ""
     written: list[Path] = []

@@ -6,12 +6,11 @@ and working mode;
 working mode and variant (`compare.VARIANTS`); (3) the paper's optimisation (Bees Algorithm,
 Table 1) once per layout, working mode and set of interference pairs; (4) figures;
 (5) `report.json` and `REPORT.md`.
-Every number in the report comes from this run, except the paper's (`report.paper`).
+Every number in the report comes from this run, except the paper's (`hexa_pin.paper`).
 """
 
 from __future__ import annotations
 
-import csv
 import json
 import time
 from collections.abc import Callable, Mapping
@@ -22,22 +21,16 @@ from typing import Any
 
 import numpy as np
 
-from hexa_pin import __version__
+from hexa_pin import __version__, paper
 from hexa_pin.constraints import INTERFERENCE_MODES, ConstraintLimits
 from hexa_pin.design import LAYOUTS, MODES, Design
 from hexa_pin.errors import InvalidInputError, ModelFileError
 from hexa_pin.files import atomic_write_bytes, jsonable, output_folder
 from hexa_pin.indices import IndexSettings
-from hexa_pin.optim.run import (
-    HISTORY_FILE,
-    RUN_FILE,
-    RunConfig,
-    load_config,
-    resume_run,
-    settings_dict,
-    start_run,
-)
-from hexa_pin.report import claims, compare, paper
+from hexa_pin.optim.config import RunConfig, settings_dict
+from hexa_pin.optim.folder import RUN_FILE, load_config
+from hexa_pin.optim.run import resume_run, start_run
+from hexa_pin.report import claims, compare
 
 REPORT_FILE = "REPORT.md"
 JSON_FILE = "report.json"
@@ -157,7 +150,7 @@ def _write_text(path: Path, text: str) -> None:
 
 # ---- stages -----------------------------------------------------------------------------------
 def run_verify(opts: ReproduceOptions, progress: Progress | None) -> dict[str, Any]:
-    from hexa_pin.verify import verify
+    from hexa_pin.checks.verify import verify
 
     gamma = paper.map_design().gamma
     # Every layout-mode, whatever the run compares: the check is of the model, and some
@@ -242,22 +235,6 @@ def run_optimisations(out: Path, opts: ReproduceOptions,
                 entry["selected"] = compare.selected_rows(front.gammas, front.eta_J, front.eta_M)
             results[name] = entry
     return results
-
-
-def read_history(run_dir: Path) -> tuple[list[float], list[float]]:
-    """(evaluations, hypervolume) columns of a run's history.csv."""
-    path = run_dir / HISTORY_FILE
-    try:
-        with path.open(newline="", encoding="utf-8") as handle:
-            rows = list(csv.DictReader(handle))
-    except FileNotFoundError:
-        raise ModelFileError(f"{run_dir} has no {HISTORY_FILE}") from None
-    except (OSError, UnicodeDecodeError, csv.Error) as exc:
-        raise ModelFileError(f"cannot read {path} as a UTF-8 CSV file ({exc})") from None
-    try:
-        return ([float(r["evaluations"]) for r in rows], [float(r["hypervolume"]) for r in rows])
-    except (KeyError, ValueError) as exc:
-        raise ModelFileError(f"{path}: bad row ({exc})") from None
 
 
 def run_figures(out: Path, opts: ReproduceOptions, comparisons: Mapping[str, Any],

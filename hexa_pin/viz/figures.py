@@ -21,7 +21,7 @@ from hexa_pin.design import GAMMA_NAMES, GAMMA_UNITS
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
-    from hexa_pin.report.compare import PlaneMaps
+    from hexa_pin.indices.maps import PlaneMaps
 
 FORMATS: tuple[str, ...] = ("png", "svg")
 DPI = 120

@@ -25,6 +25,7 @@ from numpy.typing import ArrayLike, NDArray
 from hexa_pin.design import Design
 from hexa_pin.errors import InvalidInputError
 from hexa_pin.kinematics import check_rotations
+from hexa_pin.paper import PAPER_BOX
 
 if TYPE_CHECKING:
     from hexa_pin.model.pinocchio_model import HexaModel
@@ -32,8 +33,7 @@ if TYPE_CHECKING:
 Array = NDArray[np.float64]
 
 #: Default move: opposite corners of the paper's workspace cube (base frame, [m]).
-CORNER_START = (-0.05, -0.05, 0.25)
-CORNER_END = (0.05, 0.05, 0.35)
+CORNER_START, CORNER_END = PAPER_BOX
 #: Default profile: 1 m/s cruise, 10 m/s² ramps, typical of a fast pick-and-place Hexa.
 DEFAULT_SPEED = 1.0
 DEFAULT_ACCEL = 10.0

@@ -25,7 +25,8 @@ from numpy.typing import ArrayLike, NDArray
 
 from hexa_pin.constraints import ALL_PAIRS, ConstraintLimits, joint_angle_margins
 from hexa_pin.errors import ModelFileError
-from hexa_pin.model.pinocchio_model import LEGS, PLATFORM_JOINT, HexaModel
+from hexa_pin.model.closures import LEG_NUMBERS
+from hexa_pin.model.pinocchio_model import PLATFORM_JOINT, HexaModel
 from hexa_pin.model.urdf import render_urdf
 
 Array = NDArray[np.float64]
@@ -60,7 +61,7 @@ def link_collisions(hexa: HexaModel, limits: ConstraintLimits) -> LinkCollisions
     for kind, pairs in (("rod", limits.rod_pairs), ("arm", arm_pairs)):
         for i, j in pairs:
             geometry.addCollisionPair(
-                pin.CollisionPair(ids[f"{kind}_{LEGS[i]}"], ids[f"{kind}_{LEGS[j]}"])
+                pin.CollisionPair(ids[f"{kind}_{LEG_NUMBERS[i]}"], ids[f"{kind}_{LEG_NUMBERS[j]}"])
             )
     n_rod = len(limits.rod_pairs)
     return LinkCollisions(
@@ -123,8 +124,8 @@ def _placements(
     which must run forward kinematics, at each configuration."""
     m = hexa.model
     data = m.createData()
-    joints = [m.getJointId(f"motor_{i}") for i in LEGS]
-    joints += [m.getJointId(f"ujoint_{i}_b") for i in LEGS]
+    joints = [m.getJointId(f"motor_{i}") for i in LEG_NUMBERS]
+    joints += [m.getJointId(f"ujoint_{i}_b") for i in LEG_NUMBERS]
     joints.append(m.getJointId(PLATFORM_JOINT))
     q_all = np.asarray(qs, dtype=float).reshape(-1, m.nq)
     homogeneous = np.empty((len(q_all), len(joints), 4, 4))
@@ -148,9 +149,11 @@ def reach_margins(hexa: HexaModel, rotations: Array, origins: Array) -> Array:
     in-plane part (length ρ) of w = P - C is (|w|² + r² - l2²) / (2 r ρ).
     """
     m = hexa.model
-    tips = np.stack([m.frames[m.getFrameId(f"rod_tip_{i}")].placement.translation for i in LEGS])
+    tips = np.stack(
+        [m.frames[m.getFrameId(f"rod_tip_{i}")].placement.translation for i in LEG_NUMBERS]
+    )
     anchors = np.stack(
-        [m.frames[m.getFrameId(f"platform_anchor_{i}")].placement.translation for i in LEGS]
+        [m.frames[m.getFrameId(f"platform_anchor_{i}")].placement.translation for i in LEG_NUMBERS]
     )
     base, axis = origins[..., :6, :], rotations[..., :6, :, 2]  # motors turn about local z
     elbow = origins[..., 6:12, :]

@@ -5,7 +5,7 @@ and vs central differences of the IK), M (`exact` and `paper` vs Sᵀ M S), forw
 (constraintDynamics at zero velocity, gravity off, unit motor torques vs M_exact⁻¹), and
 kinetic energy (½ θ̇ᵀ M θ̇ vs the sum over Pinocchio's bodies at a random θ̇), and the
 constraint margins (reach from the model's elbow circles, also out of reach, joint angles
-from its frames, link clearances from coal on the links' capsules; `hexa_pin.model.margins`),
+from its frames, link clearances from coal on the links' capsules; `hexa_pin.checks.margins`),
 which are compared in absolute terms (reach relative to max(1, |margin|)).
 
 Relative error of a pose = max|A - B| / max|B| over the matrix (or vector) entries, B the
@@ -24,14 +24,14 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from hexa_pin.checks.motion import check_move
+from hexa_pin.checks.poses import FD_STEP, fd_jacobian, rel_err, sample_poses
 from hexa_pin.constraints import ConstraintLimits, pose_margins
 from hexa_pin.design import Design
 from hexa_pin.dynamics import mass_matrix_from_state
 from hexa_pin.errors import HexaPinError, InvalidInputError, UnreachablePoseError
 from hexa_pin.geometry import Geometry
-from hexa_pin.kinematics import inverse_kinematics, leg_state
-from hexa_pin.model.motion import check_move
-from hexa_pin.workspace import PAPER_BOX
+from hexa_pin.kinematics import leg_state
 
 Array = NDArray[np.float64]
 
@@ -44,7 +44,6 @@ JACOBIAN_TOL = 1e-9
 #: h = 1e-7, where rounding (eps |θ| / h ~ 1e-8 rad/m) is of the same size. 1e-6 then holds
 #: with a margin of ~50 on the poses sampled (serial measure >= POSE_MIN_SERIAL).
 FD_TOL = 1e-6
-FD_STEP = 1e-7  # [m] for positions, [rad] for rotations
 #: Exact analytic M vs Sᵀ M S: both exact (observed ~1e-15).
 MASS_EXACT_TOL = 1e-9
 #: constraintDynamics solves a KKT system whose accuracy follows the condition of the
@@ -75,16 +74,6 @@ MAX_VERIFY_POSES = 100_000
 #: Designs verify checks at most: each renders and builds its own model (~25 ms) and checks
 #: at least one pose, so the cap is about a minute.
 MAX_VERIFY_DESIGNS = 1_000
-
-#: Workspace cube of the paper, base frame [m].
-#: Sampled poses keep the serial measure (kinematics.LegState; ~ sine of how far a leg is
-#: from stretched/folded) above POSE_MIN_SERIAL (about 3 degrees) and the parallel measure
-#: above POSE_MIN_PARALLEL: the checks compare regular poses, and near singularities every
-#: relative error grows like a power of 1/measure (see FD_TOL).
-POSE_MIN_SERIAL = 0.05
-POSE_MIN_PARALLEL = 1e-3
-POSE_BATCHES = 20
-
 
 @dataclass(frozen=True)
 class Tolerances:
@@ -155,64 +144,6 @@ class VerifyReport:
         return out
 
 
-def rel_err(a: Array, b: Array, core: int = 2) -> Array:
-    """max|a - b| / max|b| over the last `core` axes (2: matrices, 1: vectors)."""
-    axes = tuple(range(-core, 0))
-    return np.max(np.abs(a - b), axis=axes) / np.max(np.abs(b), axis=axes)
-
-
-def random_rotations(rng: np.random.Generator, n: int, max_deg: float) -> Array:
-    """n rotations about uniform random axes by angles uniform in [0, max_deg]."""
-    from scipy.spatial.transform import Rotation
-
-    axes = rng.normal(size=(n, 3))
-    axes /= np.linalg.norm(axes, axis=-1, keepdims=True)
-    angles = rng.uniform(0.0, math.radians(max_deg), size=(n, 1))
-    return np.asarray(Rotation.from_rotvec(axes * angles).as_matrix())
-
-
-def sample_poses(
-    design: Design, n: int, rng: np.random.Generator, orientation_deg: float = 0.0
-) -> tuple[Array, Array]:
-    """Up to n reachable, regular poses (positions (k, 3), rotations (k, 3, 3)), k <= n."""
-    geom = Geometry.of(design)
-    got_x, got_R = [], []
-    count = 0
-    for _ in range(POSE_BATCHES):
-        x = rng.uniform(*PAPER_BOX, size=(2 * n, 3))
-        R = random_rotations(rng, 2 * n, orientation_deg)
-        state = leg_state(geom, x, R)
-        ok = state.reachable & (state.serial_measure(geom) >= POSE_MIN_SERIAL)
-        ok &= state.parallel_measure(geom) >= POSE_MIN_PARALLEL
-        got_x.append(x[ok])
-        got_R.append(R[ok])
-        count += int(ok.sum())
-        if count >= n:
-            break
-    return np.concatenate(got_x)[:n], np.concatenate(got_R)[:n]
-
-
-def fd_jacobian(design: Design, x: Array, R: Array, step: float = FD_STEP) -> Array:
-    """Central differences of the IK: column k of θ̇ = J [v; ω] (ω by left rotations)."""
-    from scipy.spatial.transform import Rotation
-
-    n = len(x)
-    eye = np.eye(3)
-    cols = []
-    for k in range(6):
-        if k < 3:
-            xs = np.stack([x + step * eye[k], x - step * eye[k]])
-            Rs = np.stack([R, R])
-        else:
-            turn = [Rotation.from_rotvec(s * step * eye[k - 3]).as_matrix() for s in (1, -1)]
-            xs = np.stack([x, x])
-            Rs = np.stack([np.broadcast_to(t, (n, 3, 3)) @ R for t in turn])
-        theta, _ = inverse_kinematics(design, xs, Rs)
-        diff = np.angle(np.exp(1j * (theta[0] - theta[1])))
-        cols.append(diff / (2.0 * step))
-    return np.stack(cols, axis=-1)
-
-
 def _analytic_parts(geom: Geometry, state: Any) -> dict[str, dict[str, Array]]:
     """Analytic M split by body group, by zeroing the other groups' mass data."""
     zero = {
@@ -240,8 +171,8 @@ def check_design(
     progress: Callable[[int], None] | None = None,
 ) -> PoseErrors:
     """All per-pose checks of one design at poses (x, R)."""
+    from hexa_pin.checks.margins import pinocchio_margins, pinocchio_reach
     from hexa_pin.model import constrained as cc
-    from hexa_pin.model.margins import pinocchio_margins, pinocchio_reach
     from hexa_pin.model.pinocchio_model import (
         assemble,
         build_hexa,
@@ -342,7 +273,52 @@ def verify(
     radius_sweep: Sequence[float] = (),
     progress: Callable[[int], None] | None = None,
 ) -> VerifyReport:
-    """Check `designs` at `poses` sampled poses in all (split evenly, at least 1 each)."""
+    """Check `designs` at `poses` sampled poses in all (split evenly, at least 1 each).
+
+    designs: at most MAX_VERIFY_DESIGNS; poses in [1, MAX_VERIFY_POSES]; orientation_deg:
+    the largest platform tilt sampled, in [0, 90] deg; motion: `speed` [m/s] and `accel`
+    [m/s²] of the corner-to-corner move whose neglected torques are reported; radius_sweep:
+    link radii [m] at which the paper's mass model is re-checked. Raises InvalidInputError
+    for bad arguments and UnreachablePoseError when no design reaches a regular pose.
+    """
+    _check_arguments(designs, poses, orientation_deg, motion)
+    results, used, sweep_rows = _check_designs(designs, poses, rng, orientation_deg,
+                                               radius_sweep, progress)
+    checked = designs[: len(results)]
+    worst_motion, movers = _worst_motion(checked, motion)
+    tol = tolerances or Tolerances()
+    report_fields = _worst_fields(results)
+    failures = tuple(
+        f"{key}={report_fields[key]:.3g} > {limit:g}"
+        for key, limit in _limits(tol).items()
+        if not report_fields[key] <= limit
+    )
+    groups = results[0].departures_paper.keys()
+    return VerifyReport(
+        poses=used,
+        designs=len(results),
+        layouts=tuple(sorted({d.layout for d in checked})),
+        orientation_deg=float(orientation_deg),
+        **report_fields,
+        departures_paper={g: _worst([r.departures_paper[g] for r in results]) for g in groups},
+        departures_exact={g: _worst([r.departures_exact[g] for r in results]) for g in groups},
+        neglected_term_ratio=worst_motion.neglected_ratio if worst_motion else None,
+        neglected_velocity_ratio=worst_motion.velocity_ratio if worst_motion else None,
+        neglected_gravity_ratio=worst_motion.gravity_ratio if worst_motion else None,
+        motion_roundtrip_max_rel_err=worst_motion.roundtrip_max_err if worst_motion else None,
+        motion=_motion_summary(worst_motion, movers),
+        fd_step=FD_STEP,
+        tolerances=tol,
+        failures=failures,
+        radius_sweep=tuple(
+            {"link_radius": float(r), "mass_paper_max_rel_err": _worst(rows)}
+            for r, rows in sweep_rows.items()
+        ),
+    )
+
+
+def _check_arguments(designs: Sequence[Design], poses: int, orientation_deg: float,
+                     motion: dict[str, Any] | None) -> None:
     if not designs:
         raise InvalidInputError("verify needs at least one design")
     if not 1 <= poses <= MAX_VERIFY_POSES:
@@ -356,7 +332,13 @@ def verify(
     check_move(**{k: v for k, v in (motion or {}).items() if k in ("speed", "accel")})
     if not (math.isfinite(orientation_deg) and 0.0 <= orientation_deg <= 90.0):
         raise InvalidInputError(f"orientation={orientation_deg!r} deg must be in [0, 90]")
-    tol = tolerances or Tolerances()
+
+
+def _check_designs(
+    designs: Sequence[Design], poses: int, rng: np.random.Generator, orientation_deg: float,
+    radius_sweep: Sequence[float], progress: Callable[[int], None] | None,
+) -> tuple[list[PoseErrors], int, dict[float, list[Array]]]:
+    """Each design's errors at its share of the poses, the poses used, the radius sweep."""
     results: list[PoseErrors] = []
     sweep_rows: dict[float, list[Array]] = {r: [] for r in radius_sweep}
     used = 0
@@ -382,17 +364,26 @@ def verify(
             f"{which} regular pose of the workspace cube (z = 0.25-0.35 m, away from "
             "singularities): no pose to verify"
         )
-    from hexa_pin.model.motion import straight_move_torques
+    return results, used, sweep_rows
 
-    motion_args = dict(motion or {})
+
+def _worst_motion(designs: Sequence[Design], motion: dict[str, Any] | None) -> tuple[Any, int]:
+    """The corner-to-corner move of the design whose neglected torques weigh most, and how
+    many designs could make the move."""
+    from hexa_pin.checks.motion import straight_move_torques
+
     ratios = []
-    for design in designs[: len(results)]:
+    for design in designs:
         try:
-            ratios.append(straight_move_torques(design, **motion_args))
+            ratios.append(straight_move_torques(design, **dict(motion or {})))
         except HexaPinError:
             continue  # this design cannot make the corner-to-corner move
-    worst_motion = max(ratios, key=lambda m: m.neglected_ratio) if ratios else None
-    report_fields = {
+    worst = max(ratios, key=lambda m: m.neglected_ratio) if ratios else None
+    return worst, len(ratios)
+
+
+def _worst_fields(results: Sequence[PoseErrors]) -> dict[str, float]:
+    return {
         "jacobian_max_rel_err": _worst([r.jacobian for r in results]),
         "jacobian_fd_max_rel_err": _worst([r.jacobian_fd for r in results]),
         "mass_exact_max_rel_err": _worst([r.mass_exact for r in results]),
@@ -404,7 +395,10 @@ def verify(
         "joint_angles_max_abs_err": _worst([r.joint_angles for r in results]),
         "clearances_max_abs_err": _worst([r.clearances for r in results]),
     }
-    limits = {
+
+
+def _limits(tol: Tolerances) -> dict[str, float]:
+    return {
         "jacobian_max_rel_err": tol.jacobian,
         "jacobian_fd_max_rel_err": tol.jacobian_fd,
         "mass_exact_max_rel_err": tol.mass_exact,
@@ -415,33 +409,6 @@ def verify(
         "joint_angles_max_abs_err": tol.joint_angles,
         "clearances_max_abs_err": tol.clearances,
     }
-    failures = tuple(
-        f"{key}={report_fields[key]:.3g} > {limit:g}"
-        for key, limit in limits.items()
-        if not report_fields[key] <= limit
-    )
-    groups = results[0].departures_paper.keys()
-    return VerifyReport(
-        poses=used,
-        designs=len(results),
-        layouts=tuple(sorted({d.layout for d in designs[: len(results)]})),
-        orientation_deg=float(orientation_deg),
-        **report_fields,
-        departures_paper={g: _worst([r.departures_paper[g] for r in results]) for g in groups},
-        departures_exact={g: _worst([r.departures_exact[g] for r in results]) for g in groups},
-        neglected_term_ratio=worst_motion.neglected_ratio if worst_motion else None,
-        neglected_velocity_ratio=worst_motion.velocity_ratio if worst_motion else None,
-        neglected_gravity_ratio=worst_motion.gravity_ratio if worst_motion else None,
-        motion_roundtrip_max_rel_err=worst_motion.roundtrip_max_err if worst_motion else None,
-        motion=_motion_summary(worst_motion, len(ratios)),
-        fd_step=FD_STEP,
-        tolerances=tol,
-        failures=failures,
-        radius_sweep=tuple(
-            {"link_radius": float(r), "mass_paper_max_rel_err": _worst(rows)}
-            for r, rows in sweep_rows.items()
-        ),
-    )
 
 
 def _motion_summary(m: Any, designs: int) -> dict[str, Any]:

@@ -25,7 +25,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from hexa_pin.design import Design
 from hexa_pin.dynamics import mass_matrix
-from hexa_pin.errors import VerificationError
+from hexa_pin.errors import VerificationError, require
 from hexa_pin.kinematics import rotation_from_rpy_deg
 from hexa_pin.model.mjcf import DEFAULT_REFERENCE, AssembledPose, assembled_pose, mjcf_string
 
@@ -65,7 +65,7 @@ def _rel(a: Array, b: Array) -> float:
 # ---- MuJoCo ------------------------------------------------------------------------------
 def mujoco_reduced(xml: str, pose: AssembledPose) -> tuple[Array, float]:
     """(reduced M (6, 6), worst closure residual [m]) from MuJoCo at `pose`."""
-    import mujoco
+    mujoco: Any = require("mujoco", "mujoco", "the MuJoCo check")
 
     model = mujoco.MjModel.from_xml_string(xml)
     model.opt.jacobian = mujoco.mjtJacobian.mjJAC_DENSE

@@ -1,7 +1,9 @@
-"""The numbers the paper reports, as data. Nothing here is computed by hexa-pin.
+"""Every number the paper gives, as data: its design problem and what it reports.
 
-Everything in this module is copied from the paper (Table 2, the text around Figs. 6-13);
-the report puts hexa-pin's own evaluation next to each of these values.
+The search ranges (eq. 65), the workspace cube (section 5), the Bees Algorithm's Table 1,
+Table 2 and the statements around Figs. 6-13. Nothing here is computed by hexa-pin; the
+rest of the package imports these instead of restating them, and the report puts hexa-pin's
+own evaluation next to each reported value.
 """
 
 from __future__ import annotations
@@ -10,6 +12,31 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
+
+#: The paper's search ranges (eq. 65), user units (θ_P in degrees).
+PAPER_LOWER = np.array([0.15, 0.10, 20.0, 0.15, 0.20])
+PAPER_UPPER = np.array([0.30, 0.15, 120.0, 0.25, 0.45])
+
+#: The paper's design 60 (Table 2), used throughout the docs and tests.
+PAPER_DESIGN_60 = (0.1912, 0.1498, 119.9891, 0.2500, 0.4162)
+
+#: The paper's workspace: a cube of side 0.1 m centred 0.3 m below the base [m].
+PAPER_CENTER = (0.0, 0.0, 0.30)
+PAPER_SIDE = 0.10
+#: The paper's cube as a box: its lower and upper corners [m].
+PAPER_BOX: tuple[tuple[float, float, float], tuple[float, float, float]] = (
+    (PAPER_CENTER[0] - PAPER_SIDE / 2, PAPER_CENTER[1] - PAPER_SIDE / 2,
+     PAPER_CENTER[2] - PAPER_SIDE / 2),
+    (PAPER_CENTER[0] + PAPER_SIDE / 2, PAPER_CENTER[1] + PAPER_SIDE / 2,
+     PAPER_CENTER[2] + PAPER_SIDE / 2),
+)
+
+#: Table 1: the Bees Algorithm's scouts n, selected sites m and recruits per site nsp, and the
+#: neighbourhood half-widths in user units (0.02 m for lengths, 2° for θ_P).
+TABLE1_SCOUTS = 150
+TABLE1_SITES = 70
+TABLE1_RECRUITS = 30
+TABLE1_NGH: tuple[float, ...] = (0.02, 0.02, 2.0, 0.02, 0.02)
 
 
 @dataclass(frozen=True)

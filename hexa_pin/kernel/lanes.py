@@ -1,9 +1,9 @@
 """Numba building blocks for lane-parallel kernels.
 
-`hexa_pin.fast` evaluates a block of `LANES` poses at once: every quantity is an array whose
-last axis runs over the poses of the block, and every arithmetic loop runs over that axis
-innermost. Such loops vectorise (SIMD) only when LLVM can prove three things, which numba
-does not give it by default; the helpers here supply them:
+`hexa_pin.kernel.kernel` evaluates a block of `LANES` poses at once: every quantity is an
+array whose last axis runs over the poses of the block, and every arithmetic loop runs over
+that axis innermost. Such loops vectorise (SIMD) only when LLVM can prove three things,
+which numba does not give it by default; the helpers here supply them:
 
 - the lane arrays do not alias each other or the kernel's arguments: `stack_buffer` places
   them on the stack (an alloca), where LLVM knows they are distinct, instead of the heap;
@@ -32,7 +32,7 @@ from numba.extending import intrinsic
 #: likely the per-block loop and gather overhead) and 16 (5 % slower; its lane arrays, about
 #: 70 KiB, exceed a 48 KiB L1 data cache); 512-bit registers (`-slp-max-reg-size=512`) were
 #: no faster either.
-LANES = 8  # numba's cache keys on the kernel's own file: edit hexa_pin/fast.py with it
+LANES = 8  # numba's cache keys on the kernel's own file: edit hexa_pin/kernel/kernel.py with it
 
 
 @intrinsic

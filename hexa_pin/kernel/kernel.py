@@ -9,7 +9,7 @@ reference and the Pinocchio route to 1e-10. The numpy modules remain the specifi
 
 Poses go through in blocks of `LANES`: every quantity is a lane array (last axis = the
 block's poses) and every loop runs over the lanes innermost, branch-free, so that LLVM packs
-it into SIMD instructions (`hexa_pin.lanes` says what that takes). Data-dependent choices —
+it into SIMD instructions (`hexa_pin.kernel.lanes` says what that takes). Data-dependent choices —
 the pivot row, whether a Jacobi pair still rotates, where two segments' closest points clamp —
 are made per lane by selection. Lanes never read each other's data: a pose scores the same
 in any block, to its last bits (tested).
@@ -18,20 +18,16 @@ in any block, to its last bits (tested).
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numba as nb
 import numpy as np
 from numpy.typing import NDArray
 
-from hexa_pin.constraints import ALL_PAIRS, CONSTRAINT_NAMES
+from hexa_pin.constraints import ALL_PAIRS
 from hexa_pin.errors import InvalidInputError
+from hexa_pin.kernel.lanes import LANES, fdiv, fsqrt, slp_vectorizer, stack_buffer
 from hexa_pin.kinematics import SINGULAR_TOL
-from hexa_pin.lanes import LANES, fdiv, fsqrt, slp_vectorizer, stack_buffer
-
-if TYPE_CHECKING:
-    from hexa_pin.geometry import Geometry
-    from hexa_pin.indices import IndexSettings
 
 Array = NDArray[np.float64]
 
@@ -93,7 +89,7 @@ _FASTMATH = {"reassoc", "contract", "arcp", "nsz"}
 _JIT: dict[str, Any] = {"cache": True, "fastmath": _FASTMATH, "error_model": "numpy"}
 
 
-# Lane arrays: the last axis runs over the LANES poses of a block (see `hexa_pin.lanes`).
+# Lane arrays: the last axis runs over the LANES poses of a block (see `hexa_pin.kernel.lanes`).
 # Their sizes must be compile-time constants.
 W = LANES
 _W3 = 3 * W
@@ -496,7 +492,7 @@ def pose_kernel(
     dyn_len = options[1]
     inv_dyn = 1.0 / dyn_len if dyn_len > 0.0 else 1.0  # M J's rotation columns
     check_arms = options[6] > 0.5
-    # lane arrays (stack buffers; see `hexa_pin.lanes`)
+    # lane arrays (stack buffers; see `hexa_pin.kernel.lanes`)
     pos = nb.carray(stack_buffer(_W3), (3, W))
     R = nb.carray(stack_buffer(_W9), (3, 3, W))
     Rp = nb.carray(stack_buffer(_W18), (6, 3, W))
@@ -853,64 +849,3 @@ def pose_kernel(
                 out_margins[d, k, 4] = (math.sqrt(arms[w]) if check_arms else np.inf) - diameter
                 out_margins[d, k, 5] = kj - options[4]
                 out_margins[d, k, 6] = km - options[5]
-
-
-def fast_local(
-    geom: Geometry, positions: Array, rotations: Array | None, settings: IndexSettings
-) -> tuple[Array, Array, Array]:
-    """Per-pose (1/k_J, 1/k_M, margins) for a Geometry of batch shape (D,) × N poses."""
-    n = positions.shape[0]
-    d = geom.l1.shape[0]
-    rot = np.ascontiguousarray(
-        np.broadcast_to(np.eye(3), (n, 3, 3)) if rotations is None else rotations, dtype=float
-    )
-    length = geom.r_P if settings.length is None else np.full(d, settings.length)
-    scalars = np.stack(
-        [
-            geom.l1,
-            geom.l2,
-            geom.r_P,
-            geom.branch,
-            geom.platform_mass,
-            geom.arm_hinge_inertia,
-            geom.rod_mass,
-            geom.rod_inertia_transverse,
-            geom.rod_inertia_axial,
-            geom.link_radius,
-            length,
-        ],
-        axis=-1,
-    )
-    lim = settings.limits
-    options = np.array(
-        [
-            1.0 if settings.mass_model == "exact" else 0.0,
-            settings.dynamic_length or 0.0,
-            math.radians(lim.universal_min_deg),
-            math.radians(lim.spherical_min_deg),
-            lim.min_inv_kJ,
-            lim.min_inv_kM,
-            1.0 if lim.check_arms else 0.0,
-        ]
-    )
-    out_kJ = np.empty((d, n))
-    out_kM = np.empty((d, n))
-    out_m = np.empty((d, n, len(CONSTRAINT_NAMES)))
-    c = np.ascontiguousarray
-    with slp_vectorizer():  # takes effect on the first call, when numba compiles
-        pose_kernel(
-            c(geom.base),
-            c(geom.platform),
-            c(geom.arm_dir),
-            c(geom.hinge),
-            c(scalars),
-            c(geom.platform_inertia),
-            c(positions, dtype=float),
-            rot,
-            np.array(lim.rod_pairs, dtype=np.int64),
-            options,
-            out_kJ,
-            out_kM,
-            out_m,
-        )
-    return out_kJ, out_kM, out_m

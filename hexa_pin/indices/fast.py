@@ -1,0 +1,85 @@
+"""The compiled kernel behind the scores: settings and geometry unpacked into its flat arrays.
+
+`hexa_pin.kernel` takes plain arrays only, so that it imports no settings classes; this module
+is the one place that knows both sides.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hexa_pin.constraints import CONSTRAINT_NAMES
+from hexa_pin.geometry import Geometry
+from hexa_pin.indices.settings import IndexSettings
+from hexa_pin.kernel.kernel import pose_kernel
+from hexa_pin.kernel.lanes import slp_vectorizer
+
+Array = NDArray[np.float64]
+
+
+def fast_local(
+    geom: Geometry, positions: Array, rotations: Array | None, settings: IndexSettings
+) -> tuple[Array, Array, Array]:
+    """Per-pose 1/k_J, 1/k_M (D, N) and margins (D, N, len(CONSTRAINT_NAMES)) of D designs.
+
+    geom: a Geometry of batch shape (D,); positions (N, 3) [m]; rotations (N, 3, 3) or None
+    (identity). The same quantities as `hexa_pin.indices.reference.local_indices`, to 1e-10.
+    """
+    n = positions.shape[0]
+    d = geom.l1.shape[0]
+    rot = np.ascontiguousarray(
+        np.broadcast_to(np.eye(3), (n, 3, 3)) if rotations is None else rotations, dtype=float
+    )
+    length = geom.r_P if settings.length is None else np.full(d, settings.length)
+    scalars = np.stack(
+        [
+            geom.l1,
+            geom.l2,
+            geom.r_P,
+            geom.branch,
+            geom.platform_mass,
+            geom.arm_hinge_inertia,
+            geom.rod_mass,
+            geom.rod_inertia_transverse,
+            geom.rod_inertia_axial,
+            geom.link_radius,
+            length,
+        ],
+        axis=-1,
+    )
+    lim = settings.limits
+    options = np.array(
+        [
+            1.0 if settings.mass_model == "exact" else 0.0,
+            settings.dynamic_length or 0.0,
+            math.radians(lim.universal_min_deg),
+            math.radians(lim.spherical_min_deg),
+            lim.min_inv_kJ,
+            lim.min_inv_kM,
+            1.0 if lim.check_arms else 0.0,
+        ]
+    )
+    out_kJ = np.empty((d, n))
+    out_kM = np.empty((d, n))
+    out_m = np.empty((d, n, len(CONSTRAINT_NAMES)))
+    c = np.ascontiguousarray
+    with slp_vectorizer():  # takes effect on the first call, when numba compiles
+        pose_kernel(
+            c(geom.base),
+            c(geom.platform),
+            c(geom.arm_dir),
+            c(geom.hinge),
+            c(scalars),
+            c(geom.platform_inertia),
+            c(positions, dtype=float),
+            rot,
+            np.array(lim.rod_pairs, dtype=np.int64),
+            options,
+            out_kJ,
+            out_kM,
+            out_m,
+        )
+    return out_kJ, out_kM, out_m
