@@ -37,6 +37,7 @@ class Geometry:
     branch: Array
     platform_mass: Array
     platform_inertia: Array  # (*shape, 3, 3), platform axes
+    arm_mass: Array  # centre of mass at mid-arm (eq. 30): gravity's lever on the motor
     arm_hinge_inertia: Array
     rod_mass: Array
     rod_inertia_transverse: Array
@@ -62,6 +63,7 @@ class Geometry:
             branch=np.asarray(design.branch),
             platform_mass=np.asarray(design.platform_mass),
             platform_inertia=design.platform_inertia,
+            arm_mass=np.asarray(design.arm_mass),
             arm_hinge_inertia=np.asarray(design.arm_hinge_inertia),
             rod_mass=np.asarray(design.rod_mass),
             rod_inertia_transverse=np.asarray(rod_t),
@@ -127,6 +129,7 @@ class Geometry:
             branch=np.full_like(l1, -1.0 if mode == "minus" else 1.0),
             platform_mass=m_p,
             platform_inertia=i_p,
+            arm_mass=m_a,
             arm_hinge_inertia=m_a * (3.0 * link_radius**2 + l1**2) / 12.0 + m_a * l1**2 / 4.0,
             rod_mass=m_r,
             rod_inertia_transverse=m_r * (3.0 * link_radius**2 + l2**2) / 12.0,
