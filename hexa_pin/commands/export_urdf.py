@@ -7,7 +7,11 @@ from pathlib import Path
 from typing import Any
 
 from hexa_pin.commands._common import add_design_args
-from hexa_pin.commands._run_design import add_run_args, design_from_run_or_args
+from hexa_pin.commands._run_design import (
+    add_run_args,
+    design_from_run_or_args,
+    settings_of_run_or_design,
+)
 from hexa_pin.design import Design
 from hexa_pin.errors import InvalidInputError
 from hexa_pin.files import check_output_path, write_output
@@ -23,8 +27,13 @@ def register(sub: Any) -> None:
     )
     add_design_args(p)
     add_run_args(p)
-    p.add_argument("-o", "--output", type=Path, required=True, metavar="OUT",
-                   help="URDF file to write, e.g. hexa.urdf")
+    out = p.add_mutually_exclusive_group(required=True)
+    out.add_argument("-o", "--output", type=Path, metavar="OUT",
+                     help="URDF file to write, e.g. hexa.urdf")
+    out.add_argument("--package", type=Path, metavar="DIR",
+                     help="write a description package instead (example-robot-data layout: "
+                     "urdf/, mjcf/, package.xml, README.md, robot.yaml); --force replaces "
+                     "only a package hexa-pin wrote")
     p.add_argument("--mjcf", type=Path, metavar="FILE",
                    help="also write an MJCF (MuJoCo) model with the loops closed by "
                    "<connect> constraints, e.g. hexa.xml")
@@ -42,6 +51,8 @@ def run(args: argparse.Namespace) -> int:
     from hexa_pin.model.urdf import closures_path_for, write_model
 
     design = design_for(args)
+    if args.package is not None:
+        return _package(args, design)
     check_output_path(args.output, args.force, "-o")
     outputs = {"-o": args.output, "closures": closures_path_for(args.output)}
     if args.mjcf is not None:  # refuse before writing anything
@@ -64,4 +75,19 @@ def run(args: argparse.Namespace) -> int:
     print(f"wrote {urdf_path} and {yaml_path}")
     if args.mjcf is not None:
         print(f"wrote {write_output(args.mjcf, mjcf_text, args.force, '--mjcf')}")
+    return 0
+
+
+def _package(args: argparse.Namespace, design: Design) -> int:
+    from hexa_pin.indices import global_indices
+    from hexa_pin.model.package import check_package_folder, write_package
+
+    if args.mjcf is not None:
+        raise InvalidInputError("--package writes its own mjcf/hexa.xml; drop --mjcf")
+    check_package_folder(args.package, args.force)  # before the scoring
+    settings = settings_of_run_or_design(args, design)
+    source = f"{args.run}, rank {args.rank}" if args.run is not None else "a design vector"
+    folder = write_package(design, args.package, global_indices(design, settings=settings),
+                           settings, source=source, force=args.force)
+    print(f"wrote the description package {folder}")
     return 0

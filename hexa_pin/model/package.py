@@ -1,0 +1,278 @@
+"""A design as a robot description package, laid out like example-robot-data's `*_description`.
+
+    DIR/
+      package.xml, CMakeLists.txt   a ROS 2 (ament_cmake) package installing urdf/ and mjcf/
+      README.md                     γ, layout, the scores, how to load it
+      urdf/hexa.urdf                the tree URDF (`hexa_pin.model.urdf`)
+      urdf/hexa.closures.yaml       its six 3D loop closures and motors (`hexa_pin.model.closures`)
+      urdf/robot.yaml               the same closures in the form Gepetto's example-parallel-robots
+                                    and toolbox-parallel-robots read: `closed_loop` (frame pairs),
+                                    `type` ('3d' point contacts), `name_mot` (actuated joints)
+      mjcf/hexa.xml                 the MJCF model, loops closed by <connect> (`model.mjcf`)
+
+The files are written into a temporary folder beside DIR and renamed into place together. An
+existing DIR is replaced only with `force`, and only when it is a package this module wrote
+(its files and nothing else); anything else is refused.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import re
+import shutil
+import tempfile
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from hexa_pin.design import Design
+from hexa_pin.errors import InvalidInputError
+from hexa_pin.files import _umask, atomic_write_text
+from hexa_pin.indices import GlobalIndices
+from hexa_pin.indices.binding import binding_constraint
+from hexa_pin.indices.settings import IndexSettings
+from hexa_pin.model.closures import hexa_closures
+
+URDF = "urdf/hexa.urdf"
+CLOSURES = "urdf/hexa.closures.yaml"
+ROBOT_YAML = "urdf/robot.yaml"
+MJCF = "mjcf/hexa.xml"
+PACKAGE_FILES: tuple[str, ...] = (
+    "package.xml", "CMakeLists.txt", "README.md", URDF, CLOSURES, ROBOT_YAML, MJCF,
+)
+#: The mark package.xml carries: what tells a package of ours from any other folder.
+MARK = "<!-- written by hexa-pin (export-urdf with a package folder) -->"  # no "--" in XML comments
+DEFAULT_NAME = "hexa_description"
+_ROS_NAME = re.compile(r"^[a-z][a-z0-9_]*$")  # REP 144 package names
+
+_UNITS = {"universal_joint": "deg", "spherical_joint": "deg", "rod_clearance": "m",
+          "arm_clearance": "m"}
+
+
+def package_name(folder: Path) -> str:
+    """The ROS package name: the folder's name when it is a valid one (REP 144), else
+    `hexa_description`."""
+    name = Path(folder).name
+    return name if _ROS_NAME.match(name) else DEFAULT_NAME
+
+
+def robot_yaml() -> dict[str, Any]:
+    """The closures as Gepetto's parallel-robot loaders read them (frames of `urdf/hexa.urdf`)."""
+    spec = hexa_closures()
+    return {
+        "closed_loop": [[c.frame_a, c.frame_b] for c in spec.closures],
+        "type": ["3d" for _ in spec.closures],  # the origins coincide: a spherical joint
+        "name_mot": list(spec.actuated_joints),
+    }
+
+
+def _package_xml(name: str, design: Design) -> str:
+    gamma = ", ".join(f"{v:.10g}" for v in design.gamma)
+    return f"""<?xml version="1.0"?>
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd"
+  schematypens="http://www.w3.org/2001/XMLSchema"?>
+{MARK}
+<package format="3">
+  <name>{name}</name>
+  <version>0.1.0</version>
+  <description>Hexa parallel robot, gamma = [{gamma}] ({design.layout} arms, mode
+    {design.mode}): URDF with loop closures and MJCF, exported by hexa-pin.</description>
+  <maintainer email="nobody@example.invalid">hexa-pin user</maintainer>
+  <license>BSD-3-Clause</license>
+  <buildtool_depend>ament_cmake</buildtool_depend>
+  <export>
+    <build_type>ament_cmake</build_type>
+  </export>
+</package>
+"""
+
+
+def _cmake(name: str) -> str:
+    return f"""cmake_minimum_required(VERSION 3.10)
+project({name} NONE)
+find_package(ament_cmake REQUIRED)
+install(DIRECTORY urdf mjcf DESTINATION share/${{PROJECT_NAME}})
+ament_package()
+"""
+
+
+def _margin_rows(margins: Mapping[str, float], failing: Mapping[str, int]) -> list[str]:
+    rows = ["| constraint | worst margin (>= 0 holds) | status |", "|---|---|---|"]
+    for key, value in margins.items():
+        unit = _UNITS.get(key, "")
+        shown = math.degrees(value) if unit == "deg" else value
+        status = f"fails at {failing[key]} poses" if key in failing else "holds"
+        rows.append(f"| {key} | {shown:+.6g} {unit} | {status} |")
+    return rows
+
+
+def readme(name: str, design: Design, scores: GlobalIndices, settings: IndexSettings,
+           source: str) -> str:
+    """The package's README: γ, layout, the scores and the binding constraint, how to load."""
+    r_B, r_P, theta_P, l1, l2 = design.gamma
+    ws = scores.workspace
+    binding = binding_constraint(scores.margins, settings)
+    verdict = ("feasible" if scores.feasible
+               else f"infeasible: {', '.join(scores.failing)} fail")
+    lines = [
+        f"# {name}",
+        "",
+        f"A Hexa parallel robot (six R-U-S legs) exported by hexa-pin from {source}.",
+        "",
+        "## Design",
+        "",
+        "| r_B [m] | r_P [m] | theta_P [deg] | l1 [m] | l2 [m] | theta_B [deg] |",
+        "|---|---|---|---|---|---|",
+        f"| {r_B:.10g} | {r_P:.10g} | {theta_P:.10g} | {l1:.10g} | {l2:.10g} | "
+        f"{math.degrees(design.theta_B):.10g} |",
+        "",
+        f"Arm layout `{design.layout}`, working mode `{design.mode}`; links are solid "
+        f"cylinders of radius {design.link_radius:g} m, the plates {design.plate_thickness:g} "
+        f"m thick, density {design.density:g} kg/m^3.",
+        "",
+        "## Scores",
+        "",
+        f"Over the workspace ({ws.description}): "
+        f"eta_J = {scores.eta_J:.6f} (1/k_J in [{scores.min_inv_kJ:.4f}, "
+        f"{scores.max_inv_kJ:.4f}]), eta_M = {scores.eta_M:.6f} (1/k_M in "
+        f"[{scores.min_inv_kM:.4f}, {scores.max_inv_kM:.4f}]); {verdict}. Binding "
+        f"constraint (least room left, as a fraction of its allowed range): `{binding}`.",
+        "",
+        *_margin_rows(scores.margins, scores.failing_poses),
+        "",
+        "## Files",
+        "",
+        f"- `{URDF}`: the kinematic tree (motors `motor_1..6`, universal joints as two "
+        "revolute joints, the platform on a free joint);",
+        f"- `{CLOSURES}`: the six spherical joints the tree cannot hold, as 3D point "
+        "closures `rod_tip_i` = `platform_anchor_i`, and the actuated joints;",
+        f"- `{ROBOT_YAML}`: the same closures for Gepetto's example-parallel-robots and "
+        "toolbox-parallel-robots (`closed_loop`, `type`, `name_mot`);",
+        f"- `{MJCF}`: the MuJoCo model, each loop closed by a `<connect>` equality;",
+        "- `package.xml`, `CMakeLists.txt`: a ROS 2 package installing `urdf/` and `mjcf/`.",
+        "",
+        "## Load it",
+        "",
+        "Pinocchio, closures from `robot.yaml` (3D contacts between the frame pairs):",
+        "",
+        "```python",
+        "import pinocchio as pin, yaml",
+        f'model = pin.buildModelFromUrdf("{URDF}")',
+        f'spec = yaml.safe_load(open("{ROBOT_YAML}"))',
+        "loops = [pin.RigidConstraintModel(pin.ContactType.CONTACT_3D, model,",
+        "                                  model.frames[model.getFrameId(a)].parentJoint,",
+        "                                  model.frames[model.getFrameId(a)].placement,",
+        "                                  model.frames[model.getFrameId(b)].parentJoint,",
+        "                                  model.frames[model.getFrameId(b)].placement,",
+        "                                  pin.ReferenceFrame.LOCAL)",
+        '         for a, b in spec["closed_loop"]]',
+        "```",
+        "",
+        "hexa-pin: `hexa_pin.model.pinocchio_model.chain_from_files(\"urdf/hexa.urdf\")` reads "
+        "the URDF and `hexa.closures.yaml` beside it.",
+        "",
+        "Gepetto's example-parallel-robots: "
+        '`completeRobotLoader("urdf", name_urdf="hexa.urdf", name_yaml="robot.yaml")`.',
+        "",
+        'MuJoCo: `mujoco.MjModel.from_xml_path("mjcf/hexa.xml")`.',
+        "",
+        f"ROS 2: put this folder in a workspace's `src/`, `colcon build`, then "
+        f"`package://{name}/urdf/hexa.urdf`.",
+        "",
+    ]
+    return "\n".join(lines)
+
+
+def _is_ours(folder: Path) -> bool:
+    files = {p.relative_to(folder).as_posix() for p in folder.rglob("*") if not p.is_dir()}
+    if not files <= set(PACKAGE_FILES) or any(
+        p.is_symlink() or not (p.is_file() or p.is_dir()) for p in folder.rglob("*")
+    ):
+        return False
+    try:
+        return MARK in (folder / "package.xml").read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError):
+        return False
+
+
+def check_package_folder(folder: Path, force: bool, option: str = "--package") -> None:
+    """Refuse a package folder we may not write: missing parent, a file, an existing folder
+    without `force`, or an existing folder that is not a package of ours."""
+    folder = Path(folder)
+    if not folder.name or folder.name in (".", ".."):
+        raise InvalidInputError(f"{option} {str(folder)!r} has no folder name; give one")
+    if not folder.parent.is_dir():
+        raise InvalidInputError(
+            f"{option} {str(folder)!r}: folder {str(folder.parent)!r} does not exist")
+    if folder.is_symlink() or (folder.exists() and not folder.is_dir()):
+        raise InvalidInputError(f"{option} {str(folder)!r} exists and is not a folder")
+    if folder.exists():
+        if not force:
+            raise InvalidInputError(
+                f"{option} {str(folder)!r} exists; pass --force to replace it")
+        if not _is_ours(folder):
+            raise InvalidInputError(
+                f"{option} {str(folder)!r} is not a description package hexa-pin wrote; "
+                "--force replaces only those: choose another folder")
+
+
+def write_package(design: Design, folder: Path, scores: GlobalIndices,
+                  settings: IndexSettings, source: str = "a design vector",
+                  force: bool = False) -> Path:
+    """Write `design` as a description package in `folder` (layout: the module's doc).
+
+    Args:
+        design: the design exported.
+        folder: the package folder; its parent must exist.
+        scores: the design's `global_indices` (for the README), with `settings`.
+        source: where the design comes from, for the README (e.g. "runs/x, rank 3").
+        force: replace an existing package of ours.
+
+    Returns:
+        The folder written.
+
+    Raises:
+        InvalidInputError: the folder is refused (`check_package_folder`) or cannot be written.
+        UnreachablePoseError, SingularPoseError: the MJCF's reference pose cannot be assembled
+            (raised before anything is written).
+    """
+    from hexa_pin.model.mjcf import mjcf_string
+    from hexa_pin.model.urdf import write_model
+
+    folder = Path(folder)
+    check_package_folder(folder, force)
+    name = package_name(folder)
+    texts = {
+        "package.xml": _package_xml(name, design),
+        "CMakeLists.txt": _cmake(name),
+        "README.md": readme(name, design, scores, settings, source),
+        ROBOT_YAML: yaml.safe_dump(robot_yaml(), sort_keys=False,
+                                   default_flow_style=None),
+        MJCF: mjcf_string(design, model_name="hexa"),
+    }
+    try:
+        tmp = Path(tempfile.mkdtemp(dir=folder.parent, prefix=f".{folder.name}.", suffix=".tmp"))
+    except OSError as exc:
+        raise InvalidInputError(
+            f"--package {str(folder)!r}: cannot write ({exc.strerror})") from None
+    old = folder.parent / f"{tmp.name[:-4]}.old"
+    try:
+        for sub in ("urdf", "mjcf"):
+            (tmp / sub).mkdir()
+        write_model(design, tmp / URDF)
+        for rel, text in texts.items():
+            atomic_write_text(tmp / rel, text)
+        os.chmod(tmp, 0o777 & ~_umask())  # mkdtemp's 0700 is for its name, not the result
+        if folder.exists():  # ours (checked): moved aside, the new one in, then dropped
+            os.replace(folder, old)
+        os.replace(tmp, folder)
+    except OSError as exc:
+        raise InvalidInputError(
+            f"--package {str(folder)!r}: cannot write ({exc.strerror})") from None
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+        shutil.rmtree(old, ignore_errors=True)
+    return folder
