@@ -40,6 +40,10 @@ class VerificationError(HexaPinError):
     """A cross-check between two independent methods exceeded its tolerance."""
 
 
+class OutputInUseError(HexaPinError):
+    """An output folder or file that another process is writing (it holds the lock)."""
+
+
 class MissingDependencyError(HexaPinError):
     """An optional package that a feature needs is not installed; the message says how."""
 

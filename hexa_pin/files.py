@@ -1,16 +1,50 @@
-"""Atomic file writes: a reader, or a crash, sees the old file or the new one, never half."""
+"""Writing outputs: atomic files, sets of files that appear together, regular files only.
+
+The rules every writer here keeps:
+
+- a reader, or a crash, sees the old file or the new one, never half (temporary file in the
+  same folder, fsync, `os.replace`); a failed write leaves no temporary file behind;
+- only a regular file is ever replaced. A device, FIFO, socket or folder at an output's path
+  is refused, `--force` or not, and so is a symbolic link: replacing the link would break
+  the user's layout (the link turns into a file, its target stays stale), and writing
+  through it would write somewhere the user did not name;
+- files that belong together (`write_together`) are written in full under temporary names
+  and then moved into place, the first-named file last; a crash leaves a note of the set, so
+  that a rerun may replace what the crashed one had moved in without `--force`;
+- an OSError names the path it happened to (`filename` set), so that the command line can
+  print it as one line.
+"""
 
 from __future__ import annotations
 
+import json
 import math
 import os
+import stat
 import tempfile
+from collections.abc import Sequence
+from contextlib import ExitStack, suppress
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from hexa_pin.errors import InvalidInputError
+from hexa_pin.locks import FOLDER_LOCK, LOCK_SUFFIX, file_lock_path, hold_lock
+
+#: Temporary files of an atomic write end in this (and start with a dot): ours to remove.
+TMP_SUFFIX = ".hexa-pin.tmp"
+#: The note of a set of files being moved into place, beside its first file.
+SET_SUFFIX = ".hexa-pin-set"
+
+_KINDS = (
+    (stat.S_ISDIR, "folder"),
+    (stat.S_ISFIFO, "FIFO"),
+    (stat.S_ISSOCK, "socket"),
+    (stat.S_ISCHR, "character device"),
+    (stat.S_ISBLK, "block device"),
+)
 
 
 def _umask() -> int:
@@ -19,30 +53,154 @@ def _umask() -> int:
     return mask
 
 
+def _named(option: str | None, path: Path) -> str:
+    return f"{option} {str(path)!r}" if option else repr(str(path))
+
+
+def check_replaceable(path: Path, option: str | None = None) -> bool:
+    """Whether something is at `path` (a symbolic link counts, dangling or not); raises
+    InvalidInputError if it is anything but a regular file (module docstring)."""
+    path = Path(path)
+    try:
+        st = os.lstat(path)
+    except FileNotFoundError:
+        return False
+    if stat.S_ISLNK(st.st_mode):
+        target = os.readlink(path)
+        raise InvalidInputError(
+            f"{_named(option, path)} is a symbolic link (to {target!r}); hexa-pin replaces "
+            "only regular files: name the file itself, or another one"
+        )
+    if not stat.S_ISREG(st.st_mode):
+        kind = next((name for test, name in _KINDS if test(st.st_mode)), "special file")
+        raise InvalidInputError(
+            f"{_named(option, path)} is a {kind}, not a regular file; hexa-pin replaces only "
+            "regular files, with --force or not"
+        )
+    return True
+
+
 def check_output_path(path: Path, force: bool, option: str) -> None:
-    """Refuse an output whose folder is missing, that is a folder, or exists without force."""
+    """Refuse an output with no file name, whose folder is missing, that is anything but a
+    regular file (`check_replaceable`), or that exists without force."""
     path = Path(path)
     if not path.name or path.name in (".", ".."):
         raise InvalidInputError(f"{option} {str(path)!r} has no file name; give one")
     if not path.parent.is_dir():
         folder = str(path.parent)
         raise InvalidInputError(f"{option} {str(path)!r}: folder {folder!r} does not exist")
-    if path.is_dir():
+    if path.is_dir() and not path.is_symlink():
         raise InvalidInputError(f"{option} {str(path)!r} is a folder; give a file name")
-    if path.exists() and not force:
+    if check_replaceable(path, option) and not force:
         raise InvalidInputError(f"{option} {str(path)!r} exists; pass --force to overwrite it")
 
 
+@dataclass(frozen=True)
+class Output:
+    """One file of a set: where, what, and how the user named it (for messages)."""
+
+    path: Path
+    data: bytes
+    option: str
+
+
 def write_output(path: Path, text: str, force: bool, option: str) -> Path:
-    """`atomic_write_text` of a user-named output, checked first (`check_output_path`); a
-    failing write is one InvalidInputError naming the option, the path and the reason."""
-    path = Path(path)
-    check_output_path(path, force, option)
+    """One user-named text file, checked (`check_output_path`) and written under its lock."""
+    write_together([Output(Path(path), text.encode("utf-8"), option)], force)
+    return Path(path)
+
+
+def write_together(outputs: Sequence[Output], force: bool, *, lock: bool = True) -> list[Path]:
+    """Write files that belong together (module docstring); the paths written.
+
+    Every output is checked first (`check_output_path`; an existing one needs `force`, unless
+    a crashed write of this set left it). With `lock`, each output's lock is held
+    throughout (`hexa_pin.locks`); without, the caller owns their folder.
+
+    Raises:
+        InvalidInputError: an output refused, or two outputs naming one file.
+        OutputInUseError: another process writes one of them.
+        OSError: a write failed (filename set); nothing of the set is left half-written.
+    """
+    outputs = list(outputs)
+    seen: dict[Path, str] = {}
+    for out in outputs:
+        check_output_path(out.path, True, out.option)
+        other = seen.setdefault(out.path.resolve(), out.option)
+        if other != out.option:
+            raise InvalidInputError(
+                f"{out.option} {str(out.path)!r} is the same file as the {other} output; "
+                "give each output its own name"
+            )
+    note = _note_path(outputs[0].path)
+    with ExitStack() as stack:
+        if lock:
+            for out in sorted(outputs, key=lambda o: str(o.path.resolve())):
+                stack.enter_context(
+                    hold_lock(file_lock_path(out.path), _named(out.option, out.path)))
+        left = _read_note(note)
+        for out in outputs:
+            remove_stale_temps(out.path.parent, out.path.name)
+            if check_replaceable(out.path, out.option) and not force \
+                    and str(out.path.resolve()) not in left:
+                raise InvalidInputError(
+                    f"{out.option} {str(out.path)!r} exists; pass --force to overwrite it")
+        _move_in(outputs, note)
+    return [out.path for out in outputs]
+
+
+def _move_in(outputs: list[Output], note: Path) -> None:
+    temps: list[str] = []
     try:
-        atomic_write_text(path, text)
+        for out in outputs:
+            temps.append(_write_temp(out.path, out.data))
+        if len(outputs) > 1:
+            targets = [str(out.path.resolve()) for out in outputs]
+            atomic_write_bytes(note, json.dumps({"targets": targets}).encode())
+        for out, tmp in reversed(list(zip(outputs, temps, strict=True))):
+            _replace(tmp, out.path, out.option)
+    finally:
+        for tmp in temps:
+            Path(tmp).unlink(missing_ok=True)
+    note.unlink(missing_ok=True)
+    for folder in {out.path.parent for out in outputs}:
+        _fsync_folder(folder)
+
+
+def _note_path(first: Path) -> Path:
+    return first.with_name(f".{first.name}{SET_SUFFIX}")
+
+
+def _read_note(note: Path) -> set[str]:
+    try:
+        data = json.loads(note.read_text(encoding="utf-8"))
+        return {str(t) for t in data["targets"]}
+    except (OSError, ValueError, KeyError, TypeError):  # none, or not one of ours
+        return set()
+
+
+def remove_stale_temps(folder: Path, name: str = "*") -> None:
+    """Remove temporary files of ours (of output `name`, or all) in `folder`. Only for an
+    owner of those outputs (their lock or their folder's): a live writer's would go too."""
+    for tmp in Path(folder).glob(f".{name}.*{TMP_SUFFIX}"):
+        with suppress(OSError):
+            if stat.S_ISREG(os.lstat(tmp).st_mode):
+                tmp.unlink()
+
+
+def is_ours(name: str) -> bool:
+    """Whether a folder entry is a lock, temporary file or set note that hexa-pin makes."""
+    return name == FOLDER_LOCK or (
+        name.startswith(".") and name.endswith((LOCK_SUFFIX, TMP_SUFFIX, SET_SUFFIX)))
+
+
+def foreign_entries(folder: Path, allowed: Sequence[str]) -> list[str]:
+    """The entries of `folder` that are neither `allowed` names nor `is_ours`, sorted."""
+    try:
+        names = os.listdir(folder)
     except OSError as exc:
-        raise InvalidInputError(f"{option} {str(path)!r}: cannot write ({exc.strerror})") from None
-    return path
+        raise OSError(exc.errno, exc.strerror, str(folder)) from None
+    return sorted(n for n in names if n not in allowed and not is_ours(n))
 
 
 def output_folder(path: Path, option: str) -> Path:
@@ -59,23 +217,57 @@ def output_folder(path: Path, option: str) -> Path:
     return path
 
 
-def atomic_write_bytes(path: Path | str, data: bytes) -> None:
-    """Write through a temporary file in the same folder, fsync, then `os.replace`.
-
-    The file gets the permissions a plain `open(path, "w")` would give (mkstemp's are 0600).
-    """
-    path = Path(path)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+def _write_temp(path: Path, data: bytes) -> str:
+    """A complete, synced temporary copy of `data` beside `path`; its name."""
+    try:
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=TMP_SUFFIX)
+    except OSError as exc:
+        raise OSError(exc.errno, exc.strerror, str(path)) from None
     try:
         with os.fdopen(fd, "wb") as handle:
             handle.write(data)
             handle.flush()
             os.fsync(handle.fileno())
         os.chmod(tmp, 0o666 & ~_umask())
-        os.replace(tmp, path)
-    except BaseException:
+    except BaseException as exc:
         Path(tmp).unlink(missing_ok=True)
+        if isinstance(exc, OSError) and exc.filename is None:  # a write to a file object
+            raise OSError(exc.errno, exc.strerror, str(path)) from None
         raise
+    return tmp
+
+
+def _replace(tmp: str, path: Path, option: str | None = None) -> None:
+    check_replaceable(path, option)  # again, just before: it may have changed meanwhile
+    try:
+        os.replace(tmp, path)
+    except OSError as exc:
+        raise OSError(exc.errno, exc.strerror, str(path)) from None
+
+
+def _fsync_folder(folder: Path) -> None:
+    with suppress(OSError):  # durability only; some file systems refuse a folder's fsync
+        fd = os.open(folder, os.O_RDONLY)
+        try:
+            os.fsync(fd)
+        finally:
+            os.close(fd)
+
+
+def atomic_write_bytes(path: Path | str, data: bytes) -> None:
+    """Write through a synced temporary file in the same folder, then `os.replace`.
+
+    The file gets the permissions a plain `open(path, "w")` would give (mkstemp's are 0600).
+    Raises InvalidInputError if `path` is anything but a regular file (`check_replaceable`),
+    OSError (filename set) if the write fails; the temporary file is removed either way.
+    """
+    path = Path(path)
+    check_replaceable(path)
+    tmp = _write_temp(path, data)
+    try:
+        _replace(tmp, path)
+    finally:
+        Path(tmp).unlink(missing_ok=True)
 
 
 def atomic_write_text(path: Path | str, text: str) -> None:

@@ -14,7 +14,7 @@ from hexa_pin.commands._run_design import (
 )
 from hexa_pin.design import Design
 from hexa_pin.errors import InvalidInputError
-from hexa_pin.files import check_output_path, write_output
+from hexa_pin.files import Output, check_output_path
 
 
 def register(sub: Any) -> None:
@@ -48,33 +48,22 @@ def design_for(args: argparse.Namespace) -> Design:
 
 def run(args: argparse.Namespace) -> int:
     from hexa_pin.model.mjcf import mjcf_string
-    from hexa_pin.model.urdf import closures_path_for, write_model
+    from hexa_pin.model.urdf import write_model
 
     design = design_for(args)
     if args.package is not None:
         return _package(args, design)
     check_output_path(args.output, args.force, "-o")
-    outputs = {"-o": args.output, "closures": closures_path_for(args.output)}
-    if args.mjcf is not None:  # refuse before writing anything
+    extra = []
+    if args.mjcf is not None:  # refused before anything is written
         check_output_path(args.mjcf, args.force, "--mjcf")
-        outputs["--mjcf"] = args.mjcf
-        seen: dict[Path, str] = {}
-        for option, path in outputs.items():
-            other = seen.setdefault(Path(path).resolve(), option)
-            if other != option:
-                raise InvalidInputError(
-                    f"{option} {str(path)!r} is the same file as the {other} output; "
-                    "give each output its own name"
-                )
         # an MJCF needs an assembled reference pose: find out it has one before writing
         mjcf_text = mjcf_string(design, model_name=args.mjcf.stem or "hexa")
-    try:
-        urdf_path, yaml_path = write_model(design, args.output, force=args.force)
-    except OSError as exc:
-        raise InvalidInputError(f"-o {str(args.output)!r}: cannot write ({exc.strerror})") from None
+        extra.append(Output(args.mjcf, mjcf_text.encode("utf-8"), "--mjcf"))
+    urdf_path, yaml_path = write_model(design, args.output, force=args.force, extra=extra)
     print(f"wrote {urdf_path} and {yaml_path}")
     if args.mjcf is not None:
-        print(f"wrote {write_output(args.mjcf, mjcf_text, args.force, '--mjcf')}")
+        print(f"wrote {args.mjcf}")
     return 0
 
 

@@ -9,6 +9,7 @@ from typing import Any
 from hexa_pin import paper
 from hexa_pin.commands._common import parse_vector, positive_int
 from hexa_pin.files import output_folder
+from hexa_pin.locks import FOLDER_LOCK, hold_lock
 
 
 def register(sub: Any) -> None:
@@ -60,7 +61,8 @@ def run(args: argparse.Namespace) -> int:
                                plate_thickness=settings.plate_thickness, density=settings.density)
     maps = plane_maps(design, settings, args.map_grid)
     out = output_folder(args.out if args.out is not None else run_dir / "figures", "--out")
-    paths = write_run_figures(run_dir, out, maps=maps,
-                              label=f"{settings.layout}, {settings.mode}")
+    with hold_lock(out / FOLDER_LOCK, f"figure folder {str(out)!r}"):
+        paths = write_run_figures(run_dir, out, maps=maps,
+                                  label=f"{settings.layout}, {settings.mode}")
     print(f"{len(paths)} files -> {out}")
     return 0

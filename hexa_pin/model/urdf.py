@@ -1,4 +1,4 @@
-"""Render `models/hexa.urdf.xacro` for a design, and write URDF + closures atomically.
+"""Render `models/hexa.urdf.xacro` for a design, and write URDF + closures as one set.
 
 The xacro is processed in-process with the `xacro` package (nothing shells out). Design
 values go in as xacro arguments with `repr` precision, so the URDF carries the design's
@@ -10,11 +10,12 @@ from __future__ import annotations
 import functools
 import xml.dom.minidom
 import xml.parsers.expat
+from collections.abc import Sequence
 from pathlib import Path
 
 from hexa_pin.design import Design
-from hexa_pin.errors import InvalidInputError, ModelFileError
-from hexa_pin.files import atomic_write_text
+from hexa_pin.errors import ModelFileError
+from hexa_pin.files import Output, write_together
 from hexa_pin.model.closures import dump_closures, hexa_closures
 
 XACRO_NAME = "hexa.urdf.xacro"
@@ -95,19 +96,23 @@ def closures_path_for(urdf_path: Path) -> Path:
     return p.with_name(stem + CLOSURES_SUFFIX)
 
 
-def write_model(design: Design, urdf_path: Path, force: bool = False) -> tuple[Path, Path]:
-    """Write the URDF and its closures YAML; refuse to overwrite either unless `force`."""
+def model_outputs(design: Design, urdf_path: Path) -> list[Output]:
+    """The URDF of `design` and its closures YAML beside it, rendered and checked
+    (`check_urdf`), as outputs of one set (`hexa_pin.files.write_together`)."""
     urdf_path = Path(urdf_path)
-    yaml_path = closures_path_for(urdf_path)
-    if not urdf_path.parent.is_dir():
-        raise InvalidInputError(f"output folder {str(urdf_path.parent)!r} does not exist")
-    if not force:
-        for p in (urdf_path, yaml_path):
-            if p.exists():
-                raise InvalidInputError(f"{str(p)!r} exists; pass --force to overwrite it")
     text = render_urdf(design)
     spec = hexa_closures(design, urdf=urdf_path.name)
     check_urdf(text, spec.actuated_joints)
-    atomic_write_text(urdf_path, text)
-    atomic_write_text(yaml_path, dump_closures(spec))
-    return urdf_path, yaml_path
+    return [
+        Output(urdf_path, text.encode("utf-8"), "-o"),
+        Output(closures_path_for(urdf_path), dump_closures(spec).encode("utf-8"), "closures"),
+    ]
+
+
+def write_model(design: Design, urdf_path: Path, force: bool = False,
+                extra: Sequence[Output] = ()) -> tuple[Path, Path]:
+    """Write the URDF and its closures YAML, with any `extra` outputs, as one set: all of
+    them or none appear (`write_together`); refuse to overwrite any unless `force`."""
+    outputs = model_outputs(design, urdf_path)
+    write_together([*outputs, *extra], force)
+    return outputs[0].path, outputs[1].path

@@ -22,6 +22,7 @@ from typing import Any
 from hexa_pin.design import GAMMA_NAMES
 from hexa_pin.errors import ModelFileError
 from hexa_pin.files import output_folder
+from hexa_pin.locks import FOLDER_LOCK, hold_lock
 from hexa_pin.optim.config import RunConfig, _json_default, make_algorithm, make_problem
 from hexa_pin.optim.folder import (
     CHECKPOINT_FILE,
@@ -118,26 +119,45 @@ def start_run(
 ) -> RunSummary | None:
     """Run `config` into folder `out` (refused if it holds another run, unless `force`).
 
-    `stop_after` iterations (tests) leaves the run unfinished, as an interruption would,
-    and returns None.
+    The folder is owned for the run's life (`hexa_pin.locks`): another process writing
+    there is refused. `stop_after` iterations (tests) leaves the run unfinished, as an
+    interruption would, and returns None.
     """
     out = Path(out)
-    present = [name for name in RUN_FILES if (out / name).exists()] if out.is_dir() else []
     if out.exists() and not out.is_dir():
         raise ModelFileError(f"--out {out} exists and is not a folder")
+    algorithm = _new_algorithm(config, runner)  # a bad configuration fails before any write
+    output_folder(out, "--out")
+    with hold_lock(out / FOLDER_LOCK, _owner(out)):
+        return _start(config, out, algorithm, force, progress, stop_after)
+
+
+def _new_algorithm(config: RunConfig, runner: Any) -> Any:
+    algorithm = make_algorithm(config)
+    algorithm.setup(make_problem(config, runner), termination=("n_eval", config.evaluations),
+                    seed=config.seed)
+    return algorithm
+
+
+def _owner(out: Path) -> str:
+    return f"run folder {str(out)!r}"
+
+
+def _start(
+    config: RunConfig,
+    out: Path,
+    algorithm: Any,
+    force: bool,
+    progress: Callable[[RunState], None] | None,
+    stop_after: int | None,
+) -> RunSummary | None:
+    """`start_run` in a folder this process owns."""
+    present = [name for name in RUN_FILES if (out / name).exists()]
     if present and not force:
         raise ModelFileError(
             f"{out} holds another run ({', '.join(present)}); use --resume {out} to continue it "
             f"or --force to replace it"
         )
-    # Build everything first: a bad configuration must fail before any file is touched.
-    algorithm = make_algorithm(config)
-    algorithm.setup(
-        make_problem(config, runner),
-        termination=("n_eval", config.evaluations),
-        seed=config.seed,
-    )
-    output_folder(out, "--out")
     for name in present:
         (out / name).unlink()
     from hexa_pin.optim.archive import FrontArchive
@@ -164,6 +184,18 @@ def resume_run(
     out = Path(out)
     if not out.is_dir():
         raise ModelFileError(f"--resume {out}: no such folder")
+    with hold_lock(out / FOLDER_LOCK, _owner(out)):
+        return _resume(out, expect, runner, progress, stop_after)
+
+
+def _resume(
+    out: Path,
+    expect: Mapping[str, Any] | None,
+    runner: Any,
+    progress: Callable[[RunState], None] | None,
+    stop_after: int | None,
+) -> RunSummary | None:
+    """`resume_run` in a folder this process owns."""
     config = load_config(out)
     stored = config.to_json()
     for key, value in (expect or {}).items():
@@ -182,8 +214,7 @@ def resume_run(
     if not ckpt.exists():
         if data.get("status") == "finished":
             raise ModelFileError(f"{out}: finished run without {CHECKPOINT_FILE}")
-        return start_run(config, out, force=True, runner=runner, progress=progress,
-                         stop_after=stop_after)
+        return _start(config, out, _new_algorithm(config, runner), True, progress, stop_after)
     state = load_checkpoint(ckpt, config.digest())
     state.algorithm.problem.runner = runner
     if not state.algorithm.has_next():

@@ -27,6 +27,7 @@ from hexa_pin.design import LAYOUTS, MODES, Design
 from hexa_pin.errors import InvalidInputError, ModelFileError
 from hexa_pin.files import atomic_write_bytes, jsonable, output_folder
 from hexa_pin.indices import IndexSettings
+from hexa_pin.locks import FOLDER_LOCK, hold_lock
 from hexa_pin.optim.config import RunConfig, settings_dict
 from hexa_pin.optim.folder import RUN_FILE, load_config
 from hexa_pin.optim.run import resume_run, start_run
@@ -262,14 +263,24 @@ def run_figures(out: Path, opts: ReproduceOptions, comparisons: Mapping[str, Any
 # ---- the whole job ----------------------------------------------------------------------------
 def reproduce(out: Path | str, opts: ReproduceOptions,
               progress: Progress | None = None) -> dict[str, Any]:
-    """Run every stage into `out`; the report document (also written as report.json)."""
-    from hexa_pin.report.markdown import render
+    """Run every stage into `out`; the report document (also written as report.json).
 
+    The folder is owned for the whole job (`hexa_pin.locks`): another process writing
+    there is refused."""
     out = Path(out)
     check_out_dir(out, opts)
-    if opts.force:
-        clear_previous(out)
     output_folder(out, "--out")
+    with hold_lock(out / FOLDER_LOCK, f"report folder {str(out)!r}"):
+        check_out_dir(out, opts)  # again: until now another process could have written there
+        if opts.force:
+            clear_previous(out)
+        return _reproduce(out, opts, progress)
+
+
+def _reproduce(out: Path, opts: ReproduceOptions, progress: Progress | None) -> dict[str, Any]:
+    """`reproduce` into a folder this process owns."""
+    from hexa_pin.report.markdown import render
+
     t0 = time.perf_counter()
     timings: dict[str, float] = {}
 
