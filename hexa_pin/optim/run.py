@@ -21,7 +21,7 @@ from typing import Any
 
 from hexa_pin.design import GAMMA_NAMES
 from hexa_pin.errors import ModelFileError
-from hexa_pin.files import output_folder
+from hexa_pin.files import check_replaceable, output_folder
 from hexa_pin.locks import FOLDER_LOCK, hold_lock
 from hexa_pin.optim.config import RunConfig, _json_default, make_algorithm, make_problem
 from hexa_pin.optim.folder import (
@@ -152,7 +152,8 @@ def _start(
     stop_after: int | None,
 ) -> RunSummary | None:
     """`start_run` in a folder this process owns."""
-    present = [name for name in RUN_FILES if (out / name).exists()]
+    # a link or anything else but a regular file is refused, --force or not
+    present = [name for name in RUN_FILES if check_replaceable(out / name)]
     if present and not force:
         raise ModelFileError(
             f"{out} holds another run ({', '.join(present)}); use --resume {out} to continue it "

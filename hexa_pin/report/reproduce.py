@@ -140,6 +140,10 @@ def clear_previous(out: Path) -> None:
             for interference in INTERFERENCE_MODES:
                 for sub in (RUNS_DIR, FIGURES_DIR):
                     path = out / sub / run_name(lay, mode, interference)
+                    if path.is_symlink():  # not a folder of ours: leave it, and say so
+                        raise InvalidInputError(
+                            f"--out {out}: {path} is a symbolic link, not a folder hexa-pin "
+                            "wrote; move it away to replace the report")
                     if path.is_dir():
                         shutil.rmtree(path)
 
