@@ -63,13 +63,8 @@ def _rel(a: Array, b: Array) -> float:
 
 
 # ---- MuJoCo ------------------------------------------------------------------------------
-def mujoco_reduced(xml: str, pose: AssembledPose) -> tuple[Array, float]:
-    """(reduced M (6, 6), worst closure residual [m]) from MuJoCo at `pose`."""
-    mujoco: Any = require("mujoco", "mujoco", "the MuJoCo check")
-
-    model = mujoco.MjModel.from_xml_string(xml)
-    model.opt.jacobian = mujoco.mjtJacobian.mjJAC_DENSE
-    data = mujoco.MjData(model)
+def set_mujoco_pose(model: Any, data: Any, pose: AssembledPose) -> list[int]:
+    """Write `pose` into MuJoCo's qpos (the MJCF's joints by name); the motors' dof indices."""
     qpos = data.qpos
     motors = []
     for k in range(1, 7):
@@ -82,6 +77,17 @@ def mujoco_reduced(xml: str, pose: AssembledPose) -> tuple[Array, float]:
         qpos[model.joint(f"platform_{axis}").qposadr[0]] = pose.slide[s]
     adr = model.joint("platform_ball").qposadr[0]
     qpos[adr : adr + 4] = pose.ball_wxyz
+    return motors
+
+
+def mujoco_reduced(xml: str, pose: AssembledPose) -> tuple[Array, float]:
+    """(reduced M (6, 6), worst closure residual [m]) from MuJoCo at `pose`."""
+    mujoco: Any = require("mujoco", "mujoco", "the MuJoCo check")
+
+    model = mujoco.MjModel.from_xml_string(xml)
+    model.opt.jacobian = mujoco.mjtJacobian.mjJAC_DENSE
+    data = mujoco.MjData(model)
+    motors = set_mujoco_pose(model, data, pose)
     mujoco.mj_forward(model, data)
     M = np.zeros((model.nv, model.nv))
     mujoco.mj_fullM(model, data, M)
