@@ -1,51 +1,93 @@
-"""The README's CLI reference is the text `--help` prints (tools/readme_cli.py)."""
+"""The README's command table is what the parser holds (tools/readme_cli.py)."""
 
 from __future__ import annotations
 
-import importlib.util
-import re
+import argparse
 from pathlib import Path
 
 import pytest
 
+from hexa_pin.cli import build_parser
+
 ROOT = Path(__file__).resolve().parent.parent
+README = ROOT / "README.md"
 
 
-def _tool():
-    spec = importlib.util.spec_from_file_location("readme_cli", ROOT / "tools" / "readme_cli.py")
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+def _subcommands(parser: argparse.ArgumentParser) -> argparse._SubParsersAction:
+    (action,) = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
+    return action
 
 
-def test_reference_lists_every_subcommand():
-    from hexa_pin.cli import build_parser
+def test_table_has_one_row_per_subcommand_with_its_help_and_options(tool):
+    text = tool("readme_cli").reference()
+    rows = [line for line in text.splitlines() if line.startswith("| `hexa-pin")]
+    action = _subcommands(build_parser())
+    assert len(rows) == 1 + len(action.choices)  # the top-level row, then one per subcommand
+    helps = {a.dest: a.help for a in action._choices_actions}
+    for name, sub in action.choices.items():
+        (row,) = [r for r in rows if r.startswith(f"| `hexa-pin {name}` |")]
+        assert helps[name] and helps[name] in row
+        for opt in (s for a in sub._actions for s in a.option_strings):
+            if opt not in ("-h", "--help"):
+                assert f"`{opt}`" in row or f"/{opt}`" in row or f"`{opt}/" in row, (name, opt)
 
-    tool = _tool()
-    text = tool.reference()
-    for name in tool._subparsers(build_parser()):
-        assert f"### `hexa-pin {name}`" in text
-    assert "usage: hexa-pin reproduce" in text
 
-
-def test_update_replaces_only_the_section():
-    tool = _tool()
-    doc = f"intro\n{tool.START}\nold text\n{tool.END}\noutro\n"
-    new = tool.updated(doc)
-    assert new.startswith(f"intro\n{tool.START}\n") and new.endswith(f"{tool.END}\noutro\n")
+def test_update_replaces_only_the_section(tool):
+    readme_cli = tool("readme_cli")
+    doc = f"intro\n{readme_cli.START}\nold text\n{readme_cli.END}\noutro\n"
+    new = readme_cli.updated(doc)
+    assert new.startswith(f"intro\n{readme_cli.START}\n")
+    assert new.endswith(f"{readme_cli.END}\noutro\n")
     assert "old text" not in new
-    assert tool.updated(new) == new
+    assert readme_cli.updated(new) == new
 
 
-def test_readme_cli_reference_matches_help():
-    readme = ROOT / "README.md"
-    text = readme.read_text(encoding="utf-8") if readme.exists() else ""
-    tool = _tool()
-    if tool.split(text) is None:
-        if re.search(r"^#+\s*CLI reference", text, flags=re.MULTILINE | re.IGNORECASE):
-            pytest.fail(f"README has a 'CLI reference' heading but no {tool.START} ... "
-                        f"{tool.END} markers; add them and run python tools/readme_cli.py")
-        pytest.skip("README has no CLI reference section yet (no markers)")
-    assert tool.updated(text) == text, (
-        "README's CLI reference differs from --help: run python tools/readme_cli.py")
+def test_readme_table_matches_the_parser(tool):
+    text = README.read_text(encoding="utf-8")
+    readme_cli = tool("readme_cli")
+    markers = f"{readme_cli.START} ... {readme_cli.END}"
+    assert readme_cli.split(text) is not None, f"README lacks {markers}"
+    assert readme_cli.updated(text) == text, (
+        "README's command table differs from the parser: run python tools/readme_cli.py")
+
+
+#: What each change puts in the regenerated table.
+CHANGED_ROW_TEXT = {"option": "`--new-option`", "subcommand": "`hexa-pin new-command`",
+                    "option-renamed": "`--grid-of-maps`", "subcommand-renamed": "`hexa-pin draw`"}
+
+
+def _with_extra(kind: str):
+    """build_parser with one change a developer might make without regenerating."""
+
+    def build() -> argparse.ArgumentParser:
+        parser = build_parser()
+        action = _subcommands(parser)
+        if kind == "option":
+            action.choices["verify"].add_argument("--new-option")
+        elif kind == "subcommand":
+            action.add_parser("new-command", help="a command the README does not list")
+        elif kind == "subcommand-renamed":
+            action.choices = {("draw" if k == "plot" else k): v for k, v in action.choices.items()}
+        elif kind == "option-renamed":
+            plot = action.choices["plot"]
+            (act,) = [a for a in plot._actions if "--map-grid" in a.option_strings]
+            act.option_strings = ["--grid-of-maps"]
+        return parser
+
+    return build
+
+
+@pytest.mark.parametrize("kind", list(CHANGED_ROW_TEXT))
+def test_check_fails_when_the_parser_changes_without_regenerating(tool, tmp_path, monkeypatch,
+                                                                  capsys, kind):
+    readme_cli = tool("readme_cli")
+    copy = tmp_path / "README.md"
+    copy.write_text(README.read_text(encoding="utf-8"), encoding="utf-8")
+    assert readme_cli.main([str(copy)]) == 0  # current, whatever the README's own state
+    assert readme_cli.main(["--check", str(copy)]) == 0
+    monkeypatch.setattr(readme_cli, "build_parser", _with_extra(kind))
+    assert readme_cli.main(["--check", str(copy)]) == 1
+    assert "differs from the parser" in capsys.readouterr().err
+    assert readme_cli.main([str(copy)]) == 0  # regenerating fixes it
+    assert readme_cli.main(["--check", str(copy)]) == 0
+    assert CHANGED_ROW_TEXT[kind] in copy.read_text(encoding="utf-8")

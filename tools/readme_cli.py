@@ -1,10 +1,12 @@
-"""Regenerate the README's CLI reference from `hexa-pin --help` and each subcommand's help.
+"""Regenerate the README's command table from the `hexa-pin` parser.
 
-    python tools/readme_cli.py            # rewrite the section between the markers
-    python tools/readme_cli.py --check    # exit 1 if the section differs from --help
+    python tools/readme_cli.py            # rewrite the table between the markers
+    python tools/readme_cli.py --check    # exit 1 if the table differs from the parser
 
-The section lies between `<!-- cli-reference:start -->` and `<!-- cli-reference:end -->`.
-Help is formatted at a fixed width (`COLUMNS`) so the text does not depend on the terminal.
+The table lies between `<!-- cli-reference:start -->` and `<!-- cli-reference:end -->`: one
+row per subcommand with its name, its one-line help and the names of its options, so that a
+subcommand or an option added or renamed without regenerating fails the check. The full
+help stays where it is current by construction: `hexa-pin <command> --help`.
 """
 
 from __future__ import annotations
@@ -12,49 +14,52 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-from collections.abc import Iterator
-from contextlib import contextmanager
 from pathlib import Path
 
 from hexa_pin.cli import build_parser, pipe_safe
 
 START = "<!-- cli-reference:start -->"
 END = "<!-- cli-reference:end -->"
-COLUMNS = 100
 README = Path(__file__).resolve().parent.parent / "README.md"
 
 
-@contextmanager
-def _columns(width: int) -> Iterator[None]:
-    old = os.environ.get("COLUMNS")
-    os.environ["COLUMNS"] = str(width)
-    try:
-        yield
-    finally:
-        if old is None:
-            os.environ.pop("COLUMNS", None)
-        else:
-            os.environ["COLUMNS"] = old
-
-
-def _subparsers(parser: argparse.ArgumentParser) -> dict[str, argparse.ArgumentParser]:
+def _subparsers(parser: argparse.ArgumentParser) -> dict[str, tuple[str, argparse.ArgumentParser]]:
+    """{name: (one-line help, parser)} of the parser's subcommands, in `--help` order."""
     for action in parser._actions:
         if isinstance(action, argparse._SubParsersAction):
-            return dict(action.choices)
+            helps = {a.dest: a.help or "" for a in action._choices_actions}
+            return {name: (helps.get(name, ""), sub) for name, sub in action.choices.items()}
     return {}
 
 
+def option_names(parser: argparse.ArgumentParser) -> list[str]:
+    """Every argument's name as a user types it (`-o/--output`, `RUN_DIR`), without --help."""
+    names = []
+    for action in parser._actions:
+        if isinstance(action, argparse._HelpAction | argparse._SubParsersAction):
+            continue
+        if action.option_strings:
+            names.append("/".join(action.option_strings))
+        else:
+            metavar = action.metavar if isinstance(action.metavar, str) else None
+            names.append(metavar or action.dest.upper())
+    return names
+
+
+def _cell(text: str) -> str:
+    return " ".join(text.split()).replace("|", "\\|")
+
+
 def reference() -> str:
-    """The CLI reference as Markdown (without the markers)."""
-    with _columns(COLUMNS):
-        parser = build_parser()
-        parts = [("hexa-pin", parser.format_help())]
-        parts += [(f"hexa-pin {name}", sub.format_help())
-                  for name, sub in _subparsers(parser).items()]
-    lines = []
-    for title, text in parts:
-        lines += [f"### `{title}`", "", "```text", text.rstrip(), "```", ""]
-    return "\n".join(lines)
+    """The command table as Markdown (without the markers)."""
+    parser = build_parser()
+    rows = [("hexa-pin", parser.description or "", option_names(parser))]
+    rows += [(f"hexa-pin {name}", text, option_names(sub))
+             for name, (text, sub) in _subparsers(parser).items()]
+    lines = ["| command | what it does | options |", "|---|---|---|"]
+    for name, text, options in rows:
+        lines.append(f"| `{name}` | {_cell(text)} | {' '.join(f'`{o}`' for o in options)} |")
+    return "\n".join(lines) + "\n"
 
 
 def split(text: str) -> tuple[str, str, str] | None:
@@ -82,7 +87,7 @@ def main(argv: list[str] | None = None) -> int:
     new = updated(text)
     if args.check:
         if new != text:
-            print(f"{args.readme}: CLI reference differs from --help; run "
+            print(f"{args.readme}: command table differs from the parser; run "
                   f"python tools/readme_cli.py", file=sys.stderr)
             return 1
         return 0
@@ -90,7 +95,7 @@ def main(argv: list[str] | None = None) -> int:
         tmp = args.readme.with_name(f".{args.readme.name}.tmp")
         tmp.write_text(new, encoding="utf-8")
         os.replace(tmp, args.readme)
-        print(f"{args.readme}: CLI reference updated")
+        print(f"{args.readme}: command table updated")
     return 0
 
 
