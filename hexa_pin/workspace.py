@@ -19,7 +19,7 @@ from hexa_pin.paper import PAPER_BOX
 
 Array = NDArray[np.float64]
 
-#: Default grid points per axis, from the convergence study in the README
+#: Default grid points per axis, from the convergence study in tools/README.md
 #: (`python tools/grid_convergence.py`). The grid mean converges as 1/n (the faces weigh as
 #: much as the interior); at n = 9 the paper's designs are within 3.1e-3 (η_J) and 2.1e-4
 #: (η_M) of their n = 21 values, about a tenth of the spread of the paper's front, while

@@ -3,7 +3,7 @@
     python tools/grid_convergence.py [--max-grid 21] [--layout radial]
 
 Evaluates the paper's Table 2 designs 1, 60 and 120 on n×n×n grids of the paper's cube and
-prints η_J, η_M and their change from the finest grid. The README's default grid comes
+prints η_J, η_M and their change from the finest grid. The default grid (tools/README.md) comes
 from this table.
 """
 

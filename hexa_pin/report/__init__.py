@@ -1,6 +1,6 @@
 """The paper's reported numbers side by side with hexa-pin's: data, comparisons, REPORT.md.
 
-`paper` holds the paper's numbers (and nothing computed); `compare` evaluates hexa-pin on
+The paper's numbers are `hexa_pin.paper` (nothing computed there); `compare` evaluates hexa-pin on
 the same designs under each layout, working mode and model variant; `markdown` writes the
 report. Figures live in `hexa_pin.viz.figures`.
 """
