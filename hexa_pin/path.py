@@ -47,6 +47,7 @@ class PathSamples:
 
     x (M, 3) [m], dx, ddx: dx/ds (unitless), d²x/ds² [1/m]; rotation (M, 3, 3);
     dw (M, 3) = ω / ṡ [rad/m] and ddw (M, 3) [rad/m²] with ω̇ = dw s̈ + ddw ṡ² (base axes).
+    turning: False when the orientation is the same all along (dw = ddw = 0).
     """
 
     s: Array
@@ -56,6 +57,7 @@ class PathSamples:
     rotation: Array
     dw: Array
     ddw: Array
+    turning: bool = True
 
 
 def _skew(w: Array) -> Array:
@@ -186,7 +188,7 @@ class BlendedPath:
         if not self.rotates:
             zeros = np.zeros((n, 3))
             rot = np.broadcast_to(self.rotation0, (n, 3, 3))
-            return PathSamples(sv, p[:, :3], dp[:, :3], ddp[:, :3], rot, zeros, zeros)
+            return PathSamples(sv, p[:, :3], dp[:, :3], ddp[:, :3], rot, zeros, zeros, False)
         r, dr, ddr = (q[:, 3:] / ROTATION_LENGTH_M for q in (p, dp, ddp))
         rot = Rotation.from_rotvec(r).as_matrix() @ self.rotation0
         jl = _left_jacobian(r)
