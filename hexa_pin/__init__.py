@@ -6,7 +6,10 @@ from hexa_pin.dynamics import mass_matrix
 from hexa_pin.errors import HexaPinError
 from hexa_pin.indices import GlobalIndices, IndexSettings, evaluate_gammas, global_indices
 from hexa_pin.kinematics import forward_kinematics, inverse_kinematics, jacobian
+from hexa_pin.loads import Payload
+from hexa_pin.motion import motor_motion
 from hexa_pin.paper import PAPER_DESIGN_60
+from hexa_pin.torques import inverse_dynamics
 from hexa_pin.workspace import Workspace
 
 __version__ = "0.1.0"
@@ -18,12 +21,15 @@ __all__ = [
     "GlobalIndices",
     "HexaPinError",
     "IndexSettings",
+    "Payload",
     "Workspace",
     "__version__",
     "evaluate_gammas",
     "forward_kinematics",
     "global_indices",
+    "inverse_dynamics",
     "inverse_kinematics",
     "jacobian",
     "mass_matrix",
+    "motor_motion",
 ]

@@ -11,20 +11,23 @@ with Pinocchio's closed-chain model:
 - a second route: `constraintDynamics` driven by τ must give back θ̈.
 
 Ratios are peak over the motion of max_i |term_i| divided by the peak of max_i |(M θ̈)_i|.
+The analytic route to the same torques is `hexa_pin.torques.torque_terms` (tested equal).
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hexa_pin.design import Design
-from hexa_pin.errors import InvalidInputError
+from hexa_pin.errors import HexaPinError, InvalidInputError
 from hexa_pin.kinematics import check_rotations
+from hexa_pin.loads import DEFAULT_GRAVITY as LOADS_DEFAULT_GRAVITY
 from hexa_pin.paper import PAPER_BOX
 
 if TYPE_CHECKING:
@@ -38,8 +41,8 @@ CORNER_START, CORNER_END = PAPER_BOX
 DEFAULT_SPEED = 1.0
 DEFAULT_ACCEL = 10.0
 DEFAULT_SAMPLES = 41
-#: Base frame z points from the base to the platform; a base-below robot feels -z gravity.
-DEFAULT_GRAVITY = (0.0, 0.0, -9.81)
+#: The package's mounting convention (`hexa_pin.loads`): ceiling-mounted, gravity +z.
+DEFAULT_GRAVITY = LOADS_DEFAULT_GRAVITY
 
 
 @dataclass(frozen=True)
@@ -185,3 +188,38 @@ def straight_move_torques(
         end=tuple(float(c) for c in x1),
         gravity=tuple(float(c) for c in g),
     )
+
+
+def worst_move(
+    designs: Sequence[Design], motion: dict[str, Any] | None
+) -> tuple[MotionTorques | None, int]:
+    """The corner-to-corner move (`motion`: speed, accel) of the design whose neglected
+    torques weigh most, and how many designs could make the move."""
+    ratios = []
+    for design in designs:
+        try:
+            ratios.append(straight_move_torques(design, **dict(motion or {})))
+        except HexaPinError:
+            continue  # this design cannot make the corner-to-corner move
+    worst = max(ratios, key=lambda m: m.neglected_ratio) if ratios else None
+    return worst, len(ratios)
+
+
+def move_summary(m: MotionTorques | None, designs: int) -> dict[str, Any]:
+    """`worst_move`'s move as JSON for verify's report."""
+    if m is None:
+        return {"designs": 0}
+    return {
+        "path": "straight line, constant orientation",
+        "start": list(m.start),
+        "end": list(m.end),
+        "profile": "trapezoidal speed (rest to rest)",
+        "speed": m.speed,
+        "accel": m.accel,
+        "samples": len(m.profile.t),
+        "duration": float(m.profile.t[-1]),
+        "gravity": list(m.gravity),
+        "designs": designs,
+        "ratio_definition": "peak over samples of max_i |tau_i - (M theta_ddot)_i| / peak of "
+        "max_i |(M theta_ddot)_i|; worst design",
+    }

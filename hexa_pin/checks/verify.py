@@ -24,12 +24,14 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from hexa_pin.checks.motion import check_move
+from hexa_pin.checks.dynamics import INVERSE_DYNAMICS_TOL
+from hexa_pin.checks.motion import check_move, move_summary, worst_move
 from hexa_pin.checks.poses import FD_STEP, fd_jacobian, rel_err, sample_poses
+from hexa_pin.checks.power import POWER_BALANCE_TOL
 from hexa_pin.constraints import ConstraintLimits, pose_margins
 from hexa_pin.design import Design
 from hexa_pin.dynamics import mass_matrix_from_state
-from hexa_pin.errors import HexaPinError, InvalidInputError, UnreachablePoseError
+from hexa_pin.errors import InvalidInputError, UnreachablePoseError
 from hexa_pin.geometry import Geometry
 from hexa_pin.kinematics import leg_state
 
@@ -86,6 +88,8 @@ class Tolerances:
     reach: float = REACH_TOL
     joint_angles: float = JOINT_ANGLES_TOL
     clearances: float = CLEARANCES_TOL
+    inverse_dynamics: float = INVERSE_DYNAMICS_TOL
+    power_balance: float = POWER_BALANCE_TOL
 
 
 @dataclass(frozen=True)
@@ -102,6 +106,8 @@ class PoseErrors:
     reach: Array
     joint_angles: Array
     clearances: Array
+    inverse_dynamics: Array  # checks.dynamics: Sᵀ rnea and constraintDynamics
+    power_balance: Array  # checks.power, along one motion
     departures_paper: dict[str, Array]
     departures_exact: dict[str, Array]
 
@@ -122,6 +128,8 @@ class VerifyReport:
     reach_max_err: float
     joint_angles_max_abs_err: float
     clearances_max_abs_err: float
+    inverse_dynamics_max_rel_err: float
+    power_balance_max_rel_err: float
     departures_paper: dict[str, float]
     departures_exact: dict[str, float]
     neglected_term_ratio: float | None
@@ -171,6 +179,7 @@ def check_design(
     progress: Callable[[int], None] | None = None,
 ) -> PoseErrors:
     """All per-pose checks of one design at poses (x, R)."""
+    from hexa_pin.checks.dynamics import verify_dynamics
     from hexa_pin.checks.margins import pinocchio_margins, pinocchio_reach
     from hexa_pin.model import constrained as cc
     from hexa_pin.model.pinocchio_model import (
@@ -233,6 +242,8 @@ def check_design(
     lifted = x + np.array([0.0, 0.0, design.l1 + design.l2])
     reach_p = pinocchio_reach(hexa, place_platform(hexa, lifted, R))
     reach_a = pose_margins(geom, leg_state(geom, lifted, R), limits)["reach"]
+    # own generator: the random motions must not shift the main run's random stream
+    inv_dyn, power = verify_dynamics(hexa, x, R, rng.spawn(1)[0])
 
     def worst_diff(keys: Sequence[str]) -> Array:
         return np.max([np.abs(margins_p[k] - margins_a[k]) for k in keys], axis=0)
@@ -254,6 +265,8 @@ def check_design(
                          np.abs(reach_p - reach_a) / np.maximum(1.0, np.abs(reach_a))),
         joint_angles=worst_diff(["universal_joint", "spherical_joint"]),
         clearances=worst_diff(["rod_clearance", "arm_clearance"]),
+        inverse_dynamics=inv_dyn,
+        power_balance=power,
         departures_paper=dep("paper"),
         departures_exact=dep("exact"),
     )
@@ -285,7 +298,7 @@ def verify(
     results, used, sweep_rows = _check_designs(designs, poses, rng, orientation_deg,
                                                radius_sweep, progress)
     checked = designs[: len(results)]
-    worst_motion, movers = _worst_motion(checked, motion)
+    worst_motion, movers = worst_move(checked, motion)
     tol = tolerances or Tolerances()
     report_fields = _worst_fields(results)
     failures = tuple(
@@ -306,7 +319,7 @@ def verify(
         neglected_velocity_ratio=worst_motion.velocity_ratio if worst_motion else None,
         neglected_gravity_ratio=worst_motion.gravity_ratio if worst_motion else None,
         motion_roundtrip_max_rel_err=worst_motion.roundtrip_max_err if worst_motion else None,
-        motion=_motion_summary(worst_motion, movers),
+        motion=move_summary(worst_motion, movers),
         fd_step=FD_STEP,
         tolerances=tol,
         failures=failures,
@@ -367,21 +380,6 @@ def _check_designs(
     return results, used, sweep_rows
 
 
-def _worst_motion(designs: Sequence[Design], motion: dict[str, Any] | None) -> tuple[Any, int]:
-    """The corner-to-corner move of the design whose neglected torques weigh most, and how
-    many designs could make the move."""
-    from hexa_pin.checks.motion import straight_move_torques
-
-    ratios = []
-    for design in designs:
-        try:
-            ratios.append(straight_move_torques(design, **dict(motion or {})))
-        except HexaPinError:
-            continue  # this design cannot make the corner-to-corner move
-    worst = max(ratios, key=lambda m: m.neglected_ratio) if ratios else None
-    return worst, len(ratios)
-
-
 def _worst_fields(results: Sequence[PoseErrors]) -> dict[str, float]:
     return {
         "jacobian_max_rel_err": _worst([r.jacobian for r in results]),
@@ -394,6 +392,8 @@ def _worst_fields(results: Sequence[PoseErrors]) -> dict[str, float]:
         "reach_max_err": _worst([r.reach for r in results]),
         "joint_angles_max_abs_err": _worst([r.joint_angles for r in results]),
         "clearances_max_abs_err": _worst([r.clearances for r in results]),
+        "inverse_dynamics_max_rel_err": _worst([r.inverse_dynamics for r in results]),
+        "power_balance_max_rel_err": _worst([r.power_balance for r in results]),
     }
 
 
@@ -408,23 +408,6 @@ def _limits(tol: Tolerances) -> dict[str, float]:
         "reach_max_err": tol.reach,
         "joint_angles_max_abs_err": tol.joint_angles,
         "clearances_max_abs_err": tol.clearances,
-    }
-
-
-def _motion_summary(m: Any, designs: int) -> dict[str, Any]:
-    if m is None:
-        return {"designs": 0}
-    return {
-        "path": "straight line, constant orientation",
-        "start": list(m.start),
-        "end": list(m.end),
-        "profile": "trapezoidal speed (rest to rest)",
-        "speed": m.speed,
-        "accel": m.accel,
-        "samples": len(m.profile.t),
-        "duration": float(m.profile.t[-1]),
-        "gravity": list(m.gravity),
-        "designs": designs,
-        "ratio_definition": "peak over samples of max_i |tau_i - (M theta_ddot)_i| / peak of "
-        "max_i |(M theta_ddot)_i|; worst design",
+        "inverse_dynamics_max_rel_err": tol.inverse_dynamics,
+        "power_balance_max_rel_err": tol.power_balance,
     }

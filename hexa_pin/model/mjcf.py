@@ -12,7 +12,8 @@ on three slides and a ball joint (MuJoCo allows a free joint only at top level),
 `<equality><connect>` elements tie each rod tip to its spherical joint on the platform.
 
 Every inertial is written explicitly (`inertiafromgeom="false"`): geoms are only visual,
-never collide, and carry no mass.
+never collide, and carry no mass. Gravity is the package's (`hexa_pin.loads`: +z, the robot
+ceiling-mounted).
 """
 
 from __future__ import annotations
@@ -26,6 +27,7 @@ from scipy.spatial.transform import Rotation
 from hexa_pin.design import LEGS, Design
 from hexa_pin.geometry import Geometry
 from hexa_pin.kinematics import check_positions, check_rotations, leg_state, require_regular
+from hexa_pin.loads import DEFAULT_GRAVITY
 
 Array = NDArray[np.float64]
 
@@ -120,7 +122,7 @@ def mjcf_string(
         + ", ".join(f"{v:.10g}" for v in design.gamma)
         + f"; layout {design.layout}, mode {design.mode} -->",
         '  <compiler angle="radian" inertiafromgeom="false" autolimits="true"/>',
-        '  <option gravity="0 0 -9.81" jacobian="dense"/>',
+        f'  <option gravity="{_f(DEFAULT_GRAVITY)}" jacobian="dense"/>',
         "  <default>",
         '    <geom contype="0" conaffinity="0" group="1"/>',
         "  </default>",

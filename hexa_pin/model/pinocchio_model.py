@@ -26,6 +26,7 @@ from hexa_pin.kinematics import (
     leg_state,
     require_regular,
 )
+from hexa_pin.loads import DEFAULT_GRAVITY
 from hexa_pin.model import constrained as cc
 from hexa_pin.model.closures import LEG_NUMBERS, ClosureSpec, hexa_closures, parse_closures
 from hexa_pin.model.urdf import closures_path_for, render_urdf
@@ -84,9 +85,11 @@ class HexaModel:
 
 
 def build_hexa(design: Design) -> HexaModel:
-    """Render the URDF of `design` and build the closed-chain Pinocchio model."""
+    """Render the URDF of `design` and build the closed-chain Pinocchio model, with the
+    package's gravity (`hexa_pin.loads.DEFAULT_GRAVITY`: ceiling-mounted, +z)."""
     chain = chain_from_urdf(render_urdf(design), hexa_closures(design))
     m = chain.model
+    m.gravity = pin.Motion(np.array(DEFAULT_GRAVITY), np.zeros(3))
 
     def q_index(name: str) -> int:
         return int(m.joints[m.getJointId(name)].idx_q)
