@@ -13,12 +13,14 @@ from hexa_pin.commands._common import (
     index_options,
     print_json,
 )
+from hexa_pin.commands._motion import add_motion_args, motion_spec, peak_lines
 from hexa_pin.commands._run_design import (
     add_run_args,
     design_from_run_or_args,
     settings_of_run_or_design,
 )
 from hexa_pin.indices import global_indices
+from hexa_pin.indices.torque import peak_torque
 
 _UNITS = {
     "reach": "",
@@ -41,11 +43,13 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg,
         help="global dexterity indices and constraint margins of a design",
         description="Evaluate eta_J, eta_M, their extremes over the workspace and every "
         "constraint's worst margin (>= 0 holds) for one design, with the number of poses "
-        "at which each failing constraint fails.",
+        "at which each failing constraint fails; with --speed/--accel, the peak motor "
+        "torque over the workspace for the worst directions of motion.",
     )
     add_design_args(p)
     add_run_args(p)
     add_index_args(p)
+    add_motion_args(p)
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.set_defaults(func=run)
 
@@ -53,10 +57,12 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg,
 def run(args: argparse.Namespace) -> int:
     design = design_from_run_or_args(args)
     settings = apply_index_options(settings_of_run_or_design(args, design), index_options(args))
+    spec = motion_spec(args)
     result = global_indices(design, settings=settings)
     summary = result.summary()
+    peak = None if spec is None else peak_torque(design, result.workspace, spec)
     if args.json:
-        print_json(summary)
+        print_json(summary if peak is None else {**summary, **peak.summary()})
         return 0
     print(f"design  gamma={summary['gamma']}  layout={design.layout}  mode={design.mode}  "
           f"theta_B={math.degrees(design.theta_B):.4f} deg")
@@ -76,6 +82,8 @@ def run(args: argparse.Namespace) -> int:
         status = f"FAILS at {failing[name]} of {ws.size} poses" if name in failing else "ok"
         print(f"  {name:<16} {shown:>+12.6g} {unit:<3}  {status}")
     print("feasible" if result.feasible else f"infeasible: {', '.join(result.failing)}")
+    for line in [] if peak is None else peak_lines(peak):
+        print(line)
     outside = design.outside()
     if outside:
         # allowed (any valid design can be scored), but the optimiser never goes there
