@@ -1,6 +1,7 @@
 """hexa-pin: verify, optimise and export designs of the 6-DOF Hexa parallel robot."""
 
 from hexa_pin.constraints import ConstraintLimits
+from hexa_pin.cycle import CycleResult, cycle_time
 from hexa_pin.design import Design
 from hexa_pin.dynamics import mass_matrix
 from hexa_pin.errors import HexaPinError
@@ -9,6 +10,7 @@ from hexa_pin.kinematics import forward_kinematics, inverse_kinematics, jacobian
 from hexa_pin.loads import Payload
 from hexa_pin.motion import motor_motion
 from hexa_pin.paper import PAPER_DESIGN_60
+from hexa_pin.task import Task, load_task
 from hexa_pin.torques import inverse_dynamics
 from hexa_pin.workspace import Workspace
 
@@ -17,19 +19,23 @@ __version__ = "0.1.0"
 __all__ = [
     "PAPER_DESIGN_60",
     "ConstraintLimits",
+    "CycleResult",
     "Design",
     "GlobalIndices",
     "HexaPinError",
     "IndexSettings",
     "Payload",
+    "Task",
     "Workspace",
     "__version__",
+    "cycle_time",
     "evaluate_gammas",
     "forward_kinematics",
     "global_indices",
     "inverse_dynamics",
     "inverse_kinematics",
     "jacobian",
+    "load_task",
     "mass_matrix",
     "motor_motion",
 ]

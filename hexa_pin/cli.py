@@ -25,6 +25,7 @@ COMMANDS: tuple[str, ...] = (
     "reproduce",
     "verify",
     "indices",
+    "cycle",
     "optimize",
     "plot",
     "export_urdf",

@@ -1,0 +1,391 @@
+"""The minimum cycle time of a design on a task: time-optimal along the path, motor-limited.
+
+Along the task's C² path X(s) (`hexa_pin.path`), the platform moves with v = X' ṡ,
+a = X' s̈ + X'' ṡ² (and ω = w' ṡ, ω̇ = w' s̈ + w'' ṡ²). The motor torques of the full
+dynamics (`inverse_dynamics`: inertia, velocity terms, gravity, payload) are linear in the
+platform's acceleration and quadratic in its velocity, hence
+
+    τ(s) = A(s) s̈ + B(s) ṡ² + C(s),
+
+with, from three calls of the inverse dynamics per grid point (batched into one):
+C = τ(X, 0, 0) (gravity), A = τ(X, 0, X') - C, B = τ(X, X', X'') - C. The rotor inertia J_r
+adds J_r θ̈ = J_r (θ' s̈ + θ'' ṡ²) to A and B. The speed limit |θ'_i| ṡ <= ω_max bounds ṡ².
+TOPP-RA (`toppra`, the reference solver for exactly these second-order constraints) gives
+the fastest rest-to-rest ṡ(s) on a grid of the path; the motion time is Σ 2Δs/(ṡ_i + ṡ_i+1)
+(constant s̈ on each interval).
+
+The way back (`back: true`) is the same path run backwards: the torques are even in the
+velocity (no friction is modelled) and the limits symmetric, so its fastest time equals
+the way there (tested). An RMS limit, if given, is met by slowing the time-optimal motion
+uniformly (time scale λ >= 1, torques C + (τ - C)/λ²): a feasible cycle, so an upper bound of
+the RMS-limited optimum.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hexa_pin.design import Design
+from hexa_pin.errors import HexaPinError
+from hexa_pin.path import BlendedPath, PathSamples
+from hexa_pin.task import Task
+
+Array = NDArray[np.float64]
+
+#: Grid intervals along the path by default: the refinement table in tools/README.md
+#: (tools/cycle_checks.py) shows the cycle time converged there to the stated tolerance.
+DEFAULT_GRID = 100
+#: A grid point is where a limit binds when its torque or speed is within this fraction of
+#: the limit: the solver's active constraints sit there to rounding, free ones far below.
+BIND_TOL = 1e-3
+#: ṡ² bound where no motor moves with the path (θ' = 0) [m²/s²]: beyond any real speed,
+#: finite so that the solver's arithmetic stays finite.
+FREE_SPEED_BOUND = 1e8
+#: Grid density in the corner blends relative to the straight parts: the torque changes
+#: fastest there (the curvature rises from 0); 4 brought the overshoot between grid points
+#: at 100 intervals from 4 % to 0.3-0.4 % on the shipped tasks (tools/README.md).
+BLEND_DENSITY = 4.0
+#: Bisection steps on the RMS time scale: 2⁻⁶⁰ of its bracket, rounding.
+RMS_BISECTIONS = 60
+
+
+@dataclass(frozen=True)
+class Segment:
+    """A stretch of the path [s0, s1] [m] and of the way there [t0, t1] [s] where one kind
+    of limit binds: `limit` 'torque', 'speed' or 'rms' (the RMS limit, over the whole
+    cycle), `motors` those at it (1-based)."""
+
+    limit: str
+    motors: tuple[int, ...]
+    s0: float
+    s1: float
+    t0: float
+    t1: float
+
+
+@dataclass(frozen=True)
+class CycleResult:
+    """A design's minimum cycle time on a task, and its profiles along the way there.
+
+    cycle_time [s]: the way there (and back), plus the rests; picks_per_minute = 60 /
+    cycle_time. An infeasible design has feasible False, reason naming why, cycle_time inf
+    and picks_per_minute 0 (never NaN). Profiles on the solver's grid (N + 1 points):
+    s [m], t [s], sd = ṡ [m/s]; sdd (N,) [m/s²] per interval; torque, speed (N + 1, 6)
+    [N m], [rad/s] (a point's torque with the s̈ of the interval it starts, the last with
+    the last interval's). Per motor (6,): peak_torque, rms_torque (over the cycle, rests
+    included), peak_speed. binding (N + 1,) the limit active at each point ('' none),
+    segments the runs of one limit. time_scale >= 1 is the RMS limit's slow-down.
+    ik_dynamics_ms, solver_ms: the time spent on IK and dynamics and in TOPP-RA.
+    """
+
+    feasible: bool
+    reason: str
+    cycle_time: float
+    picks_per_minute: float
+    move_time: float
+    time_scale: float
+    s: Array
+    t: Array
+    sd: Array
+    sdd: Array
+    torque: Array
+    speed: Array
+    peak_torque: Array
+    rms_torque: Array
+    peak_speed: Array
+    binding: tuple[str, ...]
+    segments: tuple[Segment, ...]
+    ik_dynamics_ms: float
+    solver_ms: float
+
+
+@dataclass(frozen=True)
+class PathDynamics:
+    """τ = A s̈ + B ṡ² + C (M, 6) [N m per m/s², per m²/s², N m] and θ' (M, 6) [rad/m],
+    θ'' [rad/m²] at path samples."""
+
+    samples: PathSamples
+    A: Array
+    B: Array
+    C: Array
+    dtheta: Array
+    ddtheta: Array
+
+    def torque(self, sdd: Array, sd2: Array) -> Array:
+        """τ (M, 6) at path accelerations s̈ (M,) and squared speeds ṡ² (M,)."""
+        return self.A * sdd[:, None] + self.B * sd2[:, None] + self.C
+
+
+def _dynamics_functions() -> tuple[Any, Any, Any]:
+    from hexa_pin.loads import Payload
+    from hexa_pin.motion import motor_motion
+    from hexa_pin.torques import inverse_dynamics
+
+    return Payload, inverse_dynamics, motor_motion
+
+
+def task_payload(task: Task) -> object | None:
+    """The task's payload as the inverse dynamics takes it (None without mass)."""
+    Payload, _, _ = _dynamics_functions()
+    p = task.payload
+    if p.mass_kg == 0.0 and not np.any(p.inertia):
+        return None
+    return Payload(mass=p.mass_kg, com=p.com_m, inertia=p.inertia)
+
+
+def path_dynamics(design: Design, task: Task, samples: PathSamples) -> PathDynamics:
+    """A, B, C and θ', θ'' at path samples (see the module doc: three inverse-dynamics
+    calls, batched). Raises UnreachablePoseError / SingularPoseError off the design's reach."""
+    _, inverse_dynamics, motor_motion = _dynamics_functions()
+    m = len(samples.s)
+    zero = np.zeros((m, 3))
+    x3 = np.concatenate([samples.x] * 3)
+    v3 = np.concatenate([zero, zero, samples.dx])
+    a3 = np.concatenate([zero, samples.dx, samples.ddx])
+    turning = samples.turning or not np.array_equal(samples.rotation[0], np.eye(3))
+    # with the identity all along, the rotations and zero rates need no checking
+    rot = samples.rotation if turning else None
+    dw, ddw = (samples.dw, samples.ddw) if turning else (None, None)
+    rot3 = np.concatenate([samples.rotation] * 3) if turning else None
+    w3 = np.concatenate([zero, zero, samples.dw]) if turning else None
+    al3 = np.concatenate([zero, samples.dw, samples.ddw]) if turning else None
+    tau = inverse_dynamics(design, x3, v3, a3, rotations=rot3, omega=w3, alpha=al3,
+                           gravity=task.gravity_m_s2, payload=task_payload(task))
+    C, A, B = tau[:m], tau[m:2 * m] - tau[:m], tau[2 * m:] - tau[:m]
+    _, dth, ddth = motor_motion(design, samples.x, samples.dx, samples.ddx, rotations=rot,
+                                omega=dw, alpha=ddw)
+    jr = task.motor.rotor_inertia_kg_m2
+    return PathDynamics(samples, A + jr * dth, B + jr * ddth, C, dth, ddth)
+
+
+def speed_bound(dyn: PathDynamics, max_speed: float) -> Array:
+    """The largest ṡ² (M,) [m²/s²] with every |θ'_i| ṡ <= max_speed."""
+    worst = np.max(np.abs(dyn.dtheta), axis=1)
+    with np.errstate(divide="ignore"):
+        bound = np.where(worst > 0.0, (max_speed / np.where(worst > 0, worst, 1.0))**2, np.inf)
+    return np.minimum(bound, FREE_SPEED_BOUND)
+
+
+def gravity_fault(dyn: PathDynamics, peak: float) -> str:
+    """Why no speed at all satisfies the torque limit ('' if the rest holds): gravity
+    (with the payload) alone needs more than the peak torque somewhere on the path."""
+    need = np.abs(dyn.C)
+    k, motor = np.unravel_index(int(np.argmax(need)), need.shape)
+    if need[k, motor] < peak:
+        return ""
+    return (f"gravity alone needs {need[k, motor]:.4g} N m on motor {motor + 1} at "
+            f"s={dyn.samples.s[k]:.4g} m of the path, above the peak torque {peak:g} N m")
+
+
+def _times(grid: Array, sd: Array) -> Array:
+    """t (N + 1,) [s] at the grid points of the profile ṡ (constant s̈ per interval)."""
+    mean = sd[1:] + sd[:-1]
+    if np.any(mean <= 0.0):
+        k = int(np.flatnonzero(mean <= 0.0)[0])
+        raise HexaPinError(f"the motion stalls on the path at s={grid[k]:.4g} m (ṡ = 0)")
+    return np.concatenate([[0.0], np.cumsum(2.0 * np.diff(grid) / mean)])
+
+
+def _interval_square_integrals(dyn: PathDynamics, sd: Array, sdd: Array,
+                               t: Array) -> tuple[Array, Array, Array]:
+    """∫ d², ∫ d C, ∫ C² dt (6,) over the motion, d = τ - C, by the trapezoid on each
+    interval with that interval's s̈ at both ends (so s̈'s jumps are not smeared)."""
+    x = sd**2
+    start = dyn.A[:-1] * sdd[:, None] + dyn.B[:-1] * x[:-1, None]
+    end = dyn.A[1:] * sdd[:, None] + dyn.B[1:] * x[1:, None]
+    dt = np.diff(t)[:, None]
+    c0, c1 = dyn.C[:-1], dyn.C[1:]
+    d2 = np.sum(0.5 * dt * (start**2 + end**2), axis=0)
+    dc = np.sum(0.5 * dt * (start * c0 + end * c1), axis=0)
+    c2 = np.sum(0.5 * dt * (c0**2 + c1**2), axis=0)
+    return d2, dc, c2
+
+
+def _rms_scale(dyn: PathDynamics, task: Task, sd: Array, sdd: Array,
+               t: Array) -> tuple[float, Array]:
+    """The least time scale λ >= 1 that brings every motor's RMS torque over the cycle to
+    the task's limit, and the RMS torques (6,) [N m] at that λ. Raises HexaPinError if
+    holding against gravity alone exceeds it."""
+    d2, dc, c2 = _interval_square_integrals(dyn, sd, sdd, t)
+    legs = 2.0 if task.path.back else 1.0
+    dwell = task.path.dwell_s
+    hold = dwell * (dyn.C[0] ** 2 + dyn.C[-1] ** 2) if task.path.back else dwell * dyn.C[0] ** 2
+    move = float(t[-1])
+
+    def rms(lam: float) -> Array:
+        mu = 1.0 / lam**2
+        energy = legs * lam * (mu**2 * d2 + 2.0 * mu * dc + c2) + hold
+        return np.sqrt(energy / (legs * lam * move + task.path.stops * dwell))
+
+    limit = task.motor.rms_torque_Nm
+    if limit is None or np.max(rms(1.0)) <= limit:
+        return 1.0, rms(1.0)
+    floor = np.sqrt((legs * c2 + hold) / (legs * move + task.path.stops * dwell))
+    if np.max(floor) >= limit:
+        motor = int(np.argmax(floor))
+        raise HexaPinError(f"holding against gravity alone needs an RMS torque of "
+                           f"{floor[motor]:.4g} N m on motor {motor + 1}, above the RMS limit "
+                           f"{limit:g} N m")
+    lo, hi = 1.0, 2.0
+    while np.max(rms(hi)) > limit:
+        lo, hi = hi, 2.0 * hi
+    for _ in range(RMS_BISECTIONS):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if np.max(rms(mid)) > limit else (lo, mid)
+    return hi, rms(hi)
+
+
+def _binding(dyn: PathDynamics, torque: Array, x: Array, task: Task) -> tuple[str, ...]:
+    """Per grid point, the limit that binds there ('' none), as 'torque 1,2' or 'speed 3':
+    the kind and the motors within BIND_TOL of it (the torque first: it binds the
+    acceleration, the speed only the speed)."""
+    tau_at = np.abs(torque) >= task.motor.peak_torque_Nm * (1.0 - BIND_TOL)
+    speed_at = np.abs(dyn.dtheta) * np.sqrt(x)[:, None] >= \
+        task.motor.max_speed_rad_s * (1.0 - BIND_TOL)
+    names = {}
+    labels = []
+    for k in range(len(x)):
+        kind, at = ("torque", tau_at[k]) if tau_at[k].any() else ("speed", speed_at[k])
+        key = (kind, at.tobytes())
+        if key not in names:
+            motors = np.flatnonzero(at)
+            names[key] = f"{kind} {','.join(str(m + 1) for m in motors)}" if motors.size else ""
+        labels.append(names[key])
+    return tuple(labels)
+
+
+def _segments(labels: tuple[str, ...], s: Array, t: Array) -> tuple[Segment, ...]:
+    """Runs of grid points where the same kind of limit binds, with the union of the
+    motors at it over the run."""
+    kinds = [label.split(" ")[0] for label in labels]
+    out: list[Segment] = []
+    start = 0
+    for k in range(1, len(labels) + 1):
+        if k == len(labels) or kinds[k] != kinds[start]:
+            if kinds[start]:
+                motors = sorted({int(m) for label in labels[start:k]
+                                 for m in label.split(" ")[1].split(",")})
+                out.append(Segment(kinds[start], tuple(motors), float(s[start]),
+                                   float(s[k - 1]), float(t[start]), float(t[k - 1])))
+            start = k
+    return tuple(out)
+
+
+def infeasible(reason: str, ik_ms: float = 0.0, solver_ms: float = 0.0) -> CycleResult:
+    """The result of a design that cannot do the cycle: cycle_time inf, 0 picks/min."""
+    empty = np.zeros(0)
+    none6 = np.full(6, np.inf)
+    return CycleResult(False, reason, math.inf, 0.0, math.inf, 1.0, empty, empty, empty,
+                       empty, np.zeros((0, 6)), np.zeros((0, 6)), none6, none6, none6, (), (),
+                       ik_ms, solver_ms)
+
+
+def cycle_time(design: Design, task: Task, grid: int = DEFAULT_GRID,
+               scheme: str | None = None) -> CycleResult:
+    """The minimum cycle time of `design` on `task` with the task's motors.
+
+    Args:
+        design: the Design (its mass model, as the rest of hexa-pin).
+        task: a validated Task (`load_task`): path, payload, gravity, motor limits.
+        grid: intervals of the solver's grid along the path (uniform in s).
+        scheme: TOPP-RA's discretisation, "interpolation" (default) or "collocation".
+
+    Returns:
+        a `CycleResult`: `cycle_time` [s], `picks_per_minute`, the profiles and which limit
+        binds where. A design that cannot do the cycle (path out of its reach or through a
+        singularity, gravity beyond the peak torque or the RMS limit) gets feasible False
+        with the reason, cycle_time inf: this function raises for no design.
+
+    Raises:
+        InvalidInputError: grid < 2, or a task path that is no path (coinciding waypoints,
+        overlapping blends), for every design alike.
+    """
+    from hexa_pin import topp
+    from hexa_pin.errors import InvalidInputError
+
+    if grid < 2:
+        raise InvalidInputError(f"grid={grid} must be >= 2 intervals")
+    path = task_path(task)
+    s = path.grid(grid, BLEND_DENSITY)
+    t0 = time.perf_counter()
+    try:
+        dyn = path_dynamics(design, task, path.sample(s))
+    except HexaPinError as exc:
+        return infeasible(str(exc), 1e3 * (time.perf_counter() - t0))
+    ik_ms = 1e3 * (time.perf_counter() - t0)
+    fault = gravity_fault(dyn, task.motor.peak_torque_Nm)
+    if fault:
+        return infeasible(fault, ik_ms)
+    xmax = speed_bound(dyn, task.motor.max_speed_rad_s)
+    topp.load()  # toppra's first import is not the solver's time
+    t1 = time.perf_counter()
+    try:
+        sd, sdd = topp.solve(s, dyn.A, dyn.B, dyn.C, task.motor.peak_torque_Nm, xmax,
+                             scheme or topp.DEFAULT_SCHEME)
+        t = _times(s, sd)
+    except HexaPinError as exc:
+        return infeasible(str(exc), ik_ms, 1e3 * (time.perf_counter() - t1))
+    solver_ms = 1e3 * (time.perf_counter() - t1)
+    return _result(dyn, task, sd, sdd, t, ik_ms, solver_ms)
+
+
+def cycle_times(gammas: Array, task: Task, grid: int = DEFAULT_GRID,
+                **design: Any) -> tuple[Array, tuple[str, ...]]:
+    """Cycle times [s] (N,) of design vectors (N, 5) in user units (θ_P [deg]) with the
+    design fields `design` (layout, mode, physical data), and each one's reason for being
+    infeasible ('' if it is not; its time is then inf). Raises for no row: a vector that is
+    no design at all is infeasible with the design's error as the reason."""
+    from hexa_pin.errors import InvalidDesignError
+
+    times = np.full(len(gammas), math.inf)
+    reasons = []
+    for k, gamma in enumerate(np.asarray(gammas, dtype=float)):
+        try:
+            r = cycle_time(Design.from_gamma(gamma, **design), task, grid=grid)
+        except InvalidDesignError as exc:
+            reasons.append(str(exc))
+            continue
+        times[k] = r.cycle_time
+        reasons.append(r.reason)
+    return times, tuple(reasons)
+
+
+def task_path(task: Task) -> BlendedPath:
+    """The task's C² path (raises InvalidInputError for coinciding waypoints or
+    overlapping blends)."""
+    p = task.path
+    return BlendedPath.build(p.waypoints_m, p.orientations_deg, p.blend_m)
+
+
+def _result(dyn: PathDynamics, task: Task, sd: Array, sdd: Array, t: Array,
+            ik_ms: float, solver_ms: float) -> CycleResult:
+    s = dyn.samples.s
+    u = np.concatenate([sdd, sdd[-1:]])
+    torque = dyn.torque(u, sd**2)
+    labels = _binding(dyn, torque, sd**2, task)
+    try:
+        lam, rms = _rms_scale(dyn, task, sd, sdd, t)
+    except HexaPinError as exc:
+        return infeasible(str(exc), ik_ms, solver_ms)
+    limit_rms = task.motor.rms_torque_Nm or math.inf
+    if lam > 1.0:  # slowed uniformly: the RMS limit binds over the whole cycle
+        torque = dyn.C + (torque - dyn.C) / lam**2
+        sd, sdd, t = sd / lam, sdd / lam**2, t * lam
+        labels = tuple("rms " + ",".join(str(m + 1) for m in
+                                          np.flatnonzero(rms >= limit_rms * (1.0 - BIND_TOL)))
+                       for _ in labels)
+    move = float(t[-1])
+    total = move * (2.0 if task.path.back else 1.0) + task.path.stops * task.path.dwell_s
+    speed = dyn.dtheta * sd[:, None]
+    return CycleResult(
+        feasible=True, reason="", cycle_time=total, picks_per_minute=60.0 / total,
+        move_time=move, time_scale=lam, s=s, t=t, sd=sd, sdd=sdd, torque=torque, speed=speed,
+        peak_torque=np.max(np.abs(torque), axis=0), rms_torque=rms,
+        peak_speed=np.max(np.abs(speed), axis=0), binding=labels,
+        segments=_segments(labels, s, t), ik_dynamics_ms=ik_ms, solver_ms=solver_ms)
