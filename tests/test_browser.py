@@ -9,6 +9,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from PIL import Image  # pillow: a dependency of matplotlib
+from selenium import webdriver  # in the [test] extra
+from selenium.webdriver.chrome.service import Service
 
 from hexa_pin.cli import main
 
@@ -17,13 +20,12 @@ pytestmark = pytest.mark.browser
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
 CHROMEDRIVER = shutil.which("chromedriver")
 if CHROMIUM is None or CHROMEDRIVER is None:
+    # the one thing the repository cannot install with pip: .ci/run installs it with apt-get
     pytest.skip(
         "headless-browser test skipped: chromium and chromedriver not found on PATH "
-        "(Debian: apt-get install chromium chromium-driver)",
+        "(.ci/run installs them; Debian: apt-get install chromium chromium-driver)",
         allow_module_level=True,
     )
-webdriver = pytest.importorskip("selenium.webdriver", reason="selenium is not installed")
-Image = pytest.importorskip("PIL.Image")
 
 #: Rod pixels a drawn robot shows at 800x600 (about 1000 are seen); a scene without the
 #: robot shows none, so anything between separates the two with a wide margin.
@@ -58,8 +60,6 @@ def browser(tmp_path: Path):
     options.binary_location = CHROMIUM
     for flag in (*FLAGS, f"--user-data-dir={tmp_path / 'profile'}"):
         options.add_argument(flag)
-    from selenium.webdriver.chrome.service import Service
-
     driver = webdriver.Chrome(service=Service(CHROMEDRIVER), options=options)
     try:
         yield driver

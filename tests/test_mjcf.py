@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import xml.etree.ElementTree as ET
 
+import mujoco
 import numpy as np
 import pytest
 
@@ -20,8 +21,6 @@ from hexa_pin.dynamics import mass_matrix
 from hexa_pin.errors import UnreachablePoseError
 from hexa_pin.model.mjcf import assembled_pose, mjcf_string
 from hexa_pin.paper import PAPER_DESIGN_60
-
-mujoco = pytest.importorskip("mujoco")
 
 #: The file writes every number with repr (round-trip digits) and MuJoCo parses them into
 #: doubles, so masses and motor refs come back to the bit (as seen); 1e-15 is a few ulps.

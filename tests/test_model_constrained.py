@@ -49,7 +49,8 @@ def example_robot_urdf(name: str) -> str:
     for f in dist.files or ():
         if str(f).endswith(f"_description/urdf/{name}") and "/robots/" in str(f):
             return str(dist.locate_file(f))
-    pytest.skip(f"example-robot-data has no {name}")
+    # a test dependency ([test] extra): its model missing is a broken install, not a skip
+    pytest.fail(f"example-robot-data installs no {name}")
 
 
 @pytest.fixture(scope="module")

@@ -12,12 +12,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+import hexa_pin.viz.meshcat_scene as ms
 from hexa_pin.cli import main
 from hexa_pin.commands.view import sweep_path
 from hexa_pin.design import Design
 from hexa_pin.paper import PAPER_DESIGN_60
-
-ms = pytest.importorskip("hexa_pin.viz.meshcat_scene")
 
 #: Homogenising J with the run's length 0.3 m instead of r_P moves design 60's min 1/k_J over
 #: the test's box by ~0.07: a change above 0.01 shows the run's length was used.
