@@ -1,3 +1,4 @@
+import dataclasses
 import math
 
 import numpy as np
@@ -42,7 +43,7 @@ def test_angles_and_frames():
 def test_gamma_round_trip_and_frozen():
     d = Design.from_gamma(PAPER_DESIGN_60)
     assert d.gamma == pytest.approx(PAPER_DESIGN_60)
-    with pytest.raises(AttributeError):
+    with pytest.raises(dataclasses.FrozenInstanceError):
         d.r_B = 1.0  # type: ignore[misc]
     assert d.replace(l1=0.2).l1 == 0.2
 

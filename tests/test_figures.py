@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from hexa_pin.design import Design
+from hexa_pin.errors import InvalidInputError
 from hexa_pin.indices import settings_for
 from hexa_pin.indices.maps import plane_maps
 from hexa_pin.paper import PAPER_DESIGN_60
@@ -63,6 +64,14 @@ def test_map_figure_shows_the_maps_values(maps, tmp_path):
     _, svg = figures.save(fig, tmp_path / "map")
     assert svg_counts(svg, "map", "path") == [25, 25, 25]
     with pytest.raises(ValueError, match="inv_kX"):
+        figures.map_figure(maps, "inv_kX")
+
+
+@pytest.mark.xfail(strict=True, raises=ValueError,
+                   reason="bug: map_figure refuses an unknown index with a bare ValueError, not "
+                   "an error of the hexa_pin.errors family (InvalidInputError)")
+def test_an_unknown_map_index_is_an_invalid_input_error(maps):
+    with pytest.raises(InvalidInputError, match="inv_kX"):
         figures.map_figure(maps, "inv_kX")
 
 

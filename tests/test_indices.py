@@ -5,7 +5,7 @@ from scipy.optimize import minimize
 from hexa_pin import PAPER_DESIGN_60, Design
 from hexa_pin.constraints import CONSTRAINT_NAMES, ConstraintLimits, segment_distance
 from hexa_pin.dynamics import mass_matrix
-from hexa_pin.errors import InvalidInputError
+from hexa_pin.errors import InvalidInputError, UnreachablePoseError
 from hexa_pin.geometry import Geometry
 from hexa_pin.indices import (
     IndexSettings,
@@ -79,11 +79,7 @@ def test_batched_path_equals_per_pose_public_functions(layout):
         res = global_indices(d, ws)
         for k in rng.choice(ws.size, 6, replace=False):
             x, R = ws.positions[k], ws.rotations[k]
-            try:
-                J = jacobian(d, x, R)
-            except Exception:
-                assert res.inv_kJ[k] == 0.0 and res.inv_kM[k] == 0.0
-                continue
+            J = jacobian(d, x, R)  # every pose drawn here is regular
             Jd = J.copy()
             Jd[:, 3:] /= d.r_P
             s = np.linalg.svd(Jd, compute_uv=False)
@@ -93,6 +89,12 @@ def test_batched_path_equals_per_pose_public_functions(layout):
         fast = evaluate_gammas(gamma[None], settings_for(d, grid=3, max_tilt_deg=4.0, tilt_steps=2))
         assert abs(fast.eta_J[0] - res.eta_J) <= FAST_TOL
         assert abs(fast.eta_M[0] - res.eta_M) <= FAST_TOL
+    # a pose out of reach: the per-pose function refuses it by name, the batch scores it 0
+    far = Workspace(np.array([[0.0, 0.0, 2.0]]))
+    with pytest.raises(UnreachablePoseError, match="unreachable"):
+        jacobian(d, far.positions[0])
+    out = global_indices(d, far)
+    assert out.inv_kJ[0] == 0.0 and out.inv_kM[0] == 0.0
 
 
 def test_segment_distance_against_numerical_minimum():
