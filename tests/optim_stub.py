@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hexa_pin.optim.config import register_evaluator
 from hexa_pin.paper import PAPER_LOWER, PAPER_UPPER
 
 NAMES = ("inv_kJ", "universal_joint")
@@ -43,6 +44,10 @@ def evaluate(gammas: np.ndarray, settings: StubSettings | None = None) -> StubRe
     h = np.exp(-s.sharpness * np.mean((u[:, 1:] - s.centre) ** 2, axis=1))
     margins = np.column_stack([U0_CAP - u[:, 0], u[:, 3] - U3_MIN])
     return StubResult(u[:, 0] * h, (1.0 - u[:, 0] ** 2) * h, margins)
+
+
+#: Runs name it "stub" (a run folder names its evaluator; code registers it).
+register_evaluator("stub", evaluate, StubSettings)
 
 
 def true_front(n: int = 2001) -> np.ndarray:

@@ -142,7 +142,7 @@ def test_kill_between_iterations_then_resume(tmp_path: Path) -> None:
     )
     try:
         deadline = time.monotonic() + FIRST_CHECKPOINT_TIMEOUT_S
-        while not (cut / "checkpoint.pkl").exists():
+        while not (cut / "checkpoint.npz").exists():
             assert proc.poll() is None, "the run ended before its first checkpoint was seen"
             assert time.monotonic() < deadline
             time.sleep(0.005)
@@ -198,10 +198,10 @@ def test_refusals_are_one_line(tmp_path: Path, capsys: pytest.CaptureFixture) ->
     one_line_error(capsys)
     assert main(["optimize", "--resume", str(out), "--quiet"]) == 0  # finished: nothing to do
     assert "already finished" in capsys.readouterr().err
-    (out / "checkpoint.pkl").write_bytes(b"garbage")
+    (out / "checkpoint.npz").write_bytes(b"garbage")
     assert main(["optimize", "--resume", str(out), "--quiet"]) == 2
     assert "not a hexa-pin checkpoint" in one_line_error(capsys)
-    assert (out / "checkpoint.pkl").read_bytes() == b"garbage"
+    assert (out / "checkpoint.npz").read_bytes() == b"garbage"
 
 
 @pytest.mark.parametrize(

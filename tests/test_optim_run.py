@@ -26,8 +26,7 @@ def config(algorithm: str = "bees", seed: int = 5, evaluations: int = 1000) -> R
         evaluations=evaluations,
         settings={},
         algorithm_params=params,
-        evaluator="optim_stub:evaluate",
-        settings_factory="optim_stub:StubSettings",
+        evaluator="stub",
     )
 
 
@@ -72,11 +71,10 @@ def test_pareto_csv_is_the_front(tmp_path: Path) -> None:
 
 
 def test_bees_archive_equals_driver_archive(tmp_path: Path) -> None:
-    from hexa_pin.optim.folder import CHECKPOINT_FILE, load_checkpoint
+    from hexa_pin.optim.run import load_state
 
-    cfg = config()
-    start_run(cfg, tmp_path)
-    state = load_checkpoint(tmp_path / CHECKPOINT_FILE, cfg.digest())
+    start_run(config(), tmp_path)
+    state = load_state(tmp_path)
     np.testing.assert_array_equal(state.algorithm.front.get("F"), state.archive.F)
 
 

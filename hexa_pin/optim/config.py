@@ -4,20 +4,20 @@ from __future__ import annotations
 
 import dataclasses
 import hashlib
-import importlib
 import json
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from hexa_pin.design import check_bounds
-from hexa_pin.errors import InvalidInputError, ModelFileError
+from hexa_pin.errors import HexaPinError, InvalidInputError, ModelFileError
 from hexa_pin.paper import PAPER_LOWER, PAPER_UPPER
 
-if TYPE_CHECKING:  # pymoo behind this takes 0.3 s to import: not for `hexa-pin --help`
+if TYPE_CHECKING:  # pymoo behind these takes 0.3 s to import: not for `hexa-pin --help`
     from hexa_pin.optim.problem import HexaProblem
+    from hexa_pin.optim.replay import EvaluationLog
 
 ALGORITHMS = ("bees", "nsga2")
 
@@ -26,14 +26,72 @@ ALGORITHMS = ("bees", "nsga2")
 #: grid that is a minute or two on one core of this project's 2-core reference machine.
 DEFAULT_EVALUATIONS = 50_000
 
-DEFAULT_EVALUATOR = "hexa_pin.indices:evaluate_gammas"
-DEFAULT_SETTINGS = "hexa_pin.indices:IndexSettings"
+#: The evaluator a run names in run.json by default: `hexa_pin.indices.evaluate_gammas`
+#: scored with `IndexSettings`.
+DEFAULT_EVALUATOR = "indices"
+
+#: run.json of earlier versions named the evaluator and its settings by import path; these
+#: pairs are read as the registered names they meant. Nothing named there is imported.
+LEGACY_EVALUATORS = {
+    ("hexa_pin.indices:evaluate_gammas", "hexa_pin.indices:IndexSettings"): DEFAULT_EVALUATOR,
+}
+
+
+@dataclass(frozen=True)
+class EvaluatorEntry:
+    """A nameable evaluator: `evaluate(gammas, settings)` and `settings(**run_json_settings)`."""
+
+    evaluate: Callable[..., Any]
+    settings: Callable[..., Any]
+
+
+_REGISTRY: dict[str, EvaluatorEntry] = {}
+
+
+def register_evaluator(name: str, evaluate: Callable[..., Any],
+                       settings: Callable[..., Any]) -> None:
+    """Make an evaluator nameable by a run (`RunConfig.evaluator`). Done in code, never from
+    a file: a run folder is data, so it can only name what code has registered.
+
+    Args:
+        name: the name run.json stores.
+        evaluate: `evaluate(gammas (N, 5) user units, settings) -> result` with eta_J, eta_M,
+            margins and constraint_names (a module-level function, to run in other processes).
+        settings: builds the settings from the keyword arguments run.json stores.
+    """
+    _REGISTRY[name] = EvaluatorEntry(evaluate, settings)
+
+
+def evaluator_entry(name: str) -> EvaluatorEntry:
+    """The registered evaluator `name`; ModelFileError naming the known ones otherwise."""
+    if name == DEFAULT_EVALUATOR and name not in _REGISTRY:
+        from hexa_pin.indices import evaluate_gammas
+
+        register_evaluator(name, evaluate_gammas, _index_settings)
+    try:
+        return _REGISTRY[name]
+    except KeyError:
+        known = ", ".join(sorted({DEFAULT_EVALUATOR, *_REGISTRY}))
+        raise ModelFileError(
+            f"evaluator {name!r} is not a registered evaluator ({known}); a run folder names "
+            "its evaluator, it never imports one"
+        ) from None
+
+
+def _index_settings(**kw: Any) -> Any:
+    from hexa_pin.constraints import ConstraintLimits
+    from hexa_pin.indices import IndexSettings
+
+    if isinstance(kw.get("limits"), Mapping):
+        kw["limits"] = ConstraintLimits(**kw["limits"])
+    return IndexSettings(**kw)
 
 
 @dataclass(frozen=True)
 class RunConfig:
     """Everything that determines a run's result (not how it is executed: workers, Dask,
-    progress bar). `settings` are keyword arguments of `settings_factory`."""
+    progress bar). `evaluator` names a registered evaluator (`register_evaluator`);
+    `settings` are the keyword arguments of its settings."""
 
     algorithm: str = "bees"
     seed: int = 1
@@ -43,13 +101,14 @@ class RunConfig:
     settings: Mapping[str, Any] = field(default_factory=dict)
     algorithm_params: Mapping[str, Any] = field(default_factory=dict)
     evaluator: str = DEFAULT_EVALUATOR
-    settings_factory: str = DEFAULT_SETTINGS
 
     def __post_init__(self) -> None:
         if self.algorithm not in ALGORITHMS:
             raise InvalidInputError(f"algorithm={self.algorithm!r} is not one of {ALGORITHMS}")
         if not isinstance(self.seed, int) or self.seed < 0:
             raise InvalidInputError(f"seed={self.seed!r} must be an integer >= 0")
+        if not isinstance(self.evaluator, str):
+            raise InvalidInputError(f"evaluator={self.evaluator!r} must be a name")
         if not isinstance(self.evaluations, int) or self.evaluations < 1:
             raise InvalidInputError(f"evaluations={self.evaluations!r} must be an integer >= 1")
         lo, hi = check_bounds(self.lower, self.upper)
@@ -61,32 +120,43 @@ class RunConfig:
 
     @classmethod
     def from_json(cls, data: Mapping[str, Any]) -> RunConfig:
+        kw = dict(data)
+        if "settings_factory" in kw:  # an earlier run.json: import paths, read as names
+            pair = (kw.get("evaluator"), kw.pop("settings_factory"))
+            if pair not in LEGACY_EVALUATORS:
+                raise ModelFileError(
+                    f"run configuration names its evaluator by import path {pair!r}, which "
+                    f"hexa-pin never imports; only {sorted(LEGACY_EVALUATORS)} are understood")
+            kw["evaluator"] = LEGACY_EVALUATORS[pair]
         names = {f.name for f in dataclasses.fields(cls)}
-        unknown = set(data) - names
+        unknown = set(kw) - names
         if unknown:
             raise ModelFileError(f"run configuration has unknown keys {sorted(unknown)}")
-        kw = dict(data)
         for key in ("lower", "upper"):
             if key in kw:
                 kw[key] = tuple(kw[key])
         return cls(**kw)
 
     def digest(self) -> str:
-        text = json.dumps(self.to_json(), sort_keys=True, separators=(",", ":"))
-        return hashlib.sha256(text.encode()).hexdigest()
+        return config_digest(self.to_json())
 
     def build_settings(self) -> Any:
-        factory = _resolve(self.settings_factory)
-        kw = dict(self.settings)
-        if self.settings_factory == DEFAULT_SETTINGS and isinstance(kw.get("limits"), Mapping):
-            from hexa_pin.constraints import ConstraintLimits
-
-            kw["limits"] = ConstraintLimits(**kw["limits"])
-        return factory(**kw)
+        """The evaluator's settings; ModelFileError if run.json's do not make them."""
+        factory = evaluator_entry(self.evaluator).settings
+        try:
+            return factory(**dict(self.settings))
+        except (TypeError, ValueError, HexaPinError) as exc:
+            raise ModelFileError(f"the run's settings are refused: {exc}") from None
 
     def layout_mode(self) -> tuple[str, str]:
         s = self.build_settings()
         return str(getattr(s, "layout", "radial")), str(getattr(s, "mode", "minus"))
+
+
+def config_digest(data: Mapping[str, Any]) -> str:
+    """SHA-256 of a configuration's JSON form (keys sorted, no spaces)."""
+    text = json.dumps(data, sort_keys=True, separators=(",", ":"), default=_json_default)
+    return hashlib.sha256(text.encode()).hexdigest()
 
 
 def _json_default(obj: Any) -> Any:
@@ -95,14 +165,6 @@ def _json_default(obj: Any) -> Any:
     if isinstance(obj, np.generic):
         return obj.item()
     raise TypeError(f"not JSON serialisable: {obj!r}")
-
-
-def _resolve(spec: str) -> Any:
-    module, _, attr = spec.partition(":")
-    try:
-        return getattr(importlib.import_module(module), attr)
-    except (ImportError, AttributeError) as exc:
-        raise ModelFileError(f"cannot import {spec!r}: {exc}") from None
 
 
 def settings_dict(settings: Any) -> dict[str, Any]:
@@ -140,13 +202,21 @@ def algorithm_parameters(config: RunConfig) -> dict[str, Any]:
     }
 
 
-def make_problem(config: RunConfig, runner: Any = None) -> HexaProblem:
-    from hexa_pin.optim.problem import HexaProblem
+def make_problem(config: RunConfig, runner: Any = None,
+                 log: EvaluationLog | None = None) -> HexaProblem:
+    """The configuration's problem; with `log`, one whose evaluations are logged and, while
+    the log has recorded ones, served from it (`hexa_pin.optim.replay`)."""
+    kw: dict[str, Any] = {
+        "evaluator": evaluator_entry(config.evaluator).evaluate,
+        "settings": config.build_settings(),
+        "lower": config.lower,
+        "upper": config.upper,
+        "runner": runner,
+    }
+    if log is None:
+        from hexa_pin.optim.problem import HexaProblem
 
-    return HexaProblem(
-        evaluator=_resolve(config.evaluator),
-        settings=config.build_settings(),
-        lower=config.lower,
-        upper=config.upper,
-        runner=runner,
-    )
+        return HexaProblem(**kw)
+    from hexa_pin.optim.replay import LoggedProblem
+
+    return LoggedProblem(log, **kw)

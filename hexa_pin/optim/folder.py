@@ -5,9 +5,12 @@ A run folder holds
 - `run.json`: the configuration (algorithm and its parameters, seed, budget, bounds, the
   evaluator's settings), its hash, package versions, status, evaluations, wall time and the
   final hypervolume;
-- `checkpoint.pkl`: the pickled algorithm (its population and numpy Generator included) and
-  the driver's archive and history, behind a header carrying the configuration hash and a
-  SHA-256 of the payload, rewritten atomically after every iteration;
+- `checkpoint.npz`: plain data, rewritten atomically after every iteration: every evaluation
+  so far in order (float arrays X, eta_J, eta_M, margins; `hexa_pin.optim.replay` says why
+  that is the whole state) and `meta`, UTF-8 JSON bytes: the format, the configuration hash,
+  the iterations' history rows, the wall time, the algorithm's Generator state after the
+  last iteration and a SHA-256 of the arrays. It is read with `allow_pickle=False`: nothing
+  in it can run code. (`checkpoint.pkl`, a pickle of earlier versions, is never loaded.)
 - `history.csv`: iteration, evaluations, archive size, hypervolume;
 - `pareto.csv`: the archive, the paper's Table 2 columns plus θ_B, sorted by η_J.
 """
@@ -19,8 +22,8 @@ import hashlib
 import io
 import json
 import math
-import pickle
 import platform
+import zipfile
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -30,21 +33,28 @@ import numpy as np
 from hexa_pin.design import GAMMA_NAMES, Design
 from hexa_pin.errors import InvalidInputError, ModelFileError
 from hexa_pin.files import atomic_write_bytes
-from hexa_pin.optim.config import RunConfig, _json_default, algorithm_parameters
+from hexa_pin.optim.config import RunConfig, _json_default, algorithm_parameters, config_digest
 
 if TYPE_CHECKING:
     from hexa_pin.optim.archive import FrontArchive
+    from hexa_pin.optim.replay import EvaluationLog
 
 RUN_FILE = "run.json"
-CHECKPOINT_FILE = "checkpoint.pkl"
+CHECKPOINT_FILE = "checkpoint.npz"
+#: The pickled checkpoint of earlier versions: refused, never loaded, replaced by --force.
+LEGACY_CHECKPOINT_FILE = "checkpoint.pkl"
 HISTORY_FILE = "history.csv"
 PARETO_FILE = "pareto.csv"
-RUN_FILES = (RUN_FILE, CHECKPOINT_FILE, HISTORY_FILE, PARETO_FILE)
+RUN_FILES = (RUN_FILE, CHECKPOINT_FILE, HISTORY_FILE, PARETO_FILE, LEGACY_CHECKPOINT_FILE)
 
 PARETO_HEADER = ("rank", "eta_J", "eta_M", "r_B", "r_P", "theta_P_deg", "l1", "l2", "theta_B_deg")
 HISTORY_HEADER = ("iteration", "evaluations", "archive_size", "hypervolume")
 
-_MAGIC = b"hexa-pin checkpoint v1\n"
+CHECKPOINT_FORMAT = "hexa-pin checkpoint 2"
+#: The checkpoint's arrays (`hexa_pin.optim.replay.LOG_ARRAYS`) and its JSON.
+_ARRAYS = ("X", "eta_J", "eta_M", "margins")
+_META = "meta"
+_ZIP_MAGIC = b"PK\x03\x04"
 
 
 def _write_csv(path: Path, header: tuple[str, ...], rows: list[list[Any]]) -> None:
@@ -85,46 +95,120 @@ def package_versions() -> dict[str, str]:
 
 @dataclass
 class RunState:
-    """What a checkpoint holds besides the configuration."""
+    """A run between iterations: the algorithm, the driver's archive and history, the wall
+    time spent, and the log of every evaluation (what a checkpoint stores)."""
 
     algorithm: Any
     archive: FrontArchive
     history: list[list[float]]
+    log: EvaluationLog
     elapsed: float = 0.0
 
 
-def save_checkpoint(path: Path, digest: str, state: RunState) -> None:
-    payload = pickle.dumps(state, protocol=pickle.HIGHEST_PROTOCOL)
-    header = _MAGIC + digest.encode() + b"\n" + hashlib.sha256(payload).hexdigest().encode()
-    atomic_write_bytes(path, header + b"\n" + payload)
+@dataclass(frozen=True)
+class Checkpoint:
+    """A checkpoint as read back: the evaluation log's arrays and the rest of its state."""
+
+    arrays: dict[str, np.ndarray]
+    history: list[list[float]]
+    elapsed: float
+    rng_state: dict[str, Any]
 
 
-def load_checkpoint(path: Path, digest: str) -> RunState:
-    """The state in `path`; ModelFileError if it is corrupt or from another configuration."""
+def _arrays_digest(arrays: dict[str, np.ndarray]) -> str:
+    sha = hashlib.sha256()
+    for key in _ARRAYS:
+        a = np.ascontiguousarray(arrays[key], dtype=np.float64)
+        sha.update(f"{key}{a.shape}".encode())
+        sha.update(a.tobytes())
+    return sha.hexdigest()
+
+
+@dataclass(frozen=True)
+class Snapshot:
+    """A run at the end of an iteration, as a checkpoint stores it: the evaluations made so
+    far (the first rows of the log), the history, the wall time, the Generator's state."""
+
+    evaluations: int
+    history: list[list[float]]
+    elapsed: float
+    rng_state: dict[str, Any]
+
+    @classmethod
+    def of(cls, state: RunState) -> Snapshot:
+        return cls(len(state.log), [list(r) for r in state.history], state.elapsed,
+                   state.algorithm.random_state.bit_generator.state)
+
+
+def save_checkpoint(path: Path, digest: str, log: EvaluationLog, snap: Snapshot) -> None:
+    """Write the run at `snap` as data only (module docstring), atomically."""
+    arrays = {key: a[: snap.evaluations] for key, a in log.arrays().items()}
+    meta = {
+        "format": CHECKPOINT_FORMAT,
+        "config_hash": digest,
+        "history": snap.history,
+        "elapsed_s": snap.elapsed,
+        "rng_state": snap.rng_state,
+        "arrays_sha256": _arrays_digest(arrays),
+    }
+    text = json.dumps(meta, default=_json_default, allow_nan=False).encode()
+    buf = io.BytesIO()
+    members: dict[str, Any] = {**arrays, _META: np.frombuffer(text, dtype=np.uint8)}
+    np.savez(buf, **members)
+    atomic_write_bytes(path, buf.getvalue())
+
+
+def load_checkpoint(path: Path, digest: str) -> Checkpoint:
+    """The checkpoint in `path`, read as data (`allow_pickle=False`); ModelFileError if it
+    is not one, is corrupt, or belongs to another configuration. The file is left as is."""
     try:
         data = path.read_bytes()
     except OSError as exc:
         raise ModelFileError(f"cannot read checkpoint {path}: {exc.strerror}") from None
-    if not data.startswith(_MAGIC):
-        raise ModelFileError(f"{path} is not a hexa-pin checkpoint (bad header); left as is")
-    parts = data[len(_MAGIC) :].split(b"\n", 2)
-    if len(parts) != 3:
-        raise ModelFileError(f"checkpoint {path} is truncated; left as is")
-    stored_digest, payload_hash, payload = parts[0].decode(errors="replace"), parts[1], parts[2]
-    if hashlib.sha256(payload).hexdigest().encode() != payload_hash:
-        raise ModelFileError(f"checkpoint {path} is corrupt (checksum mismatch); left as is")
-    if stored_digest != digest:
+    if not data.startswith(_ZIP_MAGIC):
+        raise ModelFileError(f"{path} is not a hexa-pin checkpoint (not an .npz); left as is")
+    try:
+        with np.load(io.BytesIO(data), allow_pickle=False) as npz:
+            if set(npz.files) != {*_ARRAYS, _META}:
+                raise ModelFileError(
+                    f"{path} is not a hexa-pin checkpoint (arrays {sorted(npz.files)}); "
+                    "left as is")
+            arrays = {key: npz[key] for key in _ARRAYS}
+            meta = json.loads(npz[_META].tobytes().decode("utf-8"))
+    except ModelFileError:
+        raise
+    except ValueError as exc:
+        if "pickle" in str(exc):
+            raise ModelFileError(f"checkpoint {path} holds pickled objects, which hexa-pin "
+                                 "never loads; left as is") from None
+        raise ModelFileError(f"checkpoint {path} is corrupt ({exc}); left as is") from None
+    except (zipfile.BadZipFile, OSError, EOFError, KeyError, UnicodeDecodeError) as exc:
         raise ModelFileError(
-            f"checkpoint {path} belongs to another configuration (hash {stored_digest[:12]} "
+            f"checkpoint {path} is corrupt or truncated ({exc}); left as is") from None
+    return _checked(path, digest, arrays, meta)
+
+
+def _checked(path: Path, digest: str, arrays: dict[str, np.ndarray], meta: Any) -> Checkpoint:
+    if not isinstance(meta, dict) or meta.get("format") != CHECKPOINT_FORMAT:
+        raise ModelFileError(f"{path} is not a hexa-pin checkpoint (format); left as is")
+    if any(a.dtype != np.float64 for a in arrays.values()) or \
+            _arrays_digest(arrays) != meta.get("arrays_sha256"):
+        raise ModelFileError(f"checkpoint {path} is corrupt (checksum mismatch); left as is")
+    stored = str(meta.get("config_hash"))
+    if stored != digest:
+        raise ModelFileError(
+            f"checkpoint {path} belongs to another configuration (hash {stored[:12]} "
             f"!= {digest[:12]} of {RUN_FILE}); left as is"
         )
-    try:
-        state = pickle.loads(payload)
-    except Exception as exc:  # any unpickling failure means the file is unusable
-        raise ModelFileError(f"checkpoint {path} cannot be loaded: {exc}; left as is") from None
-    if not isinstance(state, RunState):
-        raise ModelFileError(f"checkpoint {path} holds no run state; left as is")
-    return state
+    n = len(arrays["X"])
+    shapes = (arrays["X"].shape == (n, len(GAMMA_NAMES)), arrays["eta_J"].shape == (n,),
+              arrays["eta_M"].shape == (n,), arrays["margins"].ndim == 2,
+              len(arrays["margins"]) == n)
+    history, elapsed, rng = meta.get("history"), meta.get("elapsed_s"), meta.get("rng_state")
+    if not all(shapes) or not isinstance(history, list) or not isinstance(rng, dict) \
+            or not isinstance(elapsed, int | float):
+        raise ModelFileError(f"checkpoint {path} is malformed (shapes or state); left as is")
+    return Checkpoint(arrays, history, float(elapsed), rng)
 
 
 def _read_run_json(out: Path) -> dict[str, Any]:
@@ -177,7 +261,7 @@ def load_config(out: Path | str) -> RunConfig:
         config = RunConfig.from_json(data["config"])
     except (TypeError, InvalidInputError) as exc:
         raise ModelFileError(f"{Path(out) / RUN_FILE}: bad configuration: {exc}") from None
-    if data.get("config_hash") not in (None, config.digest()):
+    if data.get("config_hash") not in (None, config_digest(data["config"])):
         raise ModelFileError(f"{Path(out) / RUN_FILE}: config_hash does not match its config")
     return config
 

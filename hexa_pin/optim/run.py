@@ -1,8 +1,10 @@
 """The run loop: an iteration, a checkpoint, again; start, resume, finish.
 
 Exactness of a resume: evaluation is deterministic, the only random numbers come from the
-algorithm's Generator, and the checkpoint is taken between iterations, so continuing from it
-replays the uninterrupted run bit for bit.
+algorithm's Generator, and the checkpoint, taken between iterations, holds every evaluation
+made; a resume runs the algorithm again from its seed over those iterations with the
+recorded evaluations served back (`hexa_pin.optim.replay`), checks it reaches the recorded
+history and Generator state, and continues live: the uninterrupted run, bit for bit.
 
 The driver keeps its own archive of the feasible non-dominated designs among everything
 evaluated, for any algorithm, and writes that one: for the Bees Algorithm it equals the
@@ -21,17 +23,20 @@ from typing import Any
 
 from hexa_pin.design import GAMMA_NAMES
 from hexa_pin.errors import ModelFileError
-from hexa_pin.files import check_replaceable, output_folder
+from hexa_pin.files import check_replaceable, output_folder, remove_stale_temps
 from hexa_pin.locks import FOLDER_LOCK, hold_lock
 from hexa_pin.optim.config import RunConfig, _json_default, make_algorithm, make_problem
 from hexa_pin.optim.folder import (
     CHECKPOINT_FILE,
     HISTORY_FILE,
     HISTORY_HEADER,
+    LEGACY_CHECKPOINT_FILE,
     PARETO_FILE,
     PARETO_HEADER,
     RUN_FILES,
+    Checkpoint,
     RunState,
+    Snapshot,
     _read_run_json,
     _write_csv,
     _write_run_json,
@@ -84,6 +89,39 @@ def _finish(out: Path, config: RunConfig, state: RunState, resumed: bool) -> Run
     return RunSummary(out, n_eval, len(state.archive), hv, state.elapsed, resumed)
 
 
+#: A checkpoint is written after an iteration once this many times the previous one's
+#: writing time has passed since it, so that writing them takes at most about 1/20 of a run
+#: however long its log grows (a log of 50 000 evaluations takes ~0.2 s to write); while
+#: writes are quick, that is after every iteration. An interrupt (Ctrl-C, SIGTERM) writes
+#: the last iteration's at once; after kill -9 a resume redoes the iterations since the
+#: last one, to the same result.
+CHECKPOINT_SPACING = 20.0
+
+
+class _Checkpoints:
+    """The checkpoints of one loop, spaced as `CHECKPOINT_SPACING` says."""
+
+    def __init__(self, path: Path, digest: str, state: RunState) -> None:
+        self.path, self.digest, self.state = path, digest, state
+        self.pending: Snapshot | None = None
+        self.cost = 0.0
+        self.last = time.perf_counter()
+
+    def iteration_done(self) -> None:
+        self.pending = Snapshot.of(self.state)
+        if time.perf_counter() - self.last >= CHECKPOINT_SPACING * self.cost:
+            self.write()
+
+    def write(self) -> None:
+        """Write the last iteration's, unless written already."""
+        if self.pending is None:
+            return
+        t0 = time.perf_counter()
+        save_checkpoint(self.path, self.digest, self.state.log, self.pending)
+        self.last = time.perf_counter()
+        self.cost, self.pending = self.last - t0, None
+
+
 def _loop(
     out: Path,
     config: RunConfig,
@@ -91,21 +129,23 @@ def _loop(
     progress: Callable[[RunState], None] | None,
     stop_after: int | None,
 ) -> None:
-    digest = config.digest()
+    checkpoints = _Checkpoints(out / CHECKPOINT_FILE, config.digest(), state)
     alg = state.algorithm
     done = 0
-    while alg.has_next():
-        t0 = time.perf_counter()
-        alg.next()
-        _record(state)
-        state.elapsed += time.perf_counter() - t0
-        save_checkpoint(out / CHECKPOINT_FILE, digest, state)
-        _write_csv(out / HISTORY_FILE, HISTORY_HEADER, [list(map(str, r)) for r in state.history])
-        if progress is not None:
-            progress(state)
-        done += 1
-        if stop_after is not None and done >= stop_after:
-            return
+    try:
+        while alg.has_next() and (stop_after is None or done < stop_after):
+            t0 = time.perf_counter()
+            alg.next()
+            _record(state)
+            state.elapsed += time.perf_counter() - t0
+            checkpoints.iteration_done()
+            _write_csv(out / HISTORY_FILE, HISTORY_HEADER,
+                       [list(map(str, r)) for r in state.history])
+            if progress is not None:
+                progress(state)
+            done += 1
+    finally:  # the end, a stop or an interrupt: the last iteration is checkpointed
+        checkpoints.write()
 
 
 def start_run(
@@ -126,17 +166,24 @@ def start_run(
     out = Path(out)
     if out.exists() and not out.is_dir():
         raise ModelFileError(f"--out {out} exists and is not a folder")
-    algorithm = _new_algorithm(config, runner)  # a bad configuration fails before any write
+    state = _new_state(config, runner)  # a bad configuration fails before any write
     output_folder(out, "--out")
     with hold_lock(out / FOLDER_LOCK, _owner(out)):
-        return _start(config, out, algorithm, force, progress, stop_after)
+        return _start(config, out, state, force, progress, stop_after)
 
 
-def _new_algorithm(config: RunConfig, runner: Any) -> Any:
+def _new_state(config: RunConfig, runner: Any, checkpoint: Checkpoint | None = None) -> RunState:
+    """A run at its start: the algorithm set up from the configuration and its seed, its
+    evaluations logged (and served from `checkpoint`'s, if given, until they run out)."""
+    from hexa_pin.optim.archive import FrontArchive
+    from hexa_pin.optim.replay import EvaluationLog
+
+    log = EvaluationLog(checkpoint.arrays if checkpoint is not None else None)
     algorithm = make_algorithm(config)
-    algorithm.setup(make_problem(config, runner), termination=("n_eval", config.evaluations),
+    algorithm.setup(make_problem(config, runner, log), termination=("n_eval", config.evaluations),
                     seed=config.seed)
-    return algorithm
+    elapsed = checkpoint.elapsed if checkpoint is not None else 0.0
+    return RunState(algorithm, FrontArchive.empty(len(GAMMA_NAMES)), [], log, elapsed)
 
 
 def _owner(out: Path) -> str:
@@ -146,12 +193,13 @@ def _owner(out: Path) -> str:
 def _start(
     config: RunConfig,
     out: Path,
-    algorithm: Any,
+    state: RunState,
     force: bool,
     progress: Callable[[RunState], None] | None,
     stop_after: int | None,
 ) -> RunSummary | None:
     """`start_run` in a folder this process owns."""
+    remove_stale_temps(out)  # of a write a kill interrupted
     # a link or anything else but a regular file is refused, --force or not
     present = [name for name in RUN_FILES if check_replaceable(out / name)]
     if present and not force:
@@ -161,9 +209,6 @@ def _start(
         )
     for name in present:
         (out / name).unlink()
-    from hexa_pin.optim.archive import FrontArchive
-
-    state = RunState(algorithm, FrontArchive.empty(len(GAMMA_NAMES)), [])
     _write_run_json(out, config, "running")
     _loop(out, config, state, progress, stop_after)
     if stop_after is not None and state.algorithm.has_next():
@@ -197,9 +242,35 @@ def _resume(
     stop_after: int | None,
 ) -> RunSummary | None:
     """`resume_run` in a folder this process owns."""
+    remove_stale_temps(out)  # of a write a kill interrupted
     config = load_config(out)
+    _check_expected(out, config, expect or {})
+    data = _read_run_json(out)
+    if (out / LEGACY_CHECKPOINT_FILE).exists():
+        raise ModelFileError(
+            f"{out / LEGACY_CHECKPOINT_FILE} is a checkpoint of an earlier hexa-pin, a pickle, "
+            f"which is never loaded (it could run code); start the run again with "
+            f"--out {out} --force"
+        )
+    ckpt = out / CHECKPOINT_FILE
+    if not ckpt.exists():
+        if data.get("status") == "finished":
+            raise ModelFileError(f"{out}: finished run without {CHECKPOINT_FILE}")
+        return _start(config, out, _new_state(config, runner), True, progress, stop_after)
+    state = _replay(ckpt, config, runner)
+    if not state.algorithm.has_next():
+        summary = _finish(out, config, state, resumed=True)
+        return dataclasses.replace(summary, already_finished=data.get("status") == "finished")
+    _loop(out, config, state, progress, stop_after)
+    if stop_after is not None and state.algorithm.has_next():
+        return None
+    return _finish(out, config, state, resumed=True)
+
+
+def _check_expected(out: Path, config: RunConfig, expect: Mapping[str, Any]) -> None:
+    """Refuse configuration fields the caller asked for that differ from the run's."""
     stored = config.to_json()
-    for key, value in (expect or {}).items():
+    for key, value in expect.items():
         want = json.loads(json.dumps(value, default=_json_default))
         have: Any = stored
         for part in key.split("."):
@@ -210,18 +281,37 @@ def _resume(
                 f"--resume {out}: {key}={want!r} differs from the run's {theirs}; "
                 f"drop the option or start a new run"
             )
-    data = _read_run_json(out)
-    ckpt = out / CHECKPOINT_FILE
-    if not ckpt.exists():
-        if data.get("status") == "finished":
-            raise ModelFileError(f"{out}: finished run without {CHECKPOINT_FILE}")
-        return _start(config, out, _new_algorithm(config, runner), True, progress, stop_after)
-    state = load_checkpoint(ckpt, config.digest())
-    state.algorithm.problem.runner = runner
-    if not state.algorithm.has_next():
-        summary = _finish(out, config, state, resumed=True)
-        return dataclasses.replace(summary, already_finished=data.get("status") == "finished")
-    _loop(out, config, state, progress, stop_after)
-    if stop_after is not None and state.algorithm.has_next():
-        return None
-    return _finish(out, config, state, resumed=True)
+
+
+def _replay(path: Path, config: RunConfig, runner: Any) -> RunState:
+    """The run's state at its checkpoint, reached by running it again over the recorded
+    evaluations (module docstring); ModelFileError if it does not get there exactly."""
+    from hexa_pin.optim.replay import CheckpointMismatch
+
+    checkpoint = load_checkpoint(path, config.digest())
+    try:
+        state = _new_state(config, runner, checkpoint)
+        for k, row in enumerate(checkpoint.history, start=1):
+            if not state.algorithm.has_next():
+                raise CheckpointMismatch(f"the run ends before iteration {k}")
+            state.algorithm.next()
+            _record(state)
+            if state.history[-1] != row:
+                raise CheckpointMismatch(f"iteration {k} gives {state.history[-1]}, not {row}")
+        if state.log.replaying:
+            raise CheckpointMismatch(f"{state.log.recorded - state.log.cursor} evaluations "
+                                     "are left over")
+        if state.algorithm.random_state.bit_generator.state != checkpoint.rng_state:
+            raise CheckpointMismatch("the random generator ends in another state")
+    except CheckpointMismatch as exc:
+        raise ModelFileError(
+            f"checkpoint {path} does not replay ({exc}): written by another version or "
+            f"edited; left as is, --force starts the run afresh"
+        ) from None
+    return state
+
+
+def load_state(out: Path | str, runner: Any = None) -> RunState:
+    """The state of the run in `out` at its last checkpoint (the algorithm included)."""
+    out = Path(out)
+    return _replay(out / CHECKPOINT_FILE, load_config(out), runner)
