@@ -27,7 +27,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from hexa_pin.design import Design
 from hexa_pin.loads import DEFAULT_GRAVITY, NO_PAYLOAD, Payload, check_gravity
-from hexa_pin.motion import platform_motion
+from hexa_pin.motion import PlatformMotion, platform_motion
 from hexa_pin.torques import inverse_dynamics
 
 if TYPE_CHECKING:
@@ -100,6 +100,28 @@ class InverseDynamicsErrors:
         return float(max(self.torque.max(), self.linear.max(), self.angular.max()))
 
 
+def pinocchio_torques(
+    hexa: HexaModel, motion: PlatformMotion, gravity: Array, payload: Payload = NO_PAYLOAD
+) -> tuple[Array, list[tuple[Array, Array]]]:
+    """The Pinocchio route: τ (N, 6) = Sᵀ rnea(q, q̇, q̈) at the motion's N samples (the
+    module doc), and each sample's (q, q̇) for what else is asked of the model there."""
+    from hexa_pin.model import constrained as cc
+    from hexa_pin.model.pinocchio_model import assemble
+
+    m = motion
+    tau = np.empty((len(m.position), 6))
+    states = []
+    with loaded(hexa, payload, gravity):
+        qs = assemble(hexa, m.position, m.rotation)
+        for k, q in enumerate(qs):
+            nu, dnu = free_flyer_rates(m.rotation[k], m.velocity[k], m.omega[k], m.accel[k],
+                                       m.alpha[k])
+            qd, qdd = joint_motion(hexa, q, nu, dnu)
+            tau[k] = cc.actuator_forces(hexa.chain, q, qd, qdd)
+            states.append((q, qd))
+    return tau, states
+
+
 def compare_inverse_dynamics(
     design: Design | HexaModel,
     x: ArrayLike,
@@ -113,7 +135,7 @@ def compare_inverse_dynamics(
 ) -> InverseDynamicsErrors:
     """Both checks of the module doc at N samples (arguments as `inverse_dynamics`, (N, 3))."""
     from hexa_pin.model import constrained as cc
-    from hexa_pin.model.pinocchio_model import assemble, build_hexa
+    from hexa_pin.model.pinocchio_model import build_hexa
 
     hexa = build_hexa(design) if isinstance(design, Design) else design
     load = NO_PAYLOAD if payload is None else payload
@@ -121,23 +143,18 @@ def compare_inverse_dynamics(
     m = platform_motion(x, v, a, rotations, omega, alpha)
     tau_a = inverse_dynamics(hexa.design, m.position, m.velocity, m.accel, m.rotation, m.omega,
                              m.alpha, g, load)
-    chain = hexa.chain
+    tau_p, states = pinocchio_torques(hexa, m, g, load)
     ff = np.arange(hexa.platform_v, hexa.platform_v + 6)
     n = len(m.position)
-    tau_p = np.empty((n, 6))
     lin, ang = np.empty(n), np.empty(n)
     g_norm = float(np.linalg.norm(g))
     with loaded(hexa, load, g):
-        qs = assemble(hexa, m.position, m.rotation)
-        for k in range(n):
-            R, w = m.rotation[k], m.omega[k]
-            nu, dnu = free_flyer_rates(R, m.velocity[k], w, m.accel[k], m.alpha[k])
-            qd, qdd = joint_motion(hexa, qs[k], nu, dnu)
-            tau_p[k] = cc.actuator_forces(chain, qs[k], qd, qdd)
+        for k, (q, qd) in enumerate(states):
+            R = m.rotation[k]
             back = cc.constrained_accelerations(
-                chain, qs[k], qd, cc.actuated_torque_vector(chain, tau_a[k])
+                hexa.chain, q, qd, cc.actuated_torque_vector(hexa.chain, tau_a[k])
             )[ff]
-            a_back = R @ back[:3] + np.cross(w, m.velocity[k])
+            a_back = R @ back[:3] + np.cross(m.omega[k], m.velocity[k])
             lin[k] = np.linalg.norm(a_back - m.accel[k]) / max(
                 float(np.linalg.norm(m.accel[k])), g_norm, 1e-300)
             ang[k] = np.linalg.norm(R @ back[3:] - m.alpha[k]) / max(
