@@ -33,8 +33,11 @@ from numpy.typing import NDArray
 
 from hexa_pin.design import Design
 from hexa_pin.errors import HexaPinError
+from hexa_pin.loads import Payload
+from hexa_pin.motion import motor_motion
 from hexa_pin.path import BlendedPath, PathSamples
 from hexa_pin.task import Task
+from hexa_pin.torques import inverse_dynamics
 
 Array = NDArray[np.float64]
 
@@ -122,41 +125,47 @@ class PathDynamics:
         return self.A * sdd[:, None] + self.B * sd2[:, None] + self.C
 
 
-def _dynamics_functions() -> tuple[Any, Any, Any]:
-    from hexa_pin.loads import Payload
-    from hexa_pin.motion import motor_motion
-    from hexa_pin.torques import inverse_dynamics
-
-    return Payload, inverse_dynamics, motor_motion
-
-
-def task_payload(task: Task) -> object | None:
+def task_payload(task: Task) -> Payload | None:
     """The task's payload as the inverse dynamics takes it (None without mass)."""
-    Payload, _, _ = _dynamics_functions()
     p = task.payload
     if p.mass_kg == 0.0 and not np.any(p.inertia):
         return None
-    return Payload(mass=p.mass_kg, com=p.com_m, inertia=p.inertia)
+    return Payload(mass=p.mass_kg, com=p.com_m, inertia=p.inertia_kg_m2)  # type: ignore[arg-type]
 
 
 def path_dynamics(design: Design, task: Task, samples: PathSamples) -> PathDynamics:
     """A, B, C and θ', θ'' at path samples (see the module doc: three inverse-dynamics
-    calls, batched). Raises UnreachablePoseError / SingularPoseError off the design's reach."""
-    _, inverse_dynamics, motor_motion = _dynamics_functions()
+    calls, batched into one of the compiled kernel, `hexa_pin.indices.fast_torque`, the
+    same torques as `hexa_pin.inverse_dynamics` to 1e-10). Raises UnreachablePoseError /
+    SingularPoseError (from `inverse_dynamics`, which names the pose) off the design's reach."""
+    from hexa_pin.geometry import Geometry
+    from hexa_pin.indices.fast_torque import fast_torques
+
     m = len(samples.s)
     zero = np.zeros((m, 3))
-    x3 = np.concatenate([samples.x] * 3)
-    v3 = np.concatenate([zero, zero, samples.dx])
-    a3 = np.concatenate([zero, samples.dx, samples.ddx])
     turning = samples.turning or not np.array_equal(samples.rotation[0], np.eye(3))
     # with the identity all along, the rotations and zero rates need no checking
     rot = samples.rotation if turning else None
     dw, ddw = (samples.dw, samples.ddw) if turning else (None, None)
+    x3 = np.concatenate([samples.x] * 3)
     rot3 = np.concatenate([samples.rotation] * 3) if turning else None
-    w3 = np.concatenate([zero, zero, samples.dw]) if turning else None
-    al3 = np.concatenate([zero, samples.dw, samples.ddw]) if turning else None
-    tau = inverse_dynamics(design, x3, v3, a3, rotations=rot3, omega=w3, alpha=al3,
-                           gravity=task.gravity_m_s2, payload=task_payload(task))
+    # per sample [v, ω, a, α]: at rest (C), accelerating along the path (A + C), moving
+    # along it at unit speed with no path acceleration (B + C)
+    motions = np.concatenate([
+        np.zeros((m, 12)),
+        np.concatenate([zero, zero, samples.dx, samples.dw], axis=1),
+        np.concatenate([samples.dx, samples.dw, samples.ddx, samples.ddw], axis=1),
+    ])
+    payload = task_payload(task)
+    tau, regular = fast_torques(Geometry.stack([design]), x3, rot3, motions,
+                                gravity=task.gravity_m_s2, payload=payload)
+    if not np.all(regular):  # let the numpy route name the pose and the reason
+        bad = ~regular[0]
+        inverse_dynamics(design, x3[bad], motions[bad, :3], motions[bad, 6:9],
+                         rotations=None if rot3 is None else rot3[bad],
+                         omega=motions[bad, 3:6], alpha=motions[bad, 9:],
+                         gravity=task.gravity_m_s2, payload=payload)
+    tau = tau[0]
     C, A, B = tau[:m], tau[m:2 * m] - tau[:m], tau[2 * m:] - tau[:m]
     _, dth, ddth = motor_motion(design, samples.x, samples.dx, samples.ddx, rotations=rot,
                                 omega=dw, alpha=ddw)

@@ -12,15 +12,16 @@ import pytest
 
 from hexa_pin.checks import cycle as checks
 from hexa_pin.cycle import (
-    _dynamics_functions,
     cycle_time,
     path_dynamics,
     task_path,
     task_payload,
 )
 from hexa_pin.design import Design
+from hexa_pin.motion import motor_motion
 from hexa_pin.paper import PAPER_DESIGN_60
 from hexa_pin.task import load_task
+from hexa_pin.torques import inverse_dynamics
 
 TASKS = Path(__file__).resolve().parents[1] / "tools" / "tasks"
 #: A, B, C come from the same inverse dynamics, linear in acceleration and quadratic in
@@ -56,7 +57,6 @@ def result(design, task):
 
 
 def test_coefficients_give_the_full_torque(design, task):
-    _, inverse_dynamics, motor_motion = _dynamics_functions()
     path = task_path(task)
     rng = np.random.default_rng(23)
     s = rng.uniform(0.0, path.length, 40)

@@ -17,12 +17,14 @@ import pinocchio as pin
 from numpy.typing import NDArray
 
 from hexa_pin.checks.cycle import REPLAY_SUBSTEPS
-from hexa_pin.cycle import CycleResult, _dynamics_functions, task_path, task_payload
+from hexa_pin.cycle import CycleResult, task_path, task_payload
 from hexa_pin.design import Design
 from hexa_pin.model import constrained as cc
 from hexa_pin.model.pinocchio_model import HexaModel, assemble, build_hexa, platform_pose
+from hexa_pin.motion import motor_motion
 from hexa_pin.path import BlendedPath
 from hexa_pin.task import Task
+from hexa_pin.torques import inverse_dynamics
 
 Array = NDArray[np.float64]
 
@@ -72,7 +74,6 @@ def planned_torques(design: Design, task: Task, path: BlendedPath, result: Cycle
                     times: Array, interval: Array | None = None) -> tuple[Array, Array, Array]:
     """Analytic motor torques (M, 6) [N m] of the planned motion at times (M,) [s], with
     the planned platform centres (M, 3) [m] and motor angles (M, 6) [rad]."""
-    _, inverse_dynamics, motor_motion = _dynamics_functions()
     s, sd, sdd = _planned(result, times, interval)
     p = path.sample(np.clip(s, 0.0, path.length))
     v, a = p.dx * sd[:, None], p.dx * sdd[:, None] + p.ddx * (sd**2)[:, None]
