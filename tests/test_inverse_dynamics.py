@@ -207,3 +207,25 @@ def test_unreachable_and_singular_poses_raise():
         lo, hi = (mid, hi) if inverse_kinematics(geom, [0.002, 0.0, mid])[1] else (lo, mid)
     with pytest.raises(SingularPoseError, match="serial"):
         hp.inverse_dynamics(d, [[0.002, 0.0, lo]], z, z)
+
+
+def test_the_dynamics_is_math_with_the_engines_blocked():
+    """The torque modules import no Pinocchio, MuJoCo or viewer (the package's direction)."""
+    import subprocess
+    import sys
+
+    blocked = ("pinocchio", "meshcat", "mujoco", "matplotlib", "yourdfpy", "xacro")
+    modules = ("hexa_pin.loads", "hexa_pin.motion", "hexa_pin.torques", "hexa_pin.energy",
+               "hexa_pin.kernel.dynamics", "hexa_pin.indices.torque",
+               "hexa_pin.indices.fast_torque", "hexa_pin.checks.power")
+    code = (
+        "import sys\n"
+        f"for name in {blocked!r}: sys.modules[name] = None\n"
+        f"import importlib\nfor m in {modules!r}: importlib.import_module(m)\n"
+        "import numpy as np, hexa_pin as hp\n"
+        "d = hp.Design.from_gamma(hp.PAPER_DESIGN_60)\n"
+        "t = hp.inverse_dynamics(d, [[0, 0, 0.3]], [[1, 0, 0]], [[0, 0, 5]])\n"
+        "assert np.isfinite(t).all()\n"
+    )
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
