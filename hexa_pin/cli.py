@@ -30,6 +30,7 @@ COMMANDS: tuple[str, ...] = (
     "plot",
     "export_urdf",
     "view",
+    "explore",
 )
 
 

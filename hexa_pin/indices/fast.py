@@ -12,10 +12,12 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hexa_pin.constraints import CONSTRAINT_NAMES
+from hexa_pin.design import Design
 from hexa_pin.geometry import Geometry
 from hexa_pin.indices.settings import IndexSettings
 from hexa_pin.kernel.kernel import pose_kernel
 from hexa_pin.kernel.lanes import slp_vectorizer
+from hexa_pin.workspace import Workspace
 
 Array = NDArray[np.float64]
 
@@ -83,3 +85,15 @@ def fast_local(
             out_m,
         )
     return out_kJ, out_kM, out_m
+
+
+def fast_position_indices(
+    design: Design, positions: Array, settings: IndexSettings
+) -> tuple[Array, Array]:
+    """`hexa_pin.indices.reference.position_indices` on the compiled kernel: 1/k_J and 1/k_M
+    (N,) at positions (N, 3) [m], the worst over the settings' orientations (to 1e-10)."""
+    ws = Workspace.tilted(positions, settings.max_tilt_deg, settings.tilt_steps)
+    kJ, kM, _ = fast_local(settings.geometry(np.array([design.gamma])), ws.positions,
+                           ws.rotations, settings)
+    shape = (-1, settings.orientations)  # position-major, as Workspace.tilted lays them
+    return kJ[0].reshape(shape).min(axis=1), kM[0].reshape(shape).min(axis=1)

@@ -73,10 +73,11 @@ class PlaneMaps:
 
 
 def plane_maps(design: Design, settings: IndexSettings, n: int = MAP_GRID,
-               planes: tuple[float, ...] | None = None) -> PlaneMaps:
+               planes: tuple[float, ...] | None = None, backend: str = "numpy") -> PlaneMaps:
     """Local indices on n × n points of three planes z = const: the paper's planes over its
     cube, or the bottom, middle and top of the settings' box. At identity orientation, as in
-    the paper, or the worst over the settings' tilts when they have some."""
+    the paper, or the worst over the settings' tilts when they have some. `backend` "numba"
+    scores them on the compiled kernel (to 1e-10), "numpy" with the reference."""
     lower, upper = (np.asarray(c) for c in (settings.box or PAPER_BOX))
     count = 3 * n * n * settings.orientations  # checked before anything is allocated
     if count > MAX_POSES:
@@ -92,7 +93,12 @@ def plane_maps(design: Design, settings: IndexSettings, n: int = MAP_GRID,
     xs, ys = np.meshgrid(x, y, indexing="ij")
     pos = np.concatenate([np.stack([xs, ys, np.full_like(xs, z)], -1).reshape(-1, 3)
                           for z in planes])
-    inv_kJ, inv_kM = position_indices(design, pos, settings)
+    if backend == "numba":
+        from hexa_pin.indices.fast import fast_position_indices
+
+        inv_kJ, inv_kM = fast_position_indices(design, pos, settings)
+    else:
+        inv_kJ, inv_kM = position_indices(design, pos, settings)
     shape = (len(planes), n, n)
     return PlaneMaps(design, np.asarray(planes, float), x, y,
                      inv_kJ.reshape(shape), inv_kM.reshape(shape),

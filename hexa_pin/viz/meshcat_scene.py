@@ -11,6 +11,7 @@ so a viewer session leaves no process behind.
 
 from __future__ import annotations
 
+import base64
 import contextlib
 import io
 import signal
@@ -23,6 +24,7 @@ import meshcat
 import meshcat.animation
 import meshcat.geometry as g
 import numpy as np
+import umsgpack
 from numpy.typing import NDArray
 from scipy.spatial.transform import Rotation
 
@@ -104,24 +106,28 @@ def poses_from_state(state: LegState, positions: Array) -> list[Pose]:
 class HexaScene:
     """The robot's meshcat objects under `vis["hexa"]`, the workspace's under `vis["workspace"]`."""
 
-    def __init__(self, vis: meshcat.Visualizer, design: Design) -> None:
+    def __init__(self, vis: meshcat.Visualizer, design: Design, unit: bool = False) -> None:
+        """With `unit`, links are 1 m long and plates 1 m in radius, to be scaled by the
+        transforms of whichever design is shown (the explorer page does that); only the link
+        radius and plate thickness are the design's."""
         self.vis = vis
         self.design = design
         self.root = vis["hexa"]
         r = design.link_radius
         t = design.plate_thickness
+        l1, l2, r_B, r_P = (1.0,) * 4 if unit else (design.l1, design.l2, design.r_B, design.r_P)
         root = self.root
-        root["base"].set_object(g.Cylinder(t, design.r_B), _material(BASE_COLOUR))
+        root["base"].set_object(g.Cylinder(t, r_B), _material(BASE_COLOUR))
         root["base"].set_transform(_disc_transform(np.array([0, 0, -t / 2]), np.eye(3)))
         for i, b in enumerate(design.base_points):
             k = i + 1
             root[f"hinge_{k}"].set_object(g.Sphere(1.6 * r), _material(JOINT_COLOUR))
             root[f"hinge_{k}"].set_transform(_translation(b))
-            root[f"arm_{k}"].set_object(g.Cylinder(design.l1, r), _material(ARM_COLOUR))
-            root[f"rod_{k}"].set_object(g.Cylinder(design.l2, 0.7 * r), _material(ROD_COLOUR))
+            root[f"arm_{k}"].set_object(g.Cylinder(l1, r), _material(ARM_COLOUR))
+            root[f"rod_{k}"].set_object(g.Cylinder(l2, 0.7 * r), _material(ROD_COLOUR))
             root[f"ujoint_{k}"].set_object(g.Sphere(1.3 * r), _material(JOINT_COLOUR))
             root[f"sjoint_{k}"].set_object(g.Sphere(1.1 * r), _material(JOINT_COLOUR))
-        root["platform"].set_object(g.Cylinder(t, design.r_P), _material(PLATFORM_COLOUR))
+        root["platform"].set_object(g.Cylinder(t, r_P), _material(PLATFORM_COLOUR))
 
     def _transforms(self, pose: Pose) -> Iterator[tuple[str, Array]]:
         for i, b in enumerate(self.design.base_points):
@@ -153,6 +159,13 @@ class HexaScene:
         eye = distance * np.array([0.8, 0.45, 0.4]) / np.linalg.norm([0.8, 0.45, 0.4])
         self.vis["/Cameras/default/rotated/<object>"].set_property("position", eye.tolist())
         self.vis["/Grid"].set_property("visible", False)  # seen edge-on it hides the base
+
+    def frame_workspace(self, lower: Array, upper: Array) -> None:
+        """The camera on the whole robot and its workspace box, from a little above: aimed at
+        mid-height, far enough for the base's hinges and the box to fit a pane of a page."""
+        centre = (np.asarray(lower, float) + np.asarray(upper, float)) / 2.0
+        reach = self.design.r_B + self.design.l1
+        self.frame_camera(np.array([0.0, 0.0, 0.45 * centre[2]]), 1.9 * reach)
 
     def colour_platform(self, colour: int) -> None:
         self.root["platform"].set_object(
@@ -242,3 +255,34 @@ def running_visualizer() -> Iterator[Server]:
             yield server
         finally:
             server.stop()
+
+
+class _Recorder:
+    """A meshcat window that keeps each command, packed as meshcat sends it, instead of
+    sending it to a server."""
+
+    def __init__(self) -> None:
+        self.commands: list[bytes] = []
+
+    def send(self, command: object) -> None:
+        self.commands.append(umsgpack.packb(command.lower()))  # type: ignore[attr-defined]
+
+
+def scene_commands(design: Design, lower: Array, upper: Array) -> list[str]:
+    """The meshcat commands that build the robot (`HexaScene` with unit lengths, so that one
+    scene serves every design of a run: the page scales the links and plates), the workspace
+    box and the camera aimed at `design`, as base64 msgpack the way meshcat's own static
+    pages carry them: for a viewer embedded in a page, with no meshcat server."""
+    recorder = _Recorder()
+    scene = HexaScene(meshcat.Visualizer(window=recorder), design, unit=True)
+    scene.draw_box(lower, upper)
+    scene.frame_workspace(lower, upper)
+    return [base64.b64encode(c).decode("ascii") for c in recorder.commands]
+
+
+def viewer_js() -> str:
+    """meshcat's browser viewer (three.js and its scene tree), the script its pages load."""
+    from pathlib import Path
+
+    viewer = Path(meshcat.__file__).parent / "viewer" / "dist" / "main.min.js"
+    return viewer.read_text(encoding="utf-8")

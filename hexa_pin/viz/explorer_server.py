@@ -1,0 +1,206 @@
+"""The live explorer: the page and its answers served by tornado on one local port.
+
+Tornado (meshcat's own web framework, so no new dependency) serves the page, plotly.js and
+meshcat's viewer, and three JSON routes: `api/design?rank=K` (a front design, as
+`explorer.design_panel`), `api/score` (a slider move, `explorer.live_score`) and `api/export`
+(a description package, `hexa_pin.model.package`). The routes answer only requests that
+carry the page's token, so another site open in the same browser cannot drive them.
+
+`serve` binds 127.0.0.1 by default, on a free port unless one is asked for, prints the URL and
+runs until Ctrl-C (or SIGTERM / SIGHUP); it starts no process of its own.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import errno
+import json
+import secrets
+import signal
+import threading
+from collections.abc import Callable, Iterator
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import tornado.httpserver
+import tornado.ioloop
+import tornado.netutil
+import tornado.web
+
+from hexa_pin.errors import HexaPinError, InvalidInputError
+from hexa_pin.viz.explorer import ExplorerRun, design_panel, front_data, live_score
+from hexa_pin.viz.explorer_page import page_html, run_scene
+from hexa_pin.viz.meshcat_scene import _stop_signals_interrupt, viewer_js
+
+TOKEN_HEADER = "X-Hexa-Token"
+
+
+class _Handler(tornado.web.RequestHandler):
+    def initialize(self, app: _Explorer) -> None:
+        self.explorer = app
+
+    def prepare(self) -> None:
+        if self.request.path.startswith("/api/") and not secrets.compare_digest(
+            self.request.headers.get(TOKEN_HEADER, ""), self.explorer.token
+        ):
+            raise tornado.web.HTTPError(403)
+
+    def reply(self, body: dict[str, Any]) -> None:
+        self.set_header("Content-Type", "application/json")
+        self.set_header("Cache-Control", "no-store")
+        self.finish(json.dumps(body, allow_nan=False))
+
+    def body(self) -> dict[str, Any]:
+        try:
+            data = json.loads(self.request.body or b"{}")
+        except ValueError:
+            raise tornado.web.HTTPError(400) from None
+        if not isinstance(data, dict):
+            raise tornado.web.HTTPError(400)
+        return data
+
+
+class _Page(_Handler):
+    def get(self) -> None:
+        self.set_header("Content-Type", "text/html; charset=utf-8")
+        self.finish(self.explorer.page)
+
+
+class _NoIcon(_Handler):
+    def get(self) -> None:
+        self.set_status(204)  # no icon: said so, instead of a logged 404
+        self.finish()
+
+
+class _Asset(_Handler):
+    def get(self, name: str) -> None:
+        text = self.explorer.assets.get(name)
+        if text is None:
+            raise tornado.web.HTTPError(404)
+        self.set_header("Content-Type", "application/javascript; charset=utf-8")
+        self.finish(text)
+
+
+class _Design(_Handler):
+    def get(self) -> None:
+        try:
+            rank = int(self.get_query_argument("rank"))
+            self.reply(design_panel(self.explorer.run, rank))
+        except (ValueError, HexaPinError) as exc:
+            self.reply({"error": str(exc)})
+
+
+class _Score(_Handler):
+    def post(self) -> None:
+        data = self.body()
+        try:
+            self.reply(live_score(self.explorer.run, data.get("gamma"), data.get("pose")))
+        except HexaPinError as exc:
+            self.reply({"design_error": str(exc), "gamma": [], "server_ms": 0.0})
+
+
+class _Export(_Handler):
+    def post(self) -> None:
+        data = self.body()
+        try:
+            folder = self.explorer.export(data)
+        except HexaPinError as exc:
+            self.reply({"ok": False, "message": str(exc)})
+            return
+        self.reply({"ok": True, "message": f"wrote the description package {folder}"})
+
+
+class _Explorer:
+    """The state one server shares between its requests (read-only but for `export`)."""
+
+    def __init__(self, run: ExplorerRun) -> None:
+        self.run = run
+        self.token = secrets.token_urlsafe(24)
+        first = 1 if run.front is not None else None
+        front = front_data(run)
+        self.page = page_html({"mode": "live", "front": front, "panels": {},
+                               "token": self.token, "first": first, "scene": run_scene(run)},
+                              inline_assets=False)
+        if run.front is not None:  # compile the kernel now, not on the first slider move
+            live_score(run, run.front.gammas[0], front["pose_centre"])
+        from plotly.offline import get_plotlyjs
+
+        self.assets = {"plotly.js": get_plotlyjs(), "meshcat.js": viewer_js()}
+
+    def export(self, data: dict[str, Any]) -> Path:
+        """Write the package the page asks for: a front design by rank when its γ is the
+        front's, else the slider's γ."""
+        from hexa_pin.indices import global_indices
+        from hexa_pin.model.package import check_package_folder, write_package
+
+        folder = Path(str(data.get("folder") or ""))
+        force = bool(data.get("force"))
+        check_package_folder(folder, force, "folder")
+        rank, gamma = data.get("rank"), data.get("gamma")
+        front = self.run.front
+        if (isinstance(rank, int) and front is not None and 1 <= rank <= len(front)
+                and np.array_equal(np.asarray(gamma, float), front.gammas[rank - 1])):
+            design, source = self.run.ranked(rank), f"{self.run.run_dir}, rank {rank}"
+        else:
+            design, source = self.run.design(gamma), f"{self.run.run_dir}, a slider design"
+        scores = global_indices(design, settings=self.run.settings)
+        return write_package(design, folder, scores, self.run.settings, source, force)
+
+    def application(self) -> tornado.web.Application:
+        args = {"app": self}
+        return tornado.web.Application([
+            (r"/", _Page, args),
+            (r"/favicon.ico", _NoIcon, args),
+            (r"/assets/([a-z]+\.js)", _Asset, args),
+            (r"/api/design", _Design, args),
+            (r"/api/score", _Score, args),
+            (r"/api/export", _Export, args),
+        ])
+
+
+@contextlib.contextmanager
+def _ctrl_c() -> Iterator[None]:
+    """Ctrl-C stops the server even where SIGINT came ignored (a shell's background job)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def bind(host: str, port: int) -> list[Any]:
+    """Listening sockets on host:port (0: a free port); InvalidInputError if it is taken."""
+    try:
+        return tornado.netutil.bind_sockets(port, address=host)
+    except OSError as exc:
+        if exc.errno == errno.EADDRINUSE:
+            raise InvalidInputError(
+                f"--port {port} on {host} is in use; give another or leave --port out to "
+                "take a free one") from None
+        raise InvalidInputError(f"--host {host} --port {port}: cannot listen ({exc.strerror})"
+                                ) from None
+
+
+def serve(run: ExplorerRun, host: str = "127.0.0.1", port: int = 0,
+          ready: Callable[[str], None] = print) -> None:
+    """Serve the live explorer until Ctrl-C; `ready(url)` once it listens."""
+    sockets = bind(host, port)  # a port in use is refused before the page is built
+    explorer = _Explorer(run)
+    server = tornado.httpserver.HTTPServer(explorer.application())
+    server.add_sockets(sockets)
+    bound = sockets[0].getsockname()
+    shown = f"[{bound[0]}]" if ":" in bound[0] else bound[0]
+    loop = tornado.ioloop.IOLoop.current()
+    try:
+        with _stop_signals_interrupt(), _ctrl_c():
+            ready(f"http://{shown}:{bound[1]}/")
+            loop.start()
+    except KeyboardInterrupt:
+        pass
+    finally:
+        server.stop()
+        loop.close(all_fds=True)
