@@ -13,6 +13,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hexa_pin.design import Design
+from hexa_pin.geometry import Geometry
 from hexa_pin.kinematics import as_geometry
 from hexa_pin.loads import DEFAULT_GRAVITY, NO_PAYLOAD, Payload, check_gravity
 from hexa_pin.motion import leg_motion, platform_motion, regular_state
@@ -30,7 +31,7 @@ def _quad(inertia: Array, w: Array) -> Array:
 
 
 def mechanical_energy(
-    design: Design,
+    design: Design | Geometry,
     x: ArrayLike,
     v: ArrayLike | None,
     rotations: ArrayLike | None = None,
