@@ -23,6 +23,8 @@ the RMS-limited optimum.
 
 from __future__ import annotations
 
+import dataclasses
+import functools
 import math
 import time
 from dataclasses import dataclass
@@ -157,7 +159,10 @@ def path_dynamics(design: Design, task: Task, samples: PathSamples) -> PathDynam
         np.concatenate([samples.dx, samples.dw, samples.ddx, samples.ddw], axis=1),
     ])
     payload = task_payload(task)
-    tau, regular = fast_torques(Geometry.stack([design]), x3, rot3, motions,
+    geom = Geometry.of(design)
+    batch = Geometry(**{f.name: np.asarray(getattr(geom, f.name))[None]
+                        for f in dataclasses.fields(Geometry)})
+    tau, regular = fast_torques(batch, x3, rot3, motions,
                                 gravity=task.gravity_m_s2, payload=payload)
     if not np.all(regular):  # let the numpy route name the pose and the reason
         bad = ~regular[0]
@@ -167,7 +172,7 @@ def path_dynamics(design: Design, task: Task, samples: PathSamples) -> PathDynam
                          gravity=task.gravity_m_s2, payload=payload)
     tau = tau[0]
     C, A, B = tau[:m], tau[m:2 * m] - tau[:m], tau[2 * m:] - tau[:m]
-    _, dth, ddth = motor_motion(design, samples.x, samples.dx, samples.ddx, rotations=rot,
+    _, dth, ddth = motor_motion(geom, samples.x, samples.dx, samples.ddx, rotations=rot,
                                 omega=dw, alpha=ddw)
     jr = task.motor.rotor_inertia_kg_m2
     return PathDynamics(samples, A + jr * dth, B + jr * ddth, C, dth, ddth)
@@ -365,6 +370,7 @@ def cycle_times(gammas: Array, task: Task, grid: int = DEFAULT_GRID,
     return times, tuple(reasons)
 
 
+@functools.lru_cache(maxsize=8)  # an optimiser asks for the same task's path every time
 def task_path(task: Task) -> BlendedPath:
     """The task's C² path (raises InvalidInputError for coinciding waypoints or
     overlapping blends)."""
