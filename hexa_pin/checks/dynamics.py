@@ -194,7 +194,8 @@ def verify_dynamics(
     """verify's two dynamics rows for one design: per pose (N,) the worst of the Pinocchio
     checks at a random motion (payload on every other pose, gravity both ways in turn), and
     the power balance (`hexa_pin.checks.power`) along a smooth motion about the first pose
-    with the payload, ceiling-mounted (empty if that motion leaves the regular poses)."""
+    with the payload, ceiling-mounted (5 mm and 2° about the pose, less if that leaves the
+    regular poses; empty if even 0.05 mm does)."""
     from hexa_pin.checks.power import power_balance, smooth_motion
     from hexa_pin.errors import HexaPinError
     from hexa_pin.loads import CEILING_GRAVITY, FLOOR_GRAVITY
@@ -211,10 +212,12 @@ def verify_dynamics(
             CEILING_GRAVITY if k < 2 else FLOOR_GRAVITY, VERIFY_PAYLOAD if k % 2 else NO_PAYLOAD,
         )
         errors[idx] = np.max([e.torque, e.linear, e.angular], axis=0)
-    motion = smooth_motion(rng, x[0], R[0], amplitude=0.005, angle_deg=2.0)
-    try:
-        power = power_balance(hexa.design, motion, np.linspace(0.0, 1.0, POWER_SAMPLES),
-                              CEILING_GRAVITY, VERIFY_PAYLOAD)
-    except HexaPinError:
-        power = np.empty(0)
-    return errors, power
+    for scale in (1.0, 0.1, 0.01):  # smaller motions if one leaves the regular poses
+        motion = smooth_motion(rng, x[0], R[0], amplitude=0.005 * scale, angle_deg=2.0 * scale)
+        try:
+            power = power_balance(hexa.design, motion, np.linspace(0.0, 1.0, POWER_SAMPLES),
+                                  CEILING_GRAVITY, VERIFY_PAYLOAD)
+        except HexaPinError:
+            continue
+        return errors, power
+    return errors, np.empty(0)
