@@ -156,3 +156,16 @@ def test_rms_limit_slows_the_cycle_uniformly(design, task, result):
     hold = cycle_time(design, replace(task, motor=replace(task.motor, rms_torque_Nm=0.1)),
                       grid=20)
     assert not hold.feasible and "holding against gravity" in hold.reason
+
+
+@pytest.mark.slow
+def test_replay_follows_a_turning_path(design, task):
+    """The platform turns 30° about z across the move: ω and ω̇ from the path's rotation
+    vector (left Jacobian, complex step) drive Pinocchio's model along it."""
+    from hexa_pin.checks.cycle_replay import replay
+
+    turning = replace(task, path=replace(
+        task.path, orientations_deg=((0, 0, 0), (0, 0, 0), (0, 0, 30), (0, 0, 30))))
+    result = cycle_time(design, turning, grid=40)
+    assert result.feasible
+    assert replay(design, turning, result, substeps=8).position_drift <= REPLAY_TOL
