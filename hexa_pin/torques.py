@@ -32,7 +32,8 @@ the transposed maps are applied as forces at the joints:
   fixes (`hexa_pin.dynamics`). Its angular momentum about its centre, H = I_t ω_⊥ + I_ax s n,
   gives the torque N = Ḣ = I_t n × n̈ + I_ax (ṡ n + s ṅ) with
   ṡ = (ċ (h·ω_⊥) + c h·(n × n̈) + 2 s c ċ)/(1 - c²), ċ = h·ṅ; written as Ḣ, the gyroscopic
-  ω_r × I ω_r never appears (it cancels the part of I α_r due to the turning axis). Since
+  ω_r × I ω_r = -(I_t - I_ax) s ṅ never appears (it turns the I_t s ṅ of I α_r into
+  I_ax s ṅ). Since
   ω_r = L λ̇ with L = (1 + k n hᵀ)[n]×/l2, k = c/(1 - c²), N does work on λ̇ = v_P - v_U as
   the force F_r = (N + k (n·N) h) × n / l2: F_P = F_t + F_r acts at P_i, F_U = F_t - F_r at U_i.
 

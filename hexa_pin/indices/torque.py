@@ -20,6 +20,8 @@ torque evaluations per pose (Q_i by polarisation: τ at v = e_j and e_j + e_k), 
 so the peak is exact to rounding; a test checks it against a dense sampling of directions.
 The peak is the largest over the regular poses and the six motors; its shares split it into
 the inertial, velocity and gravity terms (they sum to 1; gravity's is negative where it helps).
+The bodies are the exact model's (rods' spin included) whatever an IndexSettings' mass_model:
+these are the motors' torques, not an index.
 """
 
 from __future__ import annotations
