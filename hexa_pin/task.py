@@ -38,7 +38,8 @@ import numpy as np
 import yaml
 from numpy.typing import NDArray
 
-from hexa_pin.errors import ModelFileError
+from hexa_pin.errors import InvalidInputError, ModelFileError
+from hexa_pin.loads import Payload
 
 Array = NDArray[np.float64]
 
@@ -52,9 +53,6 @@ MAX_INERTIA_KG_M2 = 1e3
 MAX_GRAVITY_M_S2 = 100.0
 MAX_TORQUE_NM = 1e5
 MAX_SPEED_RAD_S = 1e4
-#: Inertia tensors whose triangle inequality fails by less than this (relative) pass: what
-#: rounding of a printed tensor does, far below any physical meaning.
-INERTIA_TOL = 1e-9
 
 _TOP = ("name", "path", "payload", "gravity_m_s2", "motor")
 _PATH = ("waypoints_m", "orientations_deg", "blend_m", "back", "dwell_s")
@@ -240,21 +238,11 @@ def _payload(doc: object, source: str) -> TaskPayload:
         if not flat and rows.shape != (3, 3):
             raise r.error("payload.inertia_kg_m2 must be [ixx, iyy, izz] or a 3x3 matrix")
         inertia = np.diag(rows[0]) if flat else rows
-    _check_inertia(inertia, r)
+    try:  # the checks every payload meets (symmetric, PSD, triangle inequality)
+        Payload(mass=mass, com=com, inertia=inertia)  # type: ignore[arg-type]
+    except InvalidInputError as exc:
+        raise r.error(f"payload.inertia_kg_m2: {exc}") from None
     return TaskPayload(mass, com, tuple(tuple(float(c) for c in row) for row in inertia))
-
-
-def _check_inertia(inertia: Array, r: _Reader) -> None:
-    """A body's inertia: symmetric, principal moments >= 0 and each at most the sum of the
-    other two (the triangle inequality every rigid body meets)."""
-    scale = max(float(np.max(np.abs(inertia))), np.finfo(float).tiny)
-    if np.max(np.abs(inertia - inertia.T)) > INERTIA_TOL * scale:
-        raise r.error(f"payload.inertia_kg_m2={inertia.tolist()} is not symmetric")
-    moments = np.linalg.eigvalsh(inertia)
-    if moments[0] < -INERTIA_TOL * scale or moments[2] > moments[0] + moments[1] + \
-            INERTIA_TOL * scale:
-        raise r.error(f"payload.inertia_kg_m2 has principal moments {moments.round(9).tolist()}"
-                      " kg m^2: need each >= 0 and at most the sum of the other two")
 
 
 def _motor(doc: object, source: str) -> MotorLimits:

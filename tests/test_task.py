@@ -83,7 +83,7 @@ def _with(path: tuple[str, ...], value: object) -> dict:
         (("path", "blend_m"), -0.01, "path.blend_m=-0.01 m is outside [0, 10]"),
         (("path", "back"), "yes", "path.back='yes' must be true or false"),
         (("payload", "mass_kg"), 2000.0, "payload.mass_kg=2000.0 kg is outside [0, 1000]"),
-        (("payload", "inertia_kg_m2"), [1.0, 1.0, 3.0], "at most the sum of the other two"),
+        (("payload", "inertia_kg_m2"), [1.0, 1.0, 3.0], "triangle inequality"),
         (("payload", "inertia_kg_m2"), [[1, 0.5, 0], [0, 1, 0], [0, 0, 1]], "not symmetric"),
         (("gravity_m_s2",), [0, 0, 981], "outside [-100, 100]"),
         (("name",), 3, "name=3 must be text"),
