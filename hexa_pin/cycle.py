@@ -52,6 +52,9 @@ BIND_TOL = 1e-3
 #: ṡ² bound where no motor moves with the path (θ' = 0) [m²/s²]: beyond any real speed,
 #: finite so that the solver's arithmetic stays finite.
 FREE_SPEED_BOUND = 1e8
+#: The most grid intervals: 0.07 % from the converged time at 800 (tools/README.md); beyond
+#: this, seconds per design and memory for nothing.
+MAX_GRID = 20000
 #: Grid density in the corner blends relative to the straight parts: the torque changes
 #: fastest there (the curvature rises from 0); 4 brought the overshoot between grid points
 #: at 100 intervals from 4 % to 0.3-0.4 % on the shipped tasks (tools/README.md).
@@ -317,14 +320,14 @@ def cycle_time(design: Design, task: Task, grid: int = DEFAULT_GRID,
         with the reason, cycle_time inf: this function raises for no design.
 
     Raises:
-        InvalidInputError: grid < 2, or a task path that is no path (coinciding waypoints,
-        overlapping blends), for every design alike.
+        InvalidInputError: grid outside [2, MAX_GRID], or a task path that is no path
+        (coinciding waypoints, overlapping blends), for every design alike.
     """
     from hexa_pin import topp
     from hexa_pin.errors import InvalidInputError
 
-    if grid < 2:
-        raise InvalidInputError(f"grid={grid} must be >= 2 intervals")
+    if not 2 <= grid <= MAX_GRID:
+        raise InvalidInputError(f"grid={grid} intervals is outside [2, {MAX_GRID}]")
     path = task_path(task)
     s = path.grid(grid, BLEND_DENSITY)
     t0 = time.perf_counter()

@@ -83,3 +83,5 @@ def test_design_that_cannot_do_the_cycle(tmp_path, capsys):
     assert "gravity alone needs" in _error(capsys)
     assert main(["cycle", "--task", CUBE, "--grid", "1"]) == 2
     assert "must be >= 2" in _error(capsys)
+    assert main(["cycle", "--task", CUBE, "--grid", "10000000"]) == 2
+    assert "is outside [2, 20000]" in _error(capsys)
