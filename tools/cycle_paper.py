@@ -1,13 +1,14 @@
 """What cycle time says about the paper: design 60's cycle time and picks per minute, and
 whether the dexterity indices rank designs as the cycle time does.
 
-    python tools/cycle_paper.py [--samples 200] [--seed 0] [--grid 100]
+    python tools/cycle_paper.py [--samples 200] [--seed 0] [--grid 100] [--runs RUN ...]
 
 Design 60 on both shipped tasks, both arm layouts, with the tasks' motor and payload. Then,
 per layout, the paper's Table 2 designs, `--samples` seeded random designs of the paper's
 ranges (eq. 65) and as many that meet its constraints on its cube: η_J, η_M (hexa-pin's
 default index settings) and the picks per minute on the cube task; Spearman's ρ between each index
-and the picks per minute (ρ > 0: the index ranks designs as the cycle does).
+and the picks per minute (ρ > 0: the index ranks designs as the cycle does). With
+`--runs`, the same over the Pareto front of each run folder (`optimize`, `reproduce`).
 """
 
 from __future__ import annotations
@@ -69,14 +70,29 @@ def correlations(samples: int, seed: int, grid: int) -> None:
                 print(f"| {layout} | {label}: {len(gammas)} designs, too few | | | | |")
                 continue
             ev = evaluate_gammas(gammas, settings)
-            ppm = picks(gammas, layout, grid)
-            ok = ppm > 0
-            rj = spearmanr(ev.eta_J[ok], ppm[ok]).statistic
-            rm = spearmanr(ev.eta_M[ok], ppm[ok]).statistic
-            rjm = spearmanr(ev.eta_J[ok], ev.eta_M[ok]).statistic
-            print(f"| {layout} | {label} ({ok.sum()} of {len(gammas)} do the cycle) | "
-                  f"{rj:+.3f} | {rm:+.3f} | {rjm:+.3f} | {ppm[ok].min():.0f} .. "
-                  f"{ppm[ok].max():.0f} |")
+            print(_rho_row(f"{layout} | {label}", ev.eta_J, ev.eta_M,
+                           picks(gammas, layout, grid)))
+
+
+def _rho_row(label: str, eta_j: np.ndarray, eta_m: np.ndarray, ppm: np.ndarray) -> str:
+    ok = ppm > 0
+    rj = spearmanr(eta_j[ok], ppm[ok]).statistic
+    rm = spearmanr(eta_m[ok], ppm[ok]).statistic
+    rjm = spearmanr(eta_j[ok], eta_m[ok]).statistic
+    return (f"| {label} ({ok.sum()} of {len(ppm)} do the cycle) | {rj:+.3f} | {rm:+.3f} | "
+            f"{rjm:+.3f} | {ppm[ok].min():.0f} .. {ppm[ok].max():.0f} |")
+
+
+def fronts(runs: list[Path], grid: int) -> None:
+    """ρ over the Pareto front of each run folder (`optimize --out`, `reproduce`), with the
+    front's own η_J, η_M and its designs' layout and physical data."""
+    from hexa_pin.optim.results import load_pareto
+
+    task = load_task(TASKS / "paper_cube.yaml")
+    for run in runs:
+        front = load_pareto(run)
+        ppm = np.array([cycle_time(d, task, grid=grid).picks_per_minute for d in front.designs])
+        print(_rho_row(f"{front.layout} | front of {run.name}", front.eta_J, front.eta_M, ppm))
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -84,6 +100,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--samples", type=positive_int, default=200,
                    help="random feasible designs per layout (default 200)")
     p.add_argument("--seed", type=seed_int, default=0, help="random designs' seed (default 0)")
+    p.add_argument("--runs", type=Path, nargs="*", default=[], metavar="RUN",
+                   help="run folders whose fronts to rank as well (default none)")
     p.add_argument("--grid", type=int_at_least(2), default=DEFAULT_GRID,
                    help=f"solver grid intervals (default {DEFAULT_GRID})")
     args = p.parse_args(argv)
@@ -92,6 +110,7 @@ def main(argv: list[str] | None = None) -> int:
     print()
     print("Indices against picks per minute on paper_cube.yaml (Spearman's rho):")
     correlations(args.samples, args.seed, args.grid)
+    fronts(args.runs, args.grid)
     return 0
 
 
