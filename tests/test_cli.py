@@ -4,7 +4,7 @@ import subprocess
 import sys
 
 import pytest
-from conftest import TOOLS
+from helpers import TOOLS
 
 from hexa_pin.cli import EXIT_PIPE_CLOSED, main
 

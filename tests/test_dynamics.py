@@ -7,7 +7,7 @@ differentiates every body's position and orientation. Pinocchio's check is in te
 
 import numpy as np
 import pytest
-from conftest import assert_close, sample_poses
+from helpers import assert_close, sample_poses
 from scipy.spatial.transform import Rotation
 
 from hexa_pin import forward_kinematics, inverse_kinematics

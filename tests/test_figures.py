@@ -2,10 +2,9 @@
 
 from __future__ import annotations
 
-import xml.etree.ElementTree as ET
-
 import numpy as np
 import pytest
+from helpers import svg_counts
 
 from hexa_pin.design import Design
 from hexa_pin.errors import InvalidInputError
@@ -13,14 +12,6 @@ from hexa_pin.indices import settings_for
 from hexa_pin.indices.maps import plane_maps
 from hexa_pin.paper import PAPER_DESIGN_60
 from hexa_pin.viz import figures
-
-SVG = "{http://www.w3.org/2000/svg}"
-
-
-def svg_counts(path, gid: str, tag: str = "use") -> list[int]:
-    """Per group with id `gid` in an SVG file, how many `tag` elements it holds."""
-    root = ET.parse(path).getroot()
-    return [len(list(g.iter(SVG + tag))) for g in root.iter(SVG + "g") if g.get("id") == gid]
 
 
 @pytest.fixture(scope="module")

@@ -1,6 +1,8 @@
 import numpy as np
 import pytest
+from helpers import paper_box_gammas
 from scipy.optimize import minimize
+from tolerances import FAST_TOL
 
 from hexa_pin import PAPER_DESIGN_60, Design
 from hexa_pin.constraints import CONSTRAINT_NAMES, ConstraintLimits, segment_distance
@@ -16,13 +18,8 @@ from hexa_pin.indices import (
 )
 from hexa_pin.indices.fast import fast_local
 from hexa_pin.kinematics import jacobian, leg_state
-from hexa_pin.paper import PAPER_LOWER, PAPER_UPPER
 from hexa_pin.workspace import MAX_POSES, Workspace
 
-#: The compiled kernel and the numpy reference evaluate the same formulas in a different
-#: order (and the SVD by different algorithms): they agree to ~1e-12 on 1/k and margins of
-#: order 1; 1e-10 is the issue's bar and still 100× above what was seen.
-FAST_TOL = 1e-10
 #: L-BFGS-B's ftol and gtol: it stops only when f's relative decrease and projected gradient
 #: are this small, so its best of five starts is as close to the true distance as it gets.
 MINIMIZE_TOL = 1e-14
@@ -32,10 +29,6 @@ SEGMENT_ROUNDING = 1e-12
 #: L-BFGS-B on the non-smooth norm may stop above the true minimum (7e-14 seen): generous
 #: room, so this side only catches a distance shorter than any pair of points by > 1e-6.
 OPTIMISER_GAP = 1e-6
-
-
-def _gammas(n, seed):
-    return np.random.default_rng(seed).uniform(PAPER_LOWER, PAPER_UPPER, (n, 5))
 
 
 @pytest.mark.parametrize(
@@ -58,7 +51,7 @@ def _gammas(n, seed):
          "asymmetric-box-tilted"],
 )
 def test_fast_kernel_equals_numpy_reference(settings):
-    g = _gammas(40, 1)
+    g = paper_box_gammas(40, 1)
     g[0, :3] = (0.05, 0.15, 100.0)  # no theta_B: not a design
     fast = evaluate_gammas(g, settings, backend="numba")
     ref = evaluate_gammas(g, settings, backend="numpy")
@@ -73,7 +66,7 @@ def test_fast_kernel_equals_numpy_reference(settings):
 
 def test_batched_path_equals_per_pose_public_functions(layout):
     rng = np.random.default_rng(4)
-    for gamma in _gammas(5, 2):
+    for gamma in paper_box_gammas(5, 2):
         d = Design.from_gamma(gamma, layout=layout)
         ws = Workspace.paper_cube(3, max_tilt_deg=4.0, tilt_steps=2)
         res = global_indices(d, ws)
@@ -202,7 +195,7 @@ def test_bad_settings():
     with pytest.raises(InvalidInputError, match="mass_model"):
         IndexSettings(mass_model="lumped")
     with pytest.raises(InvalidInputError, match="backend"):
-        evaluate_gammas(_gammas(1, 0), backend="fortran")
+        evaluate_gammas(paper_box_gammas(1, 0), backend="fortran")
 
 
 #: The box is off-centre in y, so few poses have their mirror image in it: the optimiser's
@@ -214,7 +207,7 @@ def test_a_box_workspace_scores_alike_on_every_path():
     settings = IndexSettings(grid=4, box=OFF_CENTRE_BOX)
     ws = settings.workspace()
     assert ws.size == 64 and np.allclose(ws.bounds, OFF_CENTRE_BOX)
-    g = _gammas(6, 3)
+    g = paper_box_gammas(6, 3)
     loop = evaluate_gammas(g, settings)
     every = evaluate_gammas(g, settings, mirror=False, backend="numpy")
     assert np.abs(loop.eta_J - every.eta_J).max() <= FAST_TOL

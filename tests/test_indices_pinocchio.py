@@ -1,7 +1,7 @@
 """The fast index path against the Pinocchio route: J and M from the closed-chain model."""
 
 import numpy as np
-from conftest import sample_poses
+from helpers import sample_poses
 from tolerances import PIN_TOL
 
 from hexa_pin.geometry import Geometry

@@ -2,7 +2,7 @@ import dataclasses
 
 import numpy as np
 import pytest
-from conftest import assert_close, sample_poses
+from helpers import assert_close, sample_poses
 from scipy.spatial.transform import Rotation
 
 from hexa_pin import Design, forward_kinematics, inverse_kinematics, jacobian

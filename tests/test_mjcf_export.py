@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from helpers import write_front
 
 from hexa_pin.checks.mjcf_agreement import MJCF_REL_TOL, mujoco_reduced, pinocchio_reduced
 from hexa_pin.checks.verify import JACOBIAN_TOL, MASS_EXACT_TOL
@@ -26,24 +27,14 @@ from hexa_pin.model.pinocchio_model import (
 )
 from hexa_pin.paper import PAPER_DESIGN_60
 
-HEADER = "rank,eta_J,eta_M,r_B,r_P,theta_P_deg,l1,l2,theta_B_deg"
 POSES = np.array([[0.0, 0.0, 0.30], [0.03, -0.02, 0.27], [-0.04, 0.04, 0.34]])
 
 
 @pytest.fixture
 def run_60(tmp_path: Path) -> Path:
     """A run whose front has 60 rows, the paper's design 60 at rank 60."""
-    run = tmp_path / "paper"
-    run.mkdir()
-    (run / "run.json").write_text(json.dumps({"config": {}, "layout": "radial"}))
     others = random_designs(np.random.default_rng(60), 59, "radial")
-    rows = [d.gamma for d in others] + [PAPER_DESIGN_60]
-    lines = [HEADER] + [
-        f"{k},0.4,0.07," + ",".join(repr(float(v)) for v in g) + ",30.0"
-        for k, g in enumerate(rows, start=1)
-    ]
-    (run / "pareto.csv").write_text("\n".join(lines) + "\n")
-    return run
+    return write_front(tmp_path / "paper", [d.gamma for d in others] + [PAPER_DESIGN_60])
 
 
 def _rel(a: np.ndarray, b: np.ndarray) -> float:

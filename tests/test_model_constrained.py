@@ -13,7 +13,7 @@ import importlib.metadata
 import numpy as np
 import pinocchio as pin
 import pytest
-from conftest import assert_close
+from helpers import assert_close
 
 from hexa_pin.errors import ConvergenceError, ModelFileError, SingularPoseError
 from hexa_pin.model import constrained as cc

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import sample_poses
+from helpers import sample_poses
 from scipy.spatial.transform import Rotation
 
 from hexa_pin.checks.margins import link_collisions, pinocchio_margins, pinocchio_reach

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 import pytest
-from conftest import assert_close
+from helpers import assert_close
 
 from hexa_pin.checks.motion import CORNER_END, CORNER_START, straight_move_torques, trapezoid
 from hexa_pin.design import Design

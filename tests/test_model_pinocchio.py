@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 import pytest
-from conftest import assert_close, sample_poses
+from helpers import assert_close, sample_poses
 
 from hexa_pin.checks.verify import (
     CLOSURE_TOL,

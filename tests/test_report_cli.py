@@ -8,7 +8,7 @@ import shutil
 from dataclasses import replace
 
 import pytest
-from test_figures import svg_counts
+from helpers import svg_counts
 
 from hexa_pin import paper
 from hexa_pin.cli import main

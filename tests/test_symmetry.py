@@ -1,12 +1,12 @@
 import numpy as np
 import pytest
+from helpers import paper_box_gammas
 
 from hexa_pin import Design
 from hexa_pin.constraints import ALL_PAIRS, PAPER_ROD_PAIRS, ConstraintLimits
 from hexa_pin.geometry import Geometry
 from hexa_pin.indices import IndexSettings, evaluate_gammas, global_indices, settings_for
 from hexa_pin.indices.symmetry import MIRROR, is_mirror_symmetric, mirror_classes
-from hexa_pin.paper import PAPER_LOWER, PAPER_UPPER
 from hexa_pin.workspace import Workspace
 
 #: A pose and its mirror image are computed by different roundings of the same formulas:
@@ -19,10 +19,6 @@ ON_PLANE_TOL = 1e-15
 #: y → -y moves the poses on the faces y = ±0.05 m by 0.1 m: a largest move above 0.09 m
 #: says the mirrored workspace is another set of poses, not the same one.
 MIRROR_MOVES_M = 0.09
-
-
-def _gammas(n, seed):
-    return np.random.default_rng(seed).uniform(PAPER_LOWER, PAPER_UPPER, (n, 5))
 
 
 def test_paper_cube_is_scored_on_half_its_planes():
@@ -60,7 +56,7 @@ def test_mirrored_poses_score_alike(layout):
     # the claim the reduction rests on, checked on the numpy reference, pose by pose
     ws = Workspace.paper_cube(3, max_tilt_deg=6.0, tilt_steps=2)
     mirrored = Workspace(ws.positions @ MIRROR, MIRROR @ ws.rotations @ MIRROR)
-    for gamma in _gammas(4, 3):
+    for gamma in paper_box_gammas(4, 3):
         d = Design.from_gamma(gamma, layout=layout)
         a, b = global_indices(d, ws), global_indices(d, mirrored)
         assert np.abs(a.inv_kJ - b.inv_kJ).max() <= MIRROR_TOL
@@ -83,7 +79,7 @@ def test_mirrored_poses_score_alike(layout):
 )
 @pytest.mark.parametrize("backend", ["numba", "numpy"])
 def test_mirror_reduction_equals_every_pose(settings, backend):
-    g = _gammas(30, 5)
+    g = paper_box_gammas(30, 5)
     half = evaluate_gammas(g, settings, backend=backend)
     full = evaluate_gammas(g, settings, backend=backend, mirror=False)
     for name in ("eta_J", "eta_M", "margins"):
@@ -93,7 +89,7 @@ def test_mirror_reduction_equals_every_pose(settings, backend):
 
 def test_symmetry_check_of_designs_and_pairs():
     for layout in ("radial", "tangential"):
-        geom = Geometry.from_gammas(_gammas(5, 7), layout)
+        geom = Geometry.from_gammas(paper_box_gammas(5, 7), layout)
         assert is_mirror_symmetric(geom, ALL_PAIRS)
         assert is_mirror_symmetric(geom, PAPER_ROD_PAIRS)
         assert not is_mirror_symmetric(geom, [(0, 2)])  # its image (1, 5) is not checked
@@ -101,5 +97,5 @@ def test_symmetry_check_of_designs_and_pairs():
     base[3, 2, 0] += 1e-6
     moved = Geometry(**{**geom.__dict__, "base": base})
     assert not is_mirror_symmetric(moved, ALL_PAIRS)
-    d = Design.from_gamma(_gammas(1, 8)[0])
+    d = Design.from_gamma(paper_box_gammas(1, 8)[0])
     assert is_mirror_symmetric(Geometry.of(d), settings_for(d).limits.rod_pairs)

@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from helpers import write_front
 
 import hexa_pin.viz.meshcat_scene as ms
 from hexa_pin.cli import main
@@ -94,17 +95,6 @@ def test_ctrl_c_stops_the_server(servers: list, monkeypatch: pytest.MonkeyPatch)
     assert len(servers) == 1 and _gone(servers[0])
 
 
-def _fake_run(folder: Path, layout: str) -> Path:
-    """A finished run whose front holds one design, the paper's design 60."""
-    folder.mkdir()
-    (folder / "run.json").write_text(json.dumps({"config": {}, "layout": layout}))
-    (folder / "pareto.csv").write_text(
-        "rank,eta_J,eta_M,r_B,r_P,theta_P_deg,l1,l2,theta_B_deg\n"
-        "1,0.4493,0.0759," + ",".join(map(str, PAPER_DESIGN_60)) + ",30.0\n"
-    )
-    return folder
-
-
 @pytest.mark.parametrize(
     ("argv", "needle"),
     [
@@ -120,7 +110,7 @@ def _fake_run(folder: Path, layout: str) -> Path:
 def test_bad_input_is_one_line_and_exit_2(
     argv: list[str], needle: str, tmp_path: Path, servers: list, capsys
 ) -> None:
-    run_dir = _fake_run(tmp_path / "run", "radial")
+    run_dir = write_front(tmp_path / "run", [PAPER_DESIGN_60])
     empty = tmp_path / "empty"
     empty.mkdir()
     (empty / "run.json").write_text(json.dumps({"config": {}, "status": "running"}))
@@ -134,10 +124,8 @@ def test_bad_input_is_one_line_and_exit_2(
 def test_design_from_a_run(tmp_path: Path, servers: list) -> None:
     from hexa_pin.commands import _run_design
 
-    run_dir = _fake_run(tmp_path / "run", "tangential")
-    meta = json.loads((run_dir / "run.json").read_text())
-    meta["config"] = {"settings": {"density": 7800.0}}
-    (run_dir / "run.json").write_text(json.dumps(meta))
+    run_dir = write_front(tmp_path / "run", [PAPER_DESIGN_60], "tangential",
+                          {"settings": {"density": 7800.0}})
     out = tmp_path / "run.html"
     assert main(["view", "--from", str(run_dir), "--rank", "1", "--html", str(out)]) == 0
     assert out.exists()
@@ -155,10 +143,8 @@ def test_a_run_over_a_box_is_viewed_over_its_box(tmp_path: Path, servers: list, 
     from hexa_pin.workspace import Workspace
 
     box = ((-0.02, -0.03, 0.27), (0.03, 0.02, 0.32))
-    run_dir = _fake_run(tmp_path / "run", "radial")
-    meta = json.loads((run_dir / "run.json").read_text())
-    meta["config"] = {"settings": {"box": box, "length": 0.3}}
-    (run_dir / "run.json").write_text(json.dumps(meta))
+    run_dir = write_front(tmp_path / "run", [PAPER_DESIGN_60], "radial",
+                          {"settings": {"box": box, "length": 0.3}})
     argv = ["view", "--from", str(run_dir), "--rank", "1", "--color", "inv_kJ",
             "--pose", "0.01,0,0.3", "--html", str(tmp_path / "box.html")]
     assert main(argv) == 0
@@ -233,10 +219,8 @@ def test_a_tilted_run_colours_each_point_by_its_worst_orientation(
     from hexa_pin.indices import position_indices, settings_for
     from hexa_pin.workspace import Workspace
 
-    run_dir = _fake_run(tmp_path / "run", "radial")
-    meta = json.loads((run_dir / "run.json").read_text())
-    meta["config"] = {"settings": {"max_tilt_deg": 6.0, "tilt_steps": 3}}
-    (run_dir / "run.json").write_text(json.dumps(meta))
+    run_dir = write_front(tmp_path / "run", [PAPER_DESIGN_60], "radial",
+                          {"settings": {"max_tilt_deg": 6.0, "tilt_steps": 3}})
     argv = ["view", "--from", str(run_dir), "--rank", "1", "--color", "inv_kM",
             "--color-grid", "5", "--html", str(tmp_path / "tilted.html")]
     assert main(argv) == 0

@@ -9,3 +9,7 @@ FOUR_DECIMALS_TOL = 1e-4
 #: from Pinocchio passes through an inverse of the twist map (condition < 1e3 here), so 1/k
 #: agrees to ~1e-13. 1e-10 is the bar the kernel is held to.
 PIN_TOL = 1e-10
+#: The compiled kernel and the numpy reference evaluate the same formulas in a different
+#: order (and the SVD by different algorithms): they agree to ~1e-12 on 1/k and margins of
+#: order 1; 1e-10 is the issue's bar and still 100× above what was seen.
+FAST_TOL = 1e-10
