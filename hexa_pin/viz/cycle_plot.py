@@ -37,7 +37,7 @@ def cycle_figure(result: CycleResult, task: Task, title: str = "") -> Figure:
     speeds with ± the maximum speed. Where a limit binds, the panels are shaded."""
     from matplotlib.figure import Figure
 
-    fig = Figure(figsize=(8.0, 8.5), layout="constrained")
+    fig = Figure(figsize=(10.0, 8.5), layout="constrained")
     axes = fig.subplots(3, 1, sharex=True)
     t = result.t
     ax = axes[0]
@@ -47,19 +47,21 @@ def cycle_figure(result: CycleResult, task: Task, title: str = "") -> Figure:
     twin.plot(t, result.sd, color="tab:green", ls="--", gid="sd", label="ds/dt")
     twin.set_ylabel("ds/dt [m/s]", color="tab:green")
     _shade(ax, result, legend=True)
-    ax.legend(loc="upper left", fontsize="small")
+    ax.legend(loc="upper left", fontsize="small", framealpha=0.9)
     for ax, data, limit, unit, name in (
         (axes[1], result.torque, task.motor.peak_torque_Nm, "N m", "torque"),
         (axes[2], result.speed, task.motor.max_speed_rad_s, "rad/s", "speed"),
     ):
         for i in range(data.shape[1]):
-            ax.plot(t, data[:, i], lw=1.2, label=f"motor {i + 1}", gid=f"{name}_{i + 1}")
+            # mirror-image motors often run alike: the second of a pair dashed
+            ax.plot(t, data[:, i], lw=1.2, ls="-" if i % 2 == 0 else "--",
+                    label=f"motor {i + 1}", gid=f"{name}_{i + 1}")
         for sign in (1.0, -1.0):
             ax.axhline(sign * limit, color="black", ls=":", lw=1.0, gid=f"{name}_limit",
                        label=f"limit ±{limit:g} {unit}" if sign > 0 else None)
         _shade(ax, result, legend=False)
         ax.set_ylabel(f"motor {name} [{unit}]")
-        ax.legend(loc="upper right", fontsize="x-small", ncol=4)
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="x-small")
     axes[2].set_xlabel("time t [s] (the way there)")
     heading = title or task.name
     fig.suptitle(f"{heading}\ncycle {result.cycle_time:.4f} s, "
