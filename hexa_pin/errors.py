@@ -48,6 +48,17 @@ class MissingDependencyError(HexaPinError):
     """An optional package that a feature needs is not installed; the message says how."""
 
 
+class Terminated(KeyboardInterrupt):
+    """SIGTERM, raised in the main thread (`hexa_pin.cli`) so that a command ends as on
+    Ctrl-C: its outputs consistent, its last checkpoint written, then exit status 143."""
+
+
+def interruption(exc: KeyboardInterrupt) -> tuple[int, str]:
+    """(exit status, word) for an interrupt: 143 "terminated" for SIGTERM, else 130
+    "interrupted" (128 + the signal's number, as shells report it)."""
+    return (143, "terminated") if isinstance(exc, Terminated) else (130, "interrupted")
+
+
 def require(module: str, extra: str, feature: str) -> object:
     """Import optional `module` for `feature`, or raise MissingDependencyError naming the
     one-line install (`pip install "hexa-pin[extra]"`)."""

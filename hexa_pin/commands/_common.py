@@ -7,6 +7,7 @@ import json
 import sys
 from collections.abc import Callable, Mapping
 from dataclasses import fields, replace
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -62,6 +63,14 @@ def given_design_options(args: argparse.Namespace) -> dict[str, Any]:
 def design_from_args(args: argparse.Namespace) -> Design:
     text = args.gamma if args.gamma is not None else DEFAULT_GAMMA
     return Design.from_gamma(parse_gamma(text), **given_design_options(args))
+
+
+def path_arg(text: str) -> Path:
+    """An argparse `type`: a path, refused in one line when empty (it would silently mean
+    the current folder)."""
+    if not text.strip():
+        raise argparse.ArgumentTypeError("an empty path names no file or folder; give one")
+    return Path(text)
 
 
 def int_at_least(low: int) -> Callable[[str], int]:

@@ -15,13 +15,13 @@ from pathlib import Path
 from typing import Any
 
 from hexa_pin.design import GAMMA_NAMES, LAYOUTS, MODES
-from hexa_pin.errors import InvalidInputError
+from hexa_pin.errors import InvalidInputError, interruption
 from hexa_pin.optim.config import ALGORITHMS, DEFAULT_EVALUATIONS, RunConfig, settings_dict
 from hexa_pin.optim.folder import CHECKPOINT_FILE, PARETO_FILE, RunState
 from hexa_pin.optim.run import RunSummary, resume_run, start_run
 from hexa_pin.paper import PAPER_LOWER, PAPER_UPPER
 
-from ._common import add_index_args, apply_index_options, index_options, positive_int
+from ._common import add_index_args, apply_index_options, index_options, path_arg, positive_int
 
 
 def register(subparsers: Any) -> None:
@@ -33,8 +33,9 @@ def register(subparsers: Any) -> None:
         "run.json and a checkpoint after every iteration into --out.",
     )
     where = p.add_mutually_exclusive_group(required=True)
-    where.add_argument("--out", metavar="DIR", help="folder for a new run")
-    where.add_argument("--resume", metavar="DIR", help="continue the run in DIR")
+    where.add_argument("--out", type=path_arg, metavar="DIR",
+                       help="folder for a new run (new, empty, or one holding a run)")
+    where.add_argument("--resume", type=path_arg, metavar="DIR", help="continue the run in DIR")
     p.add_argument("--algorithm", choices=ALGORITHMS, default=None, help="default: bees")
     p.add_argument("--seed", type=int, default=None, help="random seed (default 1)")
     p.add_argument(
@@ -209,14 +210,15 @@ def run(args: argparse.Namespace) -> int:
             else:
                 summary = start_run(config, args.out, force=args.force, runner=runner,
                                     progress=progress)
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as exc:
+        status, word = interruption(exc)
         if (Path(out) / CHECKPOINT_FILE).exists():
-            print(f"hexa-pin optimize: interrupted; {out} holds the last iteration's "
+            print(f"hexa-pin optimize: {word}; {out} holds the last iteration's "
                   f"checkpoint: continue with hexa-pin optimize --resume {out}", file=sys.stderr)
         else:
-            print(f"hexa-pin optimize: interrupted before the first checkpoint; "
+            print(f"hexa-pin optimize: {word} before the first checkpoint; "
                   f"hexa-pin optimize --resume {out} starts it afresh", file=sys.stderr)
-        return 130
+        return status
     finally:
         if progress is not None:
             progress.close()

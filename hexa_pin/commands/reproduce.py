@@ -7,9 +7,10 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from hexa_pin.commands._common import positive_int, seed_int
+from hexa_pin.commands._common import path_arg, positive_int, seed_int
 from hexa_pin.constraints import INTERFERENCE_MODES
 from hexa_pin.design import LAYOUTS, MODES
+from hexa_pin.errors import interruption
 from hexa_pin.report.reproduce import DEFAULT, FULL, QUICK, REPORT_FILE, ReproduceOptions
 
 BOTH = "both"
@@ -27,7 +28,7 @@ def register(sub: Any) -> None:
         f"{DEFAULT.evaluations} evaluations per run (minutes); --full "
         f"{FULL.evaluations} (about six minutes on two cores).",
     )
-    p.add_argument("--out", type=Path, default=Path("report"), metavar="DIR",
+    p.add_argument("--out", type=path_arg, default=Path("report"), metavar="DIR",
                    help="report folder (default: report)")
     size = p.add_mutually_exclusive_group()
     size.add_argument("--full", action="store_true", help="paper-scale optimisation (long)")
@@ -87,13 +88,14 @@ def run(args: argparse.Namespace) -> int:
     progress = _Progress() if not args.quiet and sys.stderr.isatty() else None
     try:
         doc = reproduce(args.out, opts, progress)
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as exc:
         if progress is not None:
             progress.close()
-        print(f"hexa-pin reproduce: interrupted; {args.out} keeps its finished runs and the "
+        status, word = interruption(exc)
+        print(f"hexa-pin reproduce: {word}; {args.out} keeps its finished runs and the "
               "last checkpoint of the one under way: the same command again continues it",
               file=sys.stderr)
-        return 130
+        return status
     finally:
         if progress is not None:
             progress.close()
