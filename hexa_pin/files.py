@@ -139,6 +139,7 @@ def write_together(outputs: Sequence[Output], force: bool, *, lock: bool = True)
                 stack.enter_context(
                     hold_lock(file_lock_path(out.path), _named(out.option, out.path)))
         left = _read_note(note)
+        remove_stale_temps(note.parent, note.name)
         for out in outputs:
             remove_stale_temps(out.path.parent, out.path.name)
             if check_replaceable(out.path, out.option) and not force \

@@ -3,10 +3,9 @@
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 from typing import Any
 
-from hexa_pin.commands._common import add_design_args
+from hexa_pin.commands._common import add_design_args, path_arg
 from hexa_pin.commands._run_design import (
     add_run_args,
     design_from_run_or_args,
@@ -28,13 +27,13 @@ def register(sub: Any) -> None:
     add_design_args(p)
     add_run_args(p)
     out = p.add_mutually_exclusive_group(required=True)
-    out.add_argument("-o", "--output", type=Path, metavar="OUT",
+    out.add_argument("-o", "--output", type=path_arg, metavar="OUT",
                      help="URDF file to write, e.g. hexa.urdf")
-    out.add_argument("--package", type=Path, metavar="DIR",
+    out.add_argument("--package", type=path_arg, metavar="DIR",
                      help="write a description package instead (example-robot-data layout: "
                      "urdf/, mjcf/, package.xml, README.md, robot.yaml); --force replaces "
                      "only a package hexa-pin wrote")
-    p.add_argument("--mjcf", type=Path, metavar="FILE",
+    p.add_argument("--mjcf", type=path_arg, metavar="FILE",
                    help="also write an MJCF (MuJoCo) model with the loops closed by "
                    "<connect> constraints, e.g. hexa.xml")
     p.add_argument("--force", action="store_true", help="overwrite existing files")
@@ -53,10 +52,12 @@ def run(args: argparse.Namespace) -> int:
     design = design_for(args)
     if args.package is not None:
         return _package(args, design)
-    check_output_path(args.output, args.force, "-o")
+    # what is refused whatever is there; an existing file is write_model's to judge, as a
+    # crashed export's own files may be replaced without --force
+    check_output_path(args.output, True, "-o")
     extra = []
-    if args.mjcf is not None:  # refused before anything is written
-        check_output_path(args.mjcf, args.force, "--mjcf")
+    if args.mjcf is not None:
+        check_output_path(args.mjcf, True, "--mjcf")
         # an MJCF needs an assembled reference pose: find out it has one before writing
         mjcf_text = mjcf_string(design, model_name=args.mjcf.stem or "hexa")
         extra.append(Output(args.mjcf, mjcf_text.encode("utf-8"), "--mjcf"))
