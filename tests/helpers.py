@@ -75,3 +75,15 @@ def write_front(folder: Path, gammas: Sequence[Sequence[float]], layout: str = "
     ]
     (folder / "pareto.csv").write_text("\n".join(lines) + "\n")
     return folder
+
+
+def hypervolume_2d(F, ref: Sequence[float]) -> float:
+    """Area dominated by the points F (n, 2), both objectives minimised, up to `ref`: swept
+    along the first objective, the height at each step the best second objective so far.
+    Shares nothing with pymoo's HV, which the package uses."""
+    pts = np.asarray(F, float).reshape(-1, 2)
+    pts = pts[np.all(pts < np.asarray(ref, float), axis=1)]
+    pts = pts[np.argsort(pts[:, 0], kind="stable")]
+    ends = np.append(pts[1:, 0], ref[0])
+    heights = ref[1] - np.minimum.accumulate(pts[:, 1])
+    return float(np.sum((ends - pts[:, 0]) * heights))

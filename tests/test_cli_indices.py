@@ -88,5 +88,5 @@ def test_bad_input_is_one_line_and_exit_2(capsys, argv, fragment):
     assert main(["indices", *argv]) == 2
     err = capsys.readouterr().err
     assert fragment in err, err
-    assert len(err.strip().splitlines()) <= 2 and "Traceback" not in err
+    assert len(err.strip().splitlines()) == 1 and "Traceback" not in err
 

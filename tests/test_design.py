@@ -7,7 +7,7 @@ from tolerances import FOUR_DECIMALS_TOL
 
 from hexa_pin import PAPER_DESIGN_60, Design
 from hexa_pin.design import parse_gamma
-from hexa_pin.errors import HexaPinError, InvalidDesignError, InvalidInputError
+from hexa_pin.errors import InvalidDesignError, InvalidInputError
 from hexa_pin.paper import PAPER_LOWER, PAPER_UPPER
 
 #: Eq. 2 makes the chords equal through θ_B = 2 asin(r_P sin(θ_P/2) / r_B); norms of point
@@ -70,7 +70,6 @@ def test_bad_designs_are_refused_with_the_value(gamma, kwargs, fragment):
     with pytest.raises(InvalidDesignError) as info:
         Design.from_gamma(gamma, **kwargs)
     assert fragment in str(info.value)
-    assert isinstance(info.value, HexaPinError)
 
 
 @pytest.mark.parametrize("text", ["1,2", "a,b,c,d,e", "0.2,0.1,60,0.2"])

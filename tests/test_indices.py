@@ -2,6 +2,7 @@ import numpy as np
 import pytest
 from helpers import paper_box_gammas
 from scipy.optimize import minimize
+from scipy.spatial.transform import Rotation
 from tolerances import FAST_TOL
 
 from hexa_pin import PAPER_DESIGN_60, Design
@@ -20,6 +21,9 @@ from hexa_pin.indices.fast import fast_local
 from hexa_pin.kinematics import jacobian, leg_state
 from hexa_pin.workspace import MAX_POSES, Workspace
 
+#: The workspace's Ry(b) Rx(a) and scipy's Euler rotation from the same angles in degrees:
+#: a few ulps of entries of at most 1; a tilt by the wrong angle differs by ~1e-2.
+TILT_MATRIX_TOL = 1e-15
 #: L-BFGS-B's ftol and gtol: it stops only when f's relative decrease and projected gradient
 #: are this small, so its best of five starts is as close to the true distance as it gets.
 MINIMIZE_TOL = 1e-14
@@ -186,7 +190,13 @@ def test_workspace_grid_and_cap():
     with pytest.raises(InvalidInputError, match="over the cap"):
         Workspace.paper_cube(n)
     tilted = Workspace.paper_cube(2, max_tilt_deg=5, tilt_steps=3)
-    assert tilted.size == 8 * 9 and tilted.rotations is not None
+    assert tilted.size == 8 * 9
+    # each of the 8 positions at the 9 tilts R = Ry(b) Rx(a), a, b in {-5, 0, 5} deg, built
+    # here by scipy as intrinsic Y-X Euler angles
+    grid = [(b, a) for b in (-5, 0, 5) for a in (-5, 0, 5)]
+    tilts = Rotation.from_euler("YX", grid, degrees=True).as_matrix()
+    match = np.abs(tilted.rotations[:, None] - tilts[None]).max(axis=(-2, -1)) <= TILT_MATRIX_TOL
+    assert np.all(match.sum(axis=1) == 1) and np.all(match.sum(axis=0) == 8)
 
 
 def test_bad_settings():

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib.metadata
 import json
 import os
 import signal
@@ -13,12 +14,13 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from helpers import hypervolume_2d
 
 from hexa_pin.cli import main
 from hexa_pin.design import Design
 from hexa_pin.indices import IndexSettings, evaluate_gammas, global_indices
 from hexa_pin.optim import load_pareto
-from hexa_pin.optim.archive import nondominated
+from hexa_pin.optim.archive import RUN_HV_REFERENCE, nondominated
 
 GRID = "2"  # 8 poses per design: ~0.05 ms a design, enough to exercise every path
 SMALL = ["--grid", GRID, "--quiet"]
@@ -27,6 +29,10 @@ SMALL = ["--grid", GRID, "--quiet"]
 #: run the same formulas on inputs that may differ in the last bit, so they agree to
 #: rounding only; η values are means of 8 numbers in [0, 1], a few ulps each.
 ETA_AGREEMENT = 1e-12
+
+#: pymoo's 2-D hypervolume and the test's sweep add the same rectangles in another order:
+#: rounding of a sum of ~10 products of values below 1 (1e-16 seen).
+HV_TOL = 1e-12
 
 #: Seconds to wait for the first checkpoint of the subprocess (imports and JIT included).
 FIRST_CHECKPOINT_TIMEOUT_S = 120.0
@@ -60,11 +66,14 @@ def test_front_is_feasible_and_nondominated_when_reevaluated(tmp_path: Path) -> 
     meta = json.loads((out / "run.json").read_text())
     assert meta["config"]["settings"]["grid"] == int(GRID)
     assert meta["evaluations"] >= 5000 and meta["wall_time_s"] > 0
-    assert meta["versions"]["pymoo"]
+    assert meta["versions"]["pymoo"] == importlib.metadata.version("pymoo")
     rows = (out / "history.csv").read_text().splitlines()
     assert rows[0] == "iteration,evaluations,archive_size,hypervolume"
     hv = [float(r.split(",")[3]) for r in rows[1:]]
-    assert hv == sorted(hv) and hv[-1] == pytest.approx(meta["hypervolume"], rel=0, abs=0)
+    # the run's hypervolume is its front's area up to η = 0, swept here without pymoo
+    area = hypervolume_2d(-np.column_stack([front.eta_J, front.eta_M]), RUN_HV_REFERENCE)
+    assert abs(meta["hypervolume"] - area) <= HV_TOL * area
+    assert hv == sorted(hv) and hv[-1] == meta["hypervolume"]
 
 
 def test_nsga2_same_seed_same_front(tmp_path: Path) -> None:

@@ -6,7 +6,13 @@ import json
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
+from helpers import hypervolume_2d
+
+#: pymoo's 2-D hypervolume and the test's sweep add the same rectangles in another order:
+#: rounding of a sum of products of values of order 1.
+HV_TOL = 1e-12
 
 
 @pytest.fixture()
@@ -27,7 +33,16 @@ def test_table_json_and_plot(tmp_path: Path, compare, capsys: pytest.CaptureFixt
     for run in doc["runs"]:
         # fronts are judged after exactly the budget, and curves never fall
         assert run["curve"] == sorted(run["curve"])
-        assert 0.0 <= run["hv"] <= 1.1 * 1.1
+    # one run again (runs are seeded): its hypervolume from its own evaluations, normalised
+    # by the union's ideal and nadir, swept here without pymoo
+    first = doc["runs"][0]
+    again = compare.one_run(first["variant"], first["seed"], 700, 2)
+    ok = again["CV"][:700] <= 0.0
+    F = again["F"][:700][ok]
+    ideal, nadir = np.array(doc["ideal_F"]), np.array(doc["nadir_F"])
+    span = np.where(nadir > ideal, nadir - ideal, 1.0)  # as the tool: a flat axis kept as is
+    hv = hypervolume_2d((F - ideal) / span, doc["reference_point_normalised"])
+    assert abs(first["hv"] - hv) <= HV_TOL * hv
     assert (tmp_path / "hv_vs_evaluations.png").stat().st_size > 10_000
     assert (tmp_path / "table.md").read_text() == table
 

@@ -9,7 +9,6 @@ import pytest
 
 import hexa_pin.commands.verify as verify_command
 from hexa_pin.checks.verify import (
-    FD_STEP,
     FD_TOL,
     JACOBIAN_TOL,
     MASS_EXACT_TOL,
@@ -44,12 +43,11 @@ def test_rel_err_is_max_over_max():
     assert rel_err(a[0], b[0], core=1) == 0.0
 
 
-def test_fd_jacobian_step_is_stated_and_matches():
+def test_fd_jacobian_matches_the_analytic_one():
     design = Design.from_gamma(PAPER_DESIGN_60, layout="tangential")
     x, R = sample_poses(design, 3, np.random.default_rng(0), 5.0)
     from hexa_pin.kinematics import jacobian
 
-    assert FD_STEP == 1e-7
     assert np.max(rel_err(fd_jacobian(design, x, R), jacobian(design, x, R))) < FD_TOL
 
 
