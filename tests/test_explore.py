@@ -24,7 +24,7 @@ from hexa_pin.geometry import Geometry
 from hexa_pin.indices import evaluate_gammas, local_indices
 from hexa_pin.indices.maps import plane_maps
 from hexa_pin.kinematics import leg_state, rotation_from_rpy_deg
-from hexa_pin.viz.explorer import design_panel, live_score, open_run
+from hexa_pin.viz.explorer import design_panel, live_maps, live_score, open_run
 
 #: The compiled kernel against the numpy reference (1/k, maps): the bar the kernel is held to.
 KERNEL_TOL = 1e-10
@@ -93,8 +93,11 @@ def test_live_score_is_the_kernel_and_the_reference(run_dir: Path) -> None:
     assert abs(res["local"]["inv_kM"] - ref.inv_kM[0]) < KERNEL_TOL
     np.testing.assert_allclose(res["joints"]["P"], state.P[0], atol=1e-6)
     maps = plane_maps(design, run.settings)
-    np.testing.assert_allclose(res["maps"]["inv_kJ"], np.swapaxes(maps.inv_kJ, 1, 2),
+    got = live_maps(run, g.tolist())["maps"]
+    np.testing.assert_allclose(got["inv_kJ"], np.swapaxes(maps.inv_kJ, 1, 2),
                                atol=KERNEL_TOL + 1e-6)  # + the page's six decimals
+    np.testing.assert_allclose(got["inv_kM"], np.swapaxes(maps.inv_kM, 1, 2),
+                               atol=KERNEL_TOL + 1e-6)
 
 
 def test_live_score_says_what_fails(run_dir: Path) -> None:
@@ -104,6 +107,7 @@ def test_live_score_says_what_fails(run_dir: Path) -> None:
     bad[0], bad[1], bad[2] = 0.10, 0.15, 120.0  # r_P sin(θ_P/2) > r_B: no θ_B (eq. 2)
     res = live_score(run, bad.tolist(), [0, 0, 0.3, 0, 0, 0])
     assert "design_error" in res and "theta_B" in res["design_error"].replace("θ_B", "theta_B")
+    assert "design_error" in live_maps(run, bad.tolist())
     far = live_score(run, g.tolist(), [0.0, 0.0, 2.0, 0, 0, 0])  # 2 m away: out of reach
     assert far["joints"] is None and "unreachable" in far["pose_error"]
     short = g.copy()

@@ -284,10 +284,15 @@
       });
     }
   }
-  function follow(res) {
+  async function follow(res) {
     if (res.design_error) { mark("live", null, null); return; }
-    showMaps(res.maps);
     mark("live", res.eta_J, res.eta_M);
+    const r = await fetch("api/maps", {
+      method: "POST", headers: {"X-Hexa-Token": DATA.token, "Content-Type": "application/json"},
+      body: JSON.stringify({gamma: res.gamma}),
+    });
+    const got = await r.json();
+    if (got.maps && !state.inflight) showMaps(got.maps);
     state.followed += 1;
   }
   function apply(res) {

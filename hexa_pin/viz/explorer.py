@@ -240,9 +240,9 @@ def live_score(run: ExplorerRun, gamma: Any, pose: Any) -> dict[str, Any]:
     `pose` (x, y, z [m], roll, pitch, yaw [deg]): what a slider move shows.
 
     Returns a dict with the global indices, margins, failing and binding constraints, the
-    local 1/k at the pose, the plane maps and the joints (None when the pose cannot be
-    drawn: `pose_error` says why); a γ that is no design at all gives `design_error` and
-    nothing else. `server_ms` is the time this took.
+    local 1/k at the pose and the joints (None when the pose cannot be drawn: `pose_error`
+    says why; the maps come apart, `live_maps`, as they take longer); a γ that is no design
+    at all gives `design_error` and nothing else. `server_ms` is the time this took.
     """
     start = time.perf_counter()
     g, p = _parse(gamma, 5, "gamma"), _parse(pose, 6, "pose")
@@ -281,6 +281,15 @@ def live_score(run: ExplorerRun, gamma: Any, pose: Any) -> dict[str, Any]:
         "dims": dims(design),
         "joints": joints,
         "pose_error": pose_error,
-        "maps": _maps(design, s, "numba"),
         "server_ms": 1e3 * (time.perf_counter() - start),
     }
+
+
+def live_maps(run: ExplorerRun, gamma: Any) -> dict[str, Any]:
+    """The plane maps of γ on the compiled kernel (a slider's design, once the sliders rest);
+    `design_error` if γ is no design."""
+    try:
+        design = run.design(_parse(gamma, 5, "gamma"))
+    except HexaPinError as exc:
+        return {"design_error": str(exc)}
+    return {"maps": _maps(design, run.settings, "numba")}

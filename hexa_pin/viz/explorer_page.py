@@ -93,7 +93,8 @@ def maps_figure(maps: dict[str, Any] | None) -> dict[str, Any]:
                                                            "y": 0.22}},
         margin={"l": 50, "r": 10, "t": 40, "b": 30}, height=520, template="plotly_white",
     )
-    fig.update_yaxes(scaleanchor="x", scaleratio=1)
+    fig.update_xaxes(title_text="x [m]", row=2)
+    fig.update_yaxes(title_text="y [m]", col=1)
     return json.loads(fig.to_json())
 
 
@@ -125,7 +126,7 @@ def page_html(data: dict[str, Any], *, inline_assets: bool) -> str:
 
     from hexa_pin.viz.meshcat_scene import viewer_js
 
-    first = data["panels"].get(data.get("first")) if data.get("panels") else None
+    first = (data.get("panels") or {}).get(str(data.get("first")))
     full = dict(data)
     full["front_figure"] = front_figure(data["front"])
     full["maps_figure"] = maps_figure(first["maps"] if first else None)

@@ -1,8 +1,9 @@
 """The live explorer: the page and its answers served by tornado on one local port.
 
 Tornado (meshcat's own web framework, so no new dependency) serves the page, plotly.js and
-meshcat's viewer, and three JSON routes: `api/design?rank=K` (a front design, as
-`explorer.design_panel`), `api/score` (a slider move, `explorer.live_score`) and `api/export`
+meshcat's viewer, and four JSON routes: `api/design?rank=K` (a front design, as
+`explorer.design_panel`), `api/score` (a slider move, `explorer.live_score`), `api/maps`
+(its plane maps once the sliders rest, `explorer.live_maps`) and `api/export`
 (a description package, `hexa_pin.model.package`). The routes answer only requests that
 carry the page's token, so another site open in the same browser cannot drive them.
 
@@ -29,7 +30,7 @@ import tornado.netutil
 import tornado.web
 
 from hexa_pin.errors import HexaPinError, InvalidInputError
-from hexa_pin.viz.explorer import ExplorerRun, design_panel, front_data, live_score
+from hexa_pin.viz.explorer import ExplorerRun, design_panel, front_data, live_maps, live_score
 from hexa_pin.viz.explorer_page import page_html, run_scene
 from hexa_pin.viz.meshcat_scene import _stop_signals_interrupt, viewer_js
 
@@ -100,6 +101,14 @@ class _Score(_Handler):
             self.reply({"design_error": str(exc), "gamma": [], "server_ms": 0.0})
 
 
+class _Maps(_Handler):
+    def post(self) -> None:
+        try:
+            self.reply(live_maps(self.explorer.run, self.body().get("gamma")))
+        except HexaPinError as exc:
+            self.reply({"design_error": str(exc)})
+
+
 class _Export(_Handler):
     def post(self) -> None:
         data = self.body()
@@ -119,7 +128,9 @@ class _Explorer:
         self.token = secrets.token_urlsafe(24)
         first = 1 if run.front is not None else None
         front = front_data(run)
-        self.page = page_html({"mode": "live", "front": front, "panels": {},
+        # design 1 seeds the page's maps (planes, axes); the page asks for every design
+        seed = {"1": design_panel(run, 1)} if run.front is not None else {}
+        self.page = page_html({"mode": "live", "front": front, "panels": seed,
                                "token": self.token, "first": first, "scene": run_scene(run)},
                               inline_assets=False)
         if run.front is not None:  # compile the kernel now, not on the first slider move
@@ -155,6 +166,7 @@ class _Explorer:
             (r"/assets/([a-z]+\.js)", _Asset, args),
             (r"/api/design", _Design, args),
             (r"/api/score", _Score, args),
+            (r"/api/maps", _Maps, args),
             (r"/api/export", _Export, args),
         ])
 
