@@ -24,7 +24,7 @@ if TYPE_CHECKING:
     from hexa_pin.viz.explorer import ExplorerRun
 
 #: Key frames per edge of the sweep: 55 poses in all (at 30 fps, under two seconds); fewer
-#: than `view`'s 15 so that a static page of a 120-design front stays near 15 MB.
+#: than `view`'s 15: 26 kB a design, so a 120-design static page comes to about 12 MB.
 SWEEP_STEPS = 6
 #: Poses along a task's path one way (then back): its pick-and-place cycle, played.
 CYCLE_FRAMES = 30

@@ -34,7 +34,7 @@ from hexa_pin.optim.results import ParetoFront
 Array = NDArray[np.float64]
 
 #: Decimals of the map values sent to the page: a colour map shows three at most, and six
-#: keep a 120-design static page near 1 MB of maps.
+#: keep a design's maps near 27 kB of JSON (3 MB for a 120-design static page).
 MAP_DECIMALS = 6
 #: Largest platform tilt a pose slider offers [deg] when the run has no tilts of its own.
 POSE_TILT_DEG = 15.0
