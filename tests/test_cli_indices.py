@@ -1,25 +1,50 @@
 import json
 
+import numpy as np
 import pytest
-from tolerances import FOUR_DECIMALS_TOL
+from tolerances import FAST_TOL, FOUR_DECIMALS_TOL
 
 from hexa_pin.cli import main
 from hexa_pin.design import Design
-from hexa_pin.indices import IndexSettings, global_indices
+from hexa_pin.geometry import Geometry
+from hexa_pin.indices import IndexSettings, evaluate_gammas, global_indices, settings_for
+from hexa_pin.indices.fast import fast_local
 
 GAMMA = "0.1912,0.1498,119.9891,0.25,0.4162"
 GAMMA_VALUES = [float(v) for v in GAMMA.split(",")]
+#: Design 60 (radial, minus) as `python tools/grid_convergence.py` prints it, to four
+#: decimals: η_J and η_M at grid 5 and at grid 3 (the compiled kernel over mirror pairs).
+GRID5_ETA_J, GRID5_ETA_M = 0.1927, 0.0465
+GRID3_ETA_J, GRID3_ETA_M = "0.1875", "0.0460"
+#: Half a unit of the fourth decimal: the printed figures' rounding.
+PRINTED_4DP_TOL = 5e-5
 
 
-def test_indices_json_has_the_documented_keys(capsys):
+def _kernel_scores(settings: IndexSettings):
+    """Design 60's per-pose 1/k_J, 1/k_M and margins from the compiled kernel, which shares
+    none of the numpy reference that `indices` reports from."""
+    ws = settings.workspace()
+    geom = Geometry.stack([Design.from_gamma(GAMMA_VALUES)])
+    kJ, kM, margins = fast_local(geom, ws.positions, ws.rotations, settings)
+    return kJ[0], kM[0], dict(zip(settings.constraint_names, margins[0].T, strict=True))
+
+
+def test_indices_json_of_design_60_is_the_kernels(capsys):
     assert main(["indices", "--gamma", GAMMA, "--layout", "radial", "--grid", "5", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
-    for key in ("eta_J", "eta_M", "min_inv_kJ", "max_inv_kJ", "min_inv_kM", "max_inv_kM",
-                "feasible", "margins", "theta_B_deg", "grid"):
-        assert key in out
-    assert out["grid"] == [5, 5, 5]
-    assert out["min_inv_kJ"] <= out["eta_J"] <= out["max_inv_kJ"]
-    assert out["feasible"] is False and "rod_clearance" in out["failing"]
+    assert out["grid"] == [5, 5, 5] and out["poses"] == 125
+    assert abs(out["eta_J"] - GRID5_ETA_J) <= PRINTED_4DP_TOL
+    assert abs(out["eta_M"] - GRID5_ETA_M) <= PRINTED_4DP_TOL
+    kJ, kM, margins = _kernel_scores(settings_for(Design.from_gamma(GAMMA_VALUES), grid=5))
+    for key, per_pose in (("eta_J", kJ.mean()), ("min_inv_kJ", kJ.min()), ("max_inv_kJ", kJ.max()),
+                          ("eta_M", kM.mean()), ("min_inv_kM", kM.min()), ("max_inv_kM", kM.max())):
+        assert abs(out[key] - per_pose) <= FAST_TOL, key
+    assert out["margins"].keys() == margins.keys()
+    for name, m in margins.items():
+        assert abs(out["margins"][name] - m.min()) <= FAST_TOL, name
+    failing = {k: int((m < 0).sum()) for k, m in margins.items() if m.min() < 0}
+    assert out["failing_poses"] == failing
+    assert out["failing"] == ["rod_clearance", "inv_kJ", "inv_kM"] and out["feasible"] is False
     assert abs(out["theta_B_deg"] - 85.4484) < FOUR_DECIMALS_TOL
 
 
@@ -48,18 +73,26 @@ def test_a_design_outside_the_papers_ranges_is_scored_with_a_note(capsys):
 
 
 def test_indices_over_a_box_with_tilts(capsys):
-    box = "--box=-0.02,-0.03,0.27,0.02,0.03,0.31"
-    assert main(["indices", box, "--grid", "3", "--tilt", "5", "--json"]) == 0
+    box = ((-0.02, -0.03, 0.27), (0.02, 0.03, 0.31))
+    argv = ["--box=" + ",".join(str(v) for c in box for v in c), "--grid", "3", "--tilt", "5"]
+    assert main(["indices", *argv, "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
-    assert out["box"] == [[-0.02, -0.03, 0.27], [0.02, 0.03, 0.31]]
+    assert out["box"] == [list(c) for c in box]
     assert out["grid"] == [3, 3, 3, 9] and out["poses"] == 27 * 9  # 3 tilts per axis by default
     assert out["workspace"] == "box with tilts"
+    # the same box and tilts through the batched API (compiled kernel, mirror pairs)
+    settings = IndexSettings(grid=3, box=box, max_tilt_deg=5.0, tilt_steps=3)
+    batch = evaluate_gammas(np.array([GAMMA_VALUES]), settings)
+    assert abs(out["eta_J"] - batch.eta_J[0]) <= FAST_TOL
+    assert abs(out["eta_M"] - batch.eta_M[0]) <= FAST_TOL
 
 
 def test_indices_table(capsys):
     assert main(["indices", "--grid", "3", "--interference", "paper"]) == 0
     text = capsys.readouterr().out
-    assert "eta_J" in text and "rod_clearance" in text and "arm_clearance" not in text
+    # the default design is design 60; its paper-pairs margins drop the arm pairs
+    assert f"eta_J   {GRID3_ETA_J}" in text and f"eta_M   {GRID3_ETA_M}" in text
+    assert "rod_clearance" in text and "arm_clearance" not in text
 
 
 @pytest.mark.parametrize(

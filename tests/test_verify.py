@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 
 import numpy as np
@@ -20,7 +21,9 @@ from hexa_pin.checks.verify import (
 )
 from hexa_pin.cli import main
 from hexa_pin.design import Design
+from hexa_pin.dynamics import mass_matrix
 from hexa_pin.errors import InvalidInputError
+from hexa_pin.kinematics import jacobian
 from hexa_pin.model.closures import parse_closures
 from hexa_pin.paper import PAPER_DESIGN_60
 
@@ -28,6 +31,10 @@ GAMMA = ",".join(str(v) for v in PAPER_DESIGN_60)
 #: The paper's M misses the rod spin, ~4e-6 of M on design 60 at these poses: a reported
 #: error above 1e-7 is that omission measured, not a value clamped to a tolerance.
 PAPER_MODEL_ERR_FLOOR = 1e-7
+#: mass_paper_max_rel_err is against Pinocchio's Sᵀ M S, the test's against the exact analytic
+#: M; the two references differ by at most MASS_EXACT_TOL of max|M| (3e-15 seen), so the two
+#: errors by at most about twice that (2e-15 seen); other seeds' poses give 3.06e-6 to 3.32e-6.
+PAPER_VS_ANALYTIC_TOL = 2 * MASS_EXACT_TOL
 KEYS = {
     "poses", "jacobian_max_rel_err", "jacobian_fd_max_rel_err", "mass_exact_max_rel_err",
     "mass_paper_max_rel_err", "forward_dynamics_max_rel_err", "energy_max_rel_err",
@@ -46,8 +53,6 @@ def test_rel_err_is_max_over_max():
 def test_fd_jacobian_matches_the_analytic_one():
     design = Design.from_gamma(PAPER_DESIGN_60, layout="tangential")
     x, R = sample_poses(design, 3, np.random.default_rng(0), 5.0)
-    from hexa_pin.kinematics import jacobian
-
     assert np.max(rel_err(fd_jacobian(design, x, R), jacobian(design, x, R))) < FD_TOL
 
 
@@ -70,10 +75,27 @@ def test_cli_json_for_one_design(capsys):
     code = main(["verify", "--gamma", GAMMA, "--poses", "12", "--seed", "0", "--json"])
     out = json.loads(capsys.readouterr().out)
     assert code == 0 and KEYS <= out.keys()
-    assert out["poses"] == 12 and out["passed"] is True
+    assert out["poses"] == 12 and out["designs"] == 1 and out["layouts"] == ["radial"]
+    assert out["passed"] is True and out["failures"] == []
+    assert out["tolerances"] == dataclasses.asdict(Tolerances())
     assert out["jacobian_max_rel_err"] <= JACOBIAN_TOL
     assert out["mass_exact_max_rel_err"] <= MASS_EXACT_TOL
     assert out["mass_paper_max_rel_err"] > PAPER_MODEL_ERR_FLOOR
+    # the same poses (seed 0, one design: its 12 are the generator's first draws), checked
+    # here without Pinocchio: the paper's M against the exact analytic one, which stands in
+    # for Pinocchio's Sᵀ M S to within mass_exact_max_rel_err
+    design = Design.from_gamma(PAPER_DESIGN_60)
+    x, R = sample_poses(design, 12, np.random.default_rng(0), 0.0)
+    exact = mass_matrix(design, x, R)
+    paper = float(np.max(rel_err(mass_matrix(design, x, R, model="paper"), exact)))
+    assert abs(out["mass_paper_max_rel_err"] - paper) <= PAPER_VS_ANALYTIC_TOL
+    # it departs in the rods alone (spin), each group's share normalised by max|M|
+    assert abs(out["departures_paper"]["rods"] - paper) <= PAPER_VS_ANALYTIC_TOL
+    assert max(out["departures_paper"]["platform"], out["departures_paper"]["arms"]) <= (
+        MASS_EXACT_TOL)
+    # and its finite-difference Jacobian error is the one the Python API gives there
+    fd = np.max(rel_err(fd_jacobian(design, x, R), jacobian(design, x, R)))
+    assert out["jacobian_fd_max_rel_err"] == fd
 
 
 def test_cli_random_designs_both_layouts_table(capsys):
