@@ -28,7 +28,6 @@ import functools
 import math
 import time
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -350,27 +349,6 @@ def cycle_time(design: Design, task: Task, grid: int = DEFAULT_GRID,
         return infeasible(str(exc), ik_ms, 1e3 * (time.perf_counter() - t1))
     solver_ms = 1e3 * (time.perf_counter() - t1)
     return _result(dyn, task, sd, sdd, t, ik_ms, solver_ms)
-
-
-def cycle_times(gammas: Array, task: Task, grid: int = DEFAULT_GRID,
-                **design: Any) -> tuple[Array, tuple[str, ...]]:
-    """Cycle times [s] (N,) of design vectors (N, 5) in user units (θ_P [deg]) with the
-    design fields `design` (layout, mode, physical data), and each one's reason for being
-    infeasible ('' if it is not; its time is then inf). Raises for no row: a vector that is
-    no design at all is infeasible with the design's error as the reason."""
-    from hexa_pin.errors import InvalidDesignError
-
-    times = np.full(len(gammas), math.inf)
-    reasons = []
-    for k, gamma in enumerate(np.asarray(gammas, dtype=float)):
-        try:
-            r = cycle_time(Design.from_gamma(gamma, **design), task, grid=grid)
-        except InvalidDesignError as exc:
-            reasons.append(str(exc))
-            continue
-        times[k] = r.cycle_time
-        reasons.append(r.reason)
-    return times, tuple(reasons)
 
 
 @functools.lru_cache(maxsize=8)  # an optimiser asks for the same task's path every time
