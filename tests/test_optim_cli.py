@@ -5,6 +5,7 @@ from __future__ import annotations
 import importlib.metadata
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -37,6 +38,12 @@ HV_TOL = 1e-12
 #: Seconds to wait for the first checkpoint of the subprocess (imports and JIT included).
 FIRST_CHECKPOINT_TIMEOUT_S = 120.0
 
+#: The run several tests share (`shared_run`). The budget buys the first scouts (150) and
+#: three Table 1 iterations (2180 each, so 6690 evaluations): after the first checkpoint
+#: (the scouts) a killed run still has three iterations to go, ~1 s of slack for the kill.
+SHARED_EVALUATIONS = 4600
+SHARED_ARGS = ["optimize", "--evaluations", str(SHARED_EVALUATIONS), *SMALL]
+
 
 def one_line_error(capsys: pytest.CaptureFixture[str]) -> str:
     err = capsys.readouterr().err.strip()
@@ -44,9 +51,17 @@ def one_line_error(capsys: pytest.CaptureFixture[str]) -> str:
     return err
 
 
-def test_front_is_feasible_and_nondominated_when_reevaluated(tmp_path: Path) -> None:
-    out = tmp_path / "run"
-    assert main(["optimize", "--out", str(out), "--evaluations", "5000", *SMALL]) == 0
+@pytest.fixture(scope="module")
+def shared_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """One finished run of SHARED_ARGS, the reference of every test that needs such a run
+    (tests that change a run work on a copy)."""
+    out = tmp_path_factory.mktemp("optimize") / "run"
+    assert main([*SHARED_ARGS, "--out", str(out)]) == 0
+    return out
+
+
+def test_front_is_feasible_and_nondominated_when_reevaluated(shared_run: Path) -> None:
+    out = shared_run
     front = load_pareto(out)
     assert len(front) >= 2 and front.layout == "radial" and front.mode == "minus"
     res = evaluate_gammas(front.gammas, IndexSettings(grid=int(GRID)))
@@ -65,7 +80,7 @@ def test_front_is_feasible_and_nondominated_when_reevaluated(tmp_path: Path) -> 
     assert len(nondominated(-eta)) == len(eta)
     meta = json.loads((out / "run.json").read_text())
     assert meta["config"]["settings"]["grid"] == int(GRID)
-    assert meta["evaluations"] >= 5000 and meta["wall_time_s"] > 0
+    assert meta["evaluations"] >= SHARED_EVALUATIONS and meta["wall_time_s"] > 0
     assert meta["versions"]["pymoo"] == importlib.metadata.version("pymoo")
     rows = (out / "history.csv").read_text().splitlines()
     assert rows[0] == "iteration,evaluations,archive_size,hypervolume"
@@ -139,12 +154,11 @@ def test_a_box_and_tilts_reach_the_run_its_resume_check_and_its_maps(
     assert "worst over 4 orientations (tilts up to 4 deg)" in title
 
 
-def test_kill_between_iterations_then_resume(tmp_path: Path) -> None:
-    args = ["optimize", "--evaluations", "12000", "--grid", "3", "--quiet", "--seed", "2"]
+def test_kill_between_iterations_then_resume(shared_run: Path, tmp_path: Path) -> None:
     cut = tmp_path / "cut"
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
     proc = subprocess.Popen(
-        [sys.executable, "-m", "hexa_pin.cli", *args, "--out", str(cut)],
+        [sys.executable, "-m", "hexa_pin.cli", *SHARED_ARGS, "--out", str(cut)],
         env=env,
         stdout=subprocess.DEVNULL,
         stderr=subprocess.DEVNULL,
@@ -162,21 +176,18 @@ def test_kill_between_iterations_then_resume(tmp_path: Path) -> None:
     meta = json.loads((cut / "run.json").read_text())
     assert meta["status"] == "running", "killed too late to test a resume"
     assert main(["optimize", "--resume", str(cut), "--quiet"]) == 0
-    assert main([*args, "--out", str(tmp_path / "whole")]) == 0
     for name in ("pareto.csv", "history.csv"):
-        assert (cut / name).read_bytes() == (tmp_path / "whole" / name).read_bytes()
+        assert (cut / name).read_bytes() == (shared_run / name).read_bytes()
 
 
-def test_workers_and_dask_match_one_process(tmp_path: Path) -> None:
+def test_workers_and_dask_match_one_process(shared_run: Path, tmp_path: Path) -> None:
     from dask.distributed import LocalCluster
 
-    args = ["optimize", "--evaluations", "2400", *SMALL]
-    assert main([*args, "--out", str(tmp_path / "one")]) == 0
-    assert main([*args, "--out", str(tmp_path / "two"), "--workers", "2"]) == 0
+    assert main([*SHARED_ARGS, "--out", str(tmp_path / "two"), "--workers", "2"]) == 0
     with LocalCluster(n_workers=1, processes=False, dashboard_address=None) as cluster:
         addr = cluster.scheduler_address
-        assert main([*args, "--out", str(tmp_path / "dask"), "--dask", addr]) == 0
-    ref = (tmp_path / "one" / "pareto.csv").read_bytes()
+        assert main([*SHARED_ARGS, "--out", str(tmp_path / "dask"), "--dask", addr]) == 0
+    ref = (shared_run / "pareto.csv").read_bytes()
     assert (tmp_path / "two" / "pareto.csv").read_bytes() == ref
     assert (tmp_path / "dask" / "pareto.csv").read_bytes() == ref
 
@@ -193,9 +204,10 @@ def test_infeasible_space_gives_empty_front(tmp_path: Path, capsys: pytest.Captu
     assert json.loads((out / "run.json").read_text())["archive_size"] == 0
 
 
-def test_refusals_are_one_line(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
+def test_refusals_are_one_line(shared_run: Path, tmp_path: Path,
+                               capsys: pytest.CaptureFixture) -> None:
     out = tmp_path / "run"
-    assert main(["optimize", "--out", str(out), "--evaluations", "2400", *SMALL]) == 0
+    shutil.copytree(shared_run, out)  # this test writes into the run
     before = (out / "pareto.csv").read_bytes()
     capsys.readouterr()
     assert main(["optimize", "--out", str(out), "--evaluations", "150", *SMALL]) == 2
