@@ -12,6 +12,7 @@ from hexa_pin.motion import motor_motion
 from hexa_pin.paper import PAPER_DESIGN_60
 from hexa_pin.task import Task, load_task
 from hexa_pin.torques import inverse_dynamics
+from hexa_pin.volume import WorkspaceVolume, workspace_volume
 from hexa_pin.workspace import Workspace
 
 __version__ = "0.1.0"
@@ -27,6 +28,7 @@ __all__ = [
     "Payload",
     "Task",
     "Workspace",
+    "WorkspaceVolume",
     "__version__",
     "cycle_time",
     "evaluate_gammas",
@@ -38,4 +40,5 @@ __all__ = [
     "load_task",
     "mass_matrix",
     "motor_motion",
+    "workspace_volume",
 ]

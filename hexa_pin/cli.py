@@ -43,6 +43,7 @@ COMMANDS: tuple[str, ...] = (
     "export_urdf",
     "view",
     "explore",
+    "workspace",
 )
 
 

@@ -193,6 +193,15 @@ class HexaScene:
             g.PointsMaterial(size=size),
         )
 
+    def draw_surface(self, name: str, vertices: Array, faces: NDArray[np.int64],
+                     colours: Array, opacity: float = 0.5) -> None:
+        """A triangle mesh (vertices (V, 3) [m], faces (F, 3)) coloured per vertex (V, 3),
+        RGB in [0, 1], seen through at `opacity`."""
+        self.vis["workspace"][name].set_object(
+            g.TriangularMeshGeometry(vertices, faces, color=colours),
+            g.MeshLambertMaterial(vertexColors=True, opacity=opacity, transparent=opacity < 1.0),
+        )
+
 
 @dataclass
 class Server:

@@ -1,0 +1,274 @@
+"""How much room a design has: its usable and reachable volumes, and the largest task box
+and cylinder inside its usable set (`workspace_volume`)."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections import Counter
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from hexa_pin.design import Design
+from hexa_pin.errors import InvalidInputError
+from hexa_pin.geometry import Geometry
+from hexa_pin.indices.settings import IndexSettings, settings_for
+from hexa_pin.indices.symmetry import is_mirror_symmetric
+from hexa_pin.volume.field import ReachField, UsableField, orientations
+from hexa_pin.volume.inscribed import Inscribed, largest_box, largest_cylinder
+from hexa_pin.volume.measure import LOCATE_FINEST, Measured, Plan, measure
+from hexa_pin.volume.surface import Bound, Surface
+
+Array = NDArray[np.float64]
+
+#: Steps across the usable set's widest extent by default: from the convergence table in
+#: tools/README.md (`python tools/workspace_volume.py convergence`), the coarsest giving
+#: <= 0.5 % relative error on every Table 2 design, layout and mode.
+DEFAULT_STEPS = 48
+#: The optimiser's setting (`COARSE_STEPS` across, one falsi step per boundary edge, no scan
+#: for components off the column, no reachable set): its error is in the same table.
+COARSE_STEPS = 16
+COARSE_REFINE_STEPS = 1
+#: Orientations per position a measurement may take (11 tilt steps per axis): each one costs
+#: a whole measurement's poses again, ~60 000 at the default steps, so 121 of them are about
+#: 10 s on the compiled kernel.
+MAX_ORIENTATIONS = 121
+#: Centres tried for the largest box and cylinder before refining the best: grid points of
+#: the usable set, every few along each axis when there are more.
+MAX_CENTRES = 2000
+
+
+@dataclass(frozen=True)
+class WorkspaceVolume:
+    """How much room a design has (see `workspace_volume`). Lengths [m], volumes [m³].
+
+    usable_volume: the components of the usable set connected to the central column;
+    reachable_volume: the same for the reachable set; components / component_volumes: those
+    central components; other_volumes: components off the column (scan's step; empty
+    without a scan); box_*: the largest box of side ratios `aspect` in the usable set
+    (box_side its longest side); cylinder_*: the largest vertical cylinder of height/diameter
+    `cylinder_aspect`; resolution / reachable_resolution: the fine grid steps; bounded_by:
+    per constraint, its share of the usable set's surface, where and facing which way;
+    reason: why the usable set is empty ("" if it is not); bounds: the design's box.
+    """
+
+    design: Design
+    settings: IndexSettings
+    usable_volume: float
+    reachable_volume: float
+    component_volumes: tuple[float, ...]
+    other_volumes: tuple[float, ...]
+    box_side: float
+    box_size: Array
+    box_center: Array
+    aspect: tuple[float, float, float]
+    cylinder_radius: float
+    cylinder_height: float
+    cylinder_center: Array
+    cylinder_aspect: float
+    resolution: float | None
+    reachable_resolution: float | None
+    steps: int
+    bounded_by: dict[str, Bound]
+    reason: str
+    bounds: tuple[Array, Array]
+    evaluations: int
+    surface: Surface = field(repr=False)
+
+    @property
+    def components(self) -> int:
+        return len(self.component_volumes)
+
+    def summary(self) -> dict[str, Any]:
+        """Everything above but the surface, JSON-ready."""
+        return {
+            "gamma": list(self.design.gamma),
+            "layout": self.design.layout,
+            "mode": self.design.mode,
+            "interference": self.settings.limits.interference,
+            "max_tilt_deg": self.settings.max_tilt_deg,
+            "orientations": self.settings.orientations,
+            "usable_volume": self.usable_volume,
+            "reachable_volume": self.reachable_volume,
+            "components": self.components,
+            "component_volumes": list(self.component_volumes),
+            "other_components": len(self.other_volumes),
+            "other_volumes": list(self.other_volumes),
+            "box_side": self.box_side,
+            "box_size": self.box_size.tolist(),
+            "box_center": self.box_center.tolist(),
+            "aspect": list(self.aspect),
+            "cylinder_radius": self.cylinder_radius,
+            "cylinder_height": self.cylinder_height,
+            "cylinder_center": self.cylinder_center.tolist(),
+            "cylinder_aspect": self.cylinder_aspect,
+            "resolution": self.resolution,
+            "reachable_resolution": self.reachable_resolution,
+            "steps": self.steps,
+            "bounded_by": {k: dataclasses.asdict(b) for k, b in self.bounded_by.items()},
+            "reason": self.reason,
+            "bounds": [b.tolist() for b in self.bounds],
+            "evaluations": self.evaluations,
+        }
+
+
+def design_bounds(design: Design, settings: IndexSettings) -> tuple[Array, Array]:
+    """A box [m] that holds every reachable platform position: per axis, the intersection of
+    the boxes of the six balls |x + R p_i - B_i| <= l1 + l2 (no leg reaches farther than its
+    arm and rod in a line), for each orientation R of the settings, and z from just below the
+    base plane (the reachable set is cut there by z >= 0)."""
+    rots = orientations(settings)
+    rots = np.eye(3)[None] if rots is None else rots
+    centres = design.base_points[None] - np.einsum("tij,kj->tki", rots, design.platform_points)
+    reach = design.l1 + design.l2
+    lower = np.max(centres - reach, axis=(0, 1))
+    upper = np.min(centres + reach, axis=(0, 1))
+    lower[2] = -float(np.max(upper - lower)) / LOCATE_FINEST
+    return lower, upper
+
+
+def _check_aspect(aspect: ArrayLike, cylinder_aspect: float) -> tuple[float, float, float]:
+    a = np.asarray(aspect, float).ravel()
+    if a.shape != (3,) or not np.all(np.isfinite(a)) or np.any(a <= 0.0):
+        raise InvalidInputError(f"aspect={np.ravel(aspect).tolist()}: need three side ratios > 0")
+    if not (math.isfinite(cylinder_aspect) and cylinder_aspect > 0.0):
+        raise InvalidInputError(
+            f"cylinder aspect={cylinder_aspect}: height/diameter must be a number > 0")
+    return (float(a[0]), float(a[1]), float(a[2]))
+
+
+def _check_resolution(resolution: float | None, steps: int) -> None:
+    if resolution is not None and not (math.isfinite(resolution) and resolution > 0.0):
+        raise InvalidInputError(f"resolution={resolution} must be a grid step > 0 [m]")
+    if steps < 2:
+        raise InvalidInputError(f"steps={steps} must be >= 2")
+
+
+def workspace_volume(
+    design: Design,
+    settings: IndexSettings | None = None,
+    resolution: float | None = None,
+    *,
+    steps: int = DEFAULT_STEPS,
+    aspect: ArrayLike = (1.0, 1.0, 1.0),
+    cylinder_aspect: float = 1.0,
+    scan: bool = True,
+    reachable: bool = True,
+    refine_steps: int | None = None,
+    backend: str = "numba",
+) -> WorkspaceVolume:
+    """The usable and reachable workspace volumes of one design, and the largest task box
+    and cylinder in its usable set.
+
+    The usable set: platform positions where every constraint of `settings` holds — reach,
+    the joint angles (eq. 62), the link clearances (eq. 63), the singularity limits
+    1/k_J >= min and 1/k_M >= min (eq. 64) — at every orientation of the settings' tilt set
+    (identity alone without tilts), with the platform centre on the platform's side of the
+    base plane (z >= 0). The reachable set asks only that every leg reaches (eq. 13) and
+    z >= 0. Only what is connected to the central column x = y = 0 is counted (components:
+    face neighbours on the grid); components off it are reported apart.
+
+    Method (hexa_pin.volume.measure): the sets are evaluated on grids by flood fill from the
+    column, their boundary located between grid points by regula falsi along each grid edge
+    that crosses it, and the volume taken as that of the closed surface (marching cubes).
+
+    Args:
+        design: the design.
+        settings: how it is scored (default `settings_for(design)`: every link pair checked
+            for interference, the paper's limits, no tilt). Its workspace box and grid are not
+            used.
+        resolution: the fine grid step [m]; default: the usable set's widest extent over
+            `steps` (the reachable set's over `steps` for that one).
+        steps: grid steps across the widest extent when `resolution` is None (>= 2);
+            DEFAULT_STEPS gives <= 0.5 % relative error on the paper's Table 2 designs,
+            COARSE_STEPS is the optimiser's.
+        aspect: the box's side ratios x : y : z (default a cube); box_side is its longest.
+        cylinder_aspect: the cylinder's height over its diameter (default 1).
+        scan: also look for usable components off the column (a coarse scan of the box).
+        reachable: also measure the reachable set (0.0 and None when not).
+        refine_steps: field evaluations per boundary edge (default 3; 0: interpolation only).
+        backend: "numba" (the compiled kernel) or "numpy" (the reference).
+
+    Returns:
+        WorkspaceVolume, with volume 0 and a `reason` for a design with no usable position on
+        the column.
+
+    Raises:
+        InvalidInputError: a resolution <= 0, steps < 2, an aspect ratio <= 0, or a grid or
+            tilt set that would take more than the caps (`MAX_ORIENTATIONS` here;
+            `MAX_LATTICE_POINTS` grid points and `MAX_POSES` poses in hexa_pin.volume.measure).
+    """
+    settings = settings or settings_for(design)
+    if settings.orientations > MAX_ORIENTATIONS:
+        raise InvalidInputError(
+            f"tilt steps {settings.tilt_steps} give {settings.orientations} orientations per "
+            f"position, over the cap of {MAX_ORIENTATIONS} (at most "
+            f"{math.isqrt(MAX_ORIENTATIONS)} tilt steps per axis)")
+    sides = _check_aspect(aspect, cylinder_aspect)
+    _check_resolution(resolution, steps)
+    from hexa_pin.volume.surface import REFINE_STEPS
+
+    geom = Geometry.of(design)
+    plan = Plan(steps, resolution, REFINE_STEPS if refine_steps is None else refine_steps, scan,
+                mirror=is_mirror_symmetric(geom, settings.limits.rod_pairs))
+    lower, upper = design_bounds(design, settings)
+    usable = UsableField(geom, settings, backend)
+    used = measure(usable, usable.names, lower, upper, plan, settings.orientations)
+    reach = None
+    if reachable:
+        field_r = ReachField(geom, settings)
+        reach = measure(field_r, field_r.names, lower, upper,
+                        Plan(steps, resolution, plan.refine_steps, False, plan.mirror),
+                        settings.orientations)
+    box, cylinder = _inscribed(used, sides, cylinder_aspect)
+    return WorkspaceVolume(
+        design=design, settings=settings,
+        usable_volume=used.volume,
+        reachable_volume=0.0 if reach is None else reach.volume,
+        component_volumes=used.central_volumes, other_volumes=used.other_volumes,
+        box_side=float(box.size.max()), box_size=box.size, box_center=box.center, aspect=sides,
+        cylinder_radius=float(cylinder.size[0] / 2.0), cylinder_height=float(cylinder.size[2]),
+        cylinder_center=cylinder.center, cylinder_aspect=float(cylinder_aspect),
+        resolution=used.step, reachable_resolution=None if reach is None else reach.step,
+        steps=steps, bounded_by=used.surface.bounded_by(),
+        reason=_reason(used, usable.names), bounds=(lower, upper),
+        evaluations=used.evaluations + (0 if reach is None else reach.evaluations),
+        surface=used.surface,
+    )
+
+
+def _inscribed(used: Measured, aspect: tuple[float, float, float], cylinder_aspect: float
+               ) -> tuple[Inscribed, Inscribed]:
+    """The largest box and cylinder in the central components."""
+    if used.fine is None or used.step is None:
+        nothing = Inscribed(np.full(3, np.nan), np.zeros(3))
+        return nothing, nothing
+    lat = used.fine.lattice
+    inside = used.fine.inside
+    # every stride-th grid point along each axis, so that at most MAX_CENTRES are tried
+    stride = max(1, math.ceil((len(inside) / MAX_CENTRES) ** (1 / 3)))
+    if stride > 1:
+        ijk = np.stack(np.unravel_index(inside, lat.shape), axis=-1)
+        inside = inside[np.all(ijk % stride == 0, axis=1)]
+    centres = lat.positions(inside)
+    mesh = (used.surface.vertices, used.surface.faces)
+    spacing = stride * used.step
+    return (largest_box(mesh, centres, spacing, np.array(aspect), used.step),
+            largest_cylinder(mesh, centres, spacing, cylinder_aspect, used.step))
+
+
+def _reason(used: Measured, names: tuple[str, ...]) -> str:
+    """Why nothing is usable on the column, from the constraints failing along it."""
+    if used.fine is not None:
+        return ""
+    failing = Counter(names[int(c)] for c in used.column_codes)
+    counts = ", ".join(f"{n} at {k}" for n, k in failing.most_common())
+    text = (f"no usable position on the central column x = y = 0 ({len(used.column_codes)} "
+            f"heights checked; failing: {counts})")
+    if used.other_volumes:
+        text += (f"; {len(used.other_volumes)} usable component(s) off the column, "
+                 f"{sum(used.other_volumes):.3g} m^3 in all")
+    return text
