@@ -262,15 +262,15 @@ def test_position_indices_take_the_worst_orientation_pose_by_pose():
     pos = np.array([[0.0, 0.0, 0.3], [0.04, -0.02, 0.26], [-0.05, 0.05, 0.35]])
     flat = IndexSettings(grid=3)
     kj0, km0 = position_indices(design, pos, flat)
-    at_identity = global_indices(design, Workspace(pos), flat)
+    at_identity = global_indices(design, Workspace(pos), flat, backend="numpy")
     np.testing.assert_array_equal(kj0, at_identity.inv_kJ)
     np.testing.assert_array_equal(km0, at_identity.inv_kM)
 
     tilted = IndexSettings(grid=3, max_tilt_deg=8.0, tilt_steps=3)
     assert tilted.orientations == 9 and flat.orientations == 1
     kj, km = position_indices(design, pos, tilted)
-    per_rotation = [global_indices(design, Workspace(pos, np.broadcast_to(r, (3, 3, 3))), flat)
-                    for r in tilt_set(8.0, 3)]
+    per_rotation = [global_indices(design, Workspace(pos, np.broadcast_to(r, (3, 3, 3))), flat,
+                                   backend="numpy") for r in tilt_set(8.0, 3)]
     np.testing.assert_array_equal(kj, np.min([g.inv_kJ for g in per_rotation], axis=0))
     np.testing.assert_array_equal(km, np.min([g.inv_kM for g in per_rotation], axis=0))
     # the odd tilt grid holds identity: the worst is at most, and here below, its value

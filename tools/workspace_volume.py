@@ -1,6 +1,6 @@
 """The workspace volume: its convergence with the grid, its speed, and its independent checks.
 
-    python tools/workspace_volume.py convergence [--steps 12,16,24,32,48,64] [--reference 192]
+    python tools/workspace_volume.py convergence [--steps 12,16,24,32,48,64,96] [--reference 192]
     python tools/workspace_volume.py speed [--repeats 7]
     python tools/workspace_volume.py checks [--samples 200000] [--seed 1]
 
@@ -18,8 +18,10 @@ largest box and cylinder with samples of them.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import math
 import time
+from collections.abc import Iterator
 from typing import Any
 
 import numpy as np
@@ -42,38 +44,71 @@ def _cases(ranks: list[int]) -> list[tuple[int, Design]]:
             for r in rows for layout in LAYOUTS for mode in MODES]
 
 
-def _volumes(design: Design, steps: int, refine: int | None = None) -> tuple[float, float, float]:
+def _measure(design: Design, steps: int) -> tuple[float, float, float, float, float]:
+    """Usable and reachable volume [m^3], box side and cylinder radius [m], CPU s."""
     settings = settings_for(design, limits=PAPER_PAIRS)
     start = time.process_time()
-    r = workspace_volume(design, settings, steps=steps, scan=False, refine_steps=refine)
-    return r.usable_volume, r.reachable_volume, time.process_time() - start
+    r = workspace_volume(design, settings, steps=steps, scan=False)
+    return (r.usable_volume, r.reachable_volume, r.box_side, r.cylinder_radius,
+            time.process_time() - start)
+
+
+def _error(value: float, reference: float) -> float:
+    return abs(value / reference - 1.0)
 
 
 def convergence(args: argparse.Namespace) -> int:
     steps = [int(s) for s in args.steps.split(",")]
     cases = _cases([int(r) for r in args.ranks.split(",")] if args.ranks else [])
-    rows: dict[int, list[tuple[float, float, float]]] = {n: [] for n in steps}
+    rows: dict[int, list[tuple[float, ...]]] = {n: [] for n in steps}
     reference = []
     for rank, design in cases:
-        ref = _volumes(design, args.reference)
+        with _caps_lifted():  # the finest grid may need more points than a user's default
+            ref = _measure(design, args.reference)
         reference.append(ref)
         for n in steps:
-            rows[n].append(_volumes(design, n))
+            rows[n].append(_measure(design, n))
         print(f"# design {rank} {design.layout}/{design.mode}: usable {ref[0]:.6g} m^3, "
-              f"reachable {ref[1]:.6g} m^3 at {args.reference} steps", flush=True)
+              f"reachable {ref[1]:.6g} m^3, cube {ref[2]:.4g} m, cylinder r {ref[3]:.4g} m "
+              f"at {args.reference} steps ({ref[4]:.1f} s)", flush=True)
     used = [k for k, ref in enumerate(reference) if ref[0] > 0.0]
     print(f"\n{len(cases)} cases (Table 2 designs x layouts x modes, the paper's pairs), "
-          f"{len(used)} with a usable set; error = |V(steps) / V({args.reference}) - 1|\n")
-    print("| steps | usable: largest error | median | reachable: largest error | median "
-          "| CPU ms per design (median) |")
+          f"{len(used)} with a usable set; error = |value(steps) / value({args.reference}) - 1|"
+          "; largest (median)\n")
+    print("| steps | usable volume | reachable volume | cube side | cylinder radius "
+          "| CPU ms per design, median (largest) |")
     print("|---|---|---|---|---|---|")
     for n in steps:
-        eu = [abs(rows[n][k][0] / reference[k][0] - 1.0) for k in used]
-        er = [abs(rows[n][k][1] / reference[k][1] - 1.0) for k in range(len(cases))]
-        ms = 1e3 * float(np.median([v[2] for v in rows[n]]))
-        print(f"| {n} | {max(eu):.3%} | {np.median(eu):.3%} | {max(er):.3%} | "
-              f"{np.median(er):.3%} | {ms:.0f} |")
+        cells = []
+        for col, which in ((0, used), (1, range(len(cases))), (2, used), (3, used)):
+            e = [_error(rows[n][k][col], reference[k][col]) for k in which]
+            cells.append(f"{max(e):.2%} ({np.median(e):.2%})")
+        cpu = [1e3 * v[4] for v in rows[n]]
+        print(f"| {n} | {' | '.join(cells)} | {np.median(cpu):.0f} ({max(cpu):.0f}) |")
+    groups = sorted({(d.layout, d.mode) for _, d in cases})
+    print("\nusable volume by layout and mode, largest error over the Table 2 designs:\n")
+    print("| steps | " + " | ".join(f"{lay}/{mode}" for lay, mode in groups) + " |")
+    print("|---" * (len(groups) + 1) + "|")
+    for n in steps:
+        cells = []
+        for lay, mode in groups:
+            e = [_error(rows[n][k][0], reference[k][0]) for k in used
+                 if (cases[k][1].layout, cases[k][1].mode) == (lay, mode)]
+            cells.append(f"{max(e):.2%}" if e else "empty")
+        print(f"| {n} | " + " | ".join(cells) + " |")
     return 0
+
+
+@contextlib.contextmanager
+def _caps_lifted() -> Iterator[None]:
+    from hexa_pin.volume import measure
+
+    caps = measure.MAX_LATTICE_POINTS, measure.MAX_POSES
+    measure.MAX_LATTICE_POINTS, measure.MAX_POSES = 10 * caps[0], 10 * caps[1]
+    try:
+        yield
+    finally:
+        measure.MAX_LATTICE_POINTS, measure.MAX_POSES = caps
 
 
 def _kernel_us_per_pose(design: Design) -> float:
@@ -161,8 +196,8 @@ def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="what", required=True)
     c = sub.add_parser("convergence", help="volume against steps across the set")
-    c.add_argument("--steps", default="12,16,24,32,48,64",
-                   help="steps across the set to compare (default 12,16,24,32,48,64)")
+    c.add_argument("--steps", default="12,16,24,32,48,64,96",
+                   help="steps across the set to compare (default 12,16,24,32,48,64,96)")
     c.add_argument("--reference", type=positive_int, default=192,
                    help="steps of the reference measurement (default 192)")
     c.add_argument("--ranks", default="", help="Table 2 ranks to use (default all nine)")

@@ -87,6 +87,18 @@ def fast_local(
     return out_kJ, out_kM, out_m
 
 
+def batch_of_one(geom: Geometry) -> Geometry:
+    """A Geometry of batch shape () as `fast_local` takes designs: batch shape (1,)."""
+    names = Geometry.__dataclass_fields__
+    return Geometry(**{n: np.asarray(getattr(geom, n))[None] for n in names})
+
+
+def design_geometry(design: Design) -> Geometry:
+    """One design as `fast_local` takes designs, with its own layout, mode and bodies (as the
+    numpy reference takes them)."""
+    return batch_of_one(Geometry.of(design))
+
+
 def fast_position_indices(
     design: Design, positions: Array, settings: IndexSettings
 ) -> tuple[Array, Array]:

@@ -10,7 +10,6 @@ the optimiser's loop can call it on anything.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -97,107 +96,6 @@ def local_indices(geom: Geometry, state: LegState, settings: IndexSettings) -> L
     margins["inv_kJ"] = inv_kJ - settings.limits.min_inv_kJ
     margins["inv_kM"] = inv_kM - settings.limits.min_inv_kM
     return LocalIndices(inv_kJ, inv_kM, regular, margins)
-
-
-@dataclass(frozen=True)
-class GlobalIndices:
-    """The global indices of one design over a workspace, and everything behind them.
-
-    eta_J, eta_M: means of the local 1/k_J, 1/k_M over the poses (eqs. 53, 60), in [0, 1];
-    min_/max_: their extremes; inv_kJ, inv_kM: (N,) per pose; margins: each constraint's
-    worst margin (>= 0 holds; angles [rad], clearances [m], reach and indices unitless);
-    pose_margins: the same per pose (N,); feasible: every margin holds.
-    """
-
-    design: Design
-    workspace: Workspace
-    eta_J: float
-    eta_M: float
-    min_inv_kJ: float
-    max_inv_kJ: float
-    min_inv_kM: float
-    max_inv_kM: float
-    inv_kJ: Array  # (N,) per pose, for plotting
-    inv_kM: Array
-    margins: dict[str, float]  # worst over the workspace; >= 0 holds
-    pose_margins: dict[str, Array]  # (N,) per pose
-    feasible: bool
-
-    @property
-    def failing(self) -> tuple[str, ...]:
-        """Names of the constraints that fail somewhere in the workspace."""
-        return tuple(k for k, v in self.margins.items() if v < 0.0)
-
-    @property
-    def failing_poses(self) -> dict[str, int]:
-        """How many of the workspace's poses each failing constraint fails at."""
-        return {k: int(np.count_nonzero(self.pose_margins[k] < 0.0)) for k in self.failing}
-
-    def summary(self) -> dict[str, object]:
-        return {
-            "gamma": list(self.design.gamma),
-            "layout": self.design.layout,
-            "mode": self.design.mode,
-            "theta_B_deg": math.degrees(self.design.theta_B),
-            "grid": list(self.workspace.grid),
-            "poses": self.workspace.size,
-            "workspace": self.workspace.description,
-            "box": [corner.tolist() for corner in self.workspace.bounds],
-            "eta_J": self.eta_J,
-            "eta_M": self.eta_M,
-            "min_inv_kJ": self.min_inv_kJ,
-            "max_inv_kJ": self.max_inv_kJ,
-            "min_inv_kM": self.min_inv_kM,
-            "max_inv_kM": self.max_inv_kM,
-            "feasible": self.feasible,
-            "failing": list(self.failing),
-            "failing_poses": self.failing_poses,
-            "margins": dict(self.margins),
-            "outside_paper_ranges": list(self.design.outside()),
-        }
-
-
-def global_indices(
-    design: Design,
-    workspace: Workspace | None = None,
-    settings: IndexSettings | None = None,
-) -> GlobalIndices:
-    """The global dexterity indices and constraint margins of one design (eqs. 50-64).
-
-    Args:
-        design: the Design scored.
-        workspace: the poses (default: the settings' workspace, the paper's cube at grid 9).
-        settings: how to score (default: `settings_for(design)`, matching its layout, mode
-            and physical data).
-
-    Returns:
-        GlobalIndices: η_J and η_M, the means over the poses of 1/k_J (of the homogenised
-        J, eq. 50) and 1/k_M (of M J, eq. 59), both in [0, 1]; their extremes and per-pose
-        values; each constraint's worst margin (>= 0 holds) and per-pose margins.
-        Unreachable or singular poses score 0 and fail their constraint; nothing raises
-        or returns NaN for a valid design.
-    """
-    settings = settings or settings_for(design)
-    ws = workspace or settings.workspace()
-    geom = Geometry.of(design)
-    state = leg_state(geom, ws.positions, ws.rotations)
-    local = local_indices(geom, state, settings)
-    worst = {k: float(np.min(v)) for k, v in local.margins.items()}
-    return GlobalIndices(
-        design=design,
-        workspace=ws,
-        eta_J=float(np.mean(local.inv_kJ)),
-        eta_M=float(np.mean(local.inv_kM)),
-        min_inv_kJ=float(np.min(local.inv_kJ)),
-        max_inv_kJ=float(np.max(local.inv_kJ)),
-        min_inv_kM=float(np.min(local.inv_kM)),
-        max_inv_kM=float(np.max(local.inv_kM)),
-        inv_kJ=local.inv_kJ,
-        inv_kM=local.inv_kM,
-        margins=worst,
-        pose_margins=local.margins,
-        feasible=all(v >= 0.0 for v in worst.values()),
-    )
 
 
 def position_indices(

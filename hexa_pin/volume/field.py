@@ -135,7 +135,10 @@ class UsableField:
         self.scales = np.array([scales[n] for n in self.names])
         self.columns = [CONSTRAINT_NAMES.index(n) for n in settings.constraint_names]
         self.reach = ReachField(geom, settings)
-        self.kernel_geom = _batch_of_one(geom)
+        if backend == "numba":
+            from hexa_pin.indices.fast import batch_of_one  # numba: imported when used
+
+            self.kernel_geom = batch_of_one(geom)
 
     @property
     def orientation_count(self) -> int:
@@ -177,11 +180,6 @@ class UsableField:
 
     def __call__(self, positions: Array) -> FieldValues:
         return _reduce(self.margins(positions))
-
-
-def _batch_of_one(geom: Geometry) -> Geometry:
-    """A Geometry of batch shape (1,), as the kernel takes designs."""
-    return Geometry(**{n: np.asarray(getattr(geom, n))[None] for n in geom.__dataclass_fields__})
 
 
 def _reduce(scaled: Array) -> FieldValues:

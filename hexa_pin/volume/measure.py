@@ -7,9 +7,10 @@
    the run's length over `LOCATE_STEPS`, within [box / LOCATE_FINEST, box / LOCATE_COARSEST]
    — finds the central components' extent.
 3. **Fine.** A flood fill from the column at step h (given, or that extent's widest side over
-   `steps`) over the located box widened by two coarse steps (over the whole design's box
-   if the set reaches the located box's edge), then the boundary located between its grid
-   points (`hexa_pin.volume.surface`) and each component's volume.
+   `steps`) over the located box widened by two coarse steps; while the set reaches the
+   box's edge (joined to more through something thinner than the coarse step), again over a
+   box twice as wide, at a step for the extent seen. Then the boundary is located between
+   its grid points (`hexa_pin.volume.surface`) and each component's volume measured.
 4. **Scan** (optional). Every point of a lattice `SCAN_STEPS` steps across the design's box
    is evaluated, and the components found there that the fine pass did not reach are
    reported with their volumes at the scan's step. A component with no scan point inside
@@ -123,15 +124,17 @@ def measure(field: Field, names: tuple[str, ...], lower: Array, upper: Array, pl
     step = plan.resolution or float(np.max(hi - lo)) / plan.steps
     lo, hi = np.maximum(lo - 2 * coarse, lower), np.minimum(hi + 2 * coarse, upper)
     inside = len(located.inside)
-    _check_cost(step, lo, hi, coarse, inside, orientations)
-    fine = flood_fill(field, _lattice(lo, hi, step, anchor, plan))
-    if _reaches_edge(fine) and np.any((lo > lower) | (hi < upper)):
-        # joined beyond the located box through something thinner than the coarse step:
-        # over the whole box, at a step for the extent seen so far
+    while True:
+        _check_cost(step, lo, hi, coarse, inside, orientations)
+        fine = flood_fill(field, _lattice(lo, hi, step, anchor, plan))
+        if not (_reaches_edge(fine) and np.any((lo > lower) | (hi < upper))):
+            break
+        # joined beyond the box through something thinner than the coarse step: a box
+        # twice as wide, and a step for the extent seen so far
         seen_lo, seen_hi = _extent(fine)
         step = plan.resolution or max(step, float(np.max(seen_hi - seen_lo)) / plan.steps)
-        _check_cost(step, lower, upper, coarse, inside, orientations)
-        fine = flood_fill(field, _lattice(lower, upper, step, anchor, plan))
+        half = (hi - lo) / 2.0
+        lo, hi = np.maximum(lo - half, lower), np.minimum(hi + half, upper)
     parts = [boundary_surface(fine, part, field, names, plan.refine_steps)
              for part in fine.components()]
     others = _other_volumes(field, names, lower, upper, fine, plan)
