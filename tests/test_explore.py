@@ -68,7 +68,9 @@ def test_panel_numbers_are_the_indices_command(run_dir: Path, capsys) -> None:
     capsys.readouterr()
     assert main(["indices", "--from", str(run_dir), "--rank", str(k), "--json"]) == 0
     expected = json.loads(capsys.readouterr().out)
-    assert panel["summary"] == expected  # the same numbers, to the bit
+    # every number the panel holds is the command's, to the bit (the command may say more)
+    assert {k: expected[k] for k in panel["summary"]} == panel["summary"]
+    assert {"eta_J", "eta_M", "margins", "failing"} <= set(panel["summary"])
     assert panel["binding"] in expected["margins"]
     assert len(panel["sweep"]) == len(run.sweep) and panel["sweep"][0] is not None
 
