@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import shutil
 from pathlib import Path
 
 import numpy as np
@@ -131,6 +132,7 @@ def test_load_pareto_refusals(tmp_path: Path) -> None:
     start_run(config(), tmp_path / "runs" / "one")
     with pytest.raises(ModelFileError, match=r"runs below it, e\.g\. .*runs/one$"):
         load_pareto(tmp_path)
+    shutil.rmtree(tmp_path / "runs")  # a run is made only in a folder of its own
     start_run(config(), tmp_path)
     p = tmp_path / "pareto.csv"
     p.write_text(p.read_text().splitlines()[0] + "\n")

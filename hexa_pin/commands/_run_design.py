@@ -5,7 +5,12 @@ from __future__ import annotations
 import argparse
 from dataclasses import replace
 
-from hexa_pin.commands._common import design_from_args, given_design_options, positive_int
+from hexa_pin.commands._common import (
+    design_from_args,
+    given_design_options,
+    path_arg,
+    positive_int,
+)
 from hexa_pin.design import Design
 from hexa_pin.errors import InvalidInputError
 from hexa_pin.indices import IndexSettings, settings_for
@@ -16,7 +21,8 @@ PHYSICAL = ("link_radius", "plate_thickness", "density")
 
 def add_run_args(parser: argparse.ArgumentParser) -> None:
     g = parser.add_argument_group("design from a run (instead of --gamma)")
-    g.add_argument("--from", dest="run", metavar="RUN", help="run folder holding pareto.csv")
+    g.add_argument("--from", dest="run", type=path_arg, metavar="RUN",
+                   help="run folder holding pareto.csv")
     g.add_argument(
         "--rank", type=positive_int, metavar="K", help="row K (1-based) of the run's front"
     )

@@ -7,9 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from hexa_pin import paper
-from hexa_pin.commands._common import parse_vector, positive_int
-from hexa_pin.files import output_folder
-from hexa_pin.locks import FOLDER_LOCK, hold_lock
+from hexa_pin.commands._common import parse_vector, path_arg, positive_int
 
 
 def register(sub: Any) -> None:
@@ -22,8 +20,9 @@ def register(sub: Any) -> None:
         "workspace (the paper's 0.25, 0.30, 0.35 m for its cube; at each point the worst of "
         "a tilted run's orientations; Figs. 12-13) and the hypervolume against evaluations.",
     )
-    p.add_argument("run_dir", type=Path, metavar="RUN_DIR", help="a run folder (optimize --out)")
-    p.add_argument("--out", type=Path, default=None, metavar="DIR",
+    p.add_argument("run_dir", type=path_arg, metavar="RUN_DIR",
+                   help="a run folder (optimize --out)")
+    p.add_argument("--out", type=path_arg, default=None, metavar="DIR",
                    help="figure folder (default: RUN_DIR/figures)")
     which = p.add_mutually_exclusive_group()
     which.add_argument("--rank", type=positive_int, default=None, metavar="K",
@@ -32,6 +31,8 @@ def register(sub: Any) -> None:
                        help="map design vector (default: the paper's design 60)")
     p.add_argument("--map-grid", type=positive_int, default=21,
                    help="points per axis on each map plane (default 21)")
+    p.add_argument("--force", action="store_true",
+                   help="replace figures of the same names already in the folder")
     p.set_defaults(func=run)
 
 
@@ -39,7 +40,7 @@ def run(args: argparse.Namespace) -> int:
     from hexa_pin.design import Design
     from hexa_pin.errors import InvalidInputError
     from hexa_pin.indices.maps import plane_maps
-    from hexa_pin.optim.folder import load_config
+    from hexa_pin.optim.folder import FIGURES_DIR, load_config
     from hexa_pin.optim.results import load_pareto
     from hexa_pin.report.plots import write_run_figures
 
@@ -60,9 +61,8 @@ def run(args: argparse.Namespace) -> int:
                                link_radius=settings.link_radius,
                                plate_thickness=settings.plate_thickness, density=settings.density)
     maps = plane_maps(design, settings, args.map_grid)
-    out = output_folder(args.out if args.out is not None else run_dir / "figures", "--out")
-    with hold_lock(out / FOLDER_LOCK, f"figure folder {str(out)!r}"):
-        paths = write_run_figures(run_dir, out, maps=maps,
-                                  label=f"{settings.layout}, {settings.mode}")
+    out = args.out if args.out is not None else run_dir / FIGURES_DIR
+    paths = write_run_figures(run_dir, out, maps=maps, label=f"{settings.layout}, {settings.mode}",
+                              force=args.force)
     print(f"{len(paths)} files -> {out}")
     return 0

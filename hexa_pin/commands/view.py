@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import NDArray
 
-from hexa_pin.commands._common import add_design_args, parse_vector, positive_int
+from hexa_pin.commands._common import add_design_args, parse_vector, path_arg, positive_int
 from hexa_pin.commands._run_design import (
     add_run_args,
     design_from_run_or_args,
@@ -52,10 +52,11 @@ def register(sub: argparse._SubParsersAction) -> None:
                    "scored as the run scored it (or with the defaults)")
     p.add_argument("--color-grid", type=positive_int, default=COLOUR_GRID, metavar="N",
                    help=f"points per axis of that cloud (default {COLOUR_GRID})")
-    p.add_argument("--html", metavar="FILE", help="write a self-contained static scene")
+    p.add_argument("--html", type=path_arg, metavar="FILE",
+                   help="write a self-contained static scene")
     p.add_argument("--force", action="store_true", help="overwrite an existing --html FILE")
     p.add_argument("--duration", type=float, metavar="S",
-                   help="keep the server S seconds instead of until Ctrl-C")
+                   help="keep the server S seconds instead of until Ctrl-C (not with --html)")
     p.set_defaults(func=run)
 
 
@@ -86,6 +87,10 @@ def run(args: argparse.Namespace) -> int:
         check_output_path(html, args.force, "--html")
     if args.duration is not None and not args.duration >= 0.0:
         raise InvalidInputError(f"--duration={args.duration} must be >= 0 s")
+    if args.duration is not None and html is not None:
+        raise InvalidInputError(
+            f"--duration {args.duration:g} keeps a server up; --html writes a file and starts "
+            "none: drop one of them")
     settings = settings_of_run_or_design(args, design)
     lower, upper = settings.workspace().bounds
     centre = (lower + upper) / 2.0

@@ -46,6 +46,8 @@ LEGACY_CHECKPOINT_FILE = "checkpoint.pkl"
 HISTORY_FILE = "history.csv"
 PARETO_FILE = "pareto.csv"
 RUN_FILES = (RUN_FILE, CHECKPOINT_FILE, HISTORY_FILE, PARETO_FILE, LEGACY_CHECKPOINT_FILE)
+#: `hexa-pin plot`'s default folder for a run's figures, inside it.
+FIGURES_DIR = "figures"
 
 PARETO_HEADER = ("rank", "eta_J", "eta_M", "r_B", "r_P", "theta_P_deg", "l1", "l2", "theta_B_deg")
 HISTORY_HEADER = ("iteration", "evaluations", "archive_size", "hypervolume")

@@ -22,12 +22,13 @@ from pathlib import Path
 from typing import Any
 
 from hexa_pin.design import GAMMA_NAMES
-from hexa_pin.errors import ModelFileError
-from hexa_pin.files import check_replaceable, output_folder, remove_stale_temps
+from hexa_pin.errors import InvalidInputError, ModelFileError
+from hexa_pin.files import check_replaceable, foreign_entries, output_folder, remove_stale_temps
 from hexa_pin.locks import FOLDER_LOCK, hold_lock
 from hexa_pin.optim.config import RunConfig, _json_default, make_algorithm, make_problem
 from hexa_pin.optim.folder import (
     CHECKPOINT_FILE,
+    FIGURES_DIR,
     HISTORY_FILE,
     HISTORY_HEADER,
     LEGACY_CHECKPOINT_FILE,
@@ -163,13 +164,33 @@ def start_run(
     there is refused. `stop_after` iterations (tests) leaves the run unfinished, as an
     interruption would, and returns None.
     """
-    out = Path(out)
+    out = _folder_path(out, "--out")
     if out.exists() and not out.is_dir():
         raise ModelFileError(f"--out {out} exists and is not a folder")
+    _refuse_foreign(out)  # before the lock file is made, too
     state = _new_state(config, runner)  # a bad configuration fails before any write
     output_folder(out, "--out")
     with hold_lock(out / FOLDER_LOCK, _owner(out)):
         return _start(config, out, state, force, progress, stop_after)
+
+
+def _folder_path(out: Path | str, option: str) -> Path:
+    if not str(out).strip():  # Path("") would be the current folder
+        raise InvalidInputError(f"{option} '': an empty path names no folder; give one")
+    return Path(out)
+
+
+def _refuse_foreign(out: Path) -> None:
+    """A run goes into a new or empty folder, or one holding a run (and its figures) only."""
+    if not out.is_dir():
+        return
+    foreign = foreign_entries(out, (*RUN_FILES, FIGURES_DIR))
+    if foreign:
+        more = f" and {len(foreign) - 3} more" if len(foreign) > 3 else ""
+        raise InvalidInputError(
+            f"--out {str(out)!r} holds files that are not a run's "
+            f"({', '.join(map(repr, foreign[:3]))}{more}); give a new or empty folder"
+        )
 
 
 def _new_state(config: RunConfig, runner: Any, checkpoint: Checkpoint | None = None) -> RunState:
@@ -199,6 +220,7 @@ def _start(
     stop_after: int | None,
 ) -> RunSummary | None:
     """`start_run` in a folder this process owns."""
+    _refuse_foreign(out)
     remove_stale_temps(out)  # of a write a kill interrupted
     # a link or anything else but a regular file is refused, --force or not
     present = [name for name in RUN_FILES if check_replaceable(out / name)]
@@ -227,7 +249,7 @@ def resume_run(
     """Continue the run in `out` from its checkpoint (from the start if it was stopped
     before the first one). `expect`: configuration fields the caller asked for; any that
     differ from the run's are refused rather than silently ignored."""
-    out = Path(out)
+    out = _folder_path(out, "--resume")
     if not out.is_dir():
         raise ModelFileError(f"--resume {out}: no such folder")
     with hold_lock(out / FOLDER_LOCK, _owner(out)):

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -12,6 +13,9 @@ from hexa_pin.design import GAMMA_NAMES
 from hexa_pin.errors import ModelFileError
 from hexa_pin.indices.maps import PlaneMaps
 from hexa_pin.viz import figures
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 FRONT = "fig06_front"
 HYPERVOLUME = "hypervolume"
@@ -29,18 +33,41 @@ def write_run_figures(
     ours_table2: Sequence[tuple[float, float]] | None = None,
     maps: PlaneMaps | None = None,
     label: str = "",
+    force: bool = False,
 ) -> list[Path]:
-    """Write the figures of the run in `run_dir` into `out`; the paths written.
+    """Write the figures of the run in `run_dir` into folder `out` (made if missing); the
+    paths written. They are written as one set (`hexa_pin.files.write_together`): all or
+    none, refused where a file of that name exists unless `force`, with `out` owned
+    throughout (`hexa_pin.locks`).
 
     A run without a front (nothing feasible found) still gets its front figure (the paper's
     points only, and ours for them) and its hypervolume figure; the parameter figures need
     a front and are skipped.
     """
+    from hexa_pin.files import Output, output_folder, write_together
+    from hexa_pin.locks import FOLDER_LOCK, hold_lock
+
+    rendered = []
+    for stem, fig in run_figures(run_dir, ours_table2, maps, label):
+        rendered += figures.render(fig, out / stem)
+    output_folder(out, "--out")
+    with hold_lock(out / FOLDER_LOCK, f"figure folder {str(out)!r}"):
+        return write_together([Output(p, data, "--out") for p, data in rendered], force,
+                              lock=False)
+
+
+def run_figures(
+    run_dir: Path,
+    ours_table2: Sequence[tuple[float, float]] | None = None,
+    maps: PlaneMaps | None = None,
+    label: str = "",
+) -> list[tuple[str, Figure]]:
+    """The figures of the run in `run_dir` (`write_run_figures`), each with its file stem."""
     from hexa_pin.optim.folder import read_history
     from hexa_pin.optim.results import load_pareto
 
     suffix = f" ({label})" if label else ""
-    written: list[Path] = []
+    made: list[tuple[str, Figure]] = []
     paper_pts = [(r.eta_J, r.eta_M) for r in paper.TABLE2]
     try:
         front = load_pareto(run_dir)
@@ -50,22 +77,21 @@ def write_run_figures(
             raise
         eta_j = eta_m = np.empty(0)
         gammas = np.empty((0, len(GAMMA_NAMES)))
-    fig = figures.front_figure(eta_j, eta_m, paper_pts, ours_table2,
-                               title=f"Pareto front, paper Fig. 6{suffix}")
-    written += figures.save(fig, out / FRONT)
+    made.append((FRONT, figures.front_figure(eta_j, eta_m, paper_pts, ours_table2,
+                                             title=f"Pareto front, paper Fig. 6{suffix}")))
     if len(eta_j):
         for k, name in enumerate(GAMMA_NAMES):
             fig = figures.parameter_figure(
                 name, gammas[:, k], eta_j, eta_m,
                 title=f"{name} along the front, paper Fig. {figures.PARAMETER_FIGURES[k]}{suffix}")
-            written += figures.save(fig, out / parameter_stem(name))
+            made.append((parameter_stem(name), fig))
     evals, hv = read_history(run_dir)
-    fig = figures.hypervolume_figure(evals, hv, title=f"Optimiser progress{suffix}")
-    written += figures.save(fig, out / HYPERVOLUME)
+    made.append((HYPERVOLUME, figures.hypervolume_figure(evals, hv,
+                                                         title=f"Optimiser progress{suffix}")))
     if maps is not None:
         g = ", ".join(f"{v:g}" for v in maps.design.gamma)
         for index, stem in MAPS.items():
             name = "1/k_J" if index == "inv_kJ" else "1/k_M"
-            fig = figures.map_figure(maps, index, title=f"{name}, design [{g}]{suffix}")
-            written += figures.save(fig, out / stem)
-    return written
+            made.append((stem, figures.map_figure(maps, index,
+                                                  title=f"{name}, design [{g}]{suffix}")))
+    return made

@@ -25,7 +25,7 @@ from hexa_pin import __version__, paper
 from hexa_pin.constraints import INTERFERENCE_MODES, ConstraintLimits
 from hexa_pin.design import LAYOUTS, MODES, Design
 from hexa_pin.errors import InvalidInputError, ModelFileError
-from hexa_pin.files import atomic_write_bytes, jsonable, output_folder
+from hexa_pin.files import atomic_write_bytes, foreign_entries, jsonable, output_folder
 from hexa_pin.indices import IndexSettings
 from hexa_pin.locks import FOLDER_LOCK, hold_lock
 from hexa_pin.optim.config import RunConfig, settings_dict
@@ -37,6 +37,8 @@ REPORT_FILE = "REPORT.md"
 JSON_FILE = "report.json"
 RUNS_DIR = "runs"
 FIGURES_DIR = "figures"
+#: What a report folder holds (besides hexa-pin's locks and temporary files).
+REPORT_ENTRIES = (REPORT_FILE, JSON_FILE, RUNS_DIR, FIGURES_DIR)
 
 #: Bees Algorithm evaluations of one Table 1 iteration (70 sites x 30 recruits + 80 scouts).
 BEES_ITERATION = 2180
@@ -85,6 +87,12 @@ def check_out_dir(out: Path, opts: ReproduceOptions) -> None:
     options; an unfinished one made with these is continued (its runs resume)."""
     if out.exists() and not out.is_dir():
         raise InvalidInputError(f"--out {out} exists and is not a folder")
+    foreign = foreign_entries(out, REPORT_ENTRIES) if out.is_dir() else []
+    if foreign:  # --force or not: a report goes into a folder of its own
+        more = f" and {len(foreign) - 3} more" if len(foreign) > 3 else ""
+        raise InvalidInputError(
+            f"--out {str(out)!r} holds files that are not a report's "
+            f"({', '.join(map(repr, foreign[:3]))}{more}); give a new or empty folder")
     if opts.force:
         return
     present = [m for m in (REPORT_FILE, JSON_FILE) if (out / m).exists()]
@@ -257,7 +265,8 @@ def run_figures(out: Path, opts: ReproduceOptions, comparisons: Mapping[str, Any
                                    n=opts.preset.map_grid)
         paths = write_run_figures(out / RUNS_DIR / name, out / FIGURES_DIR / name,
                                   ours_table2=ours, maps=maps,
-                                  label=f"{layout}, {mode}, {interference} pairs")
+                                  label=f"{layout}, {mode}, {interference} pairs",
+                                  force=True)  # its own folder, in the report it owns
         written[name] = [str(p.relative_to(out)) for p in paths]
         if progress:
             progress("figures", k, len(todo))

@@ -2,8 +2,8 @@
 
 Every function returns a `matplotlib.figure.Figure` built without pyplot (no global state,
 no display), so tests can read the data back from its artists: each data series carries a
-`gid` (`front`, `paper_table2`, `ours_table2`, `map`, `hypervolume`). `save` writes PNG and
-SVG atomically.
+`gid` (`front`, `paper_table2`, `ours_table2`, `map`, `hypervolume`). `render` makes the PNG
+and SVG bytes; `save` writes them atomically.
 """
 
 from __future__ import annotations
@@ -133,22 +133,30 @@ def hypervolume_figure(evaluations: ArrayLike, hypervolume: ArrayLike, title: st
     return fig
 
 
-def save(fig: Figure, stem: Path | str, formats: Sequence[str] = FORMATS) -> list[Path]:
-    """Write `stem.png` and `stem.svg` atomically; the paths written."""
+def render(fig: Figure, stem: Path | str, formats: Sequence[str] = FORMATS,
+           ) -> list[tuple[Path, bytes]]:
+    """`stem.png` and `stem.svg` as (path, bytes), not yet written."""
     import matplotlib
 
-    from hexa_pin.files import atomic_write_bytes
-
     stem = Path(stem)
-    stem.parent.mkdir(parents=True, exist_ok=True)
     out = []
     for fmt in formats:
         buf = io.BytesIO()
         # A fixed salt makes the SVG's element ids, hence the file, the same for the same data.
         with matplotlib.rc_context({"svg.hashsalt": "hexa-pin"}):
             fig.savefig(buf, format=fmt, dpi=DPI, metadata=_metadata(fmt))
-        path = stem.with_name(f"{stem.name}.{fmt}")
-        atomic_write_bytes(path, buf.getvalue())
+        out.append((stem.with_name(f"{stem.name}.{fmt}"), buf.getvalue()))
+    return out
+
+
+def save(fig: Figure, stem: Path | str, formats: Sequence[str] = FORMATS) -> list[Path]:
+    """Write `stem.png` and `stem.svg` atomically; the paths written."""
+    from hexa_pin.files import atomic_write_bytes
+
+    Path(stem).parent.mkdir(parents=True, exist_ok=True)
+    out = []
+    for path, data in render(fig, stem, formats):
+        atomic_write_bytes(path, data)
         out.append(path)
     return out
 
