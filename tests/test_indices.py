@@ -1,3 +1,5 @@
+import math
+
 import numpy as np
 import pytest
 from helpers import paper_box_gammas
@@ -24,6 +26,9 @@ from hexa_pin.workspace import MAX_POSES, Workspace
 #: The workspace's Ry(b) Rx(a) and scipy's Euler rotation from the same angles in degrees:
 #: a few ulps of entries of at most 1; a tilt by the wrong angle differs by ~1e-2.
 TILT_MATRIX_TOL = 1e-15
+#: The closed-form segment distance against rational arithmetic on coordinates of up to
+#: ~4 m: a few ulps of them (ulp(4) = 8.9e-16; 8.9e-16 seen).
+SEGMENT_EXACT_TOL = 4e-15
 #: L-BFGS-B's ftol and gtol: it stops only when f's relative decrease and projected gradient
 #: are this small, so its best of five starts is as close to the true distance as it gets.
 MINIMIZE_TOL = 1e-14
@@ -94,12 +99,29 @@ def test_batched_path_equals_per_pose_public_functions(layout):
     assert out.inv_kJ[0] == 0.0 and out.inv_kM[0] == 0.0
 
 
-def test_segment_distance_against_numerical_minimum():
-    rng = np.random.default_rng(8)
-    pts = rng.normal(size=(200, 4, 3))
-    pts[:20, 3] = pts[:20, 2] + (pts[:20, 1] - pts[:20, 0])  # parallel pairs
+def _segment_pairs(n: int, parallel: int) -> np.ndarray:
+    """n random segment pairs (n, 4, 3) as a1, b1, a2, b2 in general position, the first
+    `parallel` of them parallel."""
+    pts = np.random.default_rng(8).normal(size=(n, 4, 3))
+    pts[:parallel, 3] = pts[:parallel, 2] + (pts[:parallel, 1] - pts[:parallel, 0])
+    return pts
+
+
+def test_segment_distance_against_exact_arithmetic(tool):
+    # rational arithmetic on the same float inputs (tools/capsule_distances.py): the only
+    # rounding left in the reference is the final square root
+    exact_sq = tool("capsule_distances")._exact_sq
+    pts = _segment_pairs(100, 10)
     d = segment_distance(pts[:, 0], pts[:, 1], pts[:, 2], pts[:, 3])
-    for k in range(200):
+    exact = np.array([math.sqrt(exact_sq(*p)) for p in pts])
+    assert np.abs(d - exact).max() <= SEGMENT_EXACT_TOL
+
+
+def test_segment_distance_against_numerical_minimum():
+    # a method that shares nothing with the closed form: L-BFGS-B from five starts
+    pts = _segment_pairs(20, 2)
+    d = segment_distance(pts[:, 0], pts[:, 1], pts[:, 2], pts[:, 3])
+    for k in range(len(pts)):
         a1, b1, a2, b2 = pts[k]
 
         def f(st, a1=a1, b1=b1, a2=a2, b2=b2):

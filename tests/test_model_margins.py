@@ -65,15 +65,15 @@ def test_reach_on_the_model_holds_out_of_reach_too(designs):
     x = rng.uniform([-0.3, -0.3, 0.0], [0.3, 0.3, 0.8], (300, 3))
     R = Rotation.from_rotvec(rng.normal(scale=0.1, size=(300, 3))).as_matrix()
     for design in designs:
-        got = pinocchio_margins(build_hexa(design), place_platform(build_hexa(design), x, R))
+        hexa = build_hexa(design)
+        placed = place_platform(hexa, x, R)
+        got = pinocchio_margins(hexa, placed)
         want = _analytic(design, x, R, ConstraintLimits())["reach"]
         assert 0.1 < np.mean(want < 0.0) < 0.99  # both sides of the reach boundary
         err = np.abs(got["reach"] - want) / np.maximum(1.0, np.abs(want))
         assert err.max() <= REACH_TOL
         # reach alone (what verify uses out of reach) is the same computation, without coal
-        hexa = build_hexa(design)
-        np.testing.assert_array_equal(pinocchio_reach(hexa, place_platform(hexa, x, R)),
-                                      got["reach"])
+        np.testing.assert_array_equal(pinocchio_reach(hexa, placed), got["reach"])
 
 
 def test_interfering_rods_are_measured_through_the_overlap():

@@ -42,8 +42,10 @@ NO_GRAVITY_RATIO_TOL = 1e-12
 
 @pytest.fixture(scope="module")
 def move():
+    """Design 60, its model and its corner-to-corner move, built once for the module."""
     design = Design.from_gamma(PAPER_DESIGN_60)
-    return design, straight_move_torques(build_hexa(design), samples=21)
+    hexa = build_hexa(design)
+    return design, hexa, straight_move_torques(hexa, samples=21)
 
 
 def test_trapezoid_profile():
@@ -64,7 +66,7 @@ def _path(t: float, accel: float, u: np.ndarray):
 
 
 def test_motor_motion_matches_analytic_kinematics(move):
-    design, m = move
+    design, _, m = move
     u = np.subtract(CORNER_END, CORNER_START)
     u /= np.linalg.norm(u)
     x = np.asarray(CORNER_START) + m.profile.s[:, None] * u
@@ -82,14 +84,13 @@ def test_motor_motion_matches_analytic_kinematics(move):
 
 
 def test_constraint_dynamics_reproduces_the_motion(move):
-    _, m = move
+    _, _, m = move
     assert m.roundtrip_max_err <= ROUNDTRIP_TOL
 
 
 def test_power_balance(move):
     """τ·θ̇ = d/dt (kinetic + potential energy), energies from independent code paths."""
-    design, m = move
-    hexa = build_hexa(design)
+    design, hexa, m = move
     u = np.subtract(CORNER_END, CORNER_START)
     u /= np.linalg.norm(u)
     k = 3
@@ -109,8 +110,7 @@ def test_power_balance(move):
 def test_gravity_part_is_pinocchios_generalised_gravity_and_ratios(move):
     # the gravity part is what is left of rnea's torques; Pinocchio's own generalised
     # gravity, reduced to the motors by the closures' null space, must be that remainder
-    design, m = move
-    hexa = build_hexa(design)
+    _, hexa, m = move
     chain = hexa.chain
     assert np.array_equal(m.gravity, chain.model.gravity.linear)  # the move's is the model's
     start, end = np.array(m.start), np.array(m.end)
@@ -126,9 +126,8 @@ def test_gravity_part_is_pinocchios_generalised_gravity_and_ratios(move):
     assert m.neglected_ratio <= m.velocity_ratio + m.gravity_ratio + RATIO_ROUNDING_TOL
 
 
-def test_gravity_scales_and_an_unreachable_move_raises():
-    design = Design.from_gamma(PAPER_DESIGN_60)
-    hexa = build_hexa(design)
+def test_gravity_scales_and_an_unreachable_move_raises(move):
+    _, hexa, _ = move
     m0 = straight_move_torques(hexa, samples=5, gravity=(0.0, 0.0, 0.0))
     assert m0.gravity_ratio < NO_GRAVITY_RATIO_TOL
     with pytest.raises(UnreachablePoseError):

@@ -136,19 +136,31 @@ def test_bad_input_is_one_line_and_exit_2(quick, tmp_path, capsys, argv, needle)
     assert len(err.splitlines()) == 1 and needle in err, err
 
 
-def test_one_layout_mode_and_interference(tmp_path):
-    out = tmp_path / "one"
-    argv = ["reproduce", "--quick", "--quiet", "--layout", "tangential", "--mode", "plus",
-            "--interference", "paper", "--workers", "1", "--out", str(out)]
-    assert main(argv) == 0
-    doc = json.loads((out / "report.json").read_text())
+#: One layout-mode and one set of pairs, seeded: `one_layout`'s report, made again by
+#: test_same_seed_same_report.
+ONE_LAYOUT = ["reproduce", "--quick", "--quiet", "--layout", "tangential", "--mode", "plus",
+              "--interference", "paper", "--workers", "1", "--seed", "7"]
+
+
+@pytest.fixture(scope="module")
+def one_layout(tmp_path_factory):
+    out = tmp_path_factory.mktemp("repro") / "one"
+    assert main([*ONE_LAYOUT, "--out", str(out)]) == 0
+    return out, json.loads((out / "report.json").read_text())
+
+
+def test_one_layout_mode_and_interference(one_layout, tmp_path):
+    made, doc = one_layout
     assert list(doc["checks"]) == ["tangential-plus"]
     assert list(doc["runs"]) == ["tangential-plus-paper-pairs"]
     assert doc["runs"]["tangential-plus-paper-pairs"]["config"]["settings"]["limits"][
         "interference"] == "paper"
+    assert doc["runs"]["tangential-plus-paper-pairs"]["config"]["seed"] == 7
     assert doc["verify"]["designs"] >= 2  # the model is checked in every layout-mode it can be
-    assert "radial-minus" not in (out / "REPORT.md").read_text()
+    assert "radial-minus" not in (made / "REPORT.md").read_text()
     # --force replaces the report and leaves no run or figure folder of the old one
+    out = tmp_path / "one"
+    shutil.copytree(made, out)  # the fixture's report stays as made
     argv = ["reproduce", "--quick", "--quiet", "--layout", "radial", "--mode", "minus",
             "--interference", "all", "--workers", "1", "--out", str(out), "--force"]
     assert main(argv) == 0
@@ -165,16 +177,11 @@ def _stable(doc):
     return doc
 
 
-def test_same_seed_same_report(tmp_path):
-    docs = []
-    for name in ("a", "b"):
-        out = tmp_path / name
-        argv = ["reproduce", "--quick", "--quiet", "--layout", "tangential", "--mode", "minus",
-                "--interference", "paper", "--workers", "1", "--seed", "7", "--out", str(out)]
-        assert main(argv) == 0
-        docs.append(_stable(json.loads((out / "report.json").read_text())))
-    assert docs[0] == docs[1]
-    assert docs[0]["runs"]["tangential-minus-paper-pairs"]["config"]["seed"] == 7
+def test_same_seed_same_report(one_layout, tmp_path):
+    _, first = one_layout
+    out = tmp_path / "again"
+    assert main([*ONE_LAYOUT, "--out", str(out)]) == 0
+    assert _stable(json.loads((out / "report.json").read_text())) == _stable(first)
 
 
 def test_an_interrupted_report_continues_to_the_same_result(quick, tmp_path):
@@ -183,26 +190,31 @@ def test_an_interrupted_report_continues_to_the_same_result(quick, tmp_path):
 
     _, _, whole = quick
     out = tmp_path / "report"
-    opts = ReproduceOptions(preset=QUICK, workers=1)
-    total = QUICK.evaluations * len(whole["runs"])
+    # three of the quick report's eight runs, each made as there (a run's configuration is
+    # its layout, mode, pairs, seed and preset alone): one finished, one cut, one not begun
+    layout_modes = (("tangential", "plus"), ("tangential", "minus"), ("radial", "minus"))
+    opts = ReproduceOptions(preset=QUICK, workers=1, layout_modes=layout_modes,
+                            interferences=("paper",))
+    names = [f"{lay}-{mode}-paper-pairs" for lay, mode in layout_modes]
 
-    def ctrl_c_midway(stage: str, done: int, total_: int) -> None:
-        # Raised after an iteration's checkpoint, about half-way through the eight runs.
-        if stage == "optimise" and done > total // 2:
+    def ctrl_c_midway(stage: str, done: int, total: int) -> None:
+        # Raised after an iteration's checkpoint, half-way through the second run.
+        if stage == "optimise" and done > 1.5 * QUICK.evaluations:
             raise KeyboardInterrupt
 
     with pytest.raises(KeyboardInterrupt):
         reproduce(out, opts, ctrl_c_midway)
     assert not (out / "report.json").exists()
-    states = sorted(json.loads((d / "run.json").read_text())["status"]
-                    for d in (out / "runs").iterdir())
-    assert states.count("running") == 1 and 2 <= states.count("finished") < 7, states
+    states = [json.loads((out / "runs" / n / "run.json").read_text())["status"]
+              for n in names[:2]]
+    assert states == ["finished", "running"] and not (out / "runs" / names[2]).exists()
     with pytest.raises(ModelFileError, match="unfinished report"):
         check_out_dir(out, replace(opts, seed=2))
     doc = reproduce(out, opts)
-    for name, run in whole["runs"].items():
+    assert sorted(doc["runs"]) == sorted(names)
+    for name, run in doc["runs"].items():
         for key in ("evaluations", "archive_size", "hypervolume", "front"):
-            assert doc["runs"][name][key] == run[key], (name, key)
+            assert run[key] == whole["runs"][name][key], (name, key)
 
 
 def test_reproduce_interrupted_says_how_to_continue(monkeypatch, tmp_path, capsys):
