@@ -79,6 +79,23 @@ def parse_gamma(text: str) -> tuple[float, ...]:
     return tuple(values)
 
 
+def degrees_of(radians: float) -> float:
+    """`radians` in degrees, as the shortest decimal that converts back to the same radians
+    (math.degrees(math.radians(120)) is 119.99999999999999)."""
+    deg = math.degrees(radians)
+    for digits in range(1, 18):
+        short = float(f"{deg:.{digits}g}")
+        if math.radians(short) == radians:
+            return short
+    return deg
+
+
+def _numbers(values: object) -> bool:
+    """Whether `values` holds no booleans or text (numpy would make them 1.0 or fail)."""
+    kind = np.asarray(values, dtype=object).ravel()
+    return not any(isinstance(v, bool | np.bool_ | str | bytes) for v in kind)
+
+
 def check_physical(name: str, value: float) -> None:
     """Refuse a length [m] or, for `density`, a density [kg/m³] outside its bounds."""
     lo, hi, unit = (
@@ -167,7 +184,11 @@ class Design:
     ) -> Design:
         """Build from the paper's γ = `[r_B, r_P, theta_P_deg, l1, l2]` (lengths [m], θ_P
         [deg]); `physical` sets link_radius, plate_thickness [m] or density [kg/m³].
-        Raises InvalidDesignError for anything that is not five finite numbers of a design."""
+        Raises InvalidDesignError for anything that is not five finite numbers of a design
+        (booleans are not numbers here)."""
+        if not _numbers(gamma):
+            raise InvalidDesignError(
+                f"gamma needs {len(GAMMA_NAMES)} numbers {GAMMA_NAMES}, got {gamma!r}")
         try:
             values = np.asarray(gamma, dtype=float).ravel()
         except (TypeError, ValueError):
@@ -194,8 +215,9 @@ class Design:
 
     @property
     def gamma(self) -> tuple[float, float, float, float, float]:
-        """The design vector in user units: `[r_B, r_P, theta_P_deg, l1, l2]`."""
-        return (self.r_B, self.r_P, math.degrees(self.theta_P), self.l1, self.l2)
+        """The design vector in user units: `[r_B, r_P, theta_P_deg, l1, l2]`. θ_P [deg] is
+        the shortest decimal whose radians are θ_P exactly (120, not 119.99999999999999)."""
+        return (self.r_B, self.r_P, degrees_of(self.theta_P), self.l1, self.l2)
 
     def outside(
         self,

@@ -35,8 +35,10 @@ def add_design_args(
     parser: argparse.ArgumentParser,
     gamma_required: bool = False,
     layouts: tuple[str, ...] = LAYOUTS,
+    layout_default: str | None = None,
 ) -> None:
-    """--gamma, --layout, --mode and the physical parameters of a design."""
+    """--gamma, --layout, --mode and the physical parameters of a design; `layout_default`
+    says what --layout's help names as the default (that of Design unless given)."""
     g = parser.add_argument_group("design")
     g.add_argument(
         "--gamma",
@@ -46,7 +48,8 @@ def add_design_args(
         f"{DEFAULT_GAMMA})",
     )
     d = {f.name: f.default for f in fields(Design)}  # what an option not given leaves
-    g.add_argument("--layout", help=f"arm layout: {' | '.join(layouts)} (default {d['layout']})")
+    g.add_argument("--layout", help=f"arm layout: {' | '.join(layouts)} "
+                   f"(default {layout_default or d['layout']})")
     g.add_argument("--mode", help=f"IK working mode: {' | '.join(MODES)} (default {d['mode']})")
     g.add_argument("--link-radius", type=float,
                    help=f"arm/rod radius [m] (default {d['link_radius']:g})")

@@ -3,7 +3,10 @@
 from __future__ import annotations
 
 import argparse
+import sys
 from typing import Any
+
+import numpy as np
 
 from hexa_pin.commands._common import add_design_args, path_arg
 from hexa_pin.commands._run_design import (
@@ -65,7 +68,20 @@ def run(args: argparse.Namespace) -> int:
     print(f"wrote {urdf_path} and {yaml_path}")
     if args.mjcf is not None:
         print(f"wrote {args.mjcf}")
+    _warn_unreachable(args, design)
     return 0
+
+
+def _warn_unreachable(args: argparse.Namespace, design: Design) -> None:
+    """A warning on stderr when the design cannot reach all of its workspace (the model is
+    still written: it is valid, only not a design the optimiser would give)."""
+    from hexa_pin.kinematics import inverse_kinematics
+
+    ws = settings_of_run_or_design(args, design).workspace()
+    reached = int(np.count_nonzero(inverse_kinematics(design, ws.positions, ws.rotations)[1]))
+    if reached < ws.size:
+        print(f"hexa-pin export-urdf: warning: the design reaches {reached} of the {ws.size} "
+              f"poses of its workspace ({ws.description})", file=sys.stderr)
 
 
 def _package(args: argparse.Namespace, design: Design) -> int:

@@ -50,7 +50,9 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg,
     add_run_args(p)
     add_index_args(p)
     add_motion_args(p)
-    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--json", action="store_true",
+                   help="print one JSON object (margins in SI units, angles in rad: see its "
+                   "margin_units)")
     p.set_defaults(func=run)
 
 
@@ -61,8 +63,11 @@ def run(args: argparse.Namespace) -> int:
     result = global_indices(design, settings=settings)
     summary = result.summary()
     peak = None if spec is None else peak_torque(design, result.workspace, spec)
-    if args.json:
-        print_json(summary if peak is None else {**summary, **peak.summary()})
+    if args.json:  # margins in SI units, named: radians where the table shows degrees
+        units = {name: {"deg": "rad", "": "-"}.get(_UNITS.get(name, ""), _UNITS.get(name, ""))
+                 for name in result.margins}
+        doc = {**summary, "margin_units": units}
+        print_json(doc if peak is None else {**doc, **peak.summary()})
         return 0
     print(f"design  gamma={summary['gamma']}  layout={design.layout}  mode={design.mode}  "
           f"theta_B={math.degrees(design.theta_B):.4f} deg")

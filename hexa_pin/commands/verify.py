@@ -46,7 +46,8 @@ def register(sub: Any) -> None:
         "pose, worst pose) between the analytic model and Pinocchio's closed chain. Exit 1 "
         "when a tolerance is exceeded.",
     )
-    add_design_args(p, layouts=(*LAYOUTS, BOTH))
+    add_design_args(p, layouts=(*LAYOUTS, BOTH),
+                    layout_default=f"{BOTH} for random designs, radial with --gamma")
     p.add_argument("--designs", type=positive_int, default=4,
                    help="random designs per layout when --gamma is not given (default 4)")
     p.add_argument("--poses", type=positive_int, default=200, help="poses in all (default 200)")

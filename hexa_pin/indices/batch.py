@@ -64,7 +64,8 @@ def evaluate_gammas(
         (>= 0 holds; eqs. 62-64 and the singularity limits).
 
     Raises:
-        InvalidInputError: gammas not of shape (N, 5) or an unknown backend.
+        InvalidInputError: gammas not numbers of shape (N, 5), settings not IndexSettings,
+            or an unknown backend.
 
     Rows that are not a design at all (no θ_B, non-positive length) score 0 with every
     margin at -1, so an optimiser sees them as infeasible rather than failing. `backend`
@@ -75,8 +76,14 @@ def evaluate_gammas(
     """
     if backend not in BACKENDS:
         raise InvalidInputError(f"backend={backend!r} is not one of {BACKENDS}")
+    if settings is not None and not isinstance(settings, IndexSettings):
+        raise InvalidInputError(
+            f"settings must be an IndexSettings, got a {type(settings).__name__}")
     settings = settings or IndexSettings()
-    g = np.atleast_2d(np.asarray(gammas, dtype=float))
+    raw = np.asarray(gammas)
+    if raw.dtype.kind not in "fiu":  # text, booleans, objects: not design vectors
+        raise InvalidInputError(f"gammas must be numbers, got an array of {raw.dtype}")
+    g = np.atleast_2d(raw.astype(float))
     if g.ndim != 2 or g.shape[1] != 5:
         raise InvalidInputError(f"gammas must have shape (N, 5), got {g.shape}")
     ws, pairs = _workspace_classes(settings)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -66,6 +67,10 @@ def load_pareto(run_dir: Path | str) -> ParetoFront:
             values = [float(v) for v in row]
             if len(values) != len(PARETO_HEADER):
                 raise ValueError(f"{len(values)} fields")
+            bad = [name for name, v in zip(PARETO_HEADER, values, strict=True)
+                   if not math.isfinite(v)]
+            if bad:
+                raise ValueError(f"{', '.join(bad)} not a finite number")
             designs.append(Design.from_gamma(values[3:8], layout=layout, mode=mode, **physical))
         except (ValueError, HexaPinError) as exc:
             raise ModelFileError(f"{path}, line {line}: bad row ({exc})") from None
