@@ -16,7 +16,14 @@ from typing import Any
 
 from hexa_pin.design import GAMMA_NAMES, LAYOUTS, MODES
 from hexa_pin.errors import InvalidInputError, interruption
-from hexa_pin.optim.config import ALGORITHMS, DEFAULT_EVALUATIONS, RunConfig, settings_dict
+from hexa_pin.optim.config import (
+    ALGORITHMS,
+    DEFAULT_EVALUATIONS,
+    TUNED_BEES_UP_TO,
+    RunConfig,
+    default_algorithm,
+    settings_dict,
+)
 from hexa_pin.optim.folder import CHECKPOINT_FILE, PARETO_FILE, RunState
 from hexa_pin.optim.run import RunSummary, resume_run, start_run
 from hexa_pin.paper import PAPER_LOWER, PAPER_UPPER
@@ -36,7 +43,10 @@ def register(subparsers: Any) -> None:
     where.add_argument("--out", type=path_arg, metavar="DIR",
                        help="folder for a new run (new, empty, or one holding a run)")
     where.add_argument("--resume", type=path_arg, metavar="DIR", help="continue the run in DIR")
-    p.add_argument("--algorithm", choices=ALGORITHMS, default=None, help="default: bees")
+    p.add_argument("--algorithm", choices=ALGORITHMS, default=None,
+                   help="default: the best front measured for the budget, the tuned Bees up "
+                   f"to {TUNED_BEES_UP_TO} evaluations and NSGA-II beyond (--preset paper: "
+                   "the paper's Table 1 Bees)")
     p.add_argument("--seed", type=int, default=None, help="random seed (default 1)")
     p.add_argument(
         "--evaluations",
@@ -56,7 +66,7 @@ def register(subparsers: Any) -> None:
         help=f"override a search range ({', '.join(GAMMA_NAMES)}; theta_P in deg); repeatable",
     )
     add_index_args(p)
-    bees = p.add_argument_group("Bees Algorithm (defaults: the paper's Table 1)")
+    bees = p.add_argument_group("Bees Algorithm (with --algorithm bees: the paper's Table 1)")
     bees.add_argument(
         "--preset",
         choices=("paper", "tuned"),
@@ -110,9 +120,14 @@ def _bees_params(args: argparse.Namespace) -> dict[str, Any]:
 def _config(args: argparse.Namespace) -> RunConfig:
     from hexa_pin.indices import IndexSettings
 
-    algorithm = args.algorithm or "bees"
+    evaluations = args.evaluations or DEFAULT_EVALUATIONS
     params = _bees_params(args)
-    if params and algorithm != "bees":
+    bees_options = args.preset is not None or bool(params)
+    if args.algorithm is None and not bees_options:
+        algorithm, params = default_algorithm(evaluations)
+    else:
+        algorithm = args.algorithm or "bees"
+    if bees_options and algorithm != "bees":
         raise InvalidInputError(
             "--preset/--selection/--shrink/--stlim apply to --algorithm bees only"
         )
@@ -124,7 +139,7 @@ def _config(args: argparse.Namespace) -> RunConfig:
     return RunConfig(
         algorithm=algorithm,
         seed=1 if args.seed is None else args.seed,
-        evaluations=args.evaluations or DEFAULT_EVALUATIONS,
+        evaluations=evaluations,
         lower=lower,
         upper=upper,
         settings=settings_dict(settings),

@@ -26,6 +26,13 @@ ALGORITHMS = ("bees", "nsga2")
 #: grid that is a minute or two on one core of this project's 2-core reference machine.
 DEFAULT_EVALUATIONS = 50_000
 
+#: The algorithm `optimize` takes when none is named: the one with the best front measured
+#: for the budget (`python tools/compare_optimisers.py --evaluations 20000 --seeds 10 --grid 5
+#: --variants bees,bees-tuned,nsga2 --jobs 2`, equal budgets, seeds 11-20): the tuned Bees
+#: leads NSGA-II's hypervolume from about 1 500 to 14 500 evaluations, NSGA-II leads beyond,
+#: and the paper's Table 1 Bees trails both (p = 0.0002). `--preset paper` is Table 1.
+TUNED_BEES_UP_TO = 14_500
+
 #: The evaluator a run names in run.json by default: `hexa_pin.indices.evaluate_gammas`
 #: scored with `IndexSettings`.
 DEFAULT_EVALUATOR = "indices"
@@ -170,6 +177,17 @@ def _json_default(obj: Any) -> Any:
 def settings_dict(settings: Any) -> dict[str, Any]:
     """A settings dataclass as JSON-ready keyword arguments (nested dataclasses as dicts)."""
     return json.loads(json.dumps(dataclasses.asdict(settings), default=_json_default))
+
+
+def default_algorithm(evaluations: int) -> tuple[str, dict[str, Any]]:
+    """The algorithm and parameters with the best front measured for a budget of
+    `evaluations` (`TUNED_BEES_UP_TO`): the tuned Bees, or NSGA-II (population 100, as
+    measured)."""
+    if evaluations <= TUNED_BEES_UP_TO:
+        from hexa_pin.optim.bees import TUNED_PARAMS
+
+        return "bees", dict(TUNED_PARAMS)
+    return "nsga2", {"pop_size": 100}
 
 
 def make_algorithm(config: RunConfig) -> Any:
