@@ -6,9 +6,7 @@ from tolerances import FAST_TOL, FOUR_DECIMALS_TOL
 
 from hexa_pin.cli import main
 from hexa_pin.design import Design
-from hexa_pin.geometry import Geometry
 from hexa_pin.indices import IndexSettings, evaluate_gammas, global_indices, settings_for
-from hexa_pin.indices.fast import fast_local
 
 GAMMA = "0.1912,0.1498,119.9891,0.25,0.4162"
 GAMMA_VALUES = [float(v) for v in GAMMA.split(",")]
@@ -20,22 +18,20 @@ GRID3_ETA_J, GRID3_ETA_M = "0.1875", "0.0460"
 PRINTED_4DP_TOL = 5e-5
 
 
-def _kernel_scores(settings: IndexSettings):
-    """Design 60's per-pose 1/k_J, 1/k_M and margins from the compiled kernel, which shares
-    none of the numpy reference that `indices` reports from."""
-    ws = settings.workspace()
-    geom = Geometry.stack([Design.from_gamma(GAMMA_VALUES)])
-    kJ, kM, margins = fast_local(geom, ws.positions, ws.rotations, settings)
-    return kJ[0], kM[0], dict(zip(settings.constraint_names, margins[0].T, strict=True))
+def _reference_scores(settings: IndexSettings):
+    """Design 60's per-pose 1/k_J, 1/k_M and margins from the numpy reference, which shares
+    none of the compiled kernel that `indices` reports from."""
+    ref = global_indices(Design.from_gamma(GAMMA_VALUES), settings=settings, backend="numpy")
+    return ref.inv_kJ, ref.inv_kM, ref.pose_margins
 
 
-def test_indices_json_of_design_60_is_the_kernels(capsys):
+def test_indices_json_of_design_60_is_the_references(capsys):
     assert main(["indices", "--gamma", GAMMA, "--layout", "radial", "--grid", "5", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["grid"] == [5, 5, 5] and out["poses"] == 125
     assert abs(out["eta_J"] - GRID5_ETA_J) <= PRINTED_4DP_TOL
     assert abs(out["eta_M"] - GRID5_ETA_M) <= PRINTED_4DP_TOL
-    kJ, kM, margins = _kernel_scores(settings_for(Design.from_gamma(GAMMA_VALUES), grid=5))
+    kJ, kM, margins = _reference_scores(settings_for(Design.from_gamma(GAMMA_VALUES), grid=5))
     for key, per_pose in (("eta_J", kJ.mean()), ("min_inv_kJ", kJ.min()), ("max_inv_kJ", kJ.max()),
                           ("eta_M", kM.mean()), ("min_inv_kM", kM.min()), ("max_inv_kM", kM.max())):
         assert abs(out[key] - per_pose) <= FAST_TOL, key
@@ -80,11 +76,11 @@ def test_indices_over_a_box_with_tilts(capsys):
     assert out["box"] == [list(c) for c in box]
     assert out["grid"] == [3, 3, 3, 9] and out["poses"] == 27 * 9  # 3 tilts per axis by default
     assert out["workspace"] == "box with tilts"
-    # the same box and tilts through the batched API (compiled kernel, mirror pairs)
+    # the same box and tilts through the numpy reference (the command runs the kernel)
     settings = IndexSettings(grid=3, box=box, max_tilt_deg=5.0, tilt_steps=3)
-    batch = evaluate_gammas(np.array([GAMMA_VALUES]), settings)
-    assert abs(out["eta_J"] - batch.eta_J[0]) <= FAST_TOL
-    assert abs(out["eta_M"] - batch.eta_M[0]) <= FAST_TOL
+    ref = evaluate_gammas(np.array([GAMMA_VALUES]), settings, backend="numpy", mirror=False)
+    assert abs(out["eta_J"] - ref.eta_J[0]) <= FAST_TOL
+    assert abs(out["eta_M"] - ref.eta_M[0]) <= FAST_TOL
 
 
 def test_indices_table(capsys):
