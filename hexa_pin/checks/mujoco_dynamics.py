@@ -45,10 +45,14 @@ Array = NDArray[np.float64]
 MUJOCO_DYNAMICS_TOL = 1e-9
 
 
-def mujoco_model(design: Design, payload: Payload, reference: ArrayLike = DEFAULT_REFERENCE) -> Any:
-    """The design's MJCF compiled by MuJoCo, with the payload as a body fixed to the platform."""
+def mujoco_model(
+    design: Design, payload: Payload, reference: ArrayLike = DEFAULT_REFERENCE,
+    reference_rotation: ArrayLike | None = None,
+) -> Any:
+    """The design's MJCF (written at the reference pose) compiled by MuJoCo, with the payload
+    as a body fixed to the platform."""
     mujoco: Any = require("mujoco", "mujoco", "the MuJoCo check")
-    spec = mujoco.MjSpec.from_string(mjcf_string(design, reference))
+    spec = mujoco.MjSpec.from_string(mjcf_string(design, reference, reference_rotation))
     if payload.mass > 0.0 or np.any(payload.inertia_array):
         body = spec.body("platform").add_body(name="payload", pos=payload.com_array)
         body.explicitinertial = True
@@ -109,14 +113,18 @@ def mujoco_torques(
                                 m.alpha)
     tau_a = inverse_dynamics(design, m.position, m.velocity, m.accel, m.rotation, m.omega,
                              m.alpha, g, load)
-    model = mujoco_model(design, load)
+    # written at the first sample's pose: regular (the torques exist), where the workspace
+    # centre, the MJCF's default, need not be for every design
+    ref_x, ref_R = m.position[0], m.rotation[0]
+    model = mujoco_model(design, load, ref_x, ref_R)
     model.opt.gravity[:] = g
     data = mujoco.MjData(model)
     n = len(m.position)
     out = np.empty((n, 6))
     passive, twist_err = np.empty(n), np.empty(n)
     for k in range(n):
-        motors = set_mujoco_pose(model, data, assembled_pose(design, m.position[k], m.rotation[k]))
+        pose = assembled_pose(design, m.position[k], m.rotation[k], ref_x, ref_R)
+        motors = set_mujoco_pose(model, data, pose)
         mujoco.mj_kinematics(model, data)
         mujoco.mj_comPos(model, data)  # mj_jac reads the subtrees' centres
         G = _closure_jacobian(mujoco, model, data, derivative=False)
