@@ -14,6 +14,7 @@ from hexa_pin.checks.dynamics import (
 )
 from hexa_pin.checks.motion import straight_move_torques
 from hexa_pin.checks.mujoco_dynamics import MUJOCO_DYNAMICS_TOL, mujoco_torques
+from hexa_pin.checks.poses import sample_poses as verify_poses
 from hexa_pin.checks.power import POWER_BALANCE_TOL
 from hexa_pin.checks.verify import verify
 from hexa_pin.design import Design, random_designs
@@ -85,7 +86,7 @@ def test_mujoco_inverse_dynamics_reduced_by_the_closures(layout):
     pytest.importorskip("mujoco")
     rng = np.random.default_rng(SEED)
     for k, d in enumerate(_designs(layout)):
-        x, R = sample_poses(d, rng, 3, tilt_deg=10.0)
+        x, R = verify_poses(d, 3, rng, 10.0)  # away from singularities: MUJOCO_DYNAMICS_TOL
         v, w, a, al = random_motions(rng, 3, 1.0, 10.0)
         gravity = (CEILING_GRAVITY, FLOOR_GRAVITY)[k % 2]
         r = mujoco_torques(d, x, v, a, R, w, al, gravity, PAYLOAD)

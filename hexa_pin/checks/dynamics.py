@@ -37,9 +37,10 @@ Array = NDArray[np.float64]
 
 #: Analytic τ vs Sᵀ rnea, and the platform acceleration constraintDynamics gives back from
 #: the analytic τ, relative: both sides exact, so only rounding separates them, amplified by
-#: the conditioning of J_X and of the closures' dependent block (< 1e3 at sampled poses);
-#: observed up to ~1e-13. 1e-9 leaves that room and still catches a dropped term: the
-#: smallest, the rods' spin, moves τ by ~1e-6 of its scale.
+#: the conditioning of J_X and of the closures' dependent block; observed up to 2.7e-14 at
+#: verify's poses (parallel measure >= 1e-3) and 2.8e-12 down to a measure of 1e-8. 1e-9
+#: leaves that room and still catches a dropped term: the smallest, the rods' spin, moves τ
+#: by ~7e-6 of its scale.
 INVERSE_DYNAMICS_TOL = 1e-9
 
 

@@ -40,8 +40,11 @@ from hexa_pin.torques import inverse_dynamics
 
 Array = NDArray[np.float64]
 
-#: Analytic τ vs MuJoCo's reduced inverse dynamics, relative: both exact; the null space
-#: through G_d⁻¹ adds the rounding of its conditioning (observed ~1e-15 to 1e-14).
+#: Analytic τ vs MuJoCo's reduced inverse dynamics, relative, at poses away from the
+#: singularities (`hexa_pin.checks.poses.sample_poses`, verify's: parallel measure >= 1e-3):
+#: both exact, the null space through G_d⁻¹ adds the rounding of its conditioning; observed
+#: up to 1.9e-11. Nearer a parallel singularity it grows as 1/measure (2.5e-9 at 1.4e-8,
+#: where the analytic τ and Pinocchio's still agree to 3e-13).
 MUJOCO_DYNAMICS_TOL = 1e-9
 
 
