@@ -11,6 +11,7 @@ import argparse
 import itertools
 import time
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
@@ -28,6 +29,9 @@ from hexa_pin.geometry import Geometry
 from hexa_pin.indices import IndexSettings, local_indices, position_indices
 from hexa_pin.kinematics import leg_state, require_regular, rotation_from_rpy_deg
 from hexa_pin.workspace import Workspace, worst_over_note
+
+if TYPE_CHECKING:  # meshcat is imported only when viewing
+    from hexa_pin.viz.meshcat_scene import HexaScene
 
 Array = NDArray[np.float64]
 
@@ -52,6 +56,10 @@ def register(sub: argparse._SubParsersAction) -> None:
                    "scored as the run scored it (or with the defaults)")
     p.add_argument("--color-grid", type=positive_int, default=COLOUR_GRID, metavar="N",
                    help=f"points per axis of that cloud (default {COLOUR_GRID})")
+    p.add_argument("--workspace", action="store_true",
+                   help="also draw the usable workspace's boundary surface, coloured by the "
+                   "constraint that bounds it there (as `hexa-pin workspace` measures it, with "
+                   "the run's scoring or the defaults)")
     p.add_argument("--html", type=path_arg, metavar="FILE",
                    help="write a self-contained static scene")
     p.add_argument("--force", action="store_true", help="overwrite an existing --html FILE")
@@ -119,6 +127,8 @@ def run(args: argparse.Namespace) -> int:
                 here = local_index(design, settings, position[None, :], rotation, args.color)[0]
                 scene.colour_platform(ms.colour_of(here, 0.0, float(np.max(values)) or 1.0))
                 print(f"{args.color} at the pose: {here:.4f}")
+        if args.workspace:
+            _draw_workspace(scene, design, settings)
         if args.sweep:
             scene.animate(poses)
         else:
@@ -133,6 +143,16 @@ def run(args: argparse.Namespace) -> int:
         except KeyboardInterrupt:
             print("stopping meshcat", flush=True)
     return 0
+
+
+def _draw_workspace(scene: HexaScene, design: Design, settings: IndexSettings) -> None:
+    from hexa_pin.viz.workspace_scene import draw_usable_surface
+    from hexa_pin.volume import workspace_volume
+
+    result = workspace_volume(design, settings, reachable=False, scan=False)
+    draw_usable_surface(scene, result)
+    print(f"usable workspace: {result.usable_volume:.4g} m^3"
+          + (f" ({result.reason})" if result.reason else ", its surface drawn"))
 
 
 def _block(duration: float | None) -> None:
