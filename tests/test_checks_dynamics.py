@@ -85,14 +85,19 @@ def test_mujoco_inverse_dynamics_reduced_by_the_closures(layout):
     null space, gives the analytic τ; unreduced it is not the motor torques."""
     pytest.importorskip("mujoco")
     rng = np.random.default_rng(SEED)
-    for k, d in enumerate(_designs(layout)):
+    checked = 0
+    for k, d in enumerate(_designs(layout, 3)):
         x, R = verify_poses(d, 3, rng, 10.0)  # away from singularities: MUJOCO_DYNAMICS_TOL
-        v, w, a, al = random_motions(rng, 3, 1.0, 10.0)
+        if len(x) == 0:
+            continue  # a design with no pose that far from them
+        checked += 1
+        v, w, a, al = random_motions(rng, len(x), 1.0, 10.0)
         gravity = (CEILING_GRAVITY, FLOOR_GRAVITY)[k % 2]
         r = mujoco_torques(d, x, v, a, R, w, al, gravity, PAYLOAD)
         assert r.rel_err.max() <= MUJOCO_DYNAMICS_TOL, r.rel_err
         assert r.twist_err.max() <= MUJOCO_DYNAMICS_TOL  # MuJoCo's q̇ moves the platform so
         assert r.passive.min() > 1.0  # forces left on the passive dofs: not motor torques
+    assert checked >= 2
 
 
 def test_verify_reports_the_dynamics_rows():
