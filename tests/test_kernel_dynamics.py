@@ -19,7 +19,7 @@ from hexa_pin.torques import UJOINT_SINGULAR_TOL, inverse_dynamics
 #: Seed of every random draw here.
 SEED = 2022
 #: The kernel against the numpy reference, relative to each design's largest |τ|: the same
-#: formulas in another order, with FMA contraction; 4e-13 seen on random designs and motions.
+#: formulas in another order, with FMA contraction; 1.1e-12 seen over the parametrisations.
 KERNEL_TOL = 1e-10
 PAYLOAD = Payload(0.7, (0.01, 0.02, -0.03), ((1e-3, 1e-5, 0.0), (1e-5, 2e-3, 0.0),
                                              (0.0, 0.0, 2.5e-3)))
