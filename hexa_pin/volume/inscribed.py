@@ -105,14 +105,13 @@ def largest_cylinder(mesh: tuple[Array, NDArray[np.int64]], centres: Array, spac
         return upper, np.minimum(upper, dist[:, -1] / math.sqrt(2.0))
 
     def exact(c: Array) -> Array:
+        # only points within the upper bound in the max norm can be nearer: the cylinder
+        # norm max(ρ, |dz|) is at least the max norm max(|dx|, |dy|, |dz|)
         cs = c * scale
+        upper = bounds(c)[0]
         out = np.empty(len(c))
-        for i in range(0, len(c), EXACT_CHUNK):
-            part = cs[i : i + EXACT_CHUNK]
-            # only points within the chunk's upper bound can be nearer (√2: the norms' ratio)
-            reach = math.sqrt(2.0) * float(bounds(c[i : i + EXACT_CHUNK])[0].max())
-            near = np.all((pts > part.min(axis=0) - reach) & (pts < part.max(axis=0) + reach), 1)
-            out[i : i + EXACT_CHUNK] = _cylinder_norm(pts[near][None] - part[:, None]).min(1)
+        for i, near in enumerate(tree.query_ball_point(cs, upper, p=np.inf)):
+            out[i] = _cylinder_norm(pts[near] - cs[i]).min() if near else upper[i]
         return out
 
     def norm(d: Array) -> Array:
