@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import assert_close, sample_poses
+from helpers import assert_close, sample_poses
 
 from hexa_pin.checks.dynamics import (
     INVERSE_DYNAMICS_TOL,

@@ -7,7 +7,7 @@ import dataclasses
 
 import numpy as np
 import pytest
-from conftest import assert_close, sample_poses
+from helpers import assert_close, sample_poses
 
 import hexa_pin as hp
 from hexa_pin.checks.dynamics import random_motions
