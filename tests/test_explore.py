@@ -227,3 +227,11 @@ def test_static_page_with_a_task_shows_the_cycle_time(run_dir: Path, tmp_path: P
     expected = cycle_time(_explorer(run_dir).ranked(1), load_task(task_file))
     assert data["panels"]["1"]["extras"]["cycle_time_s"] == expected.cycle_time
     assert data["front"]["motion"] == "play the task's cycle"
+    # the workspace the design gives, as hexa-pin workspace measures it at the coarse setting
+    from hexa_pin.volume import COARSE_STEPS, workspace_volume
+
+    explorer = _explorer(run_dir)
+    room = workspace_volume(explorer.ranked(1), explorer.settings, steps=COARSE_STEPS,
+                            scan=False)
+    assert data["panels"]["1"]["extras"]["usable_volume_m3"] == room.usable_volume > 0.0
+    assert data["panels"]["1"]["extras"]["box_side_m"] == room.box_side

@@ -181,11 +181,18 @@ def _maps(design: Design, settings: IndexSettings, backend: str) -> dict[str, An
             "note": m.orientation_note}
 
 
-def extras(design: Design, task: Any = None) -> dict[str, Any]:
-    """Scores beyond the indices, where they can be had: with a task (`hexa_pin.task.Task`),
-    the design's minimum cycle time on it [s] and picks per minute (`hexa_pin.cycle_time`;
-    an infeasible design says why instead)."""
-    out: dict[str, Any] = {}
+def extras(design: Design, task: Any = None, settings: IndexSettings | None = None
+           ) -> dict[str, Any]:
+    """Scores beyond the indices: the usable and reachable workspace volumes [m³] and the
+    largest cube's side [m] at the optimiser's coarse setting (`hexa_pin.workspace_volume`,
+    `COARSE_STEPS`), and with a task (`hexa_pin.task.Task`) the design's minimum cycle time
+    on it [s] and picks per minute (`hexa_pin.cycle_time`; an infeasible design says why)."""
+    from hexa_pin.volume import COARSE_STEPS, workspace_volume
+
+    room = workspace_volume(design, settings, steps=COARSE_STEPS, scan=False)
+    out: dict[str, Any] = {"usable_volume_m3": room.usable_volume,
+                           "reachable_volume_m3": room.reachable_volume,
+                           "box_side_m": room.box_side}
     if task is not None:
         from hexa_pin.cycle import cycle_time
 
@@ -221,7 +228,7 @@ def design_panel(run: ExplorerRun, rank: int) -> dict[str, Any]:
         "maps": _maps(design, run.settings, "numpy"),
         "dims": dims(design),
         "sweep": pose_joints(design, run.sweep),
-        "extras": extras(design, run.task),
+        "extras": extras(design, run.task, run.settings),
     }
 
 
