@@ -40,3 +40,16 @@ def designs(layout) -> list[Design]:
         if inverse_kinematics(d, [0.0, 0.0, 0.3])[1]:
             out.append(d)
     return out
+
+
+@pytest.fixture(scope="session")
+def quick(tmp_path_factory):
+    """`hexa-pin reproduce --quick` made once for the session: (exit status, its folder, its
+    report.json), read by the reproduce and plot tests (which write only elsewhere)."""
+    import json
+
+    from hexa_pin.cli import main
+
+    out = tmp_path_factory.mktemp("repro") / "report"
+    code = main(["reproduce", "--quick", "--quiet", "--out", str(out)])
+    return code, out, json.loads((out / "report.json").read_text())

@@ -87,3 +87,12 @@ def hypervolume_2d(F, ref: Sequence[float]) -> float:
     ends = np.append(pts[1:, 0], ref[0])
     heights = ref[1] - np.minimum.accumulate(pts[:, 1])
     return float(np.sum((ends - pts[:, 0]) * heights))
+
+
+def stub_problem(**kw: object):
+    """The optimisation problem on the analytic stub evaluator (tests/optim_stub.py)."""
+    from optim_stub import StubSettings, evaluate
+
+    from hexa_pin.optim import HexaProblem
+
+    return HexaProblem(evaluator=evaluate, settings=StubSettings(), **kw)  # type: ignore[arg-type]

@@ -17,6 +17,7 @@ from hexa_pin.design import Design, random_designs
 from hexa_pin.dynamics import mass_matrix
 from hexa_pin.kinematics import jacobian
 from hexa_pin.model import constrained as cc
+from hexa_pin.model.closures import parse_closures
 from hexa_pin.model.mjcf import assembled_pose
 from hexa_pin.model.pinocchio_model import (
     assemble,
@@ -27,6 +28,7 @@ from hexa_pin.model.pinocchio_model import (
 )
 from hexa_pin.paper import PAPER_DESIGN_60
 
+GAMMA = ",".join(str(v) for v in PAPER_DESIGN_60)
 POSES = np.array([[0.0, 0.0, 0.30], [0.03, -0.02, 0.27], [-0.04, 0.04, 0.34]])
 
 
@@ -120,9 +122,8 @@ def test_bad_input_is_one_line_exit_2_and_writes_nothing(
 
 def test_design_options_given_with_from_take_precedence(run_60: Path, capsys) -> None:
     # a front design with another link radius scores as that design given by --gamma does
-    gamma = ",".join(str(v) for v in PAPER_DESIGN_60)
     scored = {}
-    for source in (["--from", str(run_60), "--rank", "60"], ["--gamma", gamma]):
+    for source in (["--from", str(run_60), "--rank", "60"], ["--gamma", GAMMA]):
         assert main(["indices", *source, "--grid", "3", "--link-radius", "0.005", "--json"]) == 0
         scored[source[0]] = json.loads(capsys.readouterr().out)
     assert scored["--from"]["eta_M"] == scored["--gamma"]["eta_M"]
@@ -131,3 +132,13 @@ def test_design_options_given_with_from_take_precedence(run_60: Path, capsys) ->
     assert main(["indices", "--from", str(run_60), "--rank", "60", "--grid", "3",
                  "--layout", "tangential", "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["layout"] == "tangential"
+
+
+def test_export_urdf_writes_both_files(tmp_path, capsys):
+    out = tmp_path / "hexa.urdf"
+    assert main(["export-urdf", "--gamma", GAMMA, "--layout", "radial", "-o", str(out)]) == 0
+    spec = parse_closures((tmp_path / "hexa.closures.yaml").read_text())
+    assert spec.urdf == "hexa.urdf" and spec.design["layout"] == "radial"
+    assert main(["export-urdf", "--gamma", GAMMA, "-o", str(out)]) == 2
+    assert "--force" in capsys.readouterr().err
+    assert main(["export-urdf", "--gamma", GAMMA, "-o", str(out), "--force"]) == 0

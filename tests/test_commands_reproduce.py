@@ -1,4 +1,4 @@
-"""`hexa-pin reproduce --quick` end to end, and `hexa-pin plot`: files, data, bad input."""
+"""`hexa-pin reproduce --quick` end to end (conftest's `quick`): files, data, resume, bad input."""
 
 from __future__ import annotations
 
@@ -14,14 +14,6 @@ from hexa_pin import paper
 from hexa_pin.cli import main
 from hexa_pin.report import compare
 from hexa_pin.report.reproduce import QUICK, ReproduceOptions, check_out_dir
-from hexa_pin.viz.figures import FORMATS
-
-
-@pytest.fixture(scope="module")
-def quick(tmp_path_factory):
-    out = tmp_path_factory.mktemp("repro") / "report"
-    code = main(["reproduce", "--quick", "--quiet", "--out", str(out)])
-    return code, out, json.loads((out / "report.json").read_text())
 
 
 def _rows(path) -> int:
@@ -93,47 +85,21 @@ def test_refuses_to_overwrite_a_report(quick, capsys):
     check_out_dir(out, replace(ReproduceOptions(preset=QUICK), force=True))  # allowed
 
 
-def test_plot_writes_figures_for_a_run(quick, tmp_path, capsys):
-    _, out, doc = quick
-    name = next(n for n, r in doc["runs"].items() if r["archive_size"] > 0)
-    dest = tmp_path / "figs"
-    assert main(["plot", str(out / "runs" / name), "--out", str(dest), "--rank", "1",
-                 "--map-grid", "3"]) == 0
-    written = sorted(p.name for p in dest.iterdir())
-    assert f"fig06_front.{FORMATS[0]}" in written and "fig11_l2.svg" in written
-    assert svg_counts(dest / "fig13_inv_kM.svg", "map", "path") == [9, 9, 9]
-
-
 @pytest.mark.parametrize(
     ("argv", "needle"),
     [
-        (["reproduce", "--quick", "--seed", "-1"], "--seed"),
-        (["plot", "no/such/run"], "no/such/run"),
-        (["plot", "{run}", "--rank", "100000"], "--rank 100000"),
-        (["plot", "{run}", "--gamma", "1,2"], "--gamma"),
-        (["plot", "{run}", "--map-grid", "100000"], "over the cap of 250000; use at most 288"),
-        (["plot", "{run}", "--out", "{file}"], "cannot make the folder"),
-        (["plot", "{binary}"], "is not a UTF-8 CSV file"),
-        (["reproduce", "--quick", "--out", "{file}/sub"], "cannot make the folder"),
+        (["--seed", "-1", "--out", "{out}"], "--seed"),
+        (["--out", "{file}/sub"], "cannot make the folder"),
     ],
 )
-def test_bad_input_is_one_line_and_exit_2(quick, tmp_path, capsys, argv, needle):
-    _, out, doc = quick
-    name = next(n for n, r in doc["runs"].items() if r["archive_size"] > 0)
+def test_bad_input_is_one_line_and_exit_2(tmp_path, capsys, argv, needle):
     a_file = tmp_path / "a_file"
     a_file.write_text("")
-    binary = tmp_path / "binary"  # a run folder whose front is not text
-    shutil.copytree(out / "runs" / name, binary)
-    (binary / "pareto.csv").write_bytes(bytes(range(128, 256)))
-    subs = {"{run}": str(out / "runs" / name), "{file}": str(a_file), "{binary}": str(binary)}
-    for key, value in subs.items():
-        argv = [a.replace(key, value) for a in argv]
-    if argv[0] == "reproduce" and "--out" not in argv:
-        argv += ["--out", str(tmp_path / "r")]
-    capsys.readouterr()
-    assert main(argv) == 2
+    argv = [a.replace("{file}", str(a_file)).replace("{out}", str(tmp_path / "r")) for a in argv]
+    assert main(["reproduce", "--quick", *argv]) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and needle in err, err
+    assert not (tmp_path / "r").exists()
 
 
 #: One layout-mode and one set of pairs, seeded: `one_layout`'s report, made again by

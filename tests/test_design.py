@@ -83,15 +83,3 @@ def test_paper_bounds_all_have_theta_B():
     corners = np.array(np.meshgrid(*zip(PAPER_LOWER, PAPER_UPPER, strict=True))).reshape(5, -1).T
     for g in corners:
         Design.from_gamma(g)
-
-
-def test_index_settings_refuse_the_same_physical_values():
-    from hexa_pin.indices import IndexSettings
-
-    for kwargs, fragment in (
-        ({"density": 1e-80}, "density=1e-80"),
-        ({"link_radius": 0.0}, "link_radius=0.0"),
-        ({"plate_thickness": 1e3}, "plate_thickness=1000.0"),
-    ):
-        with pytest.raises(InvalidDesignError, match=fragment):
-            IndexSettings(**kwargs)

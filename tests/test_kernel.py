@@ -1,26 +1,16 @@
-"""The lane-parallel kernel: poses scored in blocks are scored as if alone."""
+"""`hexa_pin.kernel.kernel`: its pieces alone, the segment distance and the two SVDs, against
+independent references (the lane helpers are in test_kernel_lanes.py)."""
 
 import math
-import platform
 
-import numba as nb
 import numpy as np
 import pytest
 
 from hexa_pin.constraints import segment_distance
 from hexa_pin.errors import InvalidInputError
-from hexa_pin.geometry import Geometry
-from hexa_pin.indices import IndexSettings, inverse_condition
-from hexa_pin.indices.fast import fast_local
+from hexa_pin.indices import inverse_condition
 from hexa_pin.kernel.kernel import _segments_min_sq, inverse_condition_blocks
-from hexa_pin.kernel.lanes import LANES, fdiv, fsqrt, slp_vectorizer, stack_buffer
-from hexa_pin.paper import PAPER_LOWER, PAPER_UPPER
-from hexa_pin.workspace import Workspace
-
-#: The same pose in another lane may meet differently contracted or reassociated
-#: instructions (the kernel's fastmath flags allow both), so it can differ in the last bits;
-#: a lane that read its neighbour's data would be off by far more.
-LANE_TOL = 1e-14
+from hexa_pin.kernel.lanes import LANES
 
 #: Kernel segment distances against the five-candidate reference: both are distances of
 #: points on the segments, so neither is below the minimum; on unit-size segments rounding
@@ -31,74 +21,6 @@ SEGMENT_TOL = 1e-13
 #: [0, 1]) agree to a few ε; 9e-16 seen. Carried column norms never recomputed put it off by
 #: 4e-11 on these matrices; a sweep stopped early moves it by far more.
 SVD_TOL = 1e-14
-
-
-def test_each_pose_scores_as_if_alone():
-    # A block mixes regular and irregular poses and its spare lanes repeat the last pose; a
-    # lane must not see its neighbours.
-    gammas = np.random.default_rng(3).uniform(PAPER_LOWER, PAPER_UPPER, (6, 5))
-    settings = IndexSettings(grid=3, max_tilt_deg=8.0, tilt_steps=2)
-    geom = Geometry.from_gammas(gammas, settings.layout, settings.mode)
-    ws = Workspace.paper_cube(3, max_tilt_deg=8.0, tilt_steps=2)
-    assert ws.size % LANES != 0  # a partial last block
-    kJ, kM, m = fast_local(geom, ws.positions, ws.rotations, settings)
-    regular = kJ > 0.0
-    assert regular.any() and not regular.all()  # the test needs both kinds in the blocks
-    worst = 0.0
-    for k in range(ws.size):
-        alone = fast_local(geom, ws.positions[k : k + 1], ws.rotations[k : k + 1], settings)
-        for a, b in zip(alone, (kJ, kM, m), strict=True):
-            worst = max(worst, float(np.abs(a[:, 0] - b[:, k]).max()))
-    assert worst <= LANE_TOL
-
-
-@nb.njit
-def _div(x, y):
-    return fdiv(x, y)
-
-
-@nb.njit
-def _sqrt(x):
-    return fsqrt(x)
-
-
-def test_bare_division_and_square_root_are_ieee():
-    assert _div(1.0, 0.0) == math.inf and _div(-1.0, 0.0) == -math.inf
-    assert math.isnan(_div(0.0, 0.0)) and math.isnan(_sqrt(-1.0))
-    x = np.random.default_rng(0).uniform(1e-3, 1e3, 50)
-    assert all(
-        _div(a, b) == a / b and _sqrt(a) == math.sqrt(a) for a, b in zip(x, x[::-1], strict=True)
-    )
-
-
-_N = 3 * LANES
-
-
-@nb.njit(fastmath=True)
-def _lane_kernel(a, out):
-    buf = nb.carray(stack_buffer(_N), (3, LANES))
-    for r in range(3):
-        for w in range(LANES):
-            buf[r, w] = a[r, w]
-    for w in range(LANES):
-        out[w] = fdiv(fsqrt(buf[0, w] * buf[1, w]), buf[2, w])
-
-
-@pytest.mark.skipif(platform.machine() not in ("x86_64", "AMD64"), reason="x86 SIMD check")
-def test_slp_vectorizer_packs_lane_loops():
-    # what the kernel's speed rests on: a lane loop over stack buffers, compiled with the
-    # SLP vectoriser, uses packed square roots. The setting is restored afterwards.
-    from numba.core import config
-
-    before = config.SLP_VECTORIZE
-    a = np.random.default_rng(1).uniform(1.0, 2.0, (3, LANES))
-    out = np.empty(LANES)
-    with slp_vectorizer():
-        _lane_kernel(a, out)
-    assert config.SLP_VECTORIZE == before
-    assert np.array_equal(out, np.sqrt(a[0] * a[1]) / a[2])
-    asm = _lane_kernel.inspect_asm(_lane_kernel.signatures[0])
-    assert "vsqrtpd" in asm
 
 
 def _segment_pairs(rng: np.random.Generator, n: int, sin2: float | None) -> np.ndarray:

@@ -1,18 +1,18 @@
-"""The pymoo problem and the Bees Algorithm, on the analytic stub and the real evaluator."""
+"""`hexa_pin.optim.bees`: the Bees Algorithm on the analytic stub, against NSGA-II as well."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
-from optim_stub import StubSettings, evaluate, true_front
+from helpers import stub_problem
+from optim_stub import evaluate, true_front
 from pymoo.algorithms.moo.nsga2 import NSGA2
 from pymoo.indicators.hv import HV
 from pymoo.optimize import minimize
 
 from hexa_pin.errors import InvalidInputError
 from hexa_pin.optim import BeesAlgorithm, HexaProblem
-from hexa_pin.optim.archive import constraint_dominates, nondominated
-from hexa_pin.optim.problem import CHUNK_ROWS
+from hexa_pin.optim.archive import nondominated
 from hexa_pin.paper import PAPER_LOWER, PAPER_UPPER
 
 SMALL = {"n_scouts": 30, "n_sites": 10, "n_recruits": 8}  # 110 evaluations per iteration
@@ -22,62 +22,13 @@ BUDGET = 2000
 #: BUDGET evaluations. Measured over seeds 0-4 and both selections: 0.77-0.89; uniform random
 #: sampling of the same budget: 0.54-0.70. So a broken neighbourhood search fails this.
 HV_SHARE = 0.72
-#: G is the same division -margin / scale the test does (scales 0.2 and 30° in radians):
-#: equal to the bit as seen; 1e-15 allows a few ulps of difference in the scale.
-G_SCALE_TOL = 1e-15
 #: rec - x re-subtracts x from a draw within x ± ngh: rounding of ulp(x), up to 1.4e-14 for
 #: θ_P near 120°.
 NEIGHBOURHOOD_ROUNDING = 1e-12
 
 
-def stub_problem(**kw: object) -> HexaProblem:
-    return HexaProblem(evaluator=evaluate, settings=StubSettings(), **kw)  # type: ignore[arg-type]
-
-
 def run(alg: object, seed: int, problem: HexaProblem | None = None) -> object:
     return minimize(problem or stub_problem(), alg, ("n_eval", BUDGET), seed=seed)
-
-
-def test_problem_signs_and_scales() -> None:
-    p = stub_problem()
-    rng = np.random.default_rng(0)
-    X = rng.uniform(PAPER_LOWER, PAPER_UPPER, size=(3 * CHUNK_ROWS + 5, 5))
-    out = p.evaluate(X, return_as_dictionary=True)
-    ref = evaluate(X)
-    np.testing.assert_array_equal(out["F"], -np.column_stack([ref.eta_J, ref.eta_M]))
-    np.testing.assert_array_equal(out["G"] <= 0.0, ref.margins >= 0.0)
-    # inv_kJ scaled by its 0.2 limit, the joint angle by 30°
-    np.testing.assert_allclose(out["G"][:, 0], -ref.margins[:, 0] / 0.2, rtol=G_SCALE_TOL)
-    np.testing.assert_allclose(
-        out["G"][:, 1], -ref.margins[:, 1] / np.radians(30.0), rtol=G_SCALE_TOL
-    )
-
-
-def test_chunked_real_evaluation_is_exact() -> None:
-    from hexa_pin.indices import IndexSettings, evaluate_gammas
-
-    settings = IndexSettings(grid=2)
-    p = HexaProblem(settings=settings)
-    X = np.random.default_rng(1).uniform(PAPER_LOWER, PAPER_UPPER, size=(2 * CHUNK_ROWS + 3, 5))
-    eta_j, eta_m, margins = p.evaluate_raw(X)
-    ref = evaluate_gammas(X, settings)
-    np.testing.assert_array_equal(eta_j, ref.eta_J)
-    np.testing.assert_array_equal(eta_m, ref.eta_M)
-    np.testing.assert_array_equal(margins, ref.margins)
-    assert p.constraint_names == ref.constraint_names
-
-
-@pytest.mark.parametrize(
-    ("lower", "upper"),
-    [
-        (PAPER_LOWER, PAPER_LOWER),  # empty box
-        (PAPER_LOWER, np.r_[PAPER_UPPER[:2], 130.0, PAPER_UPPER[3:]]),  # θ_P > 120°
-        (np.r_[-0.1, PAPER_LOWER[1:]], PAPER_UPPER),  # negative length
-    ],
-)
-def test_bad_bounds(lower: np.ndarray, upper: np.ndarray) -> None:
-    with pytest.raises(InvalidInputError):
-        stub_problem(lower=lower, upper=upper)
 
 
 @pytest.mark.parametrize(
@@ -153,11 +104,3 @@ def test_tuned_same_seed_same_front() -> None:
     make = lambda: BeesAlgorithm(sites_from_archive=True, clip=True, shrink=0.8, stlim=3, **SMALL)  # noqa: E731
     a, b = run(make(), 7), run(make(), 7)
     np.testing.assert_array_equal(a.X, b.X)
-
-
-def test_constraint_domination_is_feasibility_first() -> None:
-    good, bad = np.array([0.0, 0.0]), np.array([-1.0, -1.0])
-    assert constraint_dominates(good, 0.0, bad, 0.1)  # feasible beats better-but-infeasible
-    assert constraint_dominates(bad, 0.1, good, 0.2)  # less violation wins
-    assert constraint_dominates(bad, 0.0, good, 0.0)
-    assert not constraint_dominates(good, 0.0, good, 0.0)

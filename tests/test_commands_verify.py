@@ -1,4 +1,4 @@
-"""`hexa_pin.checks.verify` and the `verify` / `export-urdf` commands, bad input included."""
+"""`hexa-pin verify` (and the design arguments it shares with export-urdf), bad input included."""
 
 from __future__ import annotations
 
@@ -10,21 +10,18 @@ import pytest
 
 import hexa_pin.commands.verify as verify_command
 from hexa_pin.checks.verify import (
-    FD_TOL,
     JACOBIAN_TOL,
     MASS_EXACT_TOL,
     Tolerances,
     fd_jacobian,
     rel_err,
     sample_poses,
-    verify,
 )
 from hexa_pin.cli import main
 from hexa_pin.design import Design
 from hexa_pin.dynamics import mass_matrix
 from hexa_pin.errors import InvalidInputError
 from hexa_pin.kinematics import jacobian
-from hexa_pin.model.closures import parse_closures
 from hexa_pin.paper import PAPER_DESIGN_60
 
 GAMMA = ",".join(str(v) for v in PAPER_DESIGN_60)
@@ -41,34 +38,6 @@ KEYS = {
     "closure_residual_max", "reach_max_err", "joint_angles_max_abs_err",
     "clearances_max_abs_err", "neglected_term_ratio", "passed", "tolerances",
 }
-
-
-def test_rel_err_is_max_over_max():
-    a = np.array([[1.0, 2.0], [3.0, 4.0]])
-    b = np.array([[1.0, 2.0], [3.0, 8.0]])
-    assert rel_err(a, b) == 0.5  # 4 / 8, exactly
-    assert rel_err(a[0], b[0], core=1) == 0.0
-
-
-def test_fd_jacobian_matches_the_analytic_one():
-    design = Design.from_gamma(PAPER_DESIGN_60, layout="tangential")
-    x, R = sample_poses(design, 3, np.random.default_rng(0), 5.0)
-    assert np.max(rel_err(fd_jacobian(design, x, R), jacobian(design, x, R))) < FD_TOL
-
-
-def test_same_seed_same_report():
-    designs = [Design.from_gamma(PAPER_DESIGN_60)]
-    a = verify(designs, 8, np.random.default_rng(3), orientation_deg=3.0).to_dict()
-    b = verify(designs, 8, np.random.default_rng(3), orientation_deg=3.0).to_dict()
-    assert a == b and a["passed"] and a["poses"] == 8
-
-
-def test_tolerance_breach_fails_the_report():
-    strict = Tolerances(jacobian=0.0)
-    report = verify([Design.from_gamma(PAPER_DESIGN_60)], 4, np.random.default_rng(0),
-                    tolerances=strict)
-    assert not report.passed
-    assert report.failures[0].startswith("jacobian_max_rel_err=")
 
 
 def test_cli_json_for_one_design(capsys):
@@ -112,16 +81,6 @@ def test_cli_exit_1_when_a_tolerance_is_exceeded(monkeypatch, capsys):
                         lambda *a, **k: real(*a, **k, tolerances=Tolerances(energy=0.0)))
     assert main(["verify", "--gamma", GAMMA, "--poses", "3", "--json"]) == 1
     assert json.loads(capsys.readouterr().out)["passed"] is False
-
-
-def test_export_urdf_writes_both_files(tmp_path, capsys):
-    out = tmp_path / "hexa.urdf"
-    assert main(["export-urdf", "--gamma", GAMMA, "--layout", "radial", "-o", str(out)]) == 0
-    spec = parse_closures((tmp_path / "hexa.closures.yaml").read_text())
-    assert spec.urdf == "hexa.urdf" and spec.design["layout"] == "radial"
-    assert main(["export-urdf", "--gamma", GAMMA, "-o", str(out)]) == 2
-    assert "--force" in capsys.readouterr().err
-    assert main(["export-urdf", "--gamma", GAMMA, "-o", str(out), "--force"]) == 0
 
 
 BAD = [
