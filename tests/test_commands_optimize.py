@@ -38,9 +38,10 @@ HV_TOL = 1e-12
 #: Seconds to wait for the first checkpoint of the subprocess (imports and JIT included).
 FIRST_CHECKPOINT_TIMEOUT_S = 120.0
 
-#: The run several tests share (`shared_run`). The budget buys the first scouts (150) and
-#: three Table 1 iterations (2180 each, so 6690 evaluations): after the first checkpoint
-#: (the scouts) a killed run still has three iterations to go, ~1 s of slack for the kill.
+#: The run several tests share (`shared_run`), with optimize's default algorithm for this
+#: budget (the tuned Bees Algorithm, 160 evaluations an iteration: 4680 in all). Checkpoints
+#: come at most a twentieth of the run apart, so a run killed at its first still has nearly
+#: all of its ~1 s of work to go: room for the kill to land before it finishes.
 SHARED_EVALUATIONS = 4600
 SHARED_ARGS = ["optimize", "--evaluations", str(SHARED_EVALUATIONS), *SMALL]
 
