@@ -37,9 +37,10 @@ EXACT_CHUNK = 64
 TRIANGLE_SAMPLES = 8
 #: Where the surface bends into the set (concave, or a crease where two constraints meet)
 #: its chords lie outside it, by ~h² κ / 8: shapes touching the triangles had sampled points
-#: up to 0.02 step outside on design 60 (three layout-modes, 31³ samples of each box). Shapes
-#: are kept this far [steps] inside the triangles.
-CHORD_MARGIN = 0.05
+#: up to 0.08 step outside on design 60 (four layout-modes, the paper's pairs, 15³ samples of
+#: each box; `python tools/workspace_volume.py checks`). Shapes are kept this far [steps]
+#: inside the triangles.
+CHORD_MARGIN = 0.15
 
 
 @dataclass(frozen=True)
