@@ -21,8 +21,10 @@ START_TIMEOUT_S = 180.0
 #: Seconds an interrupted or orphaned process may take to be gone.
 END_TIMEOUT_S = 60.0
 
-#: A tiny real run: 8 poses per design, a few hundred evaluations.
+#: A tiny real run: 8 poses per design.
 TINY = ["--grid", "2", "--quiet"]
+#: The paper's Bees (Table 1): 150 scouts, then 2180 evaluations, enough for a front at grid 2.
+TABLE1 = ["--algorithm", "bees"]
 
 
 def one_line_error(capsys: pytest.CaptureFixture[str], command: str) -> str:
@@ -99,8 +101,9 @@ def held_lock(lock_path: Path, pid: int = 4242) -> Iterator[None]:
 
 
 def tiny_run(out: Path, *extra: str) -> Path:
-    """A finished real run into `out` (a few hundred evaluations, 8 poses each)."""
-    assert main(["optimize", "--out", str(out), "--evaluations", "300", *TINY, *extra]) == 0
+    """A finished real run into `out` (2330 evaluations of 8 poses each)."""
+    assert main(["optimize", "--out", str(out), "--evaluations", "300", *TABLE1, *TINY,
+                 *extra]) == 0
     return out
 
 

@@ -19,8 +19,8 @@ COMMANDS = {
     "indices": ["indices", "--grid", "2"],
     "help": ["optimize", "--help"],
     "export-urdf": ["export-urdf", "-o", "{tmp}/h.urdf"],
-    "optimize": ["optimize", "--out", "{tmp}/run", "--evaluations", "300", "--grid", "2",
-                 "--quiet"],
+    "optimize": ["optimize", "--out", "{tmp}/run", "--evaluations", "300", "--algorithm",
+                 "bees", "--grid", "2", "--quiet"],
 }
 
 

@@ -3,10 +3,18 @@ and a run or report folder that holds anything not hexa-pin's (`--out /`, `--out
 
 from __future__ import annotations
 
+import shutil
+from pathlib import Path
+
 import pytest
-from safety_util import TINY, one_line_error
+from safety_util import TINY, one_line_error, tiny_run
 
 from hexa_pin.cli import main
+
+
+@pytest.fixture(scope="module")
+def a_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    return tiny_run(tmp_path_factory.mktemp("paths") / "run")
 
 
 @pytest.mark.parametrize("argv", [
@@ -20,14 +28,15 @@ from hexa_pin.cli import main
     ["indices", "--from", "", "--rank", "1"],
     ["view", "--html", ""],
 ])
-def test_an_empty_path_is_refused(argv, tmp_path, monkeypatch, capsys) -> None:
+def test_an_empty_path_is_refused(argv, a_run, tmp_path, monkeypatch, capsys) -> None:
     monkeypatch.chdir(tmp_path)  # where an empty path would have written
-    (tmp_path / "run").mkdir()
+    shutil.copytree(a_run, tmp_path / "run")
     argv = [a.replace("{run}", str(tmp_path / "run")).replace("{tmp}", str(tmp_path))
             for a in argv]
+    capsys.readouterr()
     assert main(argv) == 2
     err = capsys.readouterr().err.strip()
-    assert err.count("\n") == 0 and "empty" in err, err
+    assert err.count("\n") == 0 and "an empty path names no" in err, err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["run"]
 
 
