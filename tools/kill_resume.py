@@ -14,6 +14,8 @@ resumed run differs.
 from __future__ import annotations
 
 import argparse
+import contextlib
+import io
 import json
 import os
 import random
@@ -52,9 +54,15 @@ def run_args(algorithm: str, evaluations: int, grid: int) -> list[str]:
             "--grid", str(grid), "--quiet"]
 
 
+def quietly(argv: list[str]) -> int:
+    """`hexa-pin ARGV` in this process, its summary line kept off this tool's table."""
+    with contextlib.redirect_stdout(io.StringIO()):
+        return hexa_pin(argv)
+
+
 def reference(folder: Path, args: list[str], workers: int) -> tuple[list[bytes], float]:
     """The uninterrupted run's files, and the wall time of its iterations [s]."""
-    assert hexa_pin([*args, "--workers", str(workers), "--out", str(folder)]) == 0
+    assert quietly([*args, "--workers", str(workers), "--out", str(folder)]) == 0
     wall = float(json.loads((folder / "run.json").read_text())["wall_time_s"])
     return [(folder / name).read_bytes() for name in RESULTS], wall
 
@@ -109,8 +117,8 @@ def run_trials(algorithms: list[str], workers: list[int], trials: int, seed: int
                     delay /= 2.0
                 else:
                     raise RuntimeError(f"{algorithm}: every run finished before its kill")
-                assert hexa_pin(["optimize", "--resume", str(folder), "--quiet",
-                                 "--workers", str(n)]) == 0
+                assert quietly(["optimize", "--resume", str(folder), "--quiet",
+                                "--workers", str(n)]) == 0
                 same = [(folder / name).read_bytes() for name in RESULTS] == ref
                 out.append(Trial(algorithm, n, delay, done, same))
     return out

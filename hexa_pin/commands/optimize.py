@@ -36,8 +36,10 @@ def register(subparsers: Any) -> None:
         "optimize",
         help="multi-objective design optimisation (Bees Algorithm or NSGA-II)",
         description="Maximise the global indices (eta_J, eta_M) over the design vector within "
-        "the paper's ranges, subject to the constraints. Writes pareto.csv, history.csv, "
-        "run.json and a checkpoint after every iteration into --out.",
+        "the paper's ranges, subject to the constraints. Writes into --out run.json at the "
+        "start, history.csv after every iteration, a checkpoint after every iteration (or "
+        "less often once writing it would cost more than 1/20 of the time, and at once on "
+        "Ctrl-C), and pareto.csv with run.json's results at the end.",
     )
     where = p.add_mutually_exclusive_group(required=True)
     where.add_argument("--out", type=path_arg, metavar="DIR",
@@ -63,7 +65,8 @@ def register(subparsers: Any) -> None:
         action="append",
         default=None,
         metavar="NAME=LO:HI",
-        help=f"override a search range ({', '.join(GAMMA_NAMES)}; theta_P in deg); repeatable",
+        help=f"override a search range ({', '.join(GAMMA_NAMES)}; theta_P in deg); repeatable, "
+        "once per variable",
     )
     add_index_args(p)
     bees = p.add_argument_group("Bees Algorithm (with --algorithm bees: the paper's Table 1)")
@@ -86,8 +89,14 @@ def register(subparsers: Any) -> None:
 
 def parse_bounds(items: list[str] | None) -> tuple[tuple[float, ...], tuple[float, ...]]:
     lower, upper = [float(v) for v in PAPER_LOWER], [float(v) for v in PAPER_UPPER]
+    given: dict[str, str] = {}
     for item in items or []:
         name, sep, rng = item.partition("=")
+        if name in given:
+            raise InvalidInputError(
+                f"--bounds {name} is given twice ({given[name]!r} and {item!r}); give each "
+                "variable once")
+        given[name] = item
         lo_text, sep2, hi_text = rng.partition(":")
         if not sep or not sep2 or name not in GAMMA_NAMES:
             raise InvalidInputError(
