@@ -2,7 +2,8 @@
 
 The finite-difference route shares nothing with `hexa_pin.dynamics` but the design data: it
 moves the motors along θ(t) = θ0 + t θ̇, solves the forward kinematics at t = ±h, and
-differentiates every body's position and orientation. Pinocchio's check is in test_model_pinocchio_model.py.
+differentiates every body's position and orientation. Pinocchio's check is in
+test_model_pinocchio_model.py.
 """
 
 import numpy as np
