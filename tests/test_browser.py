@@ -32,6 +32,10 @@ if CHROMIUM is None or CHROMEDRIVER is None:
 MIN_ROD_PIXELS = 200
 #: Seconds to let the viewer build the scene and render; the scene is local, no network.
 RENDER_WAIT = 1.5
+#: Seconds the sweep has to move the robot on screen: within a second on an idle machine,
+#: but software rendering on a loaded one can hold a frame for seconds (0.7 s was too short
+#: twice in a full suite), so the test looks again until then.
+ANIMATION_DEADLINE_S = 20.0
 
 FLAGS = (
     "--headless",
@@ -104,9 +108,13 @@ def test_sweep_animation_plays_in_the_static_scene(browser, tmp_path: Path) -> N
     assert main(["view", "--sweep", "workspace", "--html", str(scene)]) == 0
     _open(browser, scene)
     first = browser.get_screenshot_as_png()
-    time.sleep(0.7)
-    second = browser.get_screenshot_as_png()
-    assert rod_pixels(first) >= MIN_ROD_PIXELS and rod_pixels(second) >= MIN_ROD_PIXELS
     a = np.asarray(Image.open(io.BytesIO(first)).convert("RGB")).astype(int)
-    b = np.asarray(Image.open(io.BytesIO(second)).convert("RGB")).astype(int)
-    assert np.sum(np.any(a != b, axis=-1)) > 100, "the robot did not move: no animation"
+    deadline = time.monotonic() + ANIMATION_DEADLINE_S
+    while True:
+        time.sleep(0.5)
+        second = browser.get_screenshot_as_png()
+        b = np.asarray(Image.open(io.BytesIO(second)).convert("RGB")).astype(int)
+        if np.sum(np.any(a != b, axis=-1)) > 100:
+            break
+        assert time.monotonic() < deadline, "the robot did not move: no animation"
+    assert rod_pixels(first) >= MIN_ROD_PIXELS and rod_pixels(second) >= MIN_ROD_PIXELS
