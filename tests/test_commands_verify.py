@@ -9,14 +9,8 @@ import numpy as np
 import pytest
 
 import hexa_pin.commands.verify as verify_command
-from hexa_pin.checks.verify import (
-    JACOBIAN_TOL,
-    MASS_EXACT_TOL,
-    Tolerances,
-    fd_jacobian,
-    rel_err,
-    sample_poses,
-)
+from hexa_pin.checks.poses import fd_jacobian, rel_err, sample_poses
+from hexa_pin.checks.verify import JACOBIAN_TOL, MASS_EXACT_TOL, Tolerances
 from hexa_pin.cli import main
 from hexa_pin.design import Design
 from hexa_pin.dynamics import mass_matrix
