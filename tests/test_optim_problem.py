@@ -36,10 +36,10 @@ def test_chunked_real_evaluation_is_exact() -> None:
     settings = IndexSettings(grid=2)
     p = HexaProblem(settings=settings)
     X = np.random.default_rng(1).uniform(PAPER_LOWER, PAPER_UPPER, size=(2 * CHUNK_ROWS + 3, 5))
-    eta_j, eta_m, margins = p.evaluate_raw(X)
+    values, margins = p.evaluate_raw(X)
     ref = evaluate_gammas(X, settings)
-    np.testing.assert_array_equal(eta_j, ref.eta_J)
-    np.testing.assert_array_equal(eta_m, ref.eta_M)
+    np.testing.assert_array_equal(values[:, 0], ref.eta_J)
+    np.testing.assert_array_equal(values[:, 1], ref.eta_M)
     np.testing.assert_array_equal(margins, ref.margins)
     assert p.constraint_names == ref.constraint_names
 

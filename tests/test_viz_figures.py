@@ -38,7 +38,7 @@ def test_front_points_equal_data_and_file(tmp_path):
 
 def test_parameter_figure_two_panels_of_the_front():
     v = np.linspace(0.15, 0.3, 6)
-    fig = figures.parameter_figure("r_B", v, v * 2, v * 3)
+    fig = figures.parameter_figure("r_B", v, ("a", v * 2), ("b", v * 3))
     assert figures.plotted_points(fig, "front") == 12
     labels = [ax.get_xlabel() for ax in fig.axes]
     assert all("[m]" in s for s in labels)

@@ -137,12 +137,18 @@ def speed(args: argparse.Namespace) -> int:
     design = Design.from_gamma(PAPER_DESIGN_60, args.layout, args.mode)
     settings = settings_for(design, limits=PAPER_PAIRS)
     workspace_volume(design, settings, steps=COARSE_STEPS)  # compile and import first
+    coarse = dict(steps=COARSE_STEPS, refine_steps=COARSE_REFINE_STEPS, scan=False,
+                  reachable=False)
     settings_list = {
-        f"default ({DEFAULT_STEPS} steps, usable only)": dict(reachable=False, scan=False),
+        f"default ({DEFAULT_STEPS} steps): usable volume": dict(reachable=False, scan=False,
+                                                                inscribed=()),
+        f"default ({DEFAULT_STEPS} steps): usable, box, cylinder": dict(reachable=False,
+                                                                        scan=False),
         f"default ({DEFAULT_STEPS} steps): usable, reachable, box, cylinder, scan": {},
-        f"optimiser ({COARSE_STEPS} steps, {COARSE_REFINE_STEPS} falsi step, usable only)":
-            dict(steps=COARSE_STEPS, refine_steps=COARSE_REFINE_STEPS, scan=False,
-                 reachable=False),
+        f"optimiser ({COARSE_STEPS} steps, {COARSE_REFINE_STEPS} falsi step): usable volume":
+            dict(coarse, inscribed=()),
+        "optimiser: usable volume and box": dict(coarse, inscribed=("box",)),
+        "optimiser: usable volume, box, cylinder": coarse,
     }
     print(f"design 60, {args.layout}/{args.mode}, the paper's pairs; best of {args.repeats}")
     print(f"kernel here now: {_kernel_us_per_pose(design):.2f} µs per pose\n")

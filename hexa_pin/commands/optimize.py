@@ -1,4 +1,5 @@
-"""`hexa-pin optimize`: the paper's design problem with the Bees Algorithm or NSGA-II.
+"""`hexa-pin optimize`: the paper's design problem, or one of the user's objectives, with the
+Bees Algorithm, NSGA-II or NSGA-III.
 
 Exit status: 0 a front was found, 1 the search found no feasible design (pareto.csv is
 written with its header only), 2 bad input or a refused run folder / checkpoint.
@@ -25,6 +26,7 @@ from hexa_pin.optim.config import (
     settings_dict,
 )
 from hexa_pin.optim.folder import CHECKPOINT_FILE, PARETO_FILE, RunState
+from hexa_pin.optim.objectives import DEFAULT_OBJECTIVES, OBJECTIVES, Bound, parse_objectives
 from hexa_pin.optim.run import RunSummary, resume_run, start_run
 from hexa_pin.paper import PAPER_LOWER, PAPER_UPPER
 
@@ -34,9 +36,11 @@ from ._common import add_index_args, apply_index_options, index_options, path_ar
 def register(subparsers: Any) -> None:
     p = subparsers.add_parser(
         "optimize",
-        help="multi-objective design optimisation (Bees Algorithm or NSGA-II)",
-        description="Maximise the global indices (eta_J, eta_M) over the design vector within "
-        "the paper's ranges, subject to the constraints. Writes into --out run.json at the "
+        help="multi-objective design optimisation (Bees Algorithm, NSGA-II, NSGA-III)",
+        description="Optimise the design vector within the paper's ranges, subject to the "
+        "paper's constraints: by default the global indices (eta_J, eta_M); with --objectives "
+        "two or more of eta_J, eta_M, the usable workspace volume, the largest cube and "
+        "cylinder in it, and the cycle time on a task. Writes into --out run.json at the "
         "start, history.csv after every iteration, a checkpoint after every iteration (or "
         "less often once writing it would cost more than 1/20 of the time, and at once on "
         "Ctrl-C), and pareto.csv with run.json's results at the end.",
@@ -48,7 +52,18 @@ def register(subparsers: Any) -> None:
     p.add_argument("--algorithm", choices=ALGORITHMS, default=None,
                    help="default: the best front measured for the budget, the tuned Bees up "
                    f"to {TUNED_BEES_UP_TO} evaluations and NSGA-II beyond (--preset paper: "
-                   "the paper's Table 1 Bees)")
+                   "the paper's Table 1 Bees); NSGA-III with three or more objectives")
+    goal = p.add_argument_group("objectives")
+    goal.add_argument("--objectives", default=None, metavar="A,B[,...]",
+                      help=f"two or more of {', '.join(OBJECTIVES)} (default eta_J,eta_M); "
+                      "volume [m^3], box_side and cylinder_radius [m] at the coarse workspace "
+                      "setting, cycle_time [s] with --task")
+    goal.add_argument("--task", type=path_arg, default=None, metavar="FILE",
+                      help="task file (YAML) for cycle_time (tools/tasks/ ships the standard "
+                      "cycle)")
+    goal.add_argument("--constraint", action="append", default=None, metavar="NAME<=V",
+                      help="bound an objective, e.g. cycle_time<=0.5 or volume>=0.01 "
+                      "(units as above); repeatable")
     p.add_argument("--seed", type=int, default=None, help="random seed (default 1)")
     p.add_argument(
         "--evaluations",
@@ -126,14 +141,30 @@ def _bees_params(args: argparse.Namespace) -> dict[str, Any]:
     return params
 
 
+def _goals(args: argparse.Namespace) -> dict[str, Any]:
+    """The objectives, constraints and task the options give, as RunConfig fields."""
+    out: dict[str, Any] = {}
+    if args.objectives is not None:
+        out["objectives"] = parse_objectives(args.objectives)
+    if args.constraint:
+        out["constraints"] = tuple(Bound.parse(c).text for c in args.constraint)
+    if args.task is not None:
+        from hexa_pin.task import load_task
+
+        out["task"] = load_task(args.task).to_dict()
+    return out
+
+
 def _config(args: argparse.Namespace) -> RunConfig:
     from hexa_pin.indices import IndexSettings
 
     evaluations = args.evaluations or DEFAULT_EVALUATIONS
+    goals = _goals(args)
     params = _bees_params(args)
     bees_options = args.preset is not None or bool(params)
+    n_obj = len(goals.get("objectives", DEFAULT_OBJECTIVES))
     if args.algorithm is None and not bees_options:
-        algorithm, params = default_algorithm(evaluations)
+        algorithm, params = default_algorithm(evaluations, n_obj)
     else:
         algorithm = args.algorithm or "bees"
     if bees_options and algorithm != "bees":
@@ -153,6 +184,7 @@ def _config(args: argparse.Namespace) -> RunConfig:
         upper=upper,
         settings=settings_dict(settings),
         algorithm_params=params,
+        **goals,
     )
 
 
@@ -175,6 +207,8 @@ def _expected(args: argparse.Namespace) -> dict[str, Any]:
     if args.bounds:
         lower, upper = parse_bounds(args.bounds)
         expect["lower"], expect["upper"] = list(lower), list(upper)
+    for key, value in _goals(args).items():
+        expect[key] = list(value) if isinstance(value, tuple) else value
     return expect
 
 

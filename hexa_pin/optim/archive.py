@@ -14,9 +14,11 @@ from numpy.typing import NDArray
 from pymoo.indicators.hv import HV
 from pymoo.util.nds.non_dominated_sorting import NonDominatedSorting
 
-#: Reference point of the run's own hypervolume, in objective space F = -η: η_J = η_M = 0,
-#: the worst value an index can take. Fixed, so the history of every run (and of a resumed
-#: one) is on one scale; the comparison tool uses its own normalised reference.
+#: Reference point of the run's own hypervolume for the paper's objectives, in objective
+#: space F = -η: η_J = η_M = 0, the worst value an index can take. Fixed, so the history of
+#: every run (and of a resumed one) is on one scale; other objectives take theirs from
+#: `hexa_pin.optim.objectives` (`hv_reference`); the comparison tool uses its own
+#: normalised reference.
 RUN_HV_REFERENCE = (0.0, 0.0)
 
 
@@ -59,14 +61,17 @@ def order_front(X: NDArray[np.float64], F: NDArray[np.float64]) -> NDArray[np.in
 
 @dataclass
 class FrontArchive:
-    """Feasible non-dominated designs: X (k, n_var), F (k, n_obj). Picklable."""
+    """Feasible non-dominated designs: X (k, n_var), F (k, n_obj); `reference` (n_obj,) the
+    hypervolume's reference point in F. Picklable."""
 
     X: NDArray[np.float64]
     F: NDArray[np.float64]
+    reference: tuple[float, ...] = RUN_HV_REFERENCE
 
     @classmethod
-    def empty(cls, n_var: int, n_obj: int = 2) -> FrontArchive:
-        return cls(np.empty((0, n_var)), np.empty((0, n_obj)))
+    def empty(cls, n_var: int, reference: tuple[float, ...] = RUN_HV_REFERENCE
+              ) -> FrontArchive:
+        return cls(np.empty((0, n_var)), np.empty((0, len(reference))), tuple(reference))
 
     def __len__(self) -> int:
         return len(self.X)
@@ -81,11 +86,14 @@ class FrontArchive:
         self.X, self.F = allX[order], allF[order]
 
     def hypervolume(self) -> float:
-        return run_hypervolume(self.F)
+        return run_hypervolume(self.F, self.reference)
 
 
-def run_hypervolume(F: NDArray[np.float64]) -> float:
-    """Area dominated by F (= -η) up to `RUN_HV_REFERENCE`, in η units (at most 1)."""
+def run_hypervolume(F: NDArray[np.float64],
+                    reference: tuple[float, ...] = RUN_HV_REFERENCE) -> float:
+    """Hypervolume dominated by F up to `reference` (pymoo's, any number of objectives), in
+    the product of the objectives' units (at most 1 for the paper's η_J, η_M); points not
+    better than the reference in every objective add nothing."""
     if len(F) == 0:
         return 0.0
-    return float(HV(ref_point=np.array(RUN_HV_REFERENCE))(np.asarray(F, dtype=float)))
+    return float(HV(ref_point=np.array(reference, dtype=float))(np.asarray(F, dtype=float)))

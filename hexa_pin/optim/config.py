@@ -5,6 +5,7 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import json
+import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
@@ -13,13 +14,20 @@ import numpy as np
 
 from hexa_pin.design import check_bounds
 from hexa_pin.errors import HexaPinError, InvalidInputError, ModelFileError
+from hexa_pin.optim.objectives import (
+    DEFAULT_OBJECTIVES,
+    Bound,
+    check_objectives,
+    objective,
+    parse_objectives,
+)
 from hexa_pin.paper import PAPER_LOWER, PAPER_UPPER
 
 if TYPE_CHECKING:  # pymoo behind these takes 0.3 s to import: not for `hexa-pin --help`
     from hexa_pin.optim.problem import HexaProblem
     from hexa_pin.optim.replay import EvaluationLog
 
-ALGORITHMS = ("bees", "nsga2")
+ALGORITHMS = ("bees", "nsga2", "nsga3")
 
 #: Default budget: 50 000 evaluations, 24 Table 1 iterations (150 + 23 x 2180 = 50 290 are
 #: spent: a run stops after the iteration that reaches the budget). At the default workspace
@@ -32,6 +40,10 @@ DEFAULT_EVALUATIONS = 50_000
 #: leads NSGA-II's hypervolume from about 1 500 to 14 500 evaluations, NSGA-II leads beyond,
 #: and the paper's Table 1 Bees trails both (p = 0.0002). `--preset paper` is Table 1.
 TUNED_BEES_UP_TO = 14_500
+
+#: NSGA-III's population, the default with three or more objectives: about this many
+#: Das-Dennis reference directions (`nsga3_partitions`), NSGA-II's 100 as measured for two.
+NSGA3_DIRECTIONS = 100
 
 #: The evaluator a run names in run.json by default: `hexa_pin.indices.evaluate_gammas`
 #: scored with `IndexSettings`.
@@ -108,6 +120,9 @@ class RunConfig:
     settings: Mapping[str, Any] = field(default_factory=dict)
     algorithm_params: Mapping[str, Any] = field(default_factory=dict)
     evaluator: str = DEFAULT_EVALUATOR
+    objectives: tuple[str, ...] = DEFAULT_OBJECTIVES
+    constraints: tuple[str, ...] = ()
+    task: Mapping[str, Any] | None = None
 
     def __post_init__(self) -> None:
         if self.algorithm not in ALGORITHMS:
@@ -121,9 +136,29 @@ class RunConfig:
         lo, hi = check_bounds(self.lower, self.upper)
         object.__setattr__(self, "lower", tuple(float(v) for v in lo))
         object.__setattr__(self, "upper", tuple(float(v) for v in hi))
+        object.__setattr__(self, "objectives", parse_objectives(self.objectives))
+        bounds = tuple(Bound.parse(str(c)) for c in self.constraints)
+        object.__setattr__(self, "constraints", tuple(b.text for b in bounds))
+        check_objectives(self.objectives, bounds, self.task)
+        if self.task is not None:
+            from hexa_pin.task import task_from_dict
+
+            object.__setattr__(self, "task", task_from_dict(self.task, "the run's task").to_dict())
+
+    @property
+    def paper_objectives(self) -> bool:
+        """The paper's two objectives, unbounded: the evaluator's output is the run's."""
+        return self.objectives == DEFAULT_OBJECTIVES and not self.constraints
 
     def to_json(self) -> dict[str, Any]:
-        return json.loads(json.dumps(dataclasses.asdict(self), default=_json_default))
+        """JSON-ready fields; objectives, constraints and task left out at their defaults,
+        so that a run of the paper's objectives has the digest it had before they existed."""
+        data = json.loads(json.dumps(dataclasses.asdict(self), default=_json_default))
+        for key, default in (("objectives", list(DEFAULT_OBJECTIVES)), ("constraints", []),
+                             ("task", None)):
+            if data[key] == default:
+                del data[key]
+        return data
 
     @classmethod
     def from_json(cls, data: Mapping[str, Any]) -> RunConfig:
@@ -139,7 +174,7 @@ class RunConfig:
         unknown = set(kw) - names
         if unknown:
             raise ModelFileError(f"run configuration has unknown keys {sorted(unknown)}")
-        for key in ("lower", "upper"):
+        for key in ("lower", "upper", "objectives", "constraints"):
             if key in kw:
                 kw[key] = tuple(kw[key])
         return cls(**kw)
@@ -179,15 +214,27 @@ def settings_dict(settings: Any) -> dict[str, Any]:
     return json.loads(json.dumps(dataclasses.asdict(settings), default=_json_default))
 
 
-def default_algorithm(evaluations: int) -> tuple[str, dict[str, Any]]:
+def default_algorithm(evaluations: int, n_obj: int = 2) -> tuple[str, dict[str, Any]]:
     """The algorithm and parameters with the best front measured for a budget of
     `evaluations` (`TUNED_BEES_UP_TO`): the tuned Bees, or NSGA-II (population 100, as
-    measured)."""
+    measured); with three or more objectives NSGA-III, pymoo's many-objective algorithm
+    (`NSGA3_DIRECTIONS`)."""
+    if n_obj >= 3:
+        return "nsga3", {"n_partitions": nsga3_partitions(n_obj)}
     if evaluations <= TUNED_BEES_UP_TO:
         from hexa_pin.optim.bees import TUNED_PARAMS
 
         return "bees", dict(TUNED_PARAMS)
     return "nsga2", {"pop_size": 100}
+
+
+def nsga3_partitions(n_obj: int) -> int:
+    """Das-Dennis partitions giving at most `NSGA3_DIRECTIONS` reference directions (at
+    least 1): C(p + n_obj - 1, n_obj - 1) directions for p partitions."""
+    p = 1
+    while math.comb(p + n_obj, n_obj - 1) <= NSGA3_DIRECTIONS:
+        p += 1
+    return p
 
 
 def make_algorithm(config: RunConfig) -> Any:
@@ -197,6 +244,14 @@ def make_algorithm(config: RunConfig) -> Any:
         from hexa_pin.optim.bees import BeesAlgorithm
 
         return BeesAlgorithm(**params)
+    if config.algorithm == "nsga3":
+        from pymoo.algorithms.moo.nsga3 import NSGA3
+        from pymoo.util.ref_dirs import get_reference_directions
+
+        n_obj = len(config.objectives)
+        p = int(params.pop("n_partitions", nsga3_partitions(n_obj)))
+        ref_dirs = get_reference_directions("das-dennis", n_obj, n_partitions=p)
+        return NSGA3(ref_dirs=ref_dirs, **params)
     from pymoo.algorithms.moo.nsga2 import NSGA2
 
     return NSGA2(**params)
@@ -207,7 +262,13 @@ def algorithm_parameters(config: RunConfig) -> dict[str, Any]:
     alg = make_algorithm(config)
     if config.algorithm == "bees":
         return dict(alg.params())
+    extra: dict[str, Any] = {}
+    if config.algorithm == "nsga3":
+        extra = {"reference_directions": "das-dennis", "n_directions": len(alg.ref_dirs),
+                 "n_partitions": int(config.algorithm_params.get(
+                     "n_partitions", nsga3_partitions(len(config.objectives))))}
     return {
+        **extra,
         "pop_size": alg.pop_size,
         "n_offsprings": alg.n_offsprings,
         "crossover": type(alg.mating.crossover).__name__,
@@ -220,16 +281,39 @@ def algorithm_parameters(config: RunConfig) -> dict[str, Any]:
     }
 
 
+def make_evaluation(config: RunConfig) -> tuple[Callable[..., Any], Any]:
+    """(evaluator, settings) of a configuration's problem: the registered evaluator itself
+    for the paper's objectives, else `evaluate_objectives` around it."""
+    evaluate, settings = evaluator_entry(config.evaluator).evaluate, config.build_settings()
+    if config.paper_objectives:
+        return evaluate, settings
+    from hexa_pin.optim.objectives import ObjectiveSettings, evaluate_objectives
+
+    task = None
+    if config.task is not None:
+        from hexa_pin.task import task_from_dict
+
+        task = task_from_dict(config.task, "the run's task")
+    try:
+        spec = ObjectiveSettings(evaluate, settings, config.objectives,
+                                 tuple(Bound.parse(c) for c in config.constraints), task)
+    except InvalidInputError as exc:
+        raise ModelFileError(f"the run's objectives are refused: {exc}") from None
+    return evaluate_objectives, spec
+
+
 def make_problem(config: RunConfig, runner: Any = None,
                  log: EvaluationLog | None = None) -> HexaProblem:
     """The configuration's problem; with `log`, one whose evaluations are logged and, while
     the log has recorded ones, served from it (`hexa_pin.optim.replay`)."""
+    evaluator, settings = make_evaluation(config)
     kw: dict[str, Any] = {
-        "evaluator": evaluator_entry(config.evaluator).evaluate,
-        "settings": config.build_settings(),
+        "evaluator": evaluator,
+        "settings": settings,
         "lower": config.lower,
         "upper": config.upper,
         "runner": runner,
+        "objectives": [objective(n) for n in config.objectives],
     }
     if log is None:
         from hexa_pin.optim.problem import HexaProblem

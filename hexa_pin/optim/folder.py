@@ -6,13 +6,16 @@ A run folder holds
   evaluator's settings), its hash, package versions, status, evaluations, wall time and the
   final hypervolume;
 - `checkpoint.npz`: plain data, rewritten atomically after every iteration: every evaluation
-  so far in order (float arrays X, eta_J, eta_M, margins; `hexa_pin.optim.replay` says why
-  that is the whole state) and `meta`, UTF-8 JSON bytes: the format, the configuration hash,
-  the iterations' history rows, the wall time, the algorithm's Generator state after the
-  last iteration and a SHA-256 of the arrays. It is read with `allow_pickle=False`: nothing
-  in it can run code. (`checkpoint.pkl`, a pickle of earlier versions, is never loaded.)
+  so far in order (float arrays X, values — the objectives', in run.json's order — and
+  margins; `hexa_pin.optim.replay` says why that is the whole state) and `meta`, UTF-8 JSON
+  bytes: the format, the configuration hash, the iterations' history rows, the wall time,
+  the algorithm's Generator state after the last iteration and a SHA-256 of the arrays. It
+  is read with `allow_pickle=False`: nothing in it can run code. (A format-2 checkpoint,
+  with eta_J and eta_M for values, is read as its values; `checkpoint.pkl`, a pickle of
+  earlier versions, is never loaded.)
 - `history.csv`: iteration, evaluations, archive size, hypervolume;
-- `pareto.csv`: the archive, the paper's Table 2 columns plus θ_B, sorted by η_J.
+- `pareto.csv`: the archive: rank, the objectives' values (the paper's Table 2 columns by
+  default), γ and θ_B, sorted by the first objective.
 """
 
 from __future__ import annotations
@@ -34,6 +37,7 @@ from hexa_pin.design import GAMMA_NAMES, Design
 from hexa_pin.errors import InvalidInputError, ModelFileError
 from hexa_pin.files import atomic_write_bytes
 from hexa_pin.optim.config import RunConfig, _json_default, algorithm_parameters, config_digest
+from hexa_pin.optim.objectives import objective
 
 if TYPE_CHECKING:
     from hexa_pin.optim.archive import FrontArchive
@@ -49,12 +53,16 @@ RUN_FILES = (RUN_FILE, CHECKPOINT_FILE, HISTORY_FILE, PARETO_FILE, LEGACY_CHECKP
 #: `hexa-pin plot`'s default folder for a run's figures, inside it.
 FIGURES_DIR = "figures"
 
-PARETO_HEADER = ("rank", "eta_J", "eta_M", "r_B", "r_P", "theta_P_deg", "l1", "l2", "theta_B_deg")
+#: pareto.csv's columns around the objectives': rank, then the objectives, then these.
+PARETO_DESIGN_COLUMNS = ("r_B", "r_P", "theta_P_deg", "l1", "l2", "theta_B_deg")
+PARETO_HEADER = ("rank", "eta_J", "eta_M", *PARETO_DESIGN_COLUMNS)  # the paper's objectives
 HISTORY_HEADER = ("iteration", "evaluations", "archive_size", "hypervolume")
 
-CHECKPOINT_FORMAT = "hexa-pin checkpoint 2"
+CHECKPOINT_FORMAT = "hexa-pin checkpoint 3"
 #: The checkpoint's arrays (`hexa_pin.optim.replay.LOG_ARRAYS`) and its JSON.
-_ARRAYS = ("X", "eta_J", "eta_M", "margins")
+_ARRAYS = ("X", "values", "margins")
+#: Format 2 (before objectives were chosen): eta_J and eta_M where 3 has values.
+_FORMATS = {CHECKPOINT_FORMAT: _ARRAYS, "hexa-pin checkpoint 2": ("X", "eta_J", "eta_M", "margins")}
 _META = "meta"
 _ZIP_MAGIC = b"PK\x03\x04"
 
@@ -71,15 +79,20 @@ def _num(x: float) -> str:
     return repr(float(x))  # shortest text that reads back to the same float
 
 
-def pareto_rows(archive: FrontArchive, layout: str, mode: str) -> list[list[str]]:
-    """Table 2 rows: η_J ascending (ties by η_M descending), rank 1..N."""
-    eta = -archive.F
-    order = np.lexsort((-eta[:, 1], eta[:, 0]))
+def pareto_header(objectives: tuple[str, ...]) -> tuple[str, ...]:
+    """pareto.csv's header for a run of these objectives."""
+    return ("rank", *objectives, *PARETO_DESIGN_COLUMNS)
+
+
+def pareto_rows(X: np.ndarray, values: np.ndarray, layout: str, mode: str) -> list[list[str]]:
+    """Rows of designs X (N, 5) with objective values (N, K): the first objective ascending,
+    ties by the second descending (Table 2's order by default: η_J up, η_M down), rank 1..N."""
+    order = np.lexsort((-values[:, 1], values[:, 0]))
     rows = []
     for rank, i in enumerate(order, start=1):
-        g = archive.X[i]
+        g = X[i]
         theta_b = math.degrees(Design.from_gamma(g, layout=layout, mode=mode).theta_B)
-        rows.append([str(rank), *(_num(v) for v in (*eta[i], *g, theta_b))])
+        rows.append([str(rank), *(_num(v) for v in (*values[i], *g, theta_b))])
     return rows
 
 
@@ -117,9 +130,9 @@ class Checkpoint:
     rng_state: dict[str, Any]
 
 
-def _arrays_digest(arrays: dict[str, np.ndarray]) -> str:
+def _arrays_digest(arrays: dict[str, np.ndarray], keys: tuple[str, ...] = _ARRAYS) -> str:
     sha = hashlib.sha256()
-    for key in _ARRAYS:
+    for key in keys:
         a = np.ascontiguousarray(arrays[key], dtype=np.float64)
         sha.update(f"{key}{a.shape}".encode())
         sha.update(a.tobytes())
@@ -171,11 +184,12 @@ def load_checkpoint(path: Path, digest: str) -> Checkpoint:
         raise ModelFileError(f"{path} is not a hexa-pin checkpoint (not an .npz); left as is")
     try:
         with np.load(io.BytesIO(data), allow_pickle=False) as npz:
-            if set(npz.files) != {*_ARRAYS, _META}:
+            keys = next((k for k in _FORMATS.values() if set(npz.files) == {*k, _META}), None)
+            if keys is None:
                 raise ModelFileError(
                     f"{path} is not a hexa-pin checkpoint (arrays {sorted(npz.files)}); "
                     "left as is")
-            arrays = {key: npz[key] for key in _ARRAYS}
+            arrays = {key: npz[key] for key in keys}
             meta = json.loads(npz[_META].tobytes().decode("utf-8"))
     except ModelFileError:
         raise
@@ -191,11 +205,17 @@ def load_checkpoint(path: Path, digest: str) -> Checkpoint:
 
 
 def _checked(path: Path, digest: str, arrays: dict[str, np.ndarray], meta: Any) -> Checkpoint:
-    if not isinstance(meta, dict) or meta.get("format") != CHECKPOINT_FORMAT:
+    keys = _FORMATS.get(str(meta.get("format"))) if isinstance(meta, dict) else None
+    if keys is None or set(keys) != set(arrays):
         raise ModelFileError(f"{path} is not a hexa-pin checkpoint (format); left as is")
     if any(a.dtype != np.float64 for a in arrays.values()) or \
-            _arrays_digest(arrays) != meta.get("arrays_sha256"):
+            _arrays_digest(arrays, keys) != meta.get("arrays_sha256"):
         raise ModelFileError(f"checkpoint {path} is corrupt (checksum mismatch); left as is")
+    if "eta_J" in arrays:  # format 2: the paper's two objectives
+        if arrays["eta_J"].shape != arrays["eta_M"].shape or arrays["eta_J"].ndim != 1:
+            raise ModelFileError(f"checkpoint {path} is malformed (shapes); left as is")
+        arrays = {"X": arrays["X"], "margins": arrays["margins"],
+                  "values": np.column_stack([arrays["eta_J"], arrays["eta_M"]])}
     stored = str(meta.get("config_hash"))
     if stored != digest:
         raise ModelFileError(
@@ -203,8 +223,8 @@ def _checked(path: Path, digest: str, arrays: dict[str, np.ndarray], meta: Any) 
             f"!= {digest[:12]} of {RUN_FILE}); left as is"
         )
     n = len(arrays["X"])
-    shapes = (arrays["X"].shape == (n, len(GAMMA_NAMES)), arrays["eta_J"].shape == (n,),
-              arrays["eta_M"].shape == (n,), arrays["margins"].ndim == 2,
+    shapes = (arrays["X"].shape == (n, len(GAMMA_NAMES)), arrays["values"].ndim == 2,
+              len(arrays["values"]) == n, arrays["margins"].ndim == 2,
               len(arrays["margins"]) == n)
     history, elapsed, rng = meta.get("history"), meta.get("elapsed_s"), meta.get("rng_state")
     if not all(shapes) or not isinstance(history, list) or not isinstance(rng, dict) \
@@ -248,7 +268,9 @@ def _write_run_json(out: Path, config: RunConfig, status: str, **extra: Any) -> 
         "layout": layout,
         "mode": mode,
         "variables": list(GAMMA_NAMES),
-        "objectives": ["eta_J", "eta_M"],
+        "objectives": list(config.objectives),
+        "objective_units": [objective(n).unit for n in config.objectives],
+        "objective_senses": [objective(n).sense for n in config.objectives],
         "algorithm_parameters": algorithm_parameters(config),
         "versions": package_versions(),
         **extra,

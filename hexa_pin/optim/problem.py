@@ -1,9 +1,11 @@
 """The paper's design problem (section 6) as a vectorised pymoo problem.
 
 Variables are the design vector γ = [r_B, r_P, θ_P, l1, l2] in user units (lengths [m],
-θ_P [deg]) within the paper's ranges (eq. 65) unless overridden. Objectives are
-F = [-η_J, -η_M] (pymoo minimises); constraints are G = -margin / scale, so G ≤ 0 exactly
-when a margin holds.
+θ_P [deg]) within the paper's ranges (eq. 65) unless overridden. Objectives are the run's
+(`hexa_pin.optim.objectives`; the paper's F = [-η_J, -η_M] by default): F = -value for one
+maximised, +value for one minimised (pymoo minimises), `UNSCORED_F` where a value was not
+computed (an infeasible design, whose F nothing compares); constraints are
+G = -margin / scale, so G ≤ 0 exactly when a margin holds.
 
 Why the scales: the evaluator's margins come in different units (radians, metres, plain
 index values), and pymoo's constraint violation CV is their plain sum, which is what
@@ -31,6 +33,8 @@ from numpy.typing import NDArray
 from pymoo.core.problem import Problem
 
 from hexa_pin.design import GAMMA_NAMES, check_bounds
+from hexa_pin.errors import InvalidInputError
+from hexa_pin.optim.objectives import DEFAULT_OBJECTIVES, OBJECTIVES, Objective
 from hexa_pin.paper import PAPER_LOWER, PAPER_UPPER
 
 #: Rows per evaluation task. Fixed so that the split of a batch never depends on the number
@@ -53,9 +57,15 @@ DEFAULT_MARGIN_SCALES: tuple[tuple[str, float], ...] = (
 FALLBACK_SCALE = 1.0
 
 
+#: F of a value not computed (NaN in the log): finite, so pymoo's arithmetic stays finite;
+#: it only ever stands for infeasible designs, which are ranked by their violation alone.
+UNSCORED_F = 1e12
+
+
 class EvaluationResult(Protocol):
-    eta_J: NDArray[np.float64]
-    eta_M: NDArray[np.float64]
+    """An evaluator's output: eta_J, eta_M (N,) — or values (N, K) in the objectives' order
+    (`hexa_pin.optim.objectives.ObjectiveValues`) — margins (N, C), constraint_names."""
+
     margins: NDArray[np.float64]
     constraint_names: tuple[str, ...]
 
@@ -81,21 +91,21 @@ def margin_scale(name: str, scales: Sequence[tuple[str, float]] = DEFAULT_MARGIN
 
 def _evaluate_chunk(evaluator: Evaluator, settings: Any, gammas: NDArray) -> tuple:
     res = evaluator(gammas, settings)
-    return (
-        np.asarray(res.eta_J, dtype=float),
-        np.asarray(res.eta_M, dtype=float),
-        np.asarray(res.margins, dtype=float),
-        tuple(res.constraint_names),
-    )
+    values = getattr(res, "values", None)
+    if values is None:  # an evaluator of the paper's two indices
+        values = np.column_stack([res.eta_J, res.eta_M])  # type: ignore[attr-defined]
+    values = np.reshape(np.asarray(values, dtype=float), (len(gammas), -1))
+    return values, np.asarray(res.margins, dtype=float), tuple(res.constraint_names)
 
 
 class HexaProblem(Problem):
-    """Maximise (η_J, η_M) over γ subject to the evaluator's margins (see module docstring).
+    """Optimise the objectives over γ subject to the evaluator's margins (module docstring).
 
     `evaluator` and `settings` default to `hexa_pin.indices.evaluate_gammas` and
-    `IndexSettings()`; inject others (e.g. a cheap analytic function) for tests. `runner`
-    is an executor-like object (`.map`) used to spread chunks over processes; it is not
-    pickled with the problem (checkpoints re-attach one).
+    `IndexSettings()`; inject others (e.g. a cheap analytic function) for tests.
+    `objectives` are the evaluator's values' (default the paper's η_J, η_M; their senses
+    make F). `runner` is an executor-like object (`.map`) used to spread chunks over
+    processes; it is not pickled with the problem (checkpoints re-attach one).
     """
 
     def __init__(
@@ -106,6 +116,7 @@ class HexaProblem(Problem):
         upper: Sequence[float] = tuple(PAPER_UPPER),
         runner: Runner | Executor | None = None,
         margin_scales: Sequence[tuple[str, float]] = DEFAULT_MARGIN_SCALES,
+        objectives: Sequence[Objective] | None = None,
     ) -> None:
         if evaluator is None or settings is None:
             from hexa_pin.indices import IndexSettings, evaluate_gammas
@@ -116,21 +127,25 @@ class HexaProblem(Problem):
         self.evaluator: Evaluator = evaluator  # type: ignore[assignment]
         self.settings = settings
         self.runner = runner
+        self.objectives = tuple(objectives or (OBJECTIVES[n] for n in DEFAULT_OBJECTIVES))
         # One evaluation at the box centre tells how many constraints there are.
         probe = _evaluate_chunk(self.evaluator, settings, ((lo + hi) / 2.0)[None, :])
-        self.constraint_names: tuple[str, ...] = probe[3]
+        if probe[0].shape[1] != len(self.objectives):
+            raise InvalidInputError(f"the evaluator gives {probe[0].shape[1]} values, the "
+                                    f"problem has {len(self.objectives)} objectives")
+        self.constraint_names: tuple[str, ...] = probe[2]
         self.scales = np.array([margin_scale(n, margin_scales) for n in self.constraint_names])
         super().__init__(
             n_var=len(GAMMA_NAMES),
-            n_obj=2,
+            n_obj=len(self.objectives),
             n_ieq_constr=len(self.constraint_names),
             xl=lo,
             xu=hi,
             exclude_from_serialization=["runner"],
         )
 
-    def evaluate_raw(self, X: NDArray[np.float64]) -> tuple[NDArray, NDArray, NDArray]:
-        """(eta_J (N,), eta_M (N,), margins (N, C)) for rows of γ, chunked as documented."""
+    def evaluate_raw(self, X: NDArray[np.float64]) -> tuple[NDArray, NDArray]:
+        """(values (N, K), margins (N, C)) for rows of γ, chunked as documented."""
         X = np.atleast_2d(np.asarray(X, dtype=float))
         chunks = [X[i : i + CHUNK_ROWS] for i in range(0, len(X), CHUNK_ROWS)]
         n = len(chunks)
@@ -141,14 +156,17 @@ class HexaProblem(Problem):
                 self.runner.map(_evaluate_chunk, [self.evaluator] * n, [self.settings] * n, chunks)
             )
         if not parts:
-            c = len(self.constraint_names)
-            return np.empty(0), np.empty(0), np.empty((0, c))
-        eta_j = np.concatenate([p[0] for p in parts])
-        eta_m = np.concatenate([p[1] for p in parts])
-        margins = np.concatenate([np.reshape(p[2], (len(p[0]), -1)) for p in parts])
-        return eta_j, eta_m, margins
+            return np.empty((0, len(self.objectives))), np.empty((0, len(self.scales)))
+        values = np.concatenate([p[0] for p in parts])
+        margins = np.concatenate([np.reshape(p[1], (len(p[0]), -1)) for p in parts])
+        return values, margins
+
+    def to_F(self, values: NDArray[np.float64]) -> NDArray[np.float64]:
+        """pymoo's F (N, K) of objective values (N, K) (module docstring)."""
+        F = np.column_stack([o.to_minimise(values[:, k]) for k, o in enumerate(self.objectives)])
+        return np.where(np.isnan(F), UNSCORED_F, F)
 
     def _evaluate(self, x: NDArray, out: dict, *args: Any, **kwargs: Any) -> None:
-        eta_j, eta_m, margins = self.evaluate_raw(x)
-        out["F"] = -np.column_stack([eta_j, eta_m])
+        values, margins = self.evaluate_raw(x)
+        out["F"] = self.to_F(values)
         out["G"] = -margins / self.scales

@@ -24,7 +24,7 @@ from hexa_pin.optim.problem import HexaProblem
 Array = NDArray[np.float64]
 
 #: The log's arrays, in the order a checkpoint stores and hashes them.
-LOG_ARRAYS = ("X", "eta_J", "eta_M", "margins")
+LOG_ARRAYS = ("X", "values", "margins")
 
 
 class CheckpointMismatch(ModelFileError):
@@ -32,7 +32,8 @@ class CheckpointMismatch(ModelFileError):
 
 
 class EvaluationLog:
-    """Evaluations in order: X (N, n_var) and the outputs eta_J, eta_M (N,), margins (N, C).
+    """Evaluations in order: X (N, n_var) and the outputs values (N, K) (the objectives',
+    NaN where not computed), margins (N, C).
 
     The first `recorded` rows came from a checkpoint and are served back (`serve`) until
     they are used up; later rows are appended as they are computed (`append`).
@@ -62,7 +63,7 @@ class EvaluationLog:
                 parts[:] = [np.concatenate(parts)]
         return {key: parts[0] for key, parts in self._parts.items()}
 
-    def serve(self, X: Array) -> tuple[Array, Array, Array] | None:
+    def serve(self, X: Array) -> tuple[Array, Array] | None:
         """The recorded outputs for `X` while replaying, else None; CheckpointMismatch if
         `X` is not, bit for bit, the next recorded batch."""
         if not self.replaying:
@@ -74,11 +75,10 @@ class EvaluationLog:
                 f"the algorithm asks for other designs than recorded (evaluations {start + 1}"
                 f"..{stop} of {self.recorded})")
         self.cursor = stop
-        return (rec["eta_J"][start:stop].copy(), rec["eta_M"][start:stop].copy(),
-                rec["margins"][start:stop].copy())
+        return rec["values"][start:stop].copy(), rec["margins"][start:stop].copy()
 
-    def append(self, X: Array, eta_j: Array, eta_m: Array, margins: Array) -> None:
-        for key, value in zip(LOG_ARRAYS, (X, eta_j, eta_m, margins), strict=True):
+    def append(self, X: Array, values: Array, margins: Array) -> None:
+        for key, value in zip(LOG_ARRAYS, (X, values, margins), strict=True):
             self._parts[key].append(np.array(value, dtype=np.float64))
 
 
@@ -88,13 +88,15 @@ class LoggedProblem(HexaProblem):
     def __init__(self, log: EvaluationLog, **kwargs: Any) -> None:
         super().__init__(**kwargs)
         self.log = log
-        width = log.arrays()["margins"].shape[1] if log.recorded else len(self.constraint_names)
-        if width != len(self.constraint_names):
-            raise CheckpointMismatch(
-                f"it records {width} constraints, the evaluator has "
-                f"{len(self.constraint_names)}")
+        if log.recorded:
+            rec = log.arrays()
+            for what, have, want in (("constraints", rec["margins"].shape[1],
+                                      len(self.constraint_names)),
+                                     ("objectives", rec["values"].shape[1], self.n_obj)):
+                if have != want:
+                    raise CheckpointMismatch(f"it records {have} {what}, the run has {want}")
 
-    def evaluate_raw(self, X: Array) -> tuple[Array, Array, Array]:
+    def evaluate_raw(self, X: Array) -> tuple[Array, Array]:
         X = np.ascontiguousarray(np.atleast_2d(X), dtype=np.float64)
         served = self.log.serve(X)
         if served is not None:

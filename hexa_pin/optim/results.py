@@ -12,30 +12,47 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hexa_pin.design import Design
-from hexa_pin.errors import HexaPinError, ModelFileError
-from hexa_pin.optim.folder import PARETO_FILE, PARETO_HEADER, RUN_FILE, _read_run_json
+from hexa_pin.errors import HexaPinError, InvalidInputError, ModelFileError
+from hexa_pin.optim.folder import PARETO_FILE, RUN_FILE, _read_run_json, pareto_header
+from hexa_pin.optim.objectives import DEFAULT_OBJECTIVES, parse_objectives
 
 
 @dataclass(frozen=True)
 class ParetoFront:
-    """The designs of a run's front, in pareto.csv order (η_J ascending).
+    """The designs of a run's front, in pareto.csv order (the first objective ascending).
 
-    `gammas` are the design vectors as written (re-evaluating them reproduces the η values
+    `gammas` are the design vectors as written (re-evaluating them reproduces the values
     bit for bit); `designs` are the same as `Design` objects with the run's layout, mode and
     physical data (θ_P in radians there, so `Design.gamma` may differ in the last bit).
+    `objectives` names the columns of `values` (N, K) (the paper's η_J, η_M by default).
     """
 
     run_dir: Path
     designs: tuple[Design, ...]
     gammas: NDArray[np.float64]  # (N, 5) user units exactly as in pareto.csv
-    eta_J: NDArray[np.float64]
-    eta_M: NDArray[np.float64]
+    objectives: tuple[str, ...]
+    values: NDArray[np.float64]  # (N, K) in the objectives' units
     config: dict[str, Any]
     layout: str
     mode: str
 
     def __len__(self) -> int:
         return len(self.designs)
+
+    def value(self, name: str) -> NDArray[np.float64]:
+        """(N,) values of objective `name`; ModelFileError if the run did not optimise it."""
+        if name not in self.objectives:
+            raise ModelFileError(f"{self.run_dir} optimised {', '.join(self.objectives)}, "
+                                 f"not {name}")
+        return self.values[:, self.objectives.index(name)]
+
+    @property
+    def eta_J(self) -> NDArray[np.float64]:
+        return self.value("eta_J")
+
+    @property
+    def eta_M(self) -> NDArray[np.float64]:
+        return self.value("eta_M")
 
 
 def load_pareto(run_dir: Path | str) -> ParetoFront:
@@ -46,6 +63,8 @@ def load_pareto(run_dir: Path | str) -> ParetoFront:
     settings = meta["config"].get("settings") or {}
     names = ("link_radius", "plate_thickness", "density")
     physical = {k: float(settings[k]) for k in names if k in settings}
+    objectives = _objectives(run_dir, meta)
+    header = pareto_header(objectives)
     path = run_dir / PARETO_FILE
     try:
         with path.open(newline="", encoding="utf-8") as handle:
@@ -57,29 +76,40 @@ def load_pareto(run_dir: Path | str) -> ParetoFront:
         raise ModelFileError(f"cannot read {path}: {exc.strerror}") from None
     except (UnicodeDecodeError, csv.Error) as exc:
         raise ModelFileError(f"{path} is not a UTF-8 CSV file ({exc})") from None
-    if not rows or tuple(rows[0]) != PARETO_HEADER:
-        raise ModelFileError(f"{path}: header must be {','.join(PARETO_HEADER)}")
+    if not rows or tuple(rows[0]) != header:
+        raise ModelFileError(f"{path}: header must be {','.join(header)}")
     if len(rows) == 1:
         raise ModelFileError(f"{path} holds no designs: the run found no feasible design")
-    designs, eta, gammas = [], [], []
+    k = len(objectives)
+    designs, vals, gammas = [], [], []
     for line, row in enumerate(rows[1:], start=2):
         try:
             values = [float(v) for v in row]
-            if len(values) != len(PARETO_HEADER):
+            if len(values) != len(header):
                 raise ValueError(f"{len(values)} fields")
-            bad = [name for name, v in zip(PARETO_HEADER, values, strict=True)
-                   if not math.isfinite(v)]
+            bad = [name for name, v in zip(header, values, strict=True) if not math.isfinite(v)]
             if bad:
                 raise ValueError(f"{', '.join(bad)} not a finite number")
-            designs.append(Design.from_gamma(values[3:8], layout=layout, mode=mode, **physical))
+            designs.append(Design.from_gamma(values[1 + k : 6 + k], layout=layout, mode=mode,
+                                             **physical))
         except (ValueError, HexaPinError) as exc:
             raise ModelFileError(f"{path}, line {line}: bad row ({exc})") from None
-        eta.append(values[1:3])
-        gammas.append(values[3:8])
-    e, g = np.array(eta), np.array(gammas)
-    e.setflags(write=False)
+        vals.append(values[1 : 1 + k])
+        gammas.append(values[1 + k : 6 + k])
+    v, g = np.array(vals), np.array(gammas)
+    v.setflags(write=False)
     g.setflags(write=False)
-    return ParetoFront(run_dir, tuple(designs), g, e[:, 0], e[:, 1], meta["config"], layout, mode)
+    return ParetoFront(run_dir, tuple(designs), g, objectives, v, meta["config"], layout, mode)
+
+
+def _objectives(run_dir: Path, meta: dict[str, Any]) -> tuple[str, ...]:
+    names = meta.get("objectives", list(DEFAULT_OBJECTIVES))
+    try:
+        if not isinstance(names, list) or not all(isinstance(n, str) for n in names):
+            raise InvalidInputError(f"{names!r} is not a list of names")
+        return parse_objectives(names)
+    except InvalidInputError as exc:
+        raise ModelFileError(f"{run_dir / RUN_FILE}: bad objectives ({exc})") from None
 
 
 __all__ = ["RUN_FILE", "ParetoFront", "load_pareto"]

@@ -21,6 +21,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from hexa_pin.design import GAMMA_NAMES
 from hexa_pin.errors import InvalidInputError, ModelFileError
 from hexa_pin.files import check_replaceable, foreign_entries, output_folder, remove_stale_temps
@@ -33,7 +35,6 @@ from hexa_pin.optim.folder import (
     HISTORY_HEADER,
     LEGACY_CHECKPOINT_FILE,
     PARETO_FILE,
-    PARETO_HEADER,
     RUN_FILES,
     Checkpoint,
     RunState,
@@ -43,9 +44,11 @@ from hexa_pin.optim.folder import (
     _write_run_json,
     load_checkpoint,
     load_config,
+    pareto_header,
     pareto_rows,
     save_checkpoint,
 )
+from hexa_pin.optim.objectives import objective
 
 
 @dataclass(frozen=True)
@@ -72,7 +75,11 @@ def _record(state: RunState) -> None:
 
 def _finish(out: Path, config: RunConfig, state: RunState, resumed: bool) -> RunSummary:
     layout, mode = config.layout_mode()
-    _write_csv(out / PARETO_FILE, PARETO_HEADER, pareto_rows(state.archive, layout, mode))
+    objectives = [objective(n) for n in config.objectives]
+    values = np.column_stack([o.from_minimise(state.archive.F[:, k])
+                              for k, o in enumerate(objectives)])
+    _write_csv(out / PARETO_FILE, pareto_header(config.objectives),
+               pareto_rows(state.archive.X, values, layout, mode))
     _write_csv(out / HISTORY_FILE, HISTORY_HEADER, [list(map(str, r)) for r in state.history])
     n_eval = int(state.algorithm.evaluator.n_eval)
     hv = state.archive.hypervolume()
@@ -84,7 +91,7 @@ def _finish(out: Path, config: RunConfig, state: RunState, resumed: bool) -> Run
         iterations=len(state.history),
         archive_size=len(state.archive),
         hypervolume=hv,
-        hypervolume_reference_eta=[0.0, 0.0],
+        hypervolume_reference=[o.hv_reference for o in objectives],
         wall_time_s=state.elapsed,
     )
     return RunSummary(out, n_eval, len(state.archive), hv, state.elapsed, resumed)
@@ -204,7 +211,17 @@ def _new_state(config: RunConfig, runner: Any, checkpoint: Checkpoint | None = N
     algorithm.setup(make_problem(config, runner, log), termination=("n_eval", config.evaluations),
                     seed=config.seed)
     elapsed = checkpoint.elapsed if checkpoint is not None else 0.0
-    return RunState(algorithm, FrontArchive.empty(len(GAMMA_NAMES)), [], log, elapsed)
+    return RunState(algorithm, FrontArchive.empty(len(GAMMA_NAMES), hv_reference(config)), [],
+                    log, elapsed)
+
+
+def hv_reference(config: RunConfig) -> tuple[float, ...]:
+    """The run's hypervolume reference point in pymoo's F (`Objective.hv_reference`)."""
+    refs = []
+    for name in config.objectives:
+        o = objective(name)
+        refs.append(float(o.to_minimise(np.array(o.hv_reference))) + 0.0)  # + 0.0: no -0.0
+    return tuple(refs)
 
 
 def _owner(out: Path) -> str:
@@ -291,7 +308,7 @@ def _resume(
 
 def _check_expected(out: Path, config: RunConfig, expect: Mapping[str, Any]) -> None:
     """Refuse configuration fields the caller asked for that differ from the run's."""
-    stored = config.to_json()
+    stored = json.loads(json.dumps(dataclasses.asdict(config), default=_json_default))
     for key, value in expect.items():
         want = json.loads(json.dumps(value, default=_json_default))
         have: Any = stored
@@ -299,8 +316,11 @@ def _check_expected(out: Path, config: RunConfig, expect: Mapping[str, Any]) -> 
             have = have.get(part) if isinstance(have, dict) else None
         if have != want:
             theirs = "the default" if have is None else repr(have)
+            asked = f"{key}={want!r}"
+            if len(asked) + len(theirs) > 120:  # a task: one line, not two documents
+                asked, theirs = f"the {key} given", "one"
             raise ModelFileError(
-                f"--resume {out}: {key}={want!r} differs from the run's {theirs}; "
+                f"--resume {out}: {asked} differs from the run's {theirs}; "
                 f"drop the option or start a new run"
             )
 

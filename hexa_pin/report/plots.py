@@ -12,12 +12,15 @@ from hexa_pin import paper
 from hexa_pin.design import GAMMA_NAMES
 from hexa_pin.errors import ModelFileError
 from hexa_pin.indices.maps import PlaneMaps
+from hexa_pin.optim.objectives import DEFAULT_OBJECTIVES, objective
 from hexa_pin.viz import figures
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
 FRONT = "fig06_front"
+#: The front's figure of a run of other objectives than the paper's.
+OBJECTIVES_FRONT = "front"
 HYPERVOLUME = "hypervolume"
 MAPS = {"inv_kJ": "fig12_inv_kJ", "inv_kM": "fig13_inv_kM"}
 
@@ -56,6 +59,12 @@ def write_run_figures(
                               lock=False)
 
 
+def _objectives(run_dir: Path) -> tuple[str, ...]:
+    from hexa_pin.optim.folder import load_config
+
+    return load_config(run_dir).objectives
+
+
 def run_figures(
     run_dir: Path,
     ours_table2: Sequence[tuple[float, float]] | None = None,
@@ -68,21 +77,28 @@ def run_figures(
 
     suffix = f" ({label})" if label else ""
     made: list[tuple[str, Figure]] = []
-    paper_pts = [(r.eta_J, r.eta_M) for r in paper.TABLE2]
+    objectives = _objectives(run_dir)
+    labels = [figures.ETA_LABELS.get(n) or objective(n).label for n in objectives]
     try:
         front = load_pareto(run_dir)
-        eta_j, eta_m, gammas = front.eta_J, front.eta_M, front.gammas
+        values, gammas = front.values, front.gammas
     except ModelFileError as exc:
         if "holds no designs" not in str(exc):
             raise
-        eta_j = eta_m = np.empty(0)
+        values = np.empty((0, len(objectives)))
         gammas = np.empty((0, len(GAMMA_NAMES)))
-    made.append((FRONT, figures.front_figure(eta_j, eta_m, paper_pts, ours_table2,
-                                             title=f"Pareto front, paper Fig. 6{suffix}")))
-    if len(eta_j):
+    if objectives == DEFAULT_OBJECTIVES:
+        paper_pts = [(r.eta_J, r.eta_M) for r in paper.TABLE2]
+        made.append((FRONT, figures.front_figure(values[:, 0], values[:, 1], paper_pts,
+                                                 ours_table2,
+                                                 title=f"Pareto front, paper Fig. 6{suffix}")))
+    else:
+        made.append((OBJECTIVES_FRONT, figures.objectives_figure(
+            values, labels, title=f"Pareto front: {', '.join(objectives)}{suffix}")))
+    if len(values):
         for k, name in enumerate(GAMMA_NAMES):
             fig = figures.parameter_figure(
-                name, gammas[:, k], eta_j, eta_m,
+                name, gammas[:, k], *zip(labels, values.T, strict=True),
                 title=f"{name} along the front, paper Fig. {figures.PARAMETER_FIGURES[k]}{suffix}")
             made.append((parameter_stem(name), fig))
     evals, hv = read_history(run_dir)

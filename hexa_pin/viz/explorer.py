@@ -92,6 +92,7 @@ def open_run(run_dir: Path, sweep: Callable[[Array, Array], Array],
     workspace box of corners lower, upper.
     """
     from hexa_pin.optim.folder import PARETO_FILE, PARETO_HEADER, load_config
+    from hexa_pin.optim.objectives import DEFAULT_OBJECTIVES
     from hexa_pin.optim.results import load_pareto
 
     run_dir = Path(run_dir)
@@ -100,6 +101,10 @@ def open_run(run_dir: Path, sweep: Callable[[Array, Array], Array],
     if not isinstance(settings, IndexSettings):
         raise ModelFileError(f"{run_dir} was scored by {config.evaluator}; the explorer needs "
                              "hexa-pin's own indices")
+    if config.objectives != DEFAULT_OBJECTIVES:
+        raise ModelFileError(
+            f"{run_dir} optimised {','.join(config.objectives)}; the explorer shows fronts of "
+            "eta_J,eta_M (hexa-pin plot draws this one)")
     try:
         rows = (run_dir / PARETO_FILE).read_text(encoding="utf-8").splitlines()
     except (OSError, UnicodeDecodeError):

@@ -37,6 +37,8 @@ _PARAM_LABELS = {
 PARAMETER_FIGURES: tuple[int, ...] = (7, 8, 9, 10, 11)
 _ETA_J = r"global kinematic index $\eta_J$ [-]"
 _ETA_M = r"global dynamic index $\eta_M$ [-]"
+#: Axis labels of the paper's objectives (others: their `Objective.label`).
+ETA_LABELS = {"eta_J": _ETA_J, "eta_M": _ETA_M}
 
 
 def _figure(width: float = 6.4, height: float = 4.8) -> Figure:
@@ -78,20 +80,44 @@ def front_figure(
 
 
 def parameter_figure(
-    name: str, values: ArrayLike, eta_j: ArrayLike, eta_m: ArrayLike, title: str = ""
+    name: str, values: ArrayLike, *objectives: tuple[str, ArrayLike], title: str = ""
 ) -> Figure:
-    """Figs. 7-11: one design parameter along the front against η_J and η_M."""
+    """Figs. 7-11: one design parameter along the front against each objective, given as
+    (axis label, values) pairs (the paper's: η_J and η_M)."""
     k = GAMMA_NAMES.index(name)
     unit = GAMMA_UNITS[k]
     v = np.asarray(values, float)
-    fig = _figure(9.0, 4.0)
-    axes = fig.subplots(1, 2)
-    for ax, eta, label in ((axes[0], eta_j, _ETA_J), (axes[1], eta_m, _ETA_M)):
-        ax.scatter(v, np.asarray(eta, float), s=12, color="tab:blue", gid="front")
+    fig = _figure(4.5 * len(objectives), 4.0)
+    axes = np.atleast_1d(fig.subplots(1, len(objectives)))
+    for ax, (label, obj) in zip(axes, objectives, strict=True):
+        ax.scatter(v, np.asarray(obj, float), s=12, color="tab:blue", gid="front")
         ax.set_xlabel(f"{_PARAM_LABELS[name]} [{unit}]")
         ax.set_ylabel(label)
         ax.grid(True, alpha=0.3)
     fig.suptitle(title or f"{name} along the front (paper Fig. {PARAMETER_FIGURES[k]})")
+    return fig
+
+
+def objectives_figure(values: ArrayLike, labels: Sequence[str], title: str = "") -> Figure:
+    """A front of K >= 2 objectives: values (N, K) with K axis labels; one panel per pair
+    of objectives (one panel for two), each series of gid `front`."""
+    v = np.atleast_2d(np.asarray(values, float)).reshape(-1, len(labels))
+    pairs = [(i, j) for i in range(len(labels)) for j in range(i + 1, len(labels))]
+    cols = min(3, len(pairs))
+    rows = -(-len(pairs) // cols)
+    fig = _figure(4.6 * cols, 4.0 * rows)
+    axes = np.atleast_1d(fig.subplots(rows, cols, squeeze=False).ravel())
+    plural = "" if len(v) == 1 else "s"
+    for ax, (i, j) in zip(axes, pairs, strict=False):
+        ax.scatter(v[:, i], v[:, j], s=14, color="tab:blue", gid="front",
+                   label=f"hexa-pin front ({len(v)} design{plural})")
+        ax.set_xlabel(labels[i])
+        ax.set_ylabel(labels[j])
+        ax.grid(True, alpha=0.3)
+    for ax in axes[len(pairs):]:
+        ax.set_visible(False)
+    axes[0].legend(fontsize="small")
+    fig.suptitle(title or "Pareto front")
     return fig
 
 

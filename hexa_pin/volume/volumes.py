@@ -39,6 +39,8 @@ MAX_ORIENTATIONS = 121
 #: Centres tried for the largest box and cylinder before refining the best: grid points of
 #: the usable set, every few along each axis when there are more.
 MAX_CENTRES = 2000
+#: The inscribed shapes `workspace_volume` can find.
+INSCRIBED = ("box", "cylinder")
 
 
 @dataclass(frozen=True)
@@ -159,6 +161,7 @@ def workspace_volume(
     reachable: bool = True,
     refine_steps: int | None = None,
     backend: str = "numba",
+    inscribed: tuple[str, ...] = INSCRIBED,
 ) -> WorkspaceVolume:
     """The usable and reachable workspace volumes of one design, and the largest task box
     and cylinder in its usable set.
@@ -191,6 +194,8 @@ def workspace_volume(
         reachable: also measure the reachable set (0.0 and None when not).
         refine_steps: field evaluations per boundary edge (default 3; 0: interpolation only).
         backend: "numba" (the compiled kernel) or "numpy" (the reference).
+        inscribed: which of "box" and "cylinder" to find (default both); one left out has
+            side / radius NaN (the optimiser asks only for what its objectives need).
 
     Returns:
         WorkspaceVolume, with volume 0 and a `reason` for a design with no usable position on
@@ -209,6 +214,9 @@ def workspace_volume(
             f"{math.isqrt(MAX_ORIENTATIONS)} tilt steps per axis)")
     sides = _check_aspect(aspect, cylinder_aspect)
     _check_resolution(resolution, steps)
+    unknown = set(inscribed) - set(INSCRIBED)
+    if unknown:
+        raise InvalidInputError(f"inscribed={sorted(unknown)}: only {INSCRIBED} are found")
     from hexa_pin.volume.surface import REFINE_STEPS
 
     geom = Geometry.of(design)
@@ -223,7 +231,7 @@ def workspace_volume(
         reach = measure(field_r, field_r.names, lower, upper,
                         Plan(steps, resolution, plan.refine_steps, False, plan.mirror),
                         settings.orientations)
-    box, cylinder = _inscribed(used, sides, cylinder_aspect)
+    box, cylinder = _inscribed(used, sides, cylinder_aspect, inscribed)
     return WorkspaceVolume(
         design=design, settings=settings,
         usable_volume=used.volume,
@@ -240,11 +248,12 @@ def workspace_volume(
     )
 
 
-def _inscribed(used: Measured, aspect: tuple[float, float, float], cylinder_aspect: float
-               ) -> tuple[Inscribed, Inscribed]:
-    """The largest box and cylinder in the central components."""
+def _inscribed(used: Measured, aspect: tuple[float, float, float], cylinder_aspect: float,
+               which: tuple[str, ...]) -> tuple[Inscribed, Inscribed]:
+    """The largest box and cylinder in the central components (those in `which`; a shape
+    not asked for has size NaN)."""
+    nothing = Inscribed(np.full(3, np.nan), np.zeros(3))
     if used.fine is None or used.step is None:
-        nothing = Inscribed(np.full(3, np.nan), np.zeros(3))
         return nothing, nothing
     lat = used.fine.lattice
     inside = used.fine.inside
@@ -256,8 +265,12 @@ def _inscribed(used: Measured, aspect: tuple[float, float, float], cylinder_aspe
     centres = lat.positions(inside)
     mesh = (used.surface.vertices, used.surface.faces)
     spacing = stride * used.step
-    return (largest_box(mesh, centres, spacing, np.array(aspect), used.step),
-            largest_cylinder(mesh, centres, spacing, cylinder_aspect, used.step))
+    unasked = Inscribed(np.full(3, np.nan), np.full(3, np.nan))
+    box = largest_box(mesh, centres, spacing, np.array(aspect), used.step) \
+        if "box" in which else unasked
+    cylinder = largest_cylinder(mesh, centres, spacing, cylinder_aspect, used.step) \
+        if "cylinder" in which else unasked
+    return box, cylinder
 
 
 def _reason(used: Measured, names: tuple[str, ...]) -> str:
