@@ -51,3 +51,17 @@ def test_runs_are_cut_at_the_budget(compare) -> None:  # type: ignore[no-untyped
     run = compare.one_run("bees", 1, 2400, 2)  # the Bees Algorithm overshoots to 4510
     assert len(run["F"]) == len(run["CV"]) == 2400
     assert sys.modules["compare_optimisers"] is compare
+
+
+def test_three_objectives_compare_on_three_axes(tmp_path: Path, compare, capsys) -> None:  # type: ignore[no-untyped-def]
+    args = ["--evaluations", "300", "--seeds", "1", "--grid", "2", "--jobs", "1",
+            "--objectives", "eta_J,eta_M,volume", "--interference", "paper",
+            "--variants", "bees-tuned,nsga3", "--out", str(tmp_path)]
+    assert compare.main(args) == 0
+    doc = json.loads((tmp_path / "results.json").read_text())
+    assert doc["objectives"] == ["eta_J", "eta_M", "volume"]
+    assert doc["reference_point_normalised"] == [1.1] * 3 and len(doc["ideal_F"]) == 3
+    run = compare.one_run("nsga3", doc["seeds"][0], 300, 2, ("eta_J", "eta_M", "volume"),
+                          "paper")
+    assert run["F"].shape == (300, 3)
+    assert 0.0 < next(r["hv"] for r in doc["runs"] if r["variant"] == "nsga3") <= 1.1 ** 3

@@ -147,6 +147,18 @@ def test_volume_within_the_monte_carlo_interval_of_the_reference():
     assert whole.contains(r.usable_volume), (whole, r.usable_volume)
 
 
+def test_pieces_off_the_column_add_up_to_the_monte_carlo_volume():
+    """Design 60 tangential/plus: its usable set is a central piece and pieces joined to it
+    through necks about 1 cm wide. All of them together, the central one at 48 steps and the
+    others from the scan, against Monte Carlo over the whole design box (the scan at 24
+    steps across the box gave 0.0167 m³, outside the interval [0.0191, 0.0231])."""
+    d, s = _paper_pairs("tangential", "plus")
+    r = workspace_volume(d, s, steps=48, reachable=False, inscribed=())
+    total = r.usable_volume + sum(r.other_volumes)
+    mc = monte_carlo_volume(d, s, *design_bounds(d, s), 20_000, np.random.default_rng(1))
+    assert r.other_volumes and mc.contains(total), (mc, total)
+
+
 def test_wilson_interval_holds_the_share_and_narrows():
     lo, hi = wilson_interval(30, 100)
     assert lo < 0.3 < hi

@@ -8,10 +8,14 @@ so all algorithms are judged at exactly the same budget.
 Normalisation, fixed once for all runs: ideal and nadir are the component-wise min and max
 of the union front (the non-dominated designs of all final fronts of all runs together), in
 objective space F = (-η_J, -η_M). Hypervolume (pymoo's HV) is computed on normalised
-objectives with the reference point (1.1, 1.1); IGD+ (pymoo's IGDPlus) against the union
+objectives with the reference point 1.1 in each; IGD+ (pymoo's IGDPlus) against the union
 front, normalised the same way. A design beyond the reference point adds nothing.
 
     python tools/compare_optimisers.py --evaluations 20000 --seeds 5 --grid 3 --out compare
+
+`--objectives` compares on other objectives (`hexa-pin optimize --objectives`; the
+reference point is 1.1 in every normalised objective), `--interference paper` checks only
+the paper's link pairs.
 
 writes `table.md`, `results.json` and `hv_vs_evaluations.png` into --out and prints the table.
 """
@@ -35,9 +39,9 @@ from hexa_pin.files import atomic_write_bytes
 from hexa_pin.optim.archive import nondominated
 from hexa_pin.optim.bees import TUNED_PARAMS
 
-#: Hypervolume reference point in normalised objectives: 10 % beyond the union's nadir, so
-#: the extreme designs of the union front still add area.
-REFERENCE_POINT = (1.1, 1.1)
+#: Hypervolume reference point, in every normalised objective: 10 % beyond the union's
+#: nadir, so the extreme designs of the union front still add area.
+REFERENCE = 1.1
 #: Evaluation counts at which the convergence plot samples each run.
 CURVE_POINTS = 40
 
@@ -55,20 +59,22 @@ VARIANTS: dict[str, tuple[str, dict[str, Any]]] = {
     "bees-small-sites": ("bees", _SMALL),
     "bees-tuned": ("bees", dict(TUNED_PARAMS)),
     "nsga2": ("nsga2", {"pop_size": 100}),
+    "nsga3": ("nsga3", {}),
 }
 assert {**_SMALL, "clip": True, "stlim": 20, "selection": "random_nd"} == TUNED_PARAMS
 
 
-def one_run(variant: str, seed: int, budget: int, grid: int) -> dict[str, Any]:
+def one_run(variant: str, seed: int, budget: int, grid: int,
+            objectives: tuple[str, ...] = ("eta_J", "eta_M"),
+            interference: str = "all") -> dict[str, Any]:
     """Run one variant; return every evaluation's F and CV in order (first `budget`)."""
-    from hexa_pin.indices import IndexSettings
-    from hexa_pin.optim.config import RunConfig, make_algorithm
-    from hexa_pin.optim.problem import HexaProblem
+    from hexa_pin.optim.config import RunConfig, make_algorithm, make_problem
 
     name, params = VARIANTS[variant]
-    alg = make_algorithm(RunConfig(algorithm=name, algorithm_params=params))
-    alg.setup(HexaProblem(settings=IndexSettings(grid=grid)), termination=("n_eval", budget),
-              seed=seed)
+    config = RunConfig(algorithm=name, algorithm_params=params, objectives=objectives,
+                       settings={"grid": grid, "limits": {"interference": interference}})
+    alg = make_algorithm(config)
+    alg.setup(make_problem(config), termination=("n_eval", budget), seed=seed)
     Fs, CVs = [], []
     t0 = time.perf_counter()
     while alg.has_next():
@@ -98,6 +104,10 @@ def main(argv: list[str] | None = None) -> int:
         default=",".join(VARIANTS),
         help=f"comma-separated, of {','.join(VARIANTS)}",
     )
+    ap.add_argument("--objectives", default="eta_J,eta_M",
+                    help="two or more of hexa-pin optimize's objectives (default eta_J,eta_M)")
+    ap.add_argument("--interference", choices=("all", "paper"), default="all",
+                    help="link pairs checked (default all)")
     ap.add_argument("--jobs", type=positive_int, default=2, help="runs in parallel")
     ap.add_argument("--out", type=Path, default=Path("compare"), help="output folder")
     args = ap.parse_args(argv)
@@ -111,14 +121,18 @@ def main(argv: list[str] | None = None) -> int:
     from pymoo.indicators.igd_plus import IGDPlus
 
     seeds = range(args.first_seed, args.first_seed + args.seeds)
-    tasks = [(v, s, args.evaluations, args.grid) for v in variants for s in seeds]
+    from hexa_pin.optim.objectives import parse_objectives
+
+    objectives = parse_objectives(args.objectives)
+    tasks = [(v, s, args.evaluations, args.grid, objectives, args.interference)
+             for v in variants for s in seeds]
     t0 = time.perf_counter()
     with ProcessPoolExecutor(max_workers=args.jobs) as pool:
         runs = list(pool.map(one_run, *zip(*tasks, strict=True)))
     total_wall = time.perf_counter() - t0
 
     finals = [front_at(r["F"], r["CV"], args.evaluations) for r in runs]
-    union = np.concatenate([f for f in finals if len(f)] or [np.empty((0, 2))])
+    union = np.concatenate([f for f in finals if len(f)] or [np.empty((0, len(objectives)))])
     if len(union) == 0:
         print("no run found a feasible design; nothing to compare", file=sys.stderr)
         return 1
@@ -129,7 +143,7 @@ def main(argv: list[str] | None = None) -> int:
     def norm(f: np.ndarray) -> np.ndarray:
         return (f - ideal) / span
 
-    hv = HV(ref_point=np.array(REFERENCE_POINT))
+    hv = HV(ref_point=np.full(len(objectives), REFERENCE))
     igd = IGDPlus(norm(union))
     grid_e = np.unique(np.linspace(0, args.evaluations, CURVE_POINTS + 1)[1:].astype(int))
     for r, final in zip(runs, finals, strict=True):
@@ -152,7 +166,8 @@ def main(argv: list[str] | None = None) -> int:
         "seeds": list(seeds),
         "ideal_F": ideal.tolist(),
         "nadir_F": nadir.tolist(),
-        "reference_point_normalised": list(REFERENCE_POINT),
+        "objectives": list(objectives),
+        "reference_point_normalised": [REFERENCE] * len(objectives),
         "total_wall_s": total_wall,
         "runs": [{k: v for k, v in r.items() if k not in ("F", "CV")} for r in runs],
         "curve_evaluations": grid_e.tolist(),
@@ -168,7 +183,7 @@ def summary_table(runs: list[dict[str, Any]], variants: list[str], args: Any) ->
     lines = [
         f"Budget {args.evaluations} evaluations per run (infeasible counted), workspace grid "
         f"{args.grid}, seeds {args.first_seed}..{args.first_seed + args.seeds - 1}; HV of "
-        f"normalised objectives, reference {REFERENCE_POINT} (higher is better); IGD+ against "
+        f"normalised objectives, reference {REFERENCE} in each (higher is better); IGD+ against "
         "the union front (lower is better).",
         "",
         "| variant | runs | HV median | HV q25-q75 | HV min-max | IGD+ median | IGD+ q25-q75 "
@@ -221,7 +236,7 @@ def plot(runs: list[dict[str, Any]], variants: list[str], grid_e: np.ndarray, pa
     for a in (ax, zoom):
         a.set_xlabel("evaluations (infeasible counted)")
         a.grid(alpha=0.3)
-    ax.set_ylabel(f"hypervolume (normalised, ref {REFERENCE_POINT})")
+    ax.set_ylabel(f"hypervolume (normalised, ref {REFERENCE} in each)")
     ax.set_title(f"Hexa design problem, grid {args.grid}: median and interquartile band")
     ax.legend(fontsize=8)
     fig.tight_layout()

@@ -11,10 +11,10 @@
    box's edge (joined to more through something thinner than the coarse step), again over a
    box twice as wide, at a step for the extent seen. Then the boundary is located between
    its grid points (`hexa_pin.volume.surface`) and each component's volume measured.
-4. **Scan** (optional). Every point of a lattice `SCAN_STEPS` steps across the design's box
-   is evaluated, and the components found there that the fine pass did not reach are
-   reported with their volumes at the scan's step. A component with no scan point inside
-   it, thinner than the scan's step, is not seen.
+4. **Scan** (optional). Every point of a lattice `steps` (at least `SCAN_STEPS`) steps
+   across the design's box is evaluated, and the components found there that the fine pass
+   did not reach are reported with their volumes at the scan's step. A component with no
+   scan point inside it, thinner than the scan's step, is not seen.
 
 The central components are those connected to the column (face neighbours on the grid).
 """
@@ -50,8 +50,10 @@ COLUMN_POINTS = 257
 LOCATE_STEPS = 6
 LOCATE_FINEST = 64
 LOCATE_COARSEST = 16
-#: Steps across the design's box of the scan for components off the column: ~14 000 points
-#: for the paper's designs, of which the unreachable ~60 % cost only the numpy reach screen.
+#: The fewest steps across the design's box of the scan for components off the column
+#: (~14 000 points; the unreachable ~60 % cost only the numpy reach screen); it takes the
+#: fine pass's `steps` when more: at 24 the necked pieces of design 60 tangential/plus came
+#: out 20 % short of the Monte-Carlo estimate, at 48 inside its interval (tools/README.md).
 SCAN_STEPS = 24
 #: Grid points the fine lattice may have (about 6 bytes each: state, code, f as float32):
 #: 20 million is ~120 MB.
@@ -163,8 +165,8 @@ def _other_volumes(field: Field, names: tuple[str, ...], lower: Array, upper: Ar
     """Volumes [m³] of the scan's components that hold no point of the fine pass's set."""
     if not plan.scan:
         return ()
-    scan = _scan(field, _lattice(lower, upper, float(np.max(upper - lower)) / SCAN_STEPS, 0.0,
-                                 plan))
+    steps = max(SCAN_STEPS, plan.steps)
+    scan = _scan(field, _lattice(lower, upper, float(np.max(upper - lower)) / steps, 0.0, plan))
     parts = scan.components()
     if fine is not None:  # drop the components that the fine pass measured
         measured = []
