@@ -351,6 +351,17 @@ def cycle_time(design: Design, task: Task, grid: int = DEFAULT_GRID,
     return _result(dyn, task, sd, sdd, t, ik_ms, solver_ms)
 
 
+def checked_task(data: object, source: str = "the run's task") -> Task:
+    """The Task of task data (`Task.to_dict`, as run.json stores it) with its path built:
+    ModelFileError for bad data, InvalidInputError for coinciding waypoints or overlapping
+    blends, before any design is scored."""
+    from hexa_pin.task import task_from_dict
+
+    task = task_from_dict(data, source)
+    task_path(task)
+    return task
+
+
 @functools.lru_cache(maxsize=8)  # an optimiser asks for the same task's path every time
 def task_path(task: Task) -> BlendedPath:
     """The task's C² path (raises InvalidInputError for coinciding waypoints or

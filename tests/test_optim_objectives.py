@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import io
 import json
+import re
 import zipfile
 from pathlib import Path
 
@@ -17,7 +18,7 @@ from hexa_pin.cli import main
 from hexa_pin.errors import InvalidInputError
 from hexa_pin.indices import IndexSettings, evaluate_gammas
 from hexa_pin.optim import load_pareto
-from hexa_pin.optim.config import RunConfig, default_algorithm, nsga3_partitions
+from hexa_pin.optim.config import RunConfig, make_algorithm, nsga3_partitions
 from hexa_pin.optim.folder import CHECKPOINT_FILE, PARETO_FILE
 from hexa_pin.optim.objectives import (
     CYCLE_FEASIBLE,
@@ -45,7 +46,8 @@ def one_line_error(capsys: pytest.CaptureFixture[str]) -> str:
 
 
 @pytest.mark.parametrize(("names", "says"), [
-    ("eta_J", "two or more"),
+    ("eta_J", "two to 5"),
+    ("eta_J,eta_M,volume,box_side,cylinder_radius,cycle_time", "two to 5"),
     ("eta_J,speed", "'speed' is not one of"),
     ("eta_J,volume,eta_J", "eta_J named twice"),
 ])
@@ -59,9 +61,13 @@ def test_bad_objectives_are_refused_naming_the_value(names: str, says: str) -> N
     ("speed<=1", "'speed' is not one of"),
     ("volume>=big", "'big' is not a number"),
     ("volume>=inf", "must be finite"),
+    ("volume>=1_0", "'1_0' is not a number"),
+    ("volume<=-1", "can never hold: volume is >= 0 [m^3]"),
+    ("cycle_time<=0", "can never hold: cycle_time is > 0 [s]"),
+    ("eta_M>=1.5", "can never hold: eta_M is >= 0 and <= 1"),
 ])
 def test_bad_bounds_are_refused_naming_the_value(text: str, says: str) -> None:
-    with pytest.raises(InvalidInputError, match=says):
+    with pytest.raises(InvalidInputError, match=re.escape(says)):
         Bound.parse(text)
 
 
@@ -70,12 +76,15 @@ def test_a_bound_margin_is_relative_to_its_value() -> None:
     np.testing.assert_allclose(Bound.parse("cycle_time <= 0.5").margin(x), [0.5, 0.0, -1.0])
     np.testing.assert_allclose(Bound.parse("volume>=0.5").margin(x), [-0.5, 0.0, 1.0])
     np.testing.assert_allclose(Bound.parse("volume>=0").margin(x), x)  # |0| -> scale 1
+    with np.errstate(over="raise"):  # a subnormal bound scales by 1, never overflows
+        assert np.all(np.isfinite(Bound.parse("eta_J>=1e-320").margin(x)))
 
 
-def test_three_objectives_default_to_nsga3_with_about_100_directions() -> None:
-    assert default_algorithm(4000, 3) == ("nsga3", {"n_partitions": 12})  # C(14, 2) = 91
-    assert default_algorithm(4000, 2)[0] == "bees"
+def test_nsga3_takes_about_100_directions() -> None:
+    assert nsga3_partitions(3) == 12  # C(14, 2) = 91, C(15, 2) = 105
     assert nsga3_partitions(4) == 6  # C(9, 3) = 84, C(10, 3) = 120
+    config = RunConfig(algorithm="nsga3", objectives=("eta_J", "eta_M", "volume"))
+    assert len(make_algorithm(config).ref_dirs) == 91
 
 
 def test_paper_objective_configs_keep_their_digest() -> None:
@@ -187,12 +196,52 @@ def test_resuming_with_other_objectives_is_refused(cycle_run, capsys) -> None:
     (["--objectives", "eta_J,speed"], "'speed' is not one of"),
     (["--constraint", "volume=>1"], "expected NAME<=VALUE"),
     (["--objectives", "eta_J,cycle_time", "--task", str(TOOLS / "tasks")], "tasks"),
+    (["--task", str(TASK)], "a task is used by cycle_time only"),
+    (["--constraint", "eta_J>=0.5", "--constraint", "eta_J<=0.1"], "leave no value"),
+    (["--constraint", "eta_J>=0.1", "--constraint", "eta_J >= 0.1"], "given twice"),
 ])
 def test_bad_objective_options_exit_2_in_one_line(args, says, tmp_path, capsys) -> None:
     assert main(["optimize", *args, "--evaluations", "10", *SMALL,
                  "--out", str(tmp_path / "r")]) == 2
     assert says in one_line_error(capsys)
     assert not (tmp_path / "r").exists()
+
+
+def test_a_task_whose_path_is_no_path_is_refused_before_any_folder(tmp_path, capsys) -> None:
+    task = tmp_path / "zero.yaml"
+    task.write_text(TASK.read_text().replace("blend_m:", "blend_m: 0.5 #"))
+    assert main(["optimize", "--objectives", "eta_J,cycle_time", "--task", str(task),
+                 "--evaluations", "10", *SMALL, "--out", str(tmp_path / "r")]) == 2
+    assert f"--task {task}: blend_m=0.5" in one_line_error(capsys)
+    assert not (tmp_path / "r").exists()
+
+
+def test_cycle_from_a_run_takes_the_run_s_task(cycle_run, capsys) -> None:
+    assert main(["cycle", "--from", str(cycle_run), "--rank", "1", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["cycle_time"] == load_pareto(cycle_run).value("cycle_time")[0]
+
+
+def test_run_json_objectives_that_disagree_with_its_config_are_refused(cycle_run, tmp_path,
+                                                                       capsys) -> None:
+    import shutil
+
+    run = tmp_path / "edited"
+    shutil.copytree(cycle_run, run)
+    meta = json.loads((run / "run.json").read_text())
+    meta["objectives"] = ["eta_J", "volume"]
+    (run / "run.json").write_text(json.dumps(meta))
+    assert main(["plot", str(run), "--map-grid", "3"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and "differ from its configuration's" in err
+
+
+def test_workers_do_not_change_a_costly_run(tmp_path) -> None:
+    base = ["optimize", "--objectives", "eta_J,volume", "--evaluations", "200", *SMALL]
+    assert main([*base, "--out", str(tmp_path / "one")]) == 0
+    assert main([*base, "--workers", "2", "--out", str(tmp_path / "two")]) == 0
+    for name in (PARETO_FILE, "history.csv"):
+        assert (tmp_path / "one" / name).read_bytes() == (tmp_path / "two" / name).read_bytes()
 
 
 def _slices_hypervolume(F: np.ndarray, ref: np.ndarray) -> float:

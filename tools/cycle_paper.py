@@ -14,6 +14,7 @@ and the picks per minute (ρ > 0: the index ranks designs as the cycle does). Wi
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -23,6 +24,7 @@ from hexa_pin.cli import pipe_safe
 from hexa_pin.commands._common import int_at_least, positive_int, seed_int
 from hexa_pin.cycle import DEFAULT_GRID, cycle_time
 from hexa_pin.design import LAYOUTS, Design
+from hexa_pin.errors import ModelFileError
 from hexa_pin.indices import IndexSettings, evaluate_gammas
 from hexa_pin.paper import PAPER_DESIGN_60, PAPER_LOWER, PAPER_UPPER, table2_gammas
 from hexa_pin.task import load_task
@@ -90,7 +92,13 @@ def fronts(runs: list[Path], grid: int) -> None:
 
     task = load_task(TASKS / "paper_cube.yaml")
     for run in runs:
-        front = load_pareto(run)
+        try:
+            front = load_pareto(run)
+        except ModelFileError as exc:
+            if "holds no designs" not in str(exc):
+                raise
+            print(f"| - | front of {run.name}: no feasible design | | | | |")
+            continue
         ppm = np.array([cycle_time(d, task, grid=grid).picks_per_minute for d in front.designs])
         print(_rho_row(f"{front.layout} | front of {run.name}", front.eta_J, front.eta_M, ppm))
 
@@ -110,7 +118,11 @@ def main(argv: list[str] | None = None) -> int:
     print()
     print("Indices against picks per minute on paper_cube.yaml (Spearman's rho):")
     correlations(args.samples, args.seed, args.grid)
-    fronts(args.runs, args.grid)
+    try:
+        fronts(args.runs, args.grid)
+    except ModelFileError as exc:
+        print(f"cycle_paper: {exc}", file=sys.stderr)
+        return 2
     return 0
 
 

@@ -26,9 +26,10 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg,
     )
     add_design_args(p)
     add_run_args(p)
-    p.add_argument("--task", type=Path, required=True, metavar="TASK.yaml",
+    p.add_argument("--task", type=Path, default=None, metavar="TASK.yaml",
                    help="the task file (tools/tasks/standard.yaml: the standard cycle; "
-                   "tools/tasks/paper_cube.yaml: scaled into the paper's cube)")
+                   "tools/tasks/paper_cube.yaml: scaled into the paper's cube); default with "
+                   "--from: the task the run optimised the cycle time on")
     p.add_argument("--grid", type=int_at_least(2), default=DEFAULT_GRID, metavar="N",
                    help=f"solver grid intervals along the path (default {DEFAULT_GRID})")
     p.add_argument("--json", action="store_true", help="print one JSON object")
@@ -64,12 +65,27 @@ def summary(result: Any, task: Any, design: Any) -> dict[str, Any]:
     }
 
 
+def _run_task(args: argparse.Namespace) -> Any:
+    """The task stored in the `--from` run (one that optimised the cycle time)."""
+    from hexa_pin.errors import InvalidInputError
+
+    if args.run is not None:
+        from hexa_pin.cycle import checked_task
+        from hexa_pin.optim.folder import load_config
+
+        stored = load_config(args.run).task
+        if stored is not None:
+            return checked_task(stored, f"the task of {args.run}")
+        raise InvalidInputError(f"--from {args.run}: the run has no task; give --task FILE")
+    raise InvalidInputError("give --task FILE (tools/tasks/ ships the standard cycle)")
+
+
 def run(args: argparse.Namespace) -> int:
     from hexa_pin.cycle import cycle_time
     from hexa_pin.errors import HexaPinError
     from hexa_pin.task import load_task
 
-    task = load_task(args.task)
+    task = load_task(args.task) if args.task is not None else _run_task(args)
     design = design_from_run_or_args(args)
     if args.plot is not None:  # refuse a bad output before the work
         from hexa_pin.files import check_output_path
@@ -77,8 +93,8 @@ def run(args: argparse.Namespace) -> int:
         check_output_path(args.plot, args.force, "--plot")
     result = cycle_time(design, task, grid=args.grid)
     if not result.feasible:
-        raise HexaPinError(f"the design cannot do the cycle of {args.task.name}: "
-                           f"{result.reason}")
+        where = args.task.name if args.task is not None else f"the task of {args.run}"
+        raise HexaPinError(f"the design cannot do the cycle of {where}: {result.reason}")
     if args.plot is not None:
         from hexa_pin.viz.cycle_plot import cycle_figure, write_cycle_figure
 

@@ -26,7 +26,7 @@ from hexa_pin.optim.config import (
     settings_dict,
 )
 from hexa_pin.optim.folder import CHECKPOINT_FILE, PARETO_FILE, RunState
-from hexa_pin.optim.objectives import DEFAULT_OBJECTIVES, OBJECTIVES, Bound, parse_objectives
+from hexa_pin.optim.objectives import OBJECTIVES, Bound, parse_objectives
 from hexa_pin.optim.run import RunSummary, resume_run, start_run
 from hexa_pin.paper import PAPER_LOWER, PAPER_UPPER
 
@@ -52,7 +52,7 @@ def register(subparsers: Any) -> None:
     p.add_argument("--algorithm", choices=ALGORITHMS, default=None,
                    help="default: the best front measured for the budget, the tuned Bees up "
                    f"to {TUNED_BEES_UP_TO} evaluations and NSGA-II beyond (--preset paper: "
-                   "the paper's Table 1 Bees); NSGA-III with three or more objectives")
+                   "the paper's Table 1 Bees); nsga3: NSGA-III, for many objectives")
     goal = p.add_argument_group("objectives")
     goal.add_argument("--objectives", default=None, metavar="A,B[,...]",
                       help=f"two or more of {', '.join(OBJECTIVES)} (default eta_J,eta_M); "
@@ -149,9 +149,15 @@ def _goals(args: argparse.Namespace) -> dict[str, Any]:
     if args.constraint:
         out["constraints"] = tuple(Bound.parse(c).text for c in args.constraint)
     if args.task is not None:
+        from hexa_pin.cycle import task_path
         from hexa_pin.task import load_task
 
-        out["task"] = load_task(args.task).to_dict()
+        task = load_task(args.task)
+        try:
+            task_path(task)
+        except InvalidInputError as exc:
+            raise InvalidInputError(f"--task {args.task}: {exc}") from None
+        out["task"] = task.to_dict()
     return out
 
 
@@ -162,9 +168,8 @@ def _config(args: argparse.Namespace) -> RunConfig:
     goals = _goals(args)
     params = _bees_params(args)
     bees_options = args.preset is not None or bool(params)
-    n_obj = len(goals.get("objectives", DEFAULT_OBJECTIVES))
     if args.algorithm is None and not bees_options:
-        algorithm, params = default_algorithm(evaluations, n_obj)
+        algorithm, params = default_algorithm(evaluations)
     else:
         algorithm = args.algorithm or "bees"
     if bees_options and algorithm != "bees":
@@ -291,7 +296,8 @@ def _report(config: RunConfig, s: RunSummary) -> int:
     if s.archive_size == 0:
         print(
             f"hexa-pin optimize: no feasible design in {s.evaluations} evaluations; "
-            f"{where} has its header only (widen --bounds or relax the settings)",
+            f"{where} has its header only (widen --bounds or relax the settings"
+            f"{' or the --constraint bounds' if config.constraints else ''})",
             file=sys.stderr,
         )
         return 1

@@ -41,8 +41,8 @@ DEFAULT_EVALUATIONS = 50_000
 #: and the paper's Table 1 Bees trails both (p = 0.0002). `--preset paper` is Table 1.
 TUNED_BEES_UP_TO = 14_500
 
-#: NSGA-III's population, the default with three or more objectives: about this many
-#: Das-Dennis reference directions (`nsga3_partitions`), NSGA-II's 100 as measured for two.
+#: NSGA-III's population (`--algorithm nsga3`): about this many Das-Dennis reference
+#: directions (`nsga3_partitions`), as NSGA-II's 100.
 NSGA3_DIRECTIONS = 100
 
 #: The evaluator a run names in run.json by default: `hexa_pin.indices.evaluate_gammas`
@@ -123,6 +123,7 @@ class RunConfig:
     objectives: tuple[str, ...] = DEFAULT_OBJECTIVES
     constraints: tuple[str, ...] = ()
     task: Mapping[str, Any] | None = None
+    measurement: Mapping[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         if self.algorithm not in ALGORITHMS:
@@ -136,14 +137,19 @@ class RunConfig:
         lo, hi = check_bounds(self.lower, self.upper)
         object.__setattr__(self, "lower", tuple(float(v) for v in lo))
         object.__setattr__(self, "upper", tuple(float(v) for v in hi))
+        for key in ("objectives", "constraints"):
+            value = getattr(self, key)
+            if not isinstance(value, tuple | list) or not all(isinstance(v, str) for v in value):
+                raise InvalidInputError(f"{key}={value!r} must be a list of texts")
         object.__setattr__(self, "objectives", parse_objectives(self.objectives))
-        bounds = tuple(Bound.parse(str(c)) for c in self.constraints)
+        bounds = tuple(Bound.parse(c) for c in self.constraints)
         object.__setattr__(self, "constraints", tuple(b.text for b in bounds))
         check_objectives(self.objectives, bounds, self.task)
         if self.task is not None:
-            from hexa_pin.task import task_from_dict
+            from hexa_pin.cycle import checked_task
 
-            object.__setattr__(self, "task", task_from_dict(self.task, "the run's task").to_dict())
+            object.__setattr__(self, "task", checked_task(self.task).to_dict())
+        object.__setattr__(self, "measurement", _measurement(self))
 
     @property
     def paper_objectives(self) -> bool:
@@ -155,7 +161,7 @@ class RunConfig:
         so that a run of the paper's objectives has the digest it had before they existed."""
         data = json.loads(json.dumps(dataclasses.asdict(self), default=_json_default))
         for key, default in (("objectives", list(DEFAULT_OBJECTIVES)), ("constraints", []),
-                             ("task", None)):
+                             ("task", None), ("measurement", {})):
             if data[key] == default:
                 del data[key]
         return data
@@ -175,7 +181,7 @@ class RunConfig:
         if unknown:
             raise ModelFileError(f"run configuration has unknown keys {sorted(unknown)}")
         for key in ("lower", "upper", "objectives", "constraints"):
-            if key in kw:
+            if isinstance(kw.get(key), list):
                 kw[key] = tuple(kw[key])
         return cls(**kw)
 
@@ -193,6 +199,35 @@ class RunConfig:
     def layout_mode(self) -> tuple[str, str]:
         s = self.build_settings()
         return str(getattr(s, "layout", "radial")), str(getattr(s, "mode", "minus"))
+
+
+#: How the costly objectives are measured, recorded in run.json (and its digest) for any
+#: run beyond the paper's objectives, so that a resume measures as the run started: the
+#: workspace volume's steps and falsi steps (`hexa_pin.volume`'s coarse setting) and the
+#: cycle solver's grid intervals, each with its allowed range.
+MEASUREMENT_RANGES = {"volume_steps": (2, 256), "volume_refine_steps": (0, 10),
+                      "cycle_grid": (2, 20_000)}
+
+
+def _measurement(config: RunConfig) -> dict[str, int]:
+    """The run's measurement settings: empty for the paper's objectives, else the given
+    ones over the defaults; InvalidInputError for an unknown key or a value out of range."""
+    if config.paper_objectives and not config.measurement:
+        return {}
+    from hexa_pin.optim.objectives import ObjectiveSettings
+
+    defaults = {key: getattr(ObjectiveSettings, key) for key in MEASUREMENT_RANGES}
+    unknown = sorted(set(config.measurement) - set(defaults))
+    if unknown:
+        raise InvalidInputError(f"measurement has unknown keys {unknown}; known: "
+                                f"{', '.join(defaults)}")
+    out = {**defaults, **config.measurement}
+    for key, (low, high) in MEASUREMENT_RANGES.items():
+        v = out[key]
+        if not isinstance(v, int) or isinstance(v, bool) or not low <= v <= high:
+            raise InvalidInputError(f"measurement {key}={v!r} must be an integer in "
+                                    f"[{low}, {high}]")
+    return out
 
 
 def config_digest(data: Mapping[str, Any]) -> str:
@@ -214,13 +249,11 @@ def settings_dict(settings: Any) -> dict[str, Any]:
     return json.loads(json.dumps(dataclasses.asdict(settings), default=_json_default))
 
 
-def default_algorithm(evaluations: int, n_obj: int = 2) -> tuple[str, dict[str, Any]]:
+def default_algorithm(evaluations: int) -> tuple[str, dict[str, Any]]:
     """The algorithm and parameters with the best front measured for a budget of
     `evaluations` (`TUNED_BEES_UP_TO`): the tuned Bees, or NSGA-II (population 100, as
-    measured); with three or more objectives NSGA-III, pymoo's many-objective algorithm
-    (`NSGA3_DIRECTIONS`)."""
-    if n_obj >= 3:
-        return "nsga3", {"n_partitions": nsga3_partitions(n_obj)}
+    measured). With three objectives (η_J, η_M, volume) at 4 000 evaluations the tuned Bees
+    led NSGA-II and NSGA-III as well (tools/README.md), so the rule holds for any count."""
     if evaluations <= TUNED_BEES_UP_TO:
         from hexa_pin.optim.bees import TUNED_PARAMS
 
@@ -287,16 +320,14 @@ def make_evaluation(config: RunConfig) -> tuple[Callable[..., Any], Any]:
     evaluate, settings = evaluator_entry(config.evaluator).evaluate, config.build_settings()
     if config.paper_objectives:
         return evaluate, settings
+    from hexa_pin.cycle import checked_task
     from hexa_pin.optim.objectives import ObjectiveSettings, evaluate_objectives
 
-    task = None
-    if config.task is not None:
-        from hexa_pin.task import task_from_dict
-
-        task = task_from_dict(config.task, "the run's task")
+    task = None if config.task is None else checked_task(config.task)
     try:
         spec = ObjectiveSettings(evaluate, settings, config.objectives,
-                                 tuple(Bound.parse(c) for c in config.constraints), task)
+                                 tuple(Bound.parse(c) for c in config.constraints), task,
+                                 **config.measurement)
     except InvalidInputError as exc:
         raise ModelFileError(f"the run's objectives are refused: {exc}") from None
     return evaluate_objectives, spec
@@ -315,6 +346,10 @@ def make_problem(config: RunConfig, runner: Any = None,
         "runner": runner,
         "objectives": [objective(n) for n in config.objectives],
     }
+    if getattr(settings, "sources", {"indices"}) != {"indices"}:  # volume or cycle time
+        from hexa_pin.optim.problem import COSTLY_CHUNK_ROWS
+
+        kw["chunk_rows"] = COSTLY_CHUNK_ROWS
     if log is None:
         from hexa_pin.optim.problem import HexaProblem
 

@@ -42,7 +42,8 @@ class Objective:
     name: as `--objectives` and pareto.csv spell it; unit: of its values ("" plain);
     sense: "max" or "min"; label: for figures; hv_reference: the worst value the run's
     hypervolume counts [unit] (fixed, so every run's history is on one scale); source:
-    "indices", "volume" or "cycle" (what computes it); doc: one line.
+    "indices", "volume" or "cycle" (what computes it); doc: one line; low, high: the
+    values it can take (a bound outside them is refused), `low_open` if low itself cannot.
     """
 
     name: str
@@ -52,6 +53,15 @@ class Objective:
     hv_reference: float
     source: str
     doc: str
+    low: float = 0.0
+    high: float = math.inf
+    low_open: bool = False
+
+    @property
+    def range_text(self) -> str:
+        low = f"{'>' if self.low_open else '>='} {self.low:g}"
+        high = "" if math.isinf(self.high) else f" and <= {self.high:g}"
+        return f"{self.name} is {low}{high}{f' [{self.unit}]' if self.unit else ''}"
 
     def to_minimise(self, values: Array) -> Array:
         """pymoo's F (minimised) of values of this objective."""
@@ -68,9 +78,11 @@ CYCLE_TIME_HV_REFERENCE = 2.0
 
 OBJECTIVES: dict[str, Objective] = {o.name: o for o in (
     Objective("eta_J", "", "max", "η_J", 0.0, "indices",
-              "the paper's global kinematic index: mean 1/k_J over the workspace (eq. 53)"),
+              "the paper's global kinematic index: mean 1/k_J over the workspace (eq. 53)",
+              high=1.0),
     Objective("eta_M", "", "max", "η_M", 0.0, "indices",
-              "the paper's global dynamic index: mean 1/k_M over the workspace (eq. 60)"),
+              "the paper's global dynamic index: mean 1/k_M over the workspace (eq. 60)",
+              high=1.0),
     Objective("volume", "m^3", "max", "usable volume [m³]", 0.0, "volume",
               "usable workspace volume connected to the central column (hexa-pin workspace)"),
     Objective("box_side", "m", "max", "largest cube side [m]", 0.0, "volume",
@@ -78,8 +90,15 @@ OBJECTIVES: dict[str, Objective] = {o.name: o for o in (
     Objective("cylinder_radius", "m", "max", "largest cylinder radius [m]", 0.0, "volume",
               "radius of the largest vertical cylinder (height = diameter) inside it"),
     Objective("cycle_time", "s", "min", "cycle time [s]", CYCLE_TIME_HV_REFERENCE, "cycle",
-              "minimum cycle time on --task with its motors (hexa-pin cycle)"),
+              "minimum cycle time on --task with its motors (hexa-pin cycle)", low_open=True),
 )}
+
+#: The most objectives a run takes: the run's exact hypervolume, computed every iteration,
+#: takes milliseconds in 5 dimensions for 1000 designs and 2 s in 6 (pymoo, measured).
+MAX_OBJECTIVES = 5
+#: Bounds smaller than this in magnitude scale their margin by 1 instead of |V|: dividing
+#: by a subnormal number overflows.
+SMALLEST_SCALE = 1e-9
 
 #: The paper's two objectives: what a run optimises when none are named.
 DEFAULT_OBJECTIVES = ("eta_J", "eta_M")
@@ -104,9 +123,10 @@ def parse_objectives(names: str | Sequence[str]) -> tuple[str, ...]:
     items = [n.strip() for n in names.split(",")] if isinstance(names, str) else list(names)
     for name in items:
         objective(name)
-    if len(items) < 2:
+    if not 2 <= len(items) <= MAX_OBJECTIVES:
         raise InvalidInputError(
-            f"objectives {','.join(items)!r}: name two or more of {', '.join(OBJECTIVES)}")
+            f"objectives {','.join(items)!r}: name two to {MAX_OBJECTIVES} of "
+            f"{', '.join(OBJECTIVES)}")
     twice = sorted({n for n in items if items.count(n) > 1})
     if twice:
         raise InvalidInputError(f"objectives: {', '.join(twice)} named twice")
@@ -133,14 +153,19 @@ class Bound:
                 f"constraint {text!r}: expected NAME<=VALUE or NAME>=VALUE with NAME one of "
                 f"{', '.join(OBJECTIVES)}")
         name = name.strip()
-        objective(name)
+        o = objective(name)
         try:
+            if "_" in value:  # float() takes 1_0 for 10: not a number a user means
+                raise ValueError(value)
             v = float(value)
         except ValueError:
             raise InvalidInputError(f"constraint {text!r}: {value.strip()!r} is not a number") \
                 from None
         if not math.isfinite(v):
             raise InvalidInputError(f"constraint {text!r}: the bound must be finite")
+        below = v < o.low or (o.low_open and v <= o.low)
+        if (op == "<=" and below) or (op == ">=" and v > o.high):
+            raise InvalidInputError(f"constraint {text!r} can never hold: {o.range_text}")
         return cls(name, op, v)
 
     @property
@@ -149,7 +174,7 @@ class Bound:
 
     def margin(self, values: Array) -> Array:
         """(N,) margins of values (N,) [unit]: >= 0 holds, in units of |value|."""
-        scale = abs(self.value) or 1.0
+        scale = abs(self.value) if abs(self.value) >= SMALLEST_SCALE else 1.0
         gap = self.value - values if self.op == "<=" else values - self.value
         return gap / scale
 
@@ -195,12 +220,34 @@ class ObjectiveSettings:
 
 
 def check_objectives(objectives: Sequence[str], bounds: Sequence[Bound], task: Any) -> None:
-    """InvalidInputError if the objectives and bounds cannot be computed with `task`."""
+    """InvalidInputError if the objectives and bounds cannot be computed with `task`, a
+    bound is given twice, or two bounds leave no value."""
     parse_objectives(objectives)
     sources = {objective(n).source for n in (*objectives, *(b.name for b in bounds))}
     if "cycle" in sources and task is None:
         raise InvalidInputError("cycle_time needs a task: give --task FILE (tools/tasks/ "
                                 "holds the standard cycle)")
+    if "cycle" not in sources and task is not None:
+        raise InvalidInputError("a task is used by cycle_time only: name it in --objectives "
+                                "or --constraint, or leave out --task")
+    texts = [b.text for b in bounds]
+    twice = sorted({t for t in texts if texts.count(t) > 1})
+    if twice:
+        raise InvalidInputError(f"constraint {twice[0]} is given twice")
+    for upper in (b for b in bounds if b.op == "<="):
+        for lower in (b for b in bounds if b.op == ">=" and b.name == upper.name):
+            if lower.value > upper.value:
+                raise InvalidInputError(
+                    f"constraints {lower.text} and {upper.text} leave no value")
+
+
+def hv_reference(name: str, bounds: Sequence[Bound]) -> float:
+    """The worst value of objective `name` the run's hypervolume counts [unit]: its
+    `hv_reference`, or for a minimised one the tightest `<=` bound on it when one is given
+    (every design that meets it then counts, whatever the task's time scale)."""
+    o = objective(name)
+    caps = [b.value for b in bounds if b.name == name and b.op == "<="]
+    return min(caps) if caps and o.sense == "min" else o.hv_reference
 
 
 @dataclass(frozen=True)

@@ -41,6 +41,9 @@ from hexa_pin.paper import PAPER_LOWER, PAPER_UPPER
 #: of workers (bit-identical results); large enough that a task's overhead (pickling the
 #: settings, one process round trip) is small against the batched numpy work in it.
 CHUNK_ROWS = 64
+#: Rows per task when the objectives include the workspace volume or the cycle time (~20 ms
+#: a design): small, so that a population of ~100 spreads evenly over the workers.
+COSTLY_CHUNK_ROWS = 4
 
 #: Scale [unit of the margin] of each constraint, matched against the constraint's name by
 #: the first key that occurs in it (lower case). The value is the size of that limit.
@@ -117,6 +120,7 @@ class HexaProblem(Problem):
         runner: Runner | Executor | None = None,
         margin_scales: Sequence[tuple[str, float]] = DEFAULT_MARGIN_SCALES,
         objectives: Sequence[Objective] | None = None,
+        chunk_rows: int = CHUNK_ROWS,
     ) -> None:
         if evaluator is None or settings is None:
             from hexa_pin.indices import IndexSettings, evaluate_gammas
@@ -127,6 +131,7 @@ class HexaProblem(Problem):
         self.evaluator: Evaluator = evaluator  # type: ignore[assignment]
         self.settings = settings
         self.runner = runner
+        self.chunk_rows = chunk_rows
         self.objectives = tuple(objectives or (OBJECTIVES[n] for n in DEFAULT_OBJECTIVES))
         # One evaluation at the box centre tells how many constraints there are.
         probe = _evaluate_chunk(self.evaluator, settings, ((lo + hi) / 2.0)[None, :])
@@ -147,7 +152,8 @@ class HexaProblem(Problem):
     def evaluate_raw(self, X: NDArray[np.float64]) -> tuple[NDArray, NDArray]:
         """(values (N, K), margins (N, C)) for rows of γ, chunked as documented."""
         X = np.atleast_2d(np.asarray(X, dtype=float))
-        chunks = [X[i : i + CHUNK_ROWS] for i in range(0, len(X), CHUNK_ROWS)]
+        step = self.chunk_rows
+        chunks = [X[i : i + step] for i in range(0, len(X), step)]
         n = len(chunks)
         if self.runner is None or n == 1:
             parts = [_evaluate_chunk(self.evaluator, self.settings, c) for c in chunks]

@@ -12,9 +12,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hexa_pin.design import Design
-from hexa_pin.errors import HexaPinError, InvalidInputError, ModelFileError
+from hexa_pin.errors import HexaPinError, ModelFileError
 from hexa_pin.optim.folder import PARETO_FILE, RUN_FILE, _read_run_json, pareto_header
-from hexa_pin.optim.objectives import DEFAULT_OBJECTIVES, parse_objectives
 
 
 @dataclass(frozen=True)
@@ -103,13 +102,16 @@ def load_pareto(run_dir: Path | str) -> ParetoFront:
 
 
 def _objectives(run_dir: Path, meta: dict[str, Any]) -> tuple[str, ...]:
-    names = meta.get("objectives", list(DEFAULT_OBJECTIVES))
-    try:
-        if not isinstance(names, list) or not all(isinstance(n, str) for n in names):
-            raise InvalidInputError(f"{names!r} is not a list of names")
-        return parse_objectives(names)
-    except InvalidInputError as exc:
-        raise ModelFileError(f"{run_dir / RUN_FILE}: bad objectives ({exc})") from None
+    """The run's objectives, from its configuration; ModelFileError if run.json's top-level
+    list says otherwise (an edited file: which one pareto.csv follows is unknown)."""
+    from hexa_pin.optim.folder import load_config
+
+    objectives = load_config(run_dir).objectives
+    if meta.get("objectives", list(objectives)) != list(objectives):
+        raise ModelFileError(
+            f"{run_dir / RUN_FILE}: objectives {meta.get('objectives')!r} differ from its "
+            f"configuration's {list(objectives)}")
+    return objectives
 
 
 __all__ = ["RUN_FILE", "ParetoFront", "load_pareto"]

@@ -48,7 +48,8 @@ from hexa_pin.optim.folder import (
     pareto_rows,
     save_checkpoint,
 )
-from hexa_pin.optim.objectives import objective
+from hexa_pin.optim.objectives import Bound, objective
+from hexa_pin.optim.objectives import hv_reference as objective_reference
 
 
 @dataclass(frozen=True)
@@ -83,17 +84,13 @@ def _finish(out: Path, config: RunConfig, state: RunState, resumed: bool) -> Run
     _write_csv(out / HISTORY_FILE, HISTORY_HEADER, [list(map(str, r)) for r in state.history])
     n_eval = int(state.algorithm.evaluator.n_eval)
     hv = state.archive.hypervolume()
-    _write_run_json(
-        out,
-        config,
-        "finished",
-        evaluations=n_eval,
-        iterations=len(state.history),
-        archive_size=len(state.archive),
-        hypervolume=hv,
-        hypervolume_reference=[o.hv_reference for o in objectives],
-        wall_time_s=state.elapsed,
-    )
+    reference = [float(o.from_minimise(np.array(r))) + 0.0
+                 for o, r in zip(objectives, state.archive.reference, strict=True)]
+    # the paper's objectives keep the key earlier run.json files had
+    key = "hypervolume_reference_eta" if config.paper_objectives else "hypervolume_reference"
+    _write_run_json(out, config, "finished", evaluations=n_eval,
+                    iterations=len(state.history), archive_size=len(state.archive),
+                    hypervolume=hv, wall_time_s=state.elapsed, **{key: reference})
     return RunSummary(out, n_eval, len(state.archive), hv, state.elapsed, resumed)
 
 
@@ -216,12 +213,10 @@ def _new_state(config: RunConfig, runner: Any, checkpoint: Checkpoint | None = N
 
 
 def hv_reference(config: RunConfig) -> tuple[float, ...]:
-    """The run's hypervolume reference point in pymoo's F (`Objective.hv_reference`)."""
-    refs = []
-    for name in config.objectives:
-        o = objective(name)
-        refs.append(float(o.to_minimise(np.array(o.hv_reference))) + 0.0)  # + 0.0: no -0.0
-    return tuple(refs)
+    """The run's hypervolume reference point in pymoo's F (`objectives.hv_reference`)."""
+    bounds = [Bound.parse(c) for c in config.constraints]
+    return tuple(float(objective(n).to_minimise(np.array(objective_reference(n, bounds))))
+                 + 0.0 for n in config.objectives)  # + 0.0: no -0.0
 
 
 def _owner(out: Path) -> str:
@@ -318,7 +313,7 @@ def _check_expected(out: Path, config: RunConfig, expect: Mapping[str, Any]) -> 
             theirs = "the default" if have is None else repr(have)
             asked = f"{key}={want!r}"
             if len(asked) + len(theirs) > 120:  # a task: one line, not two documents
-                asked, theirs = f"the {key} given", "one"
+                asked, theirs = f"the {key} given", "none" if have is None else "one"
             raise ModelFileError(
                 f"--resume {out}: {asked} differs from the run's {theirs}; "
                 f"drop the option or start a new run"

@@ -87,7 +87,7 @@ def run_figures(
             raise
         values = np.empty((0, len(objectives)))
         gammas = np.empty((0, len(GAMMA_NAMES)))
-    if objectives == DEFAULT_OBJECTIVES:
+    if objectives == DEFAULT_OBJECTIVES:  # the paper's Fig. 6, with its Table 2
         paper_pts = [(r.eta_J, r.eta_M) for r in paper.TABLE2]
         made.append((FRONT, figures.front_figure(values[:, 0], values[:, 1], paper_pts,
                                                  ours_table2,
@@ -95,15 +95,18 @@ def run_figures(
     else:
         made.append((OBJECTIVES_FRONT, figures.objectives_figure(
             values, labels, title=f"Pareto front: {', '.join(objectives)}{suffix}")))
+    paper_run = objectives == DEFAULT_OBJECTIVES
     if len(values):
         for k, name in enumerate(GAMMA_NAMES):
+            where = f", paper Fig. {figures.PARAMETER_FIGURES[k]}" if paper_run else ""
             fig = figures.parameter_figure(
                 name, gammas[:, k], *zip(labels, values.T, strict=True),
-                title=f"{name} along the front, paper Fig. {figures.PARAMETER_FIGURES[k]}{suffix}")
+                title=f"{name} along the front{where}{suffix}")
             made.append((parameter_stem(name), fig))
     evals, hv = read_history(run_dir)
-    made.append((HYPERVOLUME, figures.hypervolume_figure(evals, hv,
-                                                         title=f"Optimiser progress{suffix}")))
+    extra = {} if paper_run else {"ylabel": f"hypervolume in ({', '.join(objectives)})"}
+    made.append((HYPERVOLUME, figures.hypervolume_figure(
+        evals, hv, title=f"Optimiser progress{suffix}", **extra)))
     if maps is not None:
         g = ", ".join(f"{v:g}" for v in maps.design.gamma)
         for index, stem in MAPS.items():

@@ -146,14 +146,17 @@ def map_figure(maps: PlaneMaps, index: str, title: str = "") -> Figure:
     return fig
 
 
-def hypervolume_figure(evaluations: ArrayLike, hypervolume: ArrayLike, title: str = "") -> Figure:
-    """The optimiser's hypervolume (reference η = (0, 0)) against evaluations."""
+def hypervolume_figure(evaluations: ArrayLike, hypervolume: ArrayLike, title: str = "",
+                       ylabel: str = r"hypervolume of the front in ($\eta_J$, $\eta_M$) [-]"
+                       ) -> Figure:
+    """The optimiser's hypervolume (the paper's objectives: reference η = (0, 0)) against
+    evaluations; `ylabel` names the objectives it is taken in."""
     fig = _figure()
     ax = fig.add_subplot()
     ax.plot(np.asarray(evaluations, float), np.asarray(hypervolume, float), marker="o",
             markersize=3, gid="hypervolume")
     ax.set_xlabel("evaluations [-]")
-    ax.set_ylabel(r"hypervolume of the front in ($\eta_J$, $\eta_M$) [-]")
+    ax.set_ylabel(ylabel)
     ax.set_title(title or "Optimiser progress")
     ax.grid(True, alpha=0.3)
     return fig
