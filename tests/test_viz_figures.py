@@ -54,13 +54,8 @@ def test_map_figure_shows_the_maps_values(maps, tmp_path):
         np.testing.assert_array_equal(np.asarray(mesh.get_array()).ravel(), plane.T.ravel())
     _, svg = figures.save(fig, tmp_path / "map")
     assert svg_counts(svg, "map", "path") == [25, 25, 25]
-    with pytest.raises(ValueError, match="inv_kX"):
-        figures.map_figure(maps, "inv_kX")
 
 
-@pytest.mark.xfail(strict=True, raises=ValueError,
-                   reason="bug: map_figure refuses an unknown index with a bare ValueError, not "
-                   "an error of the hexa_pin.errors family (InvalidInputError)")
 def test_an_unknown_map_index_is_an_invalid_input_error(maps):
     with pytest.raises(InvalidInputError, match="inv_kX"):
         figures.map_figure(maps, "inv_kX")

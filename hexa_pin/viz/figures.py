@@ -17,6 +17,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from hexa_pin.design import GAMMA_NAMES, GAMMA_UNITS
+from hexa_pin.errors import InvalidInputError
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -124,7 +125,7 @@ def objectives_figure(values: ArrayLike, labels: Sequence[str], title: str = "")
 def map_figure(maps: PlaneMaps, index: str, title: str = "") -> Figure:
     """Figs. 12-13: a local index (`inv_kJ` or `inv_kM`) on the three planes."""
     if index not in ("inv_kJ", "inv_kM"):
-        raise ValueError(f"index={index!r} is not one of ('inv_kJ', 'inv_kM')")
+        raise InvalidInputError(f"index={index!r} is not one of ('inv_kJ', 'inv_kM')")
     data = np.asarray(getattr(maps, index))
     label = "$1/k_J$ [-]" if index == "inv_kJ" else "$1/k_M$ [-]"
     fig = _figure(12.0, 4.6)
