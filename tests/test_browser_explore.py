@@ -220,3 +220,27 @@ def test_static_page_offline(browser, run_dir: Path, tmp_path: Path, capsys) -> 
             "disabled")  # the sliders need the live page
     finally:
         browser.delete_network_conditions()
+
+
+def test_static_page_of_a_cycle_time_front_marks_the_chosen_design_on_its_axes(
+        browser, tmp_path: Path) -> None:
+    from helpers import TOOLS
+
+    from hexa_pin.optim import load_pareto
+
+    run = tmp_path / "fast"
+    assert main(["optimize", "--out", str(run), "--objectives", "eta_J,cycle_time", "--task",
+                 str(TOOLS / "tasks" / "paper_cube.yaml"), "--evaluations", "300", "--grid",
+                 "2", "--interference", "paper", "--quiet"]) == 0
+    front = load_pareto(run)
+    page = tmp_path / "fast.html"
+    assert main(["explore", str(run), "--html", str(page), "--limit", "3"]) == 0
+    browser.get(page.as_uri())
+    wait_for(browser, "window.hexaExplorer && window.hexaExplorer.rank === 1", "the page")
+    k = min(3, len(front))
+    click_design(browser, k)
+    marked = browser.execute_script("""
+        const t = document.getElementById('front').data.find(d => d.meta === 'selected');
+        return [t.x[0], t.y[0]];""")
+    assert marked == front.values[k - 1].tolist()  # where pareto.csv puts it, not at (η_J, η_M)
+    assert shown(browser)["cycle_time_s"] == front.value("cycle_time")[k - 1]

@@ -235,3 +235,28 @@ def test_static_page_with_a_task_shows_the_cycle_time(run_dir: Path, tmp_path: P
                             scan=False)
     assert data["panels"]["1"]["extras"]["usable_volume_m3"] == room.usable_volume > 0.0
     assert data["panels"]["1"]["extras"]["box_side_m"] == room.box_side
+
+
+def test_a_front_of_other_objectives_is_drawn_in_them_with_the_run_s_task(tmp_path) -> None:
+    from helpers import TOOLS
+
+    from hexa_pin.optim import load_pareto
+    from hexa_pin.viz.explorer import front_data
+    from hexa_pin.viz.explorer_page import front_figure
+
+    out = tmp_path / "fast"
+    assert main(["optimize", "--out", str(out), "--objectives", "eta_J,cycle_time", "--task",
+                 str(TOOLS / "tasks" / "paper_cube.yaml"), "--evaluations", "300", "--grid", "2",
+                 "--interference", "paper", "--quiet"]) == 0
+    run = _explorer(out)
+    assert run.task is not None and run.task.name and not run.eta_axes  # the run's own task
+    data = front_data(run)
+    front = load_pareto(out)
+    assert data["objectives"] == ["eta_J", "cycle_time"] and data["paper_table2"] is None
+    assert [p["xy"] for p in data["points"]] == front.values.tolist()
+    assert [p["cycle_time"] for p in data["points"]] == front.value("cycle_time").tolist()
+    fig = front_figure(data)
+    assert fig["layout"]["yaxis"]["title"]["text"] == "cycle time [s]"
+    assert fig["data"][0]["y"] == front.value("cycle_time").tolist()
+    panel = design_panel(run, 1)
+    assert panel["extras"]["cycle_time_s"] == front.value("cycle_time")[0]

@@ -197,7 +197,9 @@
     showMargins(s.margins, s.failing, panel.binding);
     status(s.feasible, verdict(s.failing, panel.binding));
     showMaps(panel.maps);
-    mark("selected", s.eta_J, s.eta_M);
+    const point = FRONT.points.find((q) => q.rank === rank);
+    if (FRONT.eta_axes) mark("selected", s.eta_J, s.eta_M);
+    else mark("selected", point.xy[0], point.xy[1]);  // the run's objectives, as recorded
     mark("live", null, null);
     syncSliders();
     showExport();
@@ -286,7 +288,7 @@
   }
   async function follow(res) {
     if (res.design_error) { mark("live", null, null); return; }
-    mark("live", res.eta_J, res.eta_M);
+    if (FRONT.eta_axes) mark("live", res.eta_J, res.eta_M);  // else not on these axes
     const r = await fetch("api/maps", {
       method: "POST", headers: {"X-Hexa-Token": DATA.token, "Content-Type": "application/json"},
       body: JSON.stringify({gamma: res.gamma}),

@@ -47,7 +47,8 @@ class ExplorerRun:
     front: the run's Pareto front, None when it holds no designs (the page says so);
     settings: how the run scored designs; lower, upper: the run's γ bounds (user units);
     sweep: (N, 3) platform positions [m] the scene animates through (the workspace box);
-    task: a `hexa_pin.task.Task` whose cycle time each design shows, or None.
+    task: a `hexa_pin.task.Task` whose cycle time each design shows, or None;
+    objectives: the run's (`hexa-pin optimize --objectives`), the front drawn in the first two.
     """
 
     run_dir: Path
@@ -57,6 +58,12 @@ class ExplorerRun:
     upper: Array
     sweep: Array
     task: Any = None  # a hexa_pin.task.Task: its cycle time is shown too
+    objectives: tuple[str, ...] = ("eta_J", "eta_M")  # the front's axes: the first two
+
+    @property
+    def eta_axes(self) -> bool:
+        """The front is drawn in (η_J, η_M): a slider's live η can be placed on it."""
+        return self.objectives[:2] == ("eta_J", "eta_M")
 
     @property
     def box(self) -> tuple[Array, Array]:
@@ -89,10 +96,10 @@ def open_run(run_dir: Path, sweep: Callable[[Array, Array], Array],
     """Read a run folder; ModelFileError (one line) if it is not a run hexa-pin can score.
 
     sweep(lower, upper) gives the platform positions (N, 3) [m] to animate through the
-    workspace box of corners lower, upper.
+    workspace box of corners lower, upper. `task` defaults to the run's own (a run that
+    optimised the cycle time).
     """
-    from hexa_pin.optim.folder import PARETO_FILE, PARETO_HEADER, load_config
-    from hexa_pin.optim.objectives import DEFAULT_OBJECTIVES
+    from hexa_pin.optim.folder import PARETO_FILE, load_config, pareto_header
     from hexa_pin.optim.results import load_pareto
 
     run_dir = Path(run_dir)
@@ -101,19 +108,19 @@ def open_run(run_dir: Path, sweep: Callable[[Array, Array], Array],
     if not isinstance(settings, IndexSettings):
         raise ModelFileError(f"{run_dir} was scored by {config.evaluator}; the explorer needs "
                              "hexa-pin's own indices")
-    if config.objectives != DEFAULT_OBJECTIVES:
-        raise ModelFileError(
-            f"{run_dir} optimised {','.join(config.objectives)}; the explorer shows fronts of "
-            "eta_J,eta_M (hexa-pin plot draws this one)")
+    if task is None and config.task is not None:
+        from hexa_pin.cycle import checked_task
+
+        task = checked_task(config.task, f"the task of {run_dir}")
     try:
         rows = (run_dir / PARETO_FILE).read_text(encoding="utf-8").splitlines()
     except (OSError, UnicodeDecodeError):
         rows = []  # load_pareto names what is wrong
-    empty = len(rows) == 1 and tuple(rows[0].split(",")) == PARETO_HEADER
+    empty = len(rows) == 1 and tuple(rows[0].split(",")) == pareto_header(config.objectives)
     front = None if empty else load_pareto(run_dir)
     path = np.asarray(sweep(*settings.workspace().bounds), float)
     return ExplorerRun(run_dir, front, settings, np.asarray(config.lower, float),
-                       np.asarray(config.upper, float), path, task)
+                       np.asarray(config.upper, float), path, task, config.objectives)
 
 
 def front_data(run: ExplorerRun) -> dict[str, Any]:
@@ -125,7 +132,9 @@ def front_data(run: ExplorerRun) -> dict[str, Any]:
         "run": str(run.run_dir),
         "layout": s.layout,
         "mode": s.mode,
-        "objectives": ["eta_J", "eta_M"],
+        "objectives": list(run.objectives),
+        "axis_titles": [_axis_title(n) for n in run.objectives[:2]],
+        "eta_axes": run.eta_axes,
         "gamma_names": list(GAMMA_NAMES),
         "gamma_units": list(GAMMA_UNITS),
         "gamma_lower": run.lower.tolist(),
@@ -142,16 +151,26 @@ def front_data(run: ExplorerRun) -> dict[str, Any]:
     if run.front is not None:
         f = run.front
         out["points"] = [
-            {"rank": k + 1, "gamma": f.gammas[k].tolist(), "eta_J": float(f.eta_J[k]),
-             "eta_M": float(f.eta_M[k])}
+            {"rank": k + 1, "gamma": f.gammas[k].tolist(),
+             **{n: float(v) for n, v in zip(f.objectives, f.values[k], strict=True)},
+             "xy": [float(v) for v in f.values[k, :2]]}
             for k in range(len(f))
         ]
-    if run.paper_problem:
+    if run.paper_problem and run.eta_axes:
         out["paper_table2"] = [
             {"rank": r.rank, "gamma": list(r.gamma), "eta_J": r.eta_J, "eta_M": r.eta_M}
             for r in paper.TABLE2
         ]
     return out
+
+
+def _axis_title(name: str) -> str:
+    from hexa_pin.optim.objectives import objective
+
+    if name in ("eta_J", "eta_M"):
+        kind = "kinematic" if name == "eta_J" else "dynamic"
+        return f"η_{name[-1]} (global {kind} index) [-]"
+    return objective(name).label
 
 
 #: Decimals of the joint positions [m] sent to the page: a micrometre, far below a pixel.

@@ -38,10 +38,11 @@ def front_figure(front: dict[str, Any]) -> dict[str, Any]:
     import plotly.graph_objects as go
 
     pts = front["points"]
-    hover = ("rank %{customdata[0]}<br>η_J %{x:.4f}<br>η_M %{y:.4f}<br>"
+    names = front["objectives"][:2]
+    hover = (f"rank %{{customdata[0]}}<br>{names[0]} %{{x:.4g}}<br>{names[1]} %{{y:.4g}}<br>"
              + _gamma_hover(front["gamma_names"], front["gamma_units"], 1) + "<extra></extra>")
     fig = go.Figure()
-    fig.add_scatter(x=[p["eta_J"] for p in pts], y=[p["eta_M"] for p in pts], mode="markers",
+    fig.add_scatter(x=[p["xy"][0] for p in pts], y=[p["xy"][1] for p in pts], mode="markers",
                     name=f"front ({len(pts)} designs)", meta="front",
                     customdata=[[p["rank"], *p["gamma"]] for p in pts], hovertemplate=hover,
                     marker={"size": 9, "color": FRONT_COLOUR})
@@ -60,8 +61,8 @@ def front_figure(front: dict[str, Any]) -> dict[str, Any]:
                     hovertemplate="slider design<br>η_J %{x:.4f}<br>η_M %{y:.4f}<extra></extra>",
                     marker={"size": 12, "symbol": "diamond", "color": LIVE_COLOUR})
     fig.update_layout(
-        xaxis_title="η_J (global kinematic index) [-]", yaxis_title="η_M (global dynamic "
-        "index) [-]", margin={"l": 60, "r": 10, "t": 10, "b": 90}, hovermode="closest",
+        xaxis_title=front["axis_titles"][0], yaxis_title=front["axis_titles"][1],
+        margin={"l": 60, "r": 10, "t": 10, "b": 90}, hovermode="closest",
         legend={"orientation": "h", "y": -0.22}, clickmode="event", template="plotly_white",
     )
     return json.loads(fig.to_json())
