@@ -260,3 +260,25 @@ def test_a_front_of_other_objectives_is_drawn_in_them_with_the_run_s_task(tmp_pa
     assert fig["data"][0]["y"] == front.value("cycle_time").tolist()
     panel = design_panel(run, 1)
     assert panel["extras"]["cycle_time_s"] == front.value("cycle_time")[0]
+    # a slider's design goes where the optimiser would put it: a front design on its point
+    live = live_score(run, front.gammas[0], data["pose_centre"])
+    assert abs(live["xy"][0] - front.values[0, 0]) <= ETA_AGREEMENT  # alone, not in a batch
+    assert live["xy"][1] == front.values[0, 1]  # the cycle time of one design either way
+    assert live_score(run, [0.15, 0.1, 20.0, 0.15, 0.2], data["pose_centre"])["xy"] is None
+
+
+def test_a_front_whose_axes_leave_out_its_task_still_scores_live(tmp_path) -> None:
+    """(η_J, volume, cycle_time): the front is drawn in the first two, without the task."""
+    from helpers import TOOLS
+
+    from hexa_pin.optim import load_pareto
+
+    out = tmp_path / "three"
+    assert main(["optimize", "--out", str(out), "--objectives", "eta_J,volume,cycle_time",
+                 "--task", str(TOOLS / "tasks" / "paper_cube.yaml"), "--evaluations", "200",
+                 "--grid", "2", "--interference", "paper", "--quiet"]) == 0
+    run = _explorer(out)
+    front = load_pareto(out)
+    live = live_score(run, front.gammas[0], [0.0, 0.0, 0.3, 0.0, 0.0, 0.0])
+    assert abs(live["xy"][0] - front.values[0, 0]) <= ETA_AGREEMENT  # alone, not in a batch
+    assert live["xy"][1] == front.values[0, 1]

@@ -288,7 +288,8 @@
   }
   async function follow(res) {
     if (res.design_error) { mark("live", null, null); return; }
-    if (FRONT.eta_axes) mark("live", res.eta_J, res.eta_M);  // else not on these axes
+    if (res.xy) mark("live", res.xy[0], res.xy[1]);  // its values of the front's objectives
+    else mark("live", null, null);  // unmeasured: it fails the paper's constraints
     const r = await fetch("api/maps", {
       method: "POST", headers: {"X-Hexa-Token": DATA.token, "Content-Type": "application/json"},
       body: JSON.stringify({gamma: res.gamma}),

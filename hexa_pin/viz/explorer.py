@@ -59,6 +59,7 @@ class ExplorerRun:
     sweep: Array
     task: Any = None  # a hexa_pin.task.Task: its cycle time is shown too
     objectives: tuple[str, ...] = ("eta_J", "eta_M")  # the front's axes: the first two
+    measurement: Any = None  # the run's volume / cycle settings (RunConfig.measurement)
 
     @property
     def eta_axes(self) -> bool:
@@ -120,7 +121,8 @@ def open_run(run_dir: Path, sweep: Callable[[Array, Array], Array],
     front = None if empty else load_pareto(run_dir)
     path = np.asarray(sweep(*settings.workspace().bounds), float)
     return ExplorerRun(run_dir, front, settings, np.asarray(config.lower, float),
-                       np.asarray(config.upper, float), path, task, config.objectives)
+                       np.asarray(config.upper, float), path, task, config.objectives,
+                       dict(config.measurement))
 
 
 def front_data(run: ExplorerRun) -> dict[str, Any]:
@@ -301,6 +303,7 @@ def live_score(run: ExplorerRun, gamma: Any, pose: Any) -> dict[str, Any]:
     return {
         "gamma": g.tolist(),
         "pose": p.tolist(),
+        "xy": _front_xy(run, g, ev),
         "eta_J": float(ev.eta_J[0]),
         "eta_M": float(ev.eta_M[0]),
         "margins": margins,
@@ -314,6 +317,22 @@ def live_score(run: ExplorerRun, gamma: Any, pose: Any) -> dict[str, Any]:
         "pose_error": pose_error,
         "server_ms": 1e3 * (time.perf_counter() - start),
     }
+
+
+def _front_xy(run: ExplorerRun, gamma: Array, ev: Any) -> list[float] | None:
+    """Where γ goes on the front's axes: its values of the run's first two objectives, as
+    the optimiser measures them (`evaluate_objectives`); None where it would leave them
+    unmeasured (a design failing the paper's constraints)."""
+    if run.eta_axes:
+        return [float(ev.eta_J[0]), float(ev.eta_M[0])]
+    from hexa_pin.optim.objectives import ObjectiveSettings, evaluate_objectives
+
+    axes = run.objectives[:2]
+    task = run.task if "cycle_time" in axes else None
+    spec = ObjectiveSettings(evaluate_gammas, run.settings, axes, (), task,
+                             **(run.measurement or {}))
+    values = evaluate_objectives(gamma[None, :], spec).values[0]
+    return None if np.isnan(values).any() else [float(v) for v in values]
 
 
 def live_maps(run: ExplorerRun, gamma: Any) -> dict[str, Any]:

@@ -58,7 +58,8 @@ def front_figure(front: dict[str, Any]) -> dict[str, Any]:
                     marker={"size": 17, "color": "rgba(0,0,0,0)",
                             "line": {"width": 2.5, "color": SELECTED_COLOUR}})
     fig.add_scatter(x=[], y=[], mode="markers", name="slider design", meta="live",
-                    hovertemplate="slider design<br>η_J %{x:.4f}<br>η_M %{y:.4f}<extra></extra>",
+                    hovertemplate=f"slider design<br>{names[0]} %{{x:.4g}}<br>{names[1]} "
+                    "%{y:.4g}<extra></extra>",
                     marker={"size": 12, "symbol": "diamond", "color": LIVE_COLOUR})
     fig.update_layout(
         xaxis_title=front["axis_titles"][0], yaxis_title=front["axis_titles"][1],
