@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from hexa_pin.cycle import MAX_GRID
 from hexa_pin.design import check_bounds
 from hexa_pin.errors import HexaPinError, InvalidInputError, ModelFileError
 from hexa_pin.optim.objectives import (
@@ -204,9 +205,10 @@ class RunConfig:
 #: How the costly objectives are measured, recorded in run.json (and its digest) for any
 #: run beyond the paper's objectives, so that a resume measures as the run started: the
 #: workspace volume's steps and falsi steps (`hexa_pin.volume`'s coarse setting) and the
-#: cycle solver's grid intervals, each with its allowed range.
+#: cycle solver's grid intervals, each with its allowed range (256 steps: ~2 min a volume;
+#: 10 falsi steps: far past rounding; the cycle grid up to `hexa_pin.cycle.MAX_GRID`).
 MEASUREMENT_RANGES = {"volume_steps": (2, 256), "volume_refine_steps": (0, 10),
-                      "cycle_grid": (2, 20_000)}
+                      "cycle_grid": (2, MAX_GRID)}
 
 
 def _measurement(config: RunConfig) -> dict[str, int]:
