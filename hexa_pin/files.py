@@ -138,16 +138,27 @@ def write_together(outputs: Sequence[Output], force: bool, *, lock: bool = True)
             for out in sorted(outputs, key=lambda o: str(o.path.resolve())):
                 stack.enter_context(
                     hold_lock(file_lock_path(out.path), _named(out.option, out.path)))
-        left = _read_note(note)
         remove_stale_temps(note.parent, note.name)
         for out in outputs:
             remove_stale_temps(out.path.parent, out.path.name)
-            if check_replaceable(out.path, out.option) and not force \
-                    and str(out.path.resolve()) not in left:
-                raise InvalidInputError(
-                    f"{out.option} {str(out.path)!r} exists; pass --force to overwrite it")
+        check_together([(out.path, out.option) for out in outputs], force)
         _move_in(outputs, note)
     return [out.path for out in outputs]
+
+
+def check_together(paths: Sequence[tuple[Path, str]], force: bool) -> None:
+    """Refuse a set of outputs (path, option) as `write_together` would: a path that is not
+    a regular file of ours, or exists without `force` (unless a crashed write of this set
+    left it). Also before the outputs are made, so that a refusal costs no work; the
+    writer checks again under its locks."""
+    if not paths:
+        return
+    left = _read_note(_note_path(Path(paths[0][0])))
+    for path, option in paths:
+        path = Path(path)
+        check_output_path(path, True, option)
+        if check_replaceable(path, option) and not force and str(path.resolve()) not in left:
+            raise InvalidInputError(f"{option} {str(path)!r} exists; pass --force to overwrite it")
 
 
 def _move_in(outputs: list[Output], note: Path) -> None:

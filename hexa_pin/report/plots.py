@@ -47,11 +47,16 @@ def write_run_figures(
     points only, and ours for them) and its hypervolume figure; the parameter figures need
     a front and are skipped.
     """
-    from hexa_pin.files import Output, output_folder, write_together
+    from hexa_pin.files import Output, check_together, output_folder, write_together
     from hexa_pin.locks import FOLDER_LOCK, hold_lock
 
+    made = run_figures(run_dir, ours_table2, maps, label)
+    if out.exists():  # refused before the rendering (seconds), not after
+        output_folder(out, "--out")
+        check_together([(out / f"{stem}.{fmt}", "--out") for stem, _ in made
+                        for fmt in figures.FORMATS], force)
     rendered = []
-    for stem, fig in run_figures(run_dir, ours_table2, maps, label):
+    for stem, fig in made:
         rendered += figures.render(fig, out / stem)
     output_folder(out, "--out")
     with hold_lock(out / FOLDER_LOCK, f"figure folder {str(out)!r}"):
