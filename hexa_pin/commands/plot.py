@@ -37,7 +37,6 @@ def register(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from hexa_pin.design import Design
     from hexa_pin.errors import InvalidInputError
     from hexa_pin.indices.maps import plane_maps
     from hexa_pin.optim.folder import FIGURES_DIR, load_config
@@ -57,9 +56,7 @@ def run(args: argparse.Namespace) -> int:
         gamma = tuple(float(v) for v in parse_vector(args.gamma, 5, "--gamma"))
     else:
         gamma = paper.map_design().gamma
-    design = Design.from_gamma(gamma, layout=settings.layout, mode=settings.mode,
-                               link_radius=settings.link_radius,
-                               plate_thickness=settings.plate_thickness, density=settings.density)
+    design = settings.design(gamma)
     maps = plane_maps(design, settings, args.map_grid)
     out = args.out if args.out is not None else run_dir / FIGURES_DIR
     paths = write_run_figures(run_dir, out, maps=maps, label=f"{settings.layout}, {settings.mode}",

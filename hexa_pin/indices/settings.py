@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -82,6 +83,13 @@ class IndexSettings:
         return Geometry.from_gammas(
             gammas, self.layout, self.mode, self.link_radius, self.plate_thickness, self.density
         )
+
+    def design(self, gamma: Sequence[float]) -> Design:
+        """The design of γ (user units) with these settings' layout, mode and bodies;
+        InvalidDesignError if γ is none."""
+        return Design.from_gamma(gamma, layout=self.layout, mode=self.mode,
+                                 link_radius=self.link_radius,
+                                 plate_thickness=self.plate_thickness, density=self.density)
 
     def workspace(self) -> Workspace:
         if self.box is None:

@@ -77,10 +77,10 @@ class Objective:
 CYCLE_TIME_HV_REFERENCE = 2.0
 
 OBJECTIVES: dict[str, Objective] = {o.name: o for o in (
-    Objective("eta_J", "", "max", "η_J", 0.0, "indices",
+    Objective("eta_J", "", "max", "η_J (global kinematic index) [-]", 0.0, "indices",
               "the paper's global kinematic index: mean 1/k_J over the workspace (eq. 53)",
               high=1.0),
-    Objective("eta_M", "", "max", "η_M", 0.0, "indices",
+    Objective("eta_M", "", "max", "η_M (global dynamic index) [-]", 0.0, "indices",
               "the paper's global dynamic index: mean 1/k_M over the workspace (eq. 60)",
               high=1.0),
     Objective("volume", "m^3", "max", "usable volume [m³]", 0.0, "volume",
@@ -284,14 +284,6 @@ def evaluate_objectives(gammas: Array, spec: ObjectiveSettings) -> ObjectiveValu
                            tuple(base.constraint_names) + spec.constraint_names)
 
 
-def _design(gamma: Array, settings: Any) -> Any:
-    from hexa_pin.design import Design
-
-    return Design.from_gamma(gamma, layout=settings.layout, mode=settings.mode,
-                             link_radius=settings.link_radius,
-                             plate_thickness=settings.plate_thickness, density=settings.density)
-
-
 def _volume_values(gammas: Array, rows: NDArray[np.intp], spec: ObjectiveSettings
                    ) -> dict[str, Array]:
     """volume, box_side, cylinder_radius (N,) for `rows` (NaN elsewhere); only the inscribed
@@ -304,7 +296,7 @@ def _volume_values(gammas: Array, rows: NDArray[np.intp], spec: ObjectiveSetting
     out = {key: np.full(len(gammas), np.nan) for key in ("volume", "box_side",
                                                          "cylinder_radius")}
     for i in rows:
-        w = workspace_volume(_design(gammas[i], spec.settings), spec.settings,
+        w = workspace_volume(spec.settings.design(gammas[i]), spec.settings,
                              steps=spec.volume_steps, refine_steps=spec.volume_refine_steps,
                              scan=False, reachable=False, inscribed=shapes)
         out["volume"][i] = w.usable_volume
@@ -322,7 +314,7 @@ def _cycle_values(gammas: Array, rows: NDArray[np.intp], spec: ObjectiveSettings
     times = np.full(len(gammas), np.nan)
     feasible = np.zeros(len(gammas))
     for i in rows:
-        r = cycle_time(_design(gammas[i], spec.settings), spec.task, grid=spec.cycle_grid)
+        r = cycle_time(spec.settings.design(gammas[i]), spec.task, grid=spec.cycle_grid)
         feasible[i] = 1.0 if r.feasible else -1.0
         if r.feasible:
             times[i] = r.cycle_time

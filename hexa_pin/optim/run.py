@@ -48,8 +48,7 @@ from hexa_pin.optim.folder import (
     pareto_rows,
     save_checkpoint,
 )
-from hexa_pin.optim.objectives import Bound, objective
-from hexa_pin.optim.objectives import hv_reference as objective_reference
+from hexa_pin.optim.objectives import Bound, hv_reference, objective
 
 
 @dataclass(frozen=True)
@@ -208,14 +207,14 @@ def _new_state(config: RunConfig, runner: Any, checkpoint: Checkpoint | None = N
     algorithm.setup(make_problem(config, runner, log), termination=("n_eval", config.evaluations),
                     seed=config.seed)
     elapsed = checkpoint.elapsed if checkpoint is not None else 0.0
-    return RunState(algorithm, FrontArchive.empty(len(GAMMA_NAMES), hv_reference(config)), [],
+    return RunState(algorithm, FrontArchive.empty(len(GAMMA_NAMES), reference_point(config)), [],
                     log, elapsed)
 
 
-def hv_reference(config: RunConfig) -> tuple[float, ...]:
+def reference_point(config: RunConfig) -> tuple[float, ...]:
     """The run's hypervolume reference point in pymoo's F (`objectives.hv_reference`)."""
     bounds = [Bound.parse(c) for c in config.constraints]
-    return tuple(float(objective(n).to_minimise(np.array(objective_reference(n, bounds))))
+    return tuple(float(objective(n).to_minimise(np.array(hv_reference(n, bounds))))
                  + 0.0 for n in config.objectives)  # + 0.0: no -0.0
 
 

@@ -29,6 +29,7 @@ from hexa_pin.indices import IndexSettings, evaluate_gammas, global_indices
 from hexa_pin.indices.binding import binding_constraint, relative_margins
 from hexa_pin.indices.maps import MAP_GRID, plane_maps
 from hexa_pin.kinematics import leg_state, require_regular, rotation_from_rpy_deg
+from hexa_pin.optim.objectives import objective
 from hexa_pin.optim.results import ParetoFront
 
 Array = NDArray[np.float64]
@@ -80,9 +81,7 @@ class ExplorerRun:
     def design(self, gamma: Any) -> Design:
         """A design of this run's layout, mode and physical data; InvalidDesignError if γ is
         none."""
-        s = self.settings
-        return Design.from_gamma(gamma, layout=s.layout, mode=s.mode, link_radius=s.link_radius,
-                                 plate_thickness=s.plate_thickness, density=s.density)
+        return self.settings.design(gamma)
 
     def ranked(self, rank: int) -> Design:
         """Design `rank` (1-based) of the front; InvalidInputError outside it."""
@@ -135,7 +134,7 @@ def front_data(run: ExplorerRun) -> dict[str, Any]:
         "layout": s.layout,
         "mode": s.mode,
         "objectives": list(run.objectives),
-        "axis_titles": [_axis_title(n) for n in run.objectives[:2]],
+        "axis_titles": [objective(n).label for n in run.objectives[:2]],
         "eta_axes": run.eta_axes,
         "gamma_names": list(GAMMA_NAMES),
         "gamma_units": list(GAMMA_UNITS),
@@ -164,15 +163,6 @@ def front_data(run: ExplorerRun) -> dict[str, Any]:
             for r in paper.TABLE2
         ]
     return out
-
-
-def _axis_title(name: str) -> str:
-    from hexa_pin.optim.objectives import objective
-
-    if name in ("eta_J", "eta_M"):
-        kind = "kinematic" if name == "eta_J" else "dynamic"
-        return f"η_{name[-1]} (global {kind} index) [-]"
-    return objective(name).label
 
 
 #: Decimals of the joint positions [m] sent to the page: a micrometre, far below a pixel.
