@@ -60,10 +60,10 @@ def task_model(design: Design, task: Task) -> HexaModel:
 
 
 def _planned(result: CycleResult, times: Array,
-             interval: Array | None = None) -> tuple[Array, Array, Array]:
+             interval: NDArray[np.intp] | None = None) -> tuple[Array, Array, Array]:
     """s, ṡ, s̈ of the profile at times (exact: s̈ constant on each interval), in the given
     intervals (default: the one each time falls in; a step's end is still its own)."""
-    k = interval if interval is not None else np.clip(
+    k: NDArray[np.intp] = interval if interval is not None else np.clip(
         np.searchsorted(result.t, times, side="right") - 1, 0, len(result.sdd) - 1)
     dt = times - result.t[k]
     u = result.sdd[k]
@@ -71,7 +71,8 @@ def _planned(result: CycleResult, times: Array,
 
 
 def planned_torques(design: Design, task: Task, path: BlendedPath, result: CycleResult,
-                    times: Array, interval: Array | None = None) -> tuple[Array, Array, Array]:
+                    times: Array, interval: NDArray[np.intp] | None = None
+                    ) -> tuple[Array, Array, Array]:
     """Analytic motor torques (M, 6) [N m] of the planned motion at times (M,) [s], with
     the planned platform centres (M, 3) [m] and motor angles (M, 6) [rad]."""
     s, sd, sdd = _planned(result, times, interval)
