@@ -319,14 +319,15 @@ def cycle_time(design: Design, task: Task, grid: int = DEFAULT_GRID,
         with the reason, cycle_time inf: this function raises for no design.
 
     Raises:
-        InvalidInputError: grid outside [2, MAX_GRID], or a task path that is no path
+        InvalidInputError: grid not an integer in [2, MAX_GRID], or a task path that is no path
         (coinciding waypoints, overlapping blends), for every design alike.
     """
     from hexa_pin import topp
     from hexa_pin.errors import InvalidInputError
 
-    if not 2 <= grid <= MAX_GRID:
-        raise InvalidInputError(f"grid={grid} intervals is outside [2, {MAX_GRID}]")
+    if isinstance(grid, bool) or not isinstance(grid, int | np.integer) \
+            or not 2 <= grid <= MAX_GRID:
+        raise InvalidInputError(f"grid={grid!r} intervals must be an integer in [2, {MAX_GRID}]")
     path = task_path(task)
     s = path.grid(grid, BLEND_DENSITY)
     t0 = time.perf_counter()

@@ -184,10 +184,13 @@ def _note_path(first: Path) -> Path:
 
 
 def _read_note(note: Path) -> set[str]:
+    from hexa_pin.errors import ModelFileError
+    from hexa_pin.inputs import MAX_YAML_BYTES, load_json, read_text
+
     try:
-        data = json.loads(note.read_text(encoding="utf-8"))
+        data = load_json(read_text(note, "set note", MAX_YAML_BYTES), str(note))
         return {str(t) for t in data["targets"]}
-    except (OSError, ValueError, KeyError, TypeError):  # none, or not one of ours
+    except (OSError, ModelFileError, KeyError, TypeError):  # none, or not one of ours
         return set()
 
 

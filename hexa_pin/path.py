@@ -29,6 +29,11 @@ Array = NDArray[np.float64]
 
 #: Path metres per radian of platform turn: a 0.1 m lever, the size of a Hexa's platform.
 ROTATION_LENGTH_M = 0.1
+#: Waypoints a path may have, checked before it is built: a pick-and-place path has a
+#: handful; the cycle's solver grid (at most `hexa_pin.cycle.MAX_GRID` intervals) resolves
+#: no more than a few thousand segments, and `grid` compares every grid knot with every
+#: corner (250 000 waypoints asked for 466 GiB there).
+MAX_WAYPOINTS = 2000
 #: Consecutive waypoints closer than this (in P) [m] are one point: a zero-length segment.
 MIN_SEGMENT_M = 1e-6
 #: A blend may exceed half a segment by this (relative): the rounding of waypoints read as
@@ -97,12 +102,17 @@ class BlendedPath:
         identity) and corners blended over ±blend_m [m].
 
         Raises:
-            InvalidInputError: two consecutive waypoints coincide, or a blend longer than
-            half of a segment next to its corner (the blends would overlap).
+            InvalidInputError: more than MAX_WAYPOINTS waypoints, two consecutive waypoints
+            coincide, or a blend longer than half of a segment next to its corner (the
+            blends would overlap).
         """
         from scipy.spatial.transform import Rotation
 
         x = np.asarray(waypoints_m, dtype=float)
+        if x.ndim != 2 or x.shape[1] != 3 or not 2 <= len(x) <= MAX_WAYPOINTS:
+            raise InvalidInputError(
+                f"waypoints of shape {x.shape}: need (K, 3) with 2 <= K <= {MAX_WAYPOINTS} "
+                "(hexa_pin.path.MAX_WAYPOINTS)")
         rpy = np.zeros_like(x) if orientations_deg is None else np.asarray(orientations_deg,
                                                                            float)
         rot = rotation_from_rpy_deg(rpy)

@@ -1,8 +1,9 @@
 """A pick-and-place task: the path a cycle follows, the payload, the mounting and the motors.
 
-Read from YAML (`load_task`, `parse_task`) with `yaml.safe_load` only: a task file is data,
-never code. Every field carries its unit in its name; every fault is one `ModelFileError`
-line naming the key, the value and what is allowed. The format (`tools/tasks/` ships the
+Read from YAML (`load_task`, `parse_task`) with `hexa_pin.inputs`' bounded safe loader only:
+a task file is data, never code, and its size, nesting and aliases are capped. Every field
+carries its unit in its name; every fault is one `ModelFileError` line naming the key, the
+value and what is allowed. The format (`tools/tasks/` ships the
 standard cycle and a version scaled into the paper's cube):
 
     name: standard cycle                 # optional text
@@ -35,11 +36,12 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 from numpy.typing import NDArray
 
 from hexa_pin.errors import InvalidInputError, ModelFileError
+from hexa_pin.inputs import MAX_YAML_BYTES, load_yaml, read_text, short
 from hexa_pin.loads import Payload
+from hexa_pin.path import MAX_WAYPOINTS
 
 Array = NDArray[np.float64]
 
@@ -152,7 +154,7 @@ class _Reader:
                              f"{type(doc).__name__}")
         unknown = [k for k in doc if k not in allowed]
         if unknown:
-            raise self.error(f"unknown key {self.key(str(unknown[0]))!r}; allowed: "
+            raise self.error(f"unknown key {short(self.key(str(unknown[0])))}; allowed: "
                              f"{', '.join(allowed)}")
         self.doc = doc
 
@@ -175,21 +177,26 @@ class _Reader:
         value = self.need(name) if default is None or self.has(name) else default
         if isinstance(value, bool) or not isinstance(value, int | float) \
                 or not math.isfinite(value):
-            raise self.error(f"{self.key(name)}={value!r} must be a finite number [{unit}]")
+            raise self.error(f"{self.key(name)}={short(value)} must be a finite number [{unit}]")
         if not (low < value if open_low else low <= value) or value > high:
             bracket = "(" if open_low else "["
-            raise self.error(f"{self.key(name)}={value!r} {unit} is outside "
+            raise self.error(f"{self.key(name)}={short(value)} {unit} is outside "
                              f"{bracket}{low:g}, {high:g}]")
         return float(value)
 
     def vectors(self, name: str, value: object, width: int, bound: float, unit: str) -> Array:
-        """A list of `width`-vectors (or one, for width 3 and a flat list) within ±bound."""
+        """A list of `width`-vectors (or one, for width 3 and a flat list) within ±bound, at
+        most MAX_WAYPOINTS of them (counted before any array is built)."""
+        if isinstance(value, list | tuple) and len(value) > MAX_WAYPOINTS:
+            raise self.error(f"{self.key(name)} has {len(value)} rows, over the cap of "
+                             f"{MAX_WAYPOINTS} (hexa_pin.path.MAX_WAYPOINTS); a path needs a "
+                             "few waypoints, its corners blended")
         try:
             arr = np.array(value, dtype=float)
         except (TypeError, ValueError):
             arr = np.array([])
         if arr.ndim != 2 or arr.shape[1] != width or not np.all(np.isfinite(arr)):
-            raise self.error(f"{self.key(name)}={value!r} must be a list of {width}-vectors "
+            raise self.error(f"{self.key(name)}={short(value)} must be a list of {width}-vectors "
                              f"of finite numbers [{unit}]")
         worst = float(np.max(np.abs(arr))) if arr.size else 0.0
         if worst > bound:
@@ -216,7 +223,7 @@ def _path(doc: object, source: str) -> TaskPath:
         rpy = np.zeros_like(points)
     back = r.doc.get("back", True)
     if not isinstance(back, bool):
-        raise r.error(f"path.back={back!r} must be true or false")
+        raise r.error(f"path.back={short(back)} must be true or false")
     return TaskPath(
         waypoints_m=tuple(tuple(float(c) for c in p) for p in points),  # type: ignore[misc]
         orientations_deg=tuple(tuple(float(c) for c in o) for o in rpy),  # type: ignore[misc]
@@ -265,7 +272,7 @@ def task_from_dict(doc: object, source: str = "task") -> Task:
     r = _Reader(doc, "", source, _TOP)
     name = r.doc.get("name", "")
     if not isinstance(name, str):
-        raise r.error(f"name={name!r} must be text")
+        raise r.error(f"name={short(name)} must be text")
     payload = _payload(r.doc["payload"], source) if r.has("payload") else TaskPayload()
     return Task(
         path=_path(r.need("path"), source),
@@ -278,17 +285,12 @@ def task_from_dict(doc: object, source: str = "task") -> Task:
 
 
 def parse_task(text: str, source: str = "task") -> Task:
-    """A `Task` from YAML text (`yaml.safe_load`: data, never code); raises ModelFileError
-    in one line for malformed YAML or any fault `task_from_dict` names."""
-    try:
-        doc = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        first = str(exc).strip().splitlines()
-        mark = getattr(exc, "problem_mark", None)
-        where = f" at line {mark.line + 1}" if mark is not None else ""
-        raise ModelFileError(f"{source}: not valid YAML{where} "
-                             f"({first[0] if first else type(exc).__name__})") from None
-    return task_from_dict(doc, source)
+    """A `Task` from YAML text (`hexa_pin.inputs.load_yaml`: data, never code, its nesting,
+    aliases and integers bounded, a duplicate key refused); raises ModelFileError in one line
+    for malformed YAML or any fault `task_from_dict` names."""
+    if not isinstance(text, str):
+        raise InvalidInputError(f"task text={short(text)} must be a str of YAML")
+    return task_from_dict(load_yaml(text, source), source)
 
 
 def load_task(path: str | Path) -> Task:
@@ -301,13 +303,16 @@ def load_task(path: str | Path) -> Task:
         the `Task`, every value in the units its field names.
 
     Raises:
-        ModelFileError: the file is missing or unreadable, not YAML, has a missing or
-        unknown key or a value outside its range (one line naming it).
+        InvalidInputError: `path` is not a path (None, a number).
+        ModelFileError: the file is missing or unreadable, not a regular file (a FIFO, a
+        device), over `hexa_pin.inputs.MAX_YAML_BYTES`, not YAML, has a missing, unknown or
+        duplicate key or a value outside its range (one line naming it).
     """
+    if not isinstance(path, str | Path) or not str(path).strip():
+        raise InvalidInputError(f"task path={short(path)} must be a file name (str or Path)")
     p = Path(path)
     try:
-        text = p.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        reason = getattr(exc, "strerror", None) or "not UTF-8 text"
-        raise ModelFileError(f"cannot read task file {str(p)!r} ({reason})") from None
+        text = read_text(p, "task file", MAX_YAML_BYTES)
+    except OSError as exc:
+        raise ModelFileError(f"cannot read task file {str(p)!r} ({exc.strerror})") from None
     return parse_task(text, source=p.name)

@@ -111,3 +111,25 @@ def leftovers(folder: Path) -> list[str]:
     """Temporary files, set notes and lock files of ours left in `folder`."""
     return sorted(p.name for p in folder.iterdir()
                   if p.name.endswith((".tmp", ".hexa-pin-set", ".lock")))
+
+
+#: Address space a test that reproduces an over-budget request may add to its process
+#: [bytes]: a refusal allocates nothing; a regression then fails with MemoryError instead of
+#: growing until the kernel kills the machine's processes.
+CAPPED_HEADROOM_BYTES = 2 * 2**30
+
+
+@contextmanager
+def memory_capped(headroom: int = CAPPED_HEADROOM_BYTES) -> Iterator[None]:
+    """Lower this process's RLIMIT_AS to its current size + `headroom` for the block."""
+    import resource
+
+    with open("/proc/self/status", encoding="ascii") as status:
+        size_kb = next(int(line.split()[1]) for line in status if line.startswith("VmSize:"))
+    soft, hard = resource.getrlimit(resource.RLIMIT_AS)
+    cap = size_kb * 1024 + headroom
+    resource.setrlimit(resource.RLIMIT_AS, (cap if hard < 0 else min(cap, hard), hard))
+    try:
+        yield
+    finally:
+        resource.setrlimit(resource.RLIMIT_AS, (soft, hard))

@@ -64,9 +64,9 @@ def test_tilt_takes_room_away(capsys):
     [
         (["--aspect", "1,0,1"], "side ratios > 0"),
         (["--aspect", "1,1"], "--aspect='1,1': need 3"),
-        (["--cylinder-aspect", "0"], "height/diameter must be a number > 0"),
-        (["--resolution", "0"], "must be a grid step > 0"),
-        (["--resolution", "0.0001"], "over the cap"),
+        (["--cylinder-aspect", "0"], "height/diameter must be in [0.001, 1000]"),
+        (["--resolution", "0"], "resolution 0 m is outside (0, "),
+        (["--resolution", "0.0001"], "over hexa-pin's memory budget of 4 GiB"),
         (["--tilt", "5", "--tilt-steps", "12"], "144 orientations per position, over the cap"),
         (["--steps", "1"], "--steps: 1 must be >= 2"),
         (["--plot", "ws.pdf"], "name a .png or .svg file"),

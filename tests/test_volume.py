@@ -238,8 +238,8 @@ def test_summary_has_the_issue_keys_and_shares_add_up():
         ({"aspect": (1, 0, 1)}, "side ratios > 0"),
         ({"aspect": (1, 1)}, "side ratios > 0"),
         ({"cylinder_aspect": -1.0}, "height/diameter"),
-        ({"resolution": 0.0}, "grid step > 0"),
-        ({"resolution": 2e-4}, "over the cap"),
+        ({"resolution": 0.0}, r"resolution 0 m is outside \(0, "),
+        ({"resolution": 2e-4}, "over hexa-pin's memory budget"),
         ({"steps": 1}, "steps=1"),
     ],
 )

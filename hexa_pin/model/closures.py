@@ -23,6 +23,7 @@ import yaml
 
 from hexa_pin.design import LEGS, Design
 from hexa_pin.errors import ModelFileError
+from hexa_pin.inputs import load_yaml
 
 FORMAT = "hexa-pin closures 1"
 CLOSURE_TYPES: tuple[str, ...] = ("3D",)
@@ -88,11 +89,7 @@ def _string(value: object, where: str, source: str) -> str:
 
 def parse_closures(text: str, source: str = "closures file") -> ClosureSpec:
     """Read and validate a closures YAML; every fault raises `ModelFileError` naming it."""
-    try:
-        doc = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        first = str(exc).splitlines()[0] if str(exc) else "syntax error"
-        raise ModelFileError(f"{source}: not valid YAML ({first})") from None
+    doc = load_yaml(text, source)  # bounded: nesting, aliases, integers, duplicate keys
     if not isinstance(doc, dict):
         raise ModelFileError(f"{source}: top level must be a mapping, got {type(doc).__name__}")
     if doc.get("format") != FORMAT:

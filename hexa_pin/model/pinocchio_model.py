@@ -18,6 +18,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from hexa_pin.design import Design
 from hexa_pin.errors import ModelFileError
+from hexa_pin.inputs import MAX_TEXT_BYTES, MAX_YAML_BYTES, read_text
 from hexa_pin.kinematics import (
     LegState,
     as_geometry,
@@ -55,8 +56,8 @@ def chain_from_files(urdf_path: Path) -> cc.ClosedChain:
     urdf_path = Path(urdf_path)
     yaml_path = closures_path_for(urdf_path)
     try:
-        urdf = urdf_path.read_text(encoding="utf-8")
-        text = yaml_path.read_text(encoding="utf-8")
+        urdf = read_text(urdf_path, "URDF", MAX_TEXT_BYTES)
+        text = read_text(yaml_path, "closures file", MAX_YAML_BYTES)
     except OSError as exc:
         raise ModelFileError(f"cannot read {exc.filename}: {exc.strerror}") from None
     return chain_from_urdf(urdf, parse_closures(text, source=yaml_path.name))

@@ -26,7 +26,6 @@ import io
 import json
 import math
 import platform
-import zipfile
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -36,6 +35,14 @@ import numpy as np
 from hexa_pin.design import GAMMA_NAMES, Design
 from hexa_pin.errors import InvalidInputError, ModelFileError
 from hexa_pin.files import atomic_write_bytes
+from hexa_pin.inputs import (
+    MAX_NPZ_BYTES,
+    MAX_TEXT_BYTES,
+    load_json,
+    npz_arrays,
+    read_bytes,
+    read_text,
+)
 from hexa_pin.optim.config import RunConfig, _json_default, algorithm_parameters, config_digest
 from hexa_pin.optim.objectives import objective
 
@@ -177,30 +184,23 @@ def load_checkpoint(path: Path, digest: str) -> Checkpoint:
     """The checkpoint in `path`, read as data (`allow_pickle=False`); ModelFileError if it
     is not one, is corrupt, or belongs to another configuration. The file is left as is."""
     try:
-        data = path.read_bytes()
+        data = read_bytes(path, "checkpoint", MAX_NPZ_BYTES)
     except OSError as exc:
         raise ModelFileError(f"cannot read checkpoint {path}: {exc.strerror}") from None
     if not data.startswith(_ZIP_MAGIC):
         raise ModelFileError(f"{path} is not a hexa-pin checkpoint (not an .npz); left as is")
-    try:
-        with np.load(io.BytesIO(data), allow_pickle=False) as npz:
-            keys = next((k for k in _FORMATS.values() if set(npz.files) == {*k, _META}), None)
-            if keys is None:
-                raise ModelFileError(
-                    f"{path} is not a hexa-pin checkpoint (arrays {sorted(npz.files)}); "
-                    "left as is")
-            arrays = {key: npz[key] for key in keys}
-            meta = json.loads(npz[_META].tobytes().decode("utf-8"))
-    except ModelFileError:
-        raise
-    except ValueError as exc:
-        if "pickle" in str(exc):
-            raise ModelFileError(f"checkpoint {path} holds pickled objects, which hexa-pin "
-                                 "never loads; left as is") from None
-        raise ModelFileError(f"checkpoint {path} is corrupt ({exc}); left as is") from None
-    except (zipfile.BadZipFile, OSError, EOFError, KeyError, UnicodeDecodeError) as exc:
+    found = npz_arrays(data, f"checkpoint {path} (left as is)")
+    keys = next((k for k in _FORMATS.values() if set(found) == {*k, _META}), None)
+    if keys is None:
         raise ModelFileError(
-            f"checkpoint {path} is corrupt or truncated ({exc}); left as is") from None
+            f"{path} is not a hexa-pin checkpoint (arrays {sorted(found)[:8]}); left as is")
+    arrays = {key: found[key] for key in keys}
+    try:
+        text = found[_META].tobytes().decode("utf-8")
+    except UnicodeDecodeError:
+        raise ModelFileError(f"checkpoint {path} is corrupt (its state is not text); "
+                             "left as is") from None
+    meta = load_json(text, f"checkpoint {path} (left as is)")
     return _checked(path, digest, arrays, meta)
 
 
@@ -239,11 +239,11 @@ def _read_run_json(out: Path) -> dict[str, Any]:
         found = "a file" if out.exists() else "no such folder"
         raise ModelFileError(f"{out} is not a run folder ({found})")
     try:
-        data = json.loads(path.read_text(encoding="utf-8"))
+        data = load_json(read_text(path, RUN_FILE, MAX_TEXT_BYTES), str(path))
     except FileNotFoundError:
         raise ModelFileError(f"{out} holds no run ({RUN_FILE} missing){_runs_below(out)}") from None
-    except (OSError, ValueError) as exc:
-        raise ModelFileError(f"{path} is unreadable: {exc}") from None
+    except OSError as exc:
+        raise ModelFileError(f"{path} is unreadable: {exc.strerror}") from None
     if not isinstance(data, dict) or not isinstance(data.get("config"), dict):
         raise ModelFileError(f"{path} has no 'config' object")
     return data
@@ -294,11 +294,11 @@ def read_history(run_dir: Path) -> tuple[list[float], list[float]]:
     """(evaluations, hypervolume) columns of a run's history.csv."""
     path = run_dir / HISTORY_FILE
     try:
-        with path.open(newline="", encoding="utf-8") as handle:
-            rows = list(csv.DictReader(handle))
+        text = read_text(path, HISTORY_FILE, MAX_TEXT_BYTES)
+        rows = list(csv.DictReader(io.StringIO(text, newline="")))
     except FileNotFoundError:
         raise ModelFileError(f"{run_dir} has no {HISTORY_FILE}") from None
-    except (OSError, UnicodeDecodeError, csv.Error) as exc:
+    except (OSError, csv.Error) as exc:
         raise ModelFileError(f"cannot read {path} as a UTF-8 CSV file ({exc})") from None
     try:
         return ([float(r["evaluations"]) for r in rows], [float(r["hypervolume"]) for r in rows])

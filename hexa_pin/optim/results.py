@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import io
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -13,6 +14,7 @@ from numpy.typing import NDArray
 
 from hexa_pin.design import Design
 from hexa_pin.errors import HexaPinError, ModelFileError
+from hexa_pin.inputs import MAX_TEXT_BYTES, read_text
 from hexa_pin.optim.folder import PARETO_FILE, RUN_FILE, _read_run_json, pareto_header
 
 
@@ -66,14 +68,14 @@ def load_pareto(run_dir: Path | str) -> ParetoFront:
     header = pareto_header(objectives)
     path = run_dir / PARETO_FILE
     try:
-        with path.open(newline="", encoding="utf-8") as handle:
-            rows = list(csv.reader(handle))
+        rows = list(csv.reader(io.StringIO(read_text(path, PARETO_FILE, MAX_TEXT_BYTES),
+                                           newline="")))
     except FileNotFoundError:
         status = meta.get("status", "unknown")
         raise ModelFileError(f"{run_dir} has no {PARETO_FILE} (run status: {status})") from None
     except OSError as exc:
         raise ModelFileError(f"cannot read {path}: {exc.strerror}") from None
-    except (UnicodeDecodeError, csv.Error) as exc:
+    except csv.Error as exc:
         raise ModelFileError(f"{path} is not a UTF-8 CSV file ({exc})") from None
     if not rows or tuple(rows[0]) != header:
         raise ModelFileError(f"{path}: header must be {','.join(header)}")

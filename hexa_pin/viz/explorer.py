@@ -28,6 +28,7 @@ from hexa_pin.geometry import Geometry
 from hexa_pin.indices import IndexSettings, evaluate_gammas, global_indices
 from hexa_pin.indices.binding import binding_constraint, relative_margins
 from hexa_pin.indices.maps import MAP_GRID, plane_maps
+from hexa_pin.inputs import MAX_TEXT_BYTES, read_text
 from hexa_pin.kinematics import leg_state, require_regular, rotation_from_rpy_deg
 from hexa_pin.optim.objectives import objective
 from hexa_pin.optim.results import ParetoFront
@@ -113,8 +114,8 @@ def open_run(run_dir: Path, sweep: Callable[[Array, Array], Array],
 
         task = checked_task(config.task, f"the task of {run_dir}")
     try:
-        rows = (run_dir / PARETO_FILE).read_text(encoding="utf-8").splitlines()
-    except (OSError, UnicodeDecodeError):
+        rows = read_text(run_dir / PARETO_FILE, PARETO_FILE, MAX_TEXT_BYTES).splitlines()
+    except (OSError, ModelFileError):
         rows = []  # load_pareto names what is wrong
     empty = len(rows) == 1 and tuple(rows[0].split(",")) == pareto_header(config.objectives)
     front = None if empty else load_pareto(run_dir)

@@ -12,6 +12,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from hexa_pin.budget import check_memory, most_items, product
 from hexa_pin.design import Design
 from hexa_pin.errors import InvalidInputError
 from hexa_pin.geometry import Geometry
@@ -19,7 +20,7 @@ from hexa_pin.indices.settings import IndexSettings, settings_for
 from hexa_pin.indices.symmetry import is_mirror_symmetric
 from hexa_pin.volume.field import ReachField, UsableField, orientations
 from hexa_pin.volume.inscribed import Inscribed, largest_box, largest_cylinder
-from hexa_pin.volume.measure import LOCATE_FINEST, Measured, Plan, measure
+from hexa_pin.volume.measure import LOCATE_FINEST, SCAN_STEPS, Measured, Plan, measure
 from hexa_pin.volume.surface import Bound, Surface
 
 Array = NDArray[np.float64]
@@ -39,6 +40,18 @@ MAX_ORIENTATIONS = 121
 #: Centres tried for the largest box and cylinder before refining the best: grid points of
 #: the usable set, every few along each axis when there are more.
 MAX_CENTRES = 2000
+#: Memory a point of the scan for components off the column holds per orientation [bytes]:
+#: the scan evaluates them all in one call, whose reach screen holds several (M, T, 6)
+#: float64 arrays (`hexa_pin.volume.field`). Measured ~280 B: the peak RSS of `hexa-pin
+#: workspace --steps 96` and `--steps 160` on design 60 (no usable set: the scan is the
+#: whole cost) less that of `--steps 24`, over the scan's points; rounded up.
+SCAN_POINT_BYTES = 400
+#: Memory a point of a fine grid holds [bytes]: its state, f and code (6 bytes), its flat
+#: index and position while it is evaluated, with room for the surface's arrays.
+LATTICE_POINT_BYTES = 64
+#: Side ratios a box, and height/diameter a cylinder, may have: beyond 1:1000 the shape is
+#: a plate or a needle, narrower than the grid step on any usable set.
+MAX_ASPECT = 1000.0
 #: The inscribed shapes `workspace_volume` can find.
 INSCRIBED = ("box", "cylinder")
 
@@ -134,19 +147,60 @@ def design_bounds(design: Design, settings: IndexSettings) -> tuple[Array, Array
 
 def _check_aspect(aspect: ArrayLike, cylinder_aspect: float) -> tuple[float, float, float]:
     a = np.asarray(aspect, float).ravel()
-    if a.shape != (3,) or not np.all(np.isfinite(a)) or np.any(a <= 0.0):
-        raise InvalidInputError(f"aspect={np.ravel(aspect).tolist()}: need three side ratios > 0")
-    if not (math.isfinite(cylinder_aspect) and cylinder_aspect > 0.0):
+    if a.shape != (3,) or not np.all(np.isfinite(a)) or np.any(a <= 0.0) \
+            or float(np.max(a)) > MAX_ASPECT * float(np.min(a)):
+        raise InvalidInputError(f"aspect={np.ravel(aspect).tolist()}: need three side ratios > 0"
+                                f" within 1:{MAX_ASPECT:g} of each other (--aspect)")
+    if not (math.isfinite(cylinder_aspect)
+            and 1.0 / MAX_ASPECT <= cylinder_aspect <= MAX_ASPECT):
         raise InvalidInputError(
-            f"cylinder aspect={cylinder_aspect}: height/diameter must be a number > 0")
+            f"cylinder aspect={cylinder_aspect}: height/diameter must be in "
+            f"[{1.0 / MAX_ASPECT:g}, {MAX_ASPECT:g}] (--cylinder-aspect)")
     return (float(a[0]), float(a[1]), float(a[2]))
 
 
-def _check_resolution(resolution: float | None, steps: int) -> None:
-    if resolution is not None and not (math.isfinite(resolution) and resolution > 0.0):
-        raise InvalidInputError(f"resolution={resolution} must be a grid step > 0 [m]")
+def _check_resolution(resolution: float | None, steps: int, width: float) -> None:
+    """A grid step in (0, width / 2] [m] (at least two steps across the design's box of
+    widest side `width`), and an integer count of steps >= 2."""
+    if isinstance(steps, bool) or not isinstance(steps, int | np.integer):
+        raise InvalidInputError(f"steps={steps!r} must be an integer >= 2")
     if steps < 2:
         raise InvalidInputError(f"steps={steps} must be >= 2")
+    if resolution is None:
+        return
+    if isinstance(resolution, bool) or not isinstance(resolution, int | float | np.floating):
+        raise InvalidInputError(f"resolution={resolution!r} must be a grid step [m]")
+    if not 0.0 < resolution <= width / 2.0:  # NaN fails too
+        raise InvalidInputError(
+            f"resolution {resolution:g} m is outside (0, {width / 2.0:.4g}] m: at least two "
+            "grid steps across the design's box; give a --resolution within it")
+
+
+def _check_budget(lower: Array, upper: Array, resolution: float | None, steps: int,
+                  orientations: int, scan: bool) -> None:
+    """Refuse, from the sizes alone, a measurement whose grids would exceed the memory
+    budget (`hexa_pin.budget`): the scan of the design's box for components off the column
+    (every one of its points evaluated at once), and a fine grid of the given resolution
+    over the design's box. The fine passes check their own lattices again (`measure`)."""
+    sides = [float(v) for v in upper - lower]
+    width = max(sides)
+    if resolution is not None:
+        points = product([side / resolution + 5.0 for side in sides])
+        least = width / (most_items(LATTICE_POINT_BYTES) ** (1 / 3) - 5.0)
+        check_memory(points * LATTICE_POINT_BYTES,
+                     f"resolution {resolution:g} m: a grid of {points:.3g} points over the "
+                     "design's box", f"use --resolution >= {least:.2g} m")
+    if scan:
+        n = max(SCAN_STEPS, steps)
+        points = product([side / (width / n) + 3.0 for side in sides])
+        per_point = SCAN_POINT_BYTES * orientations
+        shape = product([side / width for side in sides])  # the box's points over n**3
+        most = max(SCAN_STEPS, int((most_items(per_point) / shape) ** (1 / 3)) - 3)
+        check_memory(points * per_point,
+                     f"steps {steps}: the scan for usable components off the column, "
+                     f"{points:.3g} positions x {orientations} orientation(s),",
+                     f"use --steps <= {most}" + (" or fewer --tilt-steps"
+                                                 if orientations > 1 else ""))
 
 
 def workspace_volume(
@@ -202,8 +256,10 @@ def workspace_volume(
         the column.
 
     Raises:
-        InvalidInputError: a resolution <= 0, steps < 2, an aspect ratio <= 0, or a grid or
-            tilt set that would take more than the caps (`MAX_ORIENTATIONS` here;
+        InvalidInputError: a resolution outside (0, half the design box's widest side], steps
+            not an integer >= 2, aspect ratios beyond MAX_ASPECT, grids whose size would
+            exceed the memory budget (`hexa_pin.budget`, checked from the sizes before any
+            is made), or a tilt set over the caps (`MAX_ORIENTATIONS` here;
             `MAX_LATTICE_POINTS` grid points and `MAX_POSES` poses in hexa_pin.volume.measure).
     """
     settings = settings or settings_for(design)
@@ -213,7 +269,9 @@ def workspace_volume(
             f"position, over the cap of {MAX_ORIENTATIONS} (at most "
             f"{math.isqrt(MAX_ORIENTATIONS)} tilt steps per axis)")
     sides = _check_aspect(aspect, cylinder_aspect)
-    _check_resolution(resolution, steps)
+    lower, upper = design_bounds(design, settings)
+    _check_resolution(resolution, steps, float(np.max(upper - lower)))
+    _check_budget(lower, upper, resolution, steps, settings.orientations, scan)
     unknown = set(inscribed) - set(INSCRIBED)
     if unknown:
         raise InvalidInputError(f"inscribed={sorted(unknown)}: only {INSCRIBED} are found")
@@ -222,7 +280,6 @@ def workspace_volume(
     geom = Geometry.of(design)
     plan = Plan(steps, resolution, REFINE_STEPS if refine_steps is None else refine_steps, scan,
                 mirror=is_mirror_symmetric(geom, settings.limits.rod_pairs))
-    lower, upper = design_bounds(design, settings)
     usable = UsableField(geom, settings, backend)
     used = measure(usable, usable.names, lower, upper, plan, settings.orientations)
     reach = None
