@@ -325,9 +325,10 @@ def cycle_time(design: Design, task: Task, grid: int = DEFAULT_GRID,
     from hexa_pin import topp
     from hexa_pin.errors import InvalidInputError
 
-    if isinstance(grid, bool) or not isinstance(grid, int | np.integer) \
-            or not 2 <= grid <= MAX_GRID:
-        raise InvalidInputError(f"grid={grid!r} intervals must be an integer in [2, {MAX_GRID}]")
+    if isinstance(grid, bool) or not isinstance(grid, int | np.integer):
+        raise InvalidInputError(f"grid={grid!r} must be an integer number of intervals")
+    if not 2 <= grid <= MAX_GRID:
+        raise InvalidInputError(f"grid={grid} intervals is outside [2, {MAX_GRID}]")
     path = task_path(task)
     s = path.grid(grid, BLEND_DENSITY)
     t0 = time.perf_counter()

@@ -342,6 +342,7 @@ def check_bounds(lower: Sequence[float], upper: Sequence[float]) -> tuple[NDArra
                 raise InvalidInputError(
                     f"bounds of theta_P={a:g}:{b:g} deg must lie in (0, {THETA_P_MAX_DEG:g}]"
                 )
-        elif a <= 0.0:
-            raise InvalidInputError(f"bounds of {name}={a:g}:{b:g} m must be > 0")
+        elif not (0.0 < a and b <= MAX_LENGTH):
+            raise InvalidInputError(
+                f"bounds of {name}={a:g}:{b:g} m must lie in (0, {MAX_LENGTH:g}] m")
     return lo, hi

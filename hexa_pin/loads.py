@@ -42,6 +42,15 @@ INERTIA_EIGEN_TOL = 1e-12
 #: is a unit mistake.
 MAX_PAYLOAD_MASS = 1e5  # [kg]
 MAX_PAYLOAD_OFFSET = 100.0  # [m]
+#: The largest moment of inertia: the heaviest payload with its mass at the largest offset
+#: [kg m²]; far from where the eigenvalue solver's squares overflow (~1e154).
+MAX_PAYLOAD_INERTIA = MAX_PAYLOAD_MASS * MAX_PAYLOAD_OFFSET**2
+
+
+def _real(value: object) -> bool:
+    """Whether `value` is a real number: not text, not a boolean (True is no mass)."""
+    return isinstance(value, int | float | np.integer | np.floating) \
+        and not isinstance(value, bool | np.bool_)
 
 
 def check_gravity(gravity: ArrayLike) -> Array:
@@ -57,14 +66,28 @@ def check_gravity(gravity: ArrayLike) -> Array:
     return g
 
 
+def _numbers(value: ArrayLike, what: str) -> Array:
+    """`value` as a float array, refusing text and booleans (which numpy would convert)."""
+    raw = np.asarray(value, dtype=object)  # element by element: (True, 0, 0) would be ints
+    if raw.size > 9 or not all(_real(v) for v in raw.ravel()):
+        raise InvalidInputError(f"payload {what}={np.ravel(raw).tolist()[:9]} must hold "
+                                "numbers (not text or booleans)")
+    return raw.astype(float)
+
+
 def _inertia(value: ArrayLike) -> tuple[tuple[float, float, float], ...]:
     try:
-        a = np.asarray(value, dtype=float)
+        a = _numbers(value, "inertia")
     except (TypeError, ValueError):
         raise InvalidInputError(f"payload inertia={value!r} must be a 3x3 matrix") from None
     if a.shape != (3, 3) or not np.all(np.isfinite(a)):
         raise InvalidInputError(
             f"payload inertia must be a finite 3x3 matrix [kg m^2], got shape {a.shape}"
+        )
+    if np.any(np.abs(a) > MAX_PAYLOAD_INERTIA):
+        raise InvalidInputError(
+            f"payload inertia holds {float(np.max(np.abs(a))):.3g} kg m^2, outside "
+            f"[-{MAX_PAYLOAD_INERTIA:g}, {MAX_PAYLOAD_INERTIA:g}]: no payload a Hexa carries"
         )
     scale = max(float(np.max(np.abs(a))), 1e-300)
     asym = float(np.max(np.abs(a - a.T)))
@@ -108,16 +131,15 @@ class Payload:
     inertia: tuple[tuple[float, float, float], ...] = ((0.0,) * 3,) * 3
 
     def __post_init__(self) -> None:
-        try:
-            mass = float(self.mass)
-        except (TypeError, ValueError):
-            raise InvalidInputError(f"payload mass={self.mass!r} must be a number [kg]") from None
+        if not _real(self.mass):
+            raise InvalidInputError(f"payload mass={self.mass!r} must be a number [kg]")
+        mass = float(self.mass)
         if not (math.isfinite(mass) and 0.0 <= mass <= MAX_PAYLOAD_MASS):
             raise InvalidInputError(
                 f"payload mass={self.mass!r} kg must be finite and in [0, {MAX_PAYLOAD_MASS:g}]"
             )
         try:
-            com = np.asarray(self.com, dtype=float)
+            com = _numbers(self.com, "com")
         except (TypeError, ValueError):
             raise InvalidInputError(f"payload com={self.com!r} must be 3 numbers [m]") from None
         if com.shape != (3,) or not np.all(np.abs(com) <= MAX_PAYLOAD_OFFSET):

@@ -42,8 +42,20 @@ def _dot(a: Array, b: Array) -> Array:
     return np.einsum("...k,...k->...", a, b)
 
 
+#: The largest |rate| per component, by argument: what it is and its bound in its unit.
+#: Orders of magnitude beyond any robot (and beyond the cycle's path derivatives, the
+#: curvature of a sub-micrometre blend at unit speed), yet far from where the dynamics'
+#: squares and products overflow to inf and NaN.
+MAX_RATES: dict[str, tuple[str, float, str]] = {
+    "v": ("velocity", 1e6, "m/s"),
+    "omega": ("angular velocity", 1e6, "rad/s"),
+    "a": ("acceleration", 1e12, "m/s^2"),
+    "alpha": ("angular acceleration", 1e12, "rad/s^2"),
+}
+
+
 def _rate(name: str, value: ArrayLike | None, shape: tuple[int, ...]) -> Array:
-    """A finite array of exactly `shape` (zeros when None)."""
+    """A finite array of exactly `shape` (zeros when None) within MAX_RATES."""
     if value is None:
         return np.zeros(shape)
     try:
@@ -57,6 +69,11 @@ def _rate(name: str, value: ArrayLike | None, shape: tuple[int, ...]) -> Array:
         raise InvalidInputError(
             f"{name} #{k} = {a.reshape(-1, 3)[k].tolist()} is not finite"
         )
+    what, bound, unit = MAX_RATES[name]
+    worst = float(np.max(np.abs(a))) if a.size else 0.0
+    if worst > bound:
+        raise InvalidInputError(f"{name} ({what}) holds {worst:.3g} {unit}, outside "
+                                f"[-{bound:g}, {bound:g}] {unit}")
     return a
 
 

@@ -47,7 +47,7 @@ def test_workspace_resolution_has_a_meaningful_range(value, words):
 def test_bounds_that_overflow_are_refused_in_one_line(tmp_path):
     err = _warning_free_refusal(["optimize", "--bounds", "l2=0.1:1e308", "--out",
                                  str(tmp_path / "r"), "--evaluations", "10"])
-    assert "--bounds" in err and "l2" in err
+    assert "bounds of l2=0.1:1e+308 m must lie in (0, 100] m" in err
 
 
 @pytest.mark.parametrize("option, value", [("--aspect", "1e308,1,1"), ("--aspect", "1e-308,1,1")])
@@ -76,9 +76,10 @@ def test_cycle_plot_suffix_is_refused_before_the_work(tmp_path, capsys, monkeypa
 
 def test_workspace_same_file_twice_is_refused_before_the_work(tmp_path, capsys, monkeypatch):
     _no_work(monkeypatch, "hexa_pin.volume", "workspace_volume")
-    x = str(tmp_path / "x.png")
-    assert main(["workspace", "--html", x, "--plot", x]) == 2
-    assert "same file" in one_line_error(capsys, "workspace")
+    for name in ("x.html", "x.png"):  # one name cannot suit both outputs
+        x = str(tmp_path / name)
+        assert main(["workspace", "--html", x, "--plot", x]) == 2
+        assert "name a ." in one_line_error(capsys, "workspace")
 
 
 @pytest.mark.parametrize("command", [["workspace"], ["view"], ["explore", "."]])

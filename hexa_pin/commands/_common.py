@@ -92,6 +92,20 @@ def int_at_least(low: int) -> Callable[[str], int]:
 
 
 positive_int = int_at_least(1)
+
+
+def workers_int(text: str) -> int:
+    """An argparse `type`: local worker processes, 1 to this machine's cores
+    (`os.cpu_count()`): more only queue for the same cores, each with its own memory."""
+    import os
+
+    value = positive_int(text)
+    cores = os.cpu_count() or 1
+    if value > cores:
+        raise argparse.ArgumentTypeError(
+            f"{value} is more than this machine's {cores} core(s) (os.cpu_count()); "
+            f"give at most {cores}")
+    return value
 #: numpy's generators take seeds >= 0.
 seed_int = int_at_least(0)
 
@@ -105,6 +119,45 @@ def parse_vector(text: str, n: int, name: str) -> np.ndarray:
     if values.size != n or not np.all(np.isfinite(values)):
         raise InvalidInputError(f"{name}={text!r}: need {n} finite comma-separated numbers")
     return values
+
+
+#: What a written page may be named.
+HTML_SUFFIXES = (".html", ".htm")
+
+
+def check_suffix(path: Path | str | None, option: str, suffixes: tuple[str, ...]) -> None:
+    """Refuse an output whose name does not end in one of `suffixes` (".html", ...), before
+    any work: a page named x.png would open as a broken image."""
+    if path is not None and Path(path).suffix.lower() not in suffixes:
+        raise InvalidInputError(f"{option} {str(path)!r}: name a {' or '.join(suffixes)} file")
+
+
+#: Angles a --rpy may give per axis [deg]: a turn either way covers every orientation;
+#: beyond, a number is a unit mistake (or 1e308, which no rotation means).
+MAX_RPY_DEG = 360.0
+
+
+def parse_rpy(text: str, option: str = "--rpy") -> np.ndarray:
+    """Roll, pitch, yaw [deg] as three finite numbers within ±MAX_RPY_DEG."""
+    rpy = parse_vector(text, 3, option)
+    if np.any(np.abs(rpy) > MAX_RPY_DEG):
+        raise InvalidInputError(f"{option}={text!r}: each angle must be within "
+                                f"[-{MAX_RPY_DEG:g}, {MAX_RPY_DEG:g}] deg")
+    return rpy
+
+
+#: Coordinates a --pose may give [m]: far beyond any Hexa (a design's lengths are at most
+#: `hexa_pin.design.MAX_LENGTH`); beyond, the kinematics' squares would overflow.
+MAX_POSE_M = 100.0
+
+
+def parse_position(text: str, option: str = "--pose") -> np.ndarray:
+    """A platform centre [m] as three finite numbers within ±MAX_POSE_M."""
+    xyz = parse_vector(text, 3, option)
+    if np.any(np.abs(xyz) > MAX_POSE_M):
+        raise InvalidInputError(f"{option}={text!r}: each coordinate must be within "
+                                f"[-{MAX_POSE_M:g}, {MAX_POSE_M:g}] m")
+    return xyz
 
 
 def print_json(obj: Any) -> None:

@@ -6,7 +6,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from hexa_pin.commands._common import add_design_args, int_at_least, print_json
+from hexa_pin.commands._common import add_design_args, check_suffix, int_at_least, print_json
 from hexa_pin.commands._run_design import add_run_args, design_from_run_or_args
 
 
@@ -89,7 +89,9 @@ def run(args: argparse.Namespace) -> int:
     design = design_from_run_or_args(args)
     if args.plot is not None:  # refuse a bad output before the work
         from hexa_pin.files import check_output_path
+        from hexa_pin.viz.cycle_plot import PLOT_FORMATS
 
+        check_suffix(args.plot, "--plot", tuple(f".{f}" for f in PLOT_FORMATS))
         check_output_path(args.plot, args.force, "--plot")
     result = cycle_time(design, task, grid=args.grid)
     if not result.feasible:

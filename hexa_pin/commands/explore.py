@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from hexa_pin.commands._common import positive_int
+from hexa_pin.commands._common import HTML_SUFFIXES, check_suffix, positive_int
 from hexa_pin.errors import InvalidInputError
 from hexa_pin.files import check_output_path, write_output
 
@@ -60,6 +60,7 @@ def run(args: argparse.Namespace) -> int:
 
     if not 0 <= args.port <= 65535:
         raise InvalidInputError(f"--port {args.port} must be in 0..65535 (0: a free port)")
+    check_suffix(args.html, "--html", HTML_SUFFIXES)
     if args.html is not None:
         check_output_path(args.html, args.force, "--html")
     if not args.run_dir.is_dir():

@@ -30,7 +30,14 @@ from hexa_pin.optim.objectives import OBJECTIVES, Bound, parse_objectives
 from hexa_pin.optim.run import RunSummary, resume_run, start_run
 from hexa_pin.paper import PAPER_LOWER, PAPER_UPPER
 
-from ._common import add_index_args, apply_index_options, index_options, path_arg, positive_int
+from ._common import (
+    add_index_args,
+    apply_index_options,
+    index_options,
+    path_arg,
+    positive_int,
+    workers_int,
+)
 
 
 def register(subparsers: Any) -> None:
@@ -97,7 +104,7 @@ def register(subparsers: Any) -> None:
     bees.add_argument("--stlim", type=positive_int, default=None, help="site abandonment limit")
     p.add_argument("--force", action="store_true", help="replace a run already in --out")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
-    p.add_argument("--workers", type=positive_int, default=1, help="local evaluation processes")
+    p.add_argument("--workers", type=workers_int, default=1, help="local evaluation processes")
     p.add_argument("--dask", metavar="ADDRESS", default=None, help="dask.distributed scheduler")
     p.set_defaults(func=run)
 

@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from hexa_pin.commands._common import path_arg, positive_int, seed_int
+from hexa_pin.commands._common import path_arg, seed_int, workers_int
 from hexa_pin.constraints import INTERFERENCE_MODES
 from hexa_pin.design import LAYOUTS, MODES
 from hexa_pin.errors import interruption
@@ -42,7 +42,7 @@ def register(sub: Any) -> None:
     p.add_argument("--interference", choices=(*INTERFERENCE_MODES, BOTH), default=BOTH,
                    help="link pairs the optimisation checks: all, the paper's, or one run "
                    "with each (default both)")
-    p.add_argument("--workers", type=positive_int, default=2,
+    p.add_argument("--workers", type=workers_int, default=2,
                    help="evaluation processes for the optimisation (default 2)")
     p.add_argument("--force", action="store_true", help="replace a report already in --out "
                    "(without it, an interrupted report continues)")

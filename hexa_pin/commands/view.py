@@ -16,7 +16,15 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
-from hexa_pin.commands._common import add_design_args, parse_vector, path_arg, positive_int
+from hexa_pin.commands._common import (
+    HTML_SUFFIXES,
+    add_design_args,
+    check_suffix,
+    parse_position,
+    parse_rpy,
+    path_arg,
+    positive_int,
+)
 from hexa_pin.commands._run_design import (
     add_run_args,
     design_from_run_or_args,
@@ -88,9 +96,10 @@ def local_index(design: Design, settings: IndexSettings, positions: Array,
 
 def run(args: argparse.Namespace) -> int:
     design = design_from_run_or_args(args)
-    position = parse_vector(args.pose, 3, "--pose")
-    rotation = rotation_from_rpy_deg(parse_vector(args.rpy, 3, "--rpy"))
+    position = parse_position(args.pose, "--pose")
+    rotation = rotation_from_rpy_deg(parse_rpy(args.rpy, "--rpy"))
     html = Path(args.html) if args.html is not None else None
+    check_suffix(html, "--html", HTML_SUFFIXES)
     if html is not None:
         check_output_path(html, args.force, "--html")
     if args.duration is not None and not args.duration >= 0.0:

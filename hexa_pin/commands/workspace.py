@@ -8,8 +8,10 @@ from pathlib import Path
 from typing import Any
 
 from hexa_pin.commands._common import (
+    HTML_SUFFIXES,
     add_design_args,
     apply_index_options,
+    check_suffix,
     index_options,
     int_at_least,
     parse_vector,
@@ -22,7 +24,6 @@ from hexa_pin.commands._run_design import (
 )
 from hexa_pin.constraints import INTERFERENCE_MODES
 from hexa_pin.dynamics import MASS_MODELS
-from hexa_pin.errors import InvalidInputError
 from hexa_pin.files import Output, check_output_path, write_together
 from hexa_pin.volume import DEFAULT_STEPS, WorkspaceVolume
 
@@ -83,11 +84,11 @@ def run(args: argparse.Namespace) -> int:
     settings = apply_index_options(settings_of_run_or_design(args, design), index_options(args))
     aspect = parse_vector(args.aspect, 3, "--aspect")
     outputs = [(args.plot, "--plot"), (args.html, "--html")]
+    check_suffix(args.plot, "--plot", (".png", ".svg"))
+    check_suffix(args.html, "--html", HTML_SUFFIXES)
     for path, option in outputs:
         if path is not None:
             check_output_path(Path(path), args.force, option)
-    if args.plot is not None and Path(args.plot).suffix.lower() not in (".png", ".svg"):
-        raise InvalidInputError(f"--plot {args.plot!r}: name a .png or .svg file")
     result = workspace_volume(design, settings, args.resolution, steps=args.steps,
                               aspect=aspect, cylinder_aspect=args.cylinder_aspect)
     files = []
