@@ -122,14 +122,15 @@ def read_bytes(path: str | Path, what: str, limit: int) -> bytes:
     return b"".join(chunks)
 
 
-def read_text(path: str | Path, what: str, limit: int) -> str:
-    """`read_bytes` decoded as UTF-8 (ModelFileError if it is not)."""
+def read_text(path: str | Path, what: str, limit: int, kind: str = "text") -> str:
+    """`read_bytes` decoded as UTF-8 (ModelFileError naming the `kind` of file expected,
+    "CSV", "YAML", if it is not)."""
     data = read_bytes(path, what, limit)
     try:
         return data.decode("utf-8")
     except UnicodeDecodeError as exc:
-        raise ModelFileError(f"{what} {str(path)!r} is not UTF-8 text (byte {exc.start})"
-                             ) from None
+        raise ModelFileError(f"{what} {str(path)!r} is not a UTF-8 {kind} file (byte "
+                             f"{exc.start})") from None
 
 
 def short(value: object, width: int = 60) -> str:

@@ -312,7 +312,7 @@ def load_task(path: str | Path) -> Task:
         raise InvalidInputError(f"task path={short(path)} must be a file name (str or Path)")
     p = Path(path)
     try:
-        text = read_text(p, "task file", MAX_YAML_BYTES)
+        text = read_text(p, "task file", MAX_YAML_BYTES, "YAML")
     except OSError as exc:
         raise ModelFileError(f"cannot read task file {str(p)!r} ({exc.strerror})") from None
     return parse_task(text, source=p.name)

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from hexa_pin.budget import most_items
 from hexa_pin.errors import InvalidInputError
 from hexa_pin.kinematics import check_positions, check_rotations
 from hexa_pin.paper import PAPER_BOX
@@ -27,9 +28,10 @@ Array = NDArray[np.float64]
 DEFAULT_GRID = 9
 
 #: Poses per design beyond which a workspace is refused: the evaluation holds about
-#: `BYTES_PER_POSE` of intermediates per pose, and this cap keeps one design under ~2 GiB.
-MAX_POSES = 250_000
+#: `BYTES_PER_POSE` of intermediates per pose, and this cap keeps one design within half of
+#: the memory budget (`hexa_pin.budget`; the other half for the optimiser around it).
 BYTES_PER_POSE = 8_000
+MAX_POSES = most_items(BYTES_PER_POSE, share=0.5)
 
 
 def check_tilts(max_tilt_deg: float, steps: int) -> None:
@@ -147,17 +149,18 @@ class Workspace:
         counts = (n, n, n) if isinstance(n, int) else tuple(n)
         if len(counts) != 3 or any(int(c) < 1 for c in counts):
             raise InvalidInputError(f"grid={n!r}: need one or three integers >= 1")
-        total = int(np.prod(counts)) * orientation_count(max_tilt_deg, tilt_steps)
+        # Python integers: numpy's int64 product of three large counts wraps around
+        total = math.prod(int(c) for c in counts) * orientation_count(max_tilt_deg, tilt_steps)
         if total > MAX_POSES:
             orientations = orientation_count(max_tilt_deg, tilt_steps)
-            positions = int(np.prod(counts))
+            positions = math.prod(int(c) for c in counts)
             advice = (f"use at most {int((MAX_POSES / positions) ** 0.5)} tilt steps"
                       if orientations > 1 and positions <= MAX_POSES else
                       f"use at most {int((MAX_POSES / orientations) ** (1 / 3))} points per axis")
             raise InvalidInputError(
                 f"grid={counts} with {orientations} orientation(s) is {total} poses, over "
                 f"the cap of {MAX_POSES} (~{MAX_POSES * BYTES_PER_POSE / 2**30:.1f} GiB per "
-                f"design); {advice}"
+                f"design, half of hexa_pin.budget's); {advice}"
             )
         lo, hi = check_box(lower, upper)
         axes = [np.linspace(lo[k], hi[k], int(counts[k])) for k in range(3)]

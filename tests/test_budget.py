@@ -101,11 +101,15 @@ def test_cycle_grid_is_an_integer_within_its_cap():
             cycle_time(d, task, grid=grid)  # type: ignore[arg-type]
 
 
-def test_indices_grid_and_tilt_steps_are_refused_under_the_ulimit():
-    proc = limited(["indices", "--grid", "100000"])
-    assert proc.returncode == 2 and proc.stderr.count("\n") == 1, proc.stderr[-2000:]
-    proc = limited(["indices", "--tilt", "5", "--tilt-steps", "100000"])
-    assert proc.returncode == 2 and proc.stderr.count("\n") == 1, proc.stderr[-2000:]
+@pytest.mark.parametrize("args", [["--grid", "100000"], ["--grid", "3000000"],
+                                  ["--tilt", "5", "--tilt-steps", "100000"]])
+def test_indices_grid_and_tilt_steps_are_refused_under_the_ulimit(args):
+    """3 000 000 points per axis are 2.7e19 poses: numpy's int64 product wrapped around
+    below the cap, and the grid was built."""
+    proc = limited(["indices", *args])
+    err = proc.stderr.strip()
+    assert proc.returncode == 2 and err.count("\n") == 0, err[-2000:]
+    assert "over the cap of 268435" in err and "half of hexa_pin.budget's" in err, err
 
 
 def test_a_task_file_of_millions_of_waypoints_is_refused_fast(tmp_path):

@@ -27,7 +27,7 @@ def test_plot_writes_figures_for_a_run(quick, tmp_path, capsys):
         (["plot", "no/such/run"], "no/such/run"),
         (["plot", "{run}", "--rank", "100000"], "--rank 100000"),
         (["plot", "{run}", "--gamma", "1,2"], "--gamma"),
-        (["plot", "{run}", "--map-grid", "100000"], "over the cap of 250000; use at most 288"),
+        (["plot", "{run}", "--map-grid", "100000"], "over the cap of 268435; use at most 299"),
         (["plot", "{run}", "--out", "{file}"], "cannot make the folder"),
         (["plot", "{binary}"], "is not a UTF-8 CSV file"),
     ],

@@ -115,7 +115,7 @@ def test_unreadable_file(tmp_path):
         load_task(tmp_path / "missing.yaml")
     bad = tmp_path / "latin1.yaml"
     bad.write_bytes(b"name: caf\xe9\n")
-    with pytest.raises(ModelFileError, match="not UTF-8"):
+    with pytest.raises(ModelFileError, match="not a UTF-8 YAML file"):
         load_task(bad)
     top = tmp_path / "list.yaml"
     top.write_text("- 1\n- 2\n")

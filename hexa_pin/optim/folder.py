@@ -239,7 +239,7 @@ def _read_run_json(out: Path) -> dict[str, Any]:
         found = "a file" if out.exists() else "no such folder"
         raise ModelFileError(f"{out} is not a run folder ({found})")
     try:
-        data = load_json(read_text(path, RUN_FILE, MAX_TEXT_BYTES), str(path))
+        data = load_json(read_text(path, RUN_FILE, MAX_TEXT_BYTES, "JSON"), str(path))
     except FileNotFoundError:
         raise ModelFileError(f"{out} holds no run ({RUN_FILE} missing){_runs_below(out)}") from None
     except OSError as exc:
@@ -294,7 +294,7 @@ def read_history(run_dir: Path) -> tuple[list[float], list[float]]:
     """(evaluations, hypervolume) columns of a run's history.csv."""
     path = run_dir / HISTORY_FILE
     try:
-        text = read_text(path, HISTORY_FILE, MAX_TEXT_BYTES)
+        text = read_text(path, HISTORY_FILE, MAX_TEXT_BYTES, "CSV")
         rows = list(csv.DictReader(io.StringIO(text, newline="")))
     except FileNotFoundError:
         raise ModelFileError(f"{run_dir} has no {HISTORY_FILE}") from None

@@ -68,7 +68,7 @@ def load_pareto(run_dir: Path | str) -> ParetoFront:
     header = pareto_header(objectives)
     path = run_dir / PARETO_FILE
     try:
-        rows = list(csv.reader(io.StringIO(read_text(path, PARETO_FILE, MAX_TEXT_BYTES),
+        rows = list(csv.reader(io.StringIO(read_text(path, PARETO_FILE, MAX_TEXT_BYTES, "CSV"),
                                            newline="")))
     except FileNotFoundError:
         status = meta.get("status", "unknown")
