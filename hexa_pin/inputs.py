@@ -36,10 +36,11 @@ import yaml
 from hexa_pin.budget import MEMORY_BUDGET_BYTES, product, size_text
 from hexa_pin.errors import ModelFileError
 
-#: A task or closures file [bytes]: the largest task allowed (`hexa_pin.task.MAX_WAYPOINTS`
-#: waypoints and orientations of three 20-character numbers) is ~0.3 MiB; a pure-Python
-#: YAML parse of 4 MiB takes a few seconds.
-MAX_YAML_BYTES = 4 * 2**20
+#: A task or closures file [bytes]: the largest task allowed (`hexa_pin.path.MAX_WAYPOINTS`
+#: waypoints and orientations of three 20-character numbers) is ~0.3 MiB; PyYAML's
+#: pure-Python parser (the bounds need its composer) reads ~0.2 MiB/s (4 MiB of waypoint
+#: rows in 18.6 s), so this is ~5 s at most.
+MAX_YAML_BYTES = 2**20
 #: A run's run.json, pareto.csv or history.csv, or a URDF [bytes]: a million designs'
 #: rows are ~0.2 GiB; parsed into Python objects a file costs ~10x its size, so this keeps
 #: a parse within a tenth of the memory budget.

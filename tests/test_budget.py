@@ -121,4 +121,4 @@ def test_a_task_file_of_millions_of_waypoints_is_refused_fast(tmp_path):
     proc = limited(["cycle", "--task", str(task)])
     err = proc.stderr.strip()
     assert proc.returncode == 2 and err.count("\n") == 0, err[-2000:]
-    assert "over the cap of 4 MiB" in err
+    assert "over the cap of 1 MiB" in err

@@ -75,7 +75,7 @@ def test_a_fifo_with_no_writer_is_refused_without_blocking(tmp_path):
 def test_read_bytes_caps_the_size(tmp_path):
     big = tmp_path / "big.yaml"
     big.write_bytes(b"#" * (MAX_YAML_BYTES + 1))
-    with pytest.raises(ModelFileError, match="over the cap of 4 MiB"):
+    with pytest.raises(ModelFileError, match="over the cap of 1 MiB"):
         read_bytes(big, "task file", MAX_YAML_BYTES)
 
 
@@ -202,7 +202,6 @@ def _run_commands(run: Path, tmp: Path) -> list[list[str]]:
             ["optimize", "--resume", str(run), "--quiet"]]
 
 
-@pytest.mark.slow
 def test_run_json_of_deep_nesting_is_one_line_in_every_reader(run_dir, tmp_path, capsys):
     _replace(run_dir / "run.json", "[" * 200_000)
     for args in _run_commands(run_dir, tmp_path):
@@ -211,7 +210,6 @@ def test_run_json_of_deep_nesting_is_one_line_in_every_reader(run_dir, tmp_path,
         assert "nested more than" in err, (args, err)
 
 
-@pytest.mark.slow
 @pytest.mark.parametrize("name", ["run.json", "pareto.csv", "checkpoint.npz"])
 def test_run_files_linked_to_dev_zero_are_refused(run_dir, tmp_path, capsys, name):
     _replace(run_dir / name, link="/dev/zero")
@@ -230,7 +228,7 @@ def test_run_files_linked_to_dev_zero_are_refused(run_dir, tmp_path, capsys, nam
 
 def test_ctrl_c_stops_a_long_parse(tmp_path):
     """The largest task file allowed is parsed in pure Python; Ctrl-C during it exits 130."""
-    rows = "".join(f"  - [{i * 1e-7:.17f}, 0.00000000000000001, 0.3]\n" for i in range(60_000))
+    rows = "".join(f"  - [{i * 1e-7:.17f}, 0.00000000000000001, 0.3]\n" for i in range(15_000))
     big = tmp_path / "big.yaml"
     big.write_text(f"# {'x' * 60}\n" * 10 + f"path:\n  blend_m: 0\n  waypoints_m:\n{rows}")
     assert big.stat().st_size < MAX_YAML_BYTES
