@@ -109,7 +109,7 @@ def test_indices_table(capsys):
         (["--tilt-steps", "4"], "--tilt-steps 4 needs --tilt DEG > 0"),
         (["--tilt=-5"], "max tilt=-5.0 deg is outside [0, 90) deg"),
         (["--tilt", "5", "--tilt-steps", "1"], "tilt steps=1 must be >= 2 for a tilt of 5 deg"),
-        (["--tilt", "5", "--tilt-steps", "1000"], "use at most 18 tilt steps"),
+        (["--tilt", "5", "--tilt-steps", "1000"], "use at most 19 tilt steps"),
         (["--plate-thickness", "1e308"], "plate_thickness=1e+308 m is outside [0.0001, 100]"),
     ],
 )
