@@ -122,3 +122,22 @@ def test_a_task_file_of_millions_of_waypoints_is_refused_fast(tmp_path):
     err = proc.stderr.strip()
     assert proc.returncode == 2 and err.count("\n") == 0, err[-2000:]
     assert "over the cap of 1 MiB" in err
+
+
+@pytest.mark.parametrize("params", [{"n_scouts": 10**12, "n_sites": 1}, {"pop_size": 10**9},
+                                    {"pop_size": 2.5}])
+def test_a_run_configuration_of_a_huge_population_is_refused(params):
+    """A run.json's algorithm parameters size the algorithm's arrays."""
+    from hexa_pin.optim.config import RunConfig
+
+    algorithm = "bees" if "n_scouts" in params else "nsga2"
+    with memory_capped(), pytest.raises(InvalidInputError, match="must be an integer in"):
+        RunConfig(algorithm=algorithm, algorithm_params=params)
+
+
+def test_nsga3_reference_directions_are_capped():
+    from hexa_pin.optim.config import RunConfig
+
+    with memory_capped(), pytest.raises(InvalidInputError, match="reference directions"):
+        RunConfig(algorithm="nsga3", algorithm_params={"n_partitions": 5000},
+                  objectives=("eta_J", "eta_M", "volume"))

@@ -45,6 +45,13 @@ TUNED_BEES_UP_TO = 14_500
 #: NSGA-III's population (`--algorithm nsga3`): about this many Das-Dennis reference
 #: directions (`nsga3_partitions`), as NSGA-II's 100.
 NSGA3_DIRECTIONS = 100
+#: The most designs a generation may hold (a population, scouts, recruits, offspring or
+#: NSGA-III's reference directions), checked before the algorithm is made: a thousand times
+#: the paper's ~100; the algorithm's arrays hold a few kB per design, so a run.json asking
+#: for 10**12 is refused instead of allocated.
+MAX_POPULATION = 100_000
+_POPULATION_PARAMS = ("n_scouts", "n_sites", "n_recruits", "pop_size", "n_offsprings",
+                      "n_partitions")
 
 #: The evaluator a run names in run.json by default: `hexa_pin.indices.evaluate_gammas`
 #: scored with `IndexSettings`.
@@ -151,6 +158,7 @@ class RunConfig:
 
             object.__setattr__(self, "task", checked_task(self.task).to_dict())
         object.__setattr__(self, "measurement", _measurement(self))
+        _check_population(self)  # sizes from a run.json, before any algorithm is made
 
     @property
     def paper_objectives(self) -> bool:
@@ -270,6 +278,26 @@ def nsga3_partitions(n_obj: int) -> int:
     while math.comb(p + n_obj, n_obj - 1) <= NSGA3_DIRECTIONS:
         p += 1
     return p
+
+
+def _check_population(config: RunConfig) -> None:
+    """Refuse generation sizes over MAX_POPULATION, from the numbers alone."""
+    params = config.algorithm_params
+    for key in _POPULATION_PARAMS:
+        value = params.get(key)
+        if value is None:
+            continue
+        if isinstance(value, bool) or not isinstance(value, int) \
+                or not 1 <= value <= MAX_POPULATION:
+            raise InvalidInputError(f"algorithm parameter {key}={str(value)[:40]} must be an "
+                                    f"integer in [1, {MAX_POPULATION}]")
+    if config.algorithm == "nsga3" and "n_partitions" in params:
+        n_obj = len(config.objectives)
+        directions = math.comb(int(params["n_partitions"]) + n_obj - 1, n_obj - 1)
+        if directions > MAX_POPULATION:
+            raise InvalidInputError(
+                f"n_partitions={params['n_partitions']} gives {directions} reference "
+                f"directions for {n_obj} objectives, over the cap of {MAX_POPULATION}")
 
 
 def make_algorithm(config: RunConfig) -> Any:
