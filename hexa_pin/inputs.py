@@ -41,10 +41,11 @@ from hexa_pin.errors import ModelFileError
 #: pure-Python parser (the bounds need its composer) reads ~0.2 MiB/s (4 MiB of waypoint
 #: rows in 18.6 s), so this is ~5 s at most.
 MAX_YAML_BYTES = 2**20
-#: A run's run.json, pareto.csv or history.csv, or a URDF [bytes]: a million designs'
-#: rows are ~0.2 GiB; parsed into Python objects a file costs ~10x its size, so this keeps
-#: a parse within a tenth of the memory budget.
-MAX_TEXT_BYTES = MEMORY_BUDGET_BYTES // 16
+#: A run's run.json, pareto.csv or history.csv, or a URDF [bytes]: 64 MiB, where a run's
+#: files are kilobytes to a few MiB (a front of 10 000 designs is ~1.5 MiB). Parsed into
+#: Python objects a file costs up to ~20x its size (JSON's "1," is a 28-byte int and an
+#: 8-byte pointer), so a parse stays within a third of the memory budget.
+MAX_TEXT_BYTES = MEMORY_BUDGET_BYTES // 64
 #: A checkpoint (.npz of float64 arrays, ~0.2 kB per evaluation) [bytes]: a quarter of the
 #: memory budget, ~5 million evaluations.
 MAX_NPZ_BYTES = MEMORY_BUDGET_BYTES // 4
@@ -270,9 +271,10 @@ def _depth(value: Any) -> int:
         item, level = stack.pop()
         if isinstance(item, dict | list):
             deepest = max(deepest, level)
-            if level <= MAX_DEPTH:
+            if level <= MAX_DEPTH:  # only containers go on the stack: a flat list costs none
                 stack.extend((v, level + 1) for v in
-                             (item.values() if isinstance(item, dict) else item))
+                             (item.values() if isinstance(item, dict) else item)
+                             if isinstance(v, dict | list))
     return deepest
 
 
