@@ -23,7 +23,7 @@ import yaml
 
 from hexa_pin.design import LEGS, Design
 from hexa_pin.errors import ModelFileError
-from hexa_pin.inputs import load_yaml
+from hexa_pin.inputs import load_yaml, short
 
 FORMAT = "hexa-pin closures 1"
 CLOSURE_TYPES: tuple[str, ...] = ("3D",)
@@ -83,7 +83,7 @@ def dump_closures(spec: ClosureSpec) -> str:
 
 def _string(value: object, where: str, source: str) -> str:
     if not isinstance(value, str) or not value:
-        raise ModelFileError(f"{source}: {where}={value!r} must be a non-empty string")
+        raise ModelFileError(f"{source}: {where}={short(value)} must be a non-empty string")
     return value
 
 
@@ -93,7 +93,7 @@ def parse_closures(text: str, source: str = "closures file") -> ClosureSpec:
     if not isinstance(doc, dict):
         raise ModelFileError(f"{source}: top level must be a mapping, got {type(doc).__name__}")
     if doc.get("format") != FORMAT:
-        raise ModelFileError(f"{source}: format={doc.get('format')!r}, expected {FORMAT!r}")
+        raise ModelFileError(f"{source}: format={short(doc.get('format'))}, expected {FORMAT!r}")
     raw = doc.get("closures")
     if not isinstance(raw, list) or not raw:
         raise ModelFileError(f"{source}: 'closures' must be a non-empty list")
@@ -104,7 +104,7 @@ def parse_closures(text: str, source: str = "closures file") -> ClosureSpec:
         kind = item.get("type")
         if kind not in CLOSURE_TYPES:
             raise ModelFileError(
-                f"{source}: closures[{k}].type={kind!r} is not one of {CLOSURE_TYPES}"
+                f"{source}: closures[{k}].type={short(kind)} is not one of {CLOSURE_TYPES}"
             )
         names = [
             _string(item.get(key), f"closures[{k}].{key}", source)
