@@ -34,6 +34,11 @@ BYTES_PER_POSE = 8_000
 MAX_POSES = most_items(BYTES_PER_POSE, share=0.5)
 
 
+#: A workspace box's corners lie within this of the base centre [m]: a design's lengths are
+#: at most `hexa_pin.design.MAX_LENGTH`; beyond, the grid's steps overflow (1e308).
+MAX_BOX_M = 100.0
+
+
 def check_tilts(max_tilt_deg: float, steps: int) -> None:
     """A tilt in [0, 90) deg and its steps per axis: >= 1, and >= 2 for a tilt > 0 (one step
     is the untilted pose alone, which a tilt given would silently not mean)."""
@@ -85,6 +90,10 @@ def check_box(lower: ArrayLike, upper: ArrayLike) -> tuple[Array, Array]:
         raise InvalidInputError(
             f"box lower={lo.tolist()} upper={hi.tolist()}: need finite lower <= upper [m]"
         )
+    if np.any(np.abs(lo) > MAX_BOX_M) or np.any(np.abs(hi) > MAX_BOX_M):
+        raise InvalidInputError(
+            f"box lower={lo.tolist()} upper={hi.tolist()}: corners must lie within "
+            f"[-{MAX_BOX_M:g}, {MAX_BOX_M:g}] m")
     return lo, hi
 
 

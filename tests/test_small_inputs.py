@@ -148,3 +148,12 @@ def test_duplicate_yaml_keys_are_refused_naming_the_key():
     text = TASK.read_text() + "gravity_m_s2: [0, 0, 9.81]\ngravity_m_s2: [0, 0, -9.81]\n"
     with pytest.raises(ModelFileError, match="duplicate key 'gravity_m_s2'"):
         parse_task(text)
+
+
+@pytest.mark.parametrize("args, words", [
+    (["indices", "--length", "1e308"], "length=1e+308 must be a length in (0, 100] m"),
+    (["indices", "--box=-1e308,-1,0.2,1e308,1,0.3"], "corners must lie within [-100, 100] m"),
+    (["reproduce", "--workers", "1000", "--out", "never-made"], "core(s) (os.cpu_count())"),
+])
+def test_other_numbers_beyond_their_range_are_one_line(args, words):
+    assert words in _warning_free_refusal(args)

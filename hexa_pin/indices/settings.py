@@ -10,7 +10,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hexa_pin.constraints import CONSTRAINT_NAMES, ConstraintLimits
-from hexa_pin.design import LAYOUTS, MODES, Design, check_physical
+from hexa_pin.design import LAYOUTS, MAX_LENGTH, MODES, Design, check_physical
 from hexa_pin.dynamics import MASS_MODELS
 from hexa_pin.errors import InvalidInputError
 from hexa_pin.geometry import Geometry
@@ -75,8 +75,9 @@ class IndexSettings:
             check_physical(name, getattr(self, name))
         for name in ("length", "dynamic_length"):
             v = getattr(self, name)
-            if v is not None and not (math.isfinite(v) and v > 0):
-                raise InvalidInputError(f"{name}={v} must be a positive length [m] or None")
+            if v is not None and not (math.isfinite(v) and 0 < v <= MAX_LENGTH):
+                raise InvalidInputError(
+                    f"{name}={v} must be a length in (0, {MAX_LENGTH:g}] m or None")
 
     def geometry(self, gammas: Array) -> Geometry:
         """Designs (N, 5) in user units with these settings' layout, mode and bodies."""
