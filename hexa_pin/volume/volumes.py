@@ -176,6 +176,10 @@ def _check_resolution(resolution: float | None, steps: int, width: float) -> Non
             "grid steps across the design's box; give a --resolution within it")
 
 
+def _count(n: float) -> str:
+    return f"{n:.3g}" if math.isfinite(n) else "more than 1e300"
+
+
 def _check_budget(lower: Array, upper: Array, resolution: float | None, steps: int,
                   orientations: int, scan: bool) -> None:
     """Refuse, from the sizes alone, a measurement whose grids would exceed the memory
@@ -188,8 +192,8 @@ def _check_budget(lower: Array, upper: Array, resolution: float | None, steps: i
         points = product([side / resolution + 5.0 for side in sides])
         least = width / (most_items(LATTICE_POINT_BYTES) ** (1 / 3) - 5.0)
         check_memory(points * LATTICE_POINT_BYTES,
-                     f"resolution {resolution:g} m: a grid of {points:.3g} points over the "
-                     "design's box", f"use --resolution >= {least:.2g} m")
+                     f"resolution {resolution:g} m: a grid of {_count(points)} points over "
+                     "the design's box", f"use --resolution >= {least:.2g} m")
     if scan:
         n = max(SCAN_STEPS, steps)
         points = product([side / (width / n) + 3.0 for side in sides])
@@ -198,7 +202,7 @@ def _check_budget(lower: Array, upper: Array, resolution: float | None, steps: i
         most = max(SCAN_STEPS, int((most_items(per_point) / shape) ** (1 / 3)) - 3)
         check_memory(points * per_point,
                      f"steps {steps}: the scan for usable components off the column, "
-                     f"{points:.3g} positions x {orientations} orientation(s),",
+                     f"{_count(points)} positions x {orientations} orientation(s),",
                      f"use --steps <= {most}" + (" or fewer --tilt-steps"
                                                  if orientations > 1 else ""))
 
