@@ -84,7 +84,8 @@ def plane_maps(design: Design, settings: IndexSettings, n: int = MAP_GRID,
         most = int(math.sqrt(MAX_POSES / (3 * settings.orientations)))
         raise InvalidInputError(
             f"map grid {n}: 3 planes of {n}x{n} points with {settings.orientations} "
-            f"orientation(s) is {count} poses, over the cap of {MAX_POSES}; use at most {most}"
+            f"orientation(s) is {count} poses, over the cap of {MAX_POSES} (half of "
+            f"hexa_pin.budget's, as a workspace); use at most {most}"
         )
     if planes is None:
         planes = paper.MAP_PLANES_Z if settings.box is None else (
