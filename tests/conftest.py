@@ -53,3 +53,15 @@ def quick(tmp_path_factory):
     out = tmp_path_factory.mktemp("repro") / "report"
     code = main(["reproduce", "--quick", "--quiet", "--out", str(out)])
     return code, out, json.loads((out / "report.json").read_text())
+
+
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """Under pytest-xdist (`--dist loadgroup`), the tests that read the session's `quick`
+    report run in one worker, so that the report is made once, not once per worker; the
+    browser tests run in one worker too, so that two software-rendered Chromiums never
+    share the two cores (their animation check waits for frames)."""
+    for item in items:
+        if "quick" in getattr(item, "fixturenames", ()):
+            item.add_marker(pytest.mark.xdist_group("quick"))
+        elif item.get_closest_marker("browser") is not None:
+            item.add_marker(pytest.mark.xdist_group("browser"))

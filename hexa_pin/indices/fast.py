@@ -7,6 +7,7 @@ is the one place that knows both sides.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -22,6 +23,13 @@ from hexa_pin.workspace import Workspace
 Array = NDArray[np.float64]
 
 
+def _arg(a: object, dtype: type = np.float64) -> NDArray[Any]:
+    """An argument for the kernel: C-contiguous and writable. numba compiles one version per
+    array type, and a read-only array (a frozen Workspace's) is another type: without this the
+    kernel would compile twice (about half a minute each)."""
+    return np.require(a, dtype=dtype, requirements=["C", "W"])
+
+
 def fast_local(
     geom: Geometry, positions: Array, rotations: Array | None, settings: IndexSettings
 ) -> tuple[Array, Array, Array]:
@@ -32,9 +40,7 @@ def fast_local(
     """
     n = positions.shape[0]
     d = geom.l1.shape[0]
-    rot = np.ascontiguousarray(
-        np.broadcast_to(np.eye(3), (n, 3, 3)) if rotations is None else rotations, dtype=float
-    )
+    rot = _arg(np.broadcast_to(np.eye(3), (n, 3, 3)) if rotations is None else rotations)
     length = geom.r_P if settings.length is None else np.full(d, settings.length)
     scalars = np.stack(
         [
@@ -67,7 +73,7 @@ def fast_local(
     out_kJ = np.empty((d, n))
     out_kM = np.empty((d, n))
     out_m = np.empty((d, n, len(CONSTRAINT_NAMES)))
-    c = np.ascontiguousarray
+    c = _arg
     with slp_vectorizer():  # takes effect on the first call, when numba compiles
         pose_kernel(
             c(geom.base),
@@ -76,9 +82,9 @@ def fast_local(
             c(geom.hinge),
             c(scalars),
             c(geom.platform_inertia),
-            c(positions, dtype=float),
+            c(positions),
             rot,
-            np.array(lim.rod_pairs, dtype=np.int64),
+            c(lim.rod_pairs, np.int64),
             options,
             out_kJ,
             out_kM,
