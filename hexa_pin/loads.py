@@ -31,6 +31,19 @@ CEILING_GRAVITY: tuple[float, float, float] = (0.0, 0.0, STANDARD_GRAVITY)
 #: Floor-mounted robot (base below, z up toward the platform).
 FLOOR_GRAVITY: tuple[float, float, float] = (0.0, 0.0, -STANDARD_GRAVITY)
 DEFAULT_GRAVITY = CEILING_GRAVITY
+#: The exports' `mount` (the URDF's world joint, the MJCF's base body) and the gravity in base
+#: axes each gives under a loader's default world gravity (0, 0, -9.81), world z up (REP 103).
+MOUNT_GRAVITY: dict[str, tuple[float, float, float]] = {
+    "ceiling": CEILING_GRAVITY, "floor": FLOOR_GRAVITY}
+MOUNTS: tuple[str, ...] = tuple(MOUNT_GRAVITY)
+DEFAULT_MOUNT = "ceiling"
+
+
+def check_mount(mount: str) -> str:
+    """`mount` if it is one of MOUNTS; raises InvalidInputError naming them otherwise."""
+    if mount not in MOUNTS:
+        raise InvalidInputError(f"mount={mount!r} is not one of {', '.join(MOUNTS)}")
+    return mount
 
 #: A payload's inertia is symmetric when |I - Iᵀ| <= this × max(|I|, 1e-300): an inertia typed
 #: with 12 digits or computed in doubles passes, a transposed off-diagonal sign does not.

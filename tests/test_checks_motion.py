@@ -38,6 +38,9 @@ RATIO_ROUNDING_TOL = 1e-15
 #: With zero gravity the torques with and without it are computed alike, so the gravity
 #: part is rounding relative to peak |M θ̈| (exactly 0 seen).
 NO_GRAVITY_RATIO_TOL = 1e-12
+#: The model's gravity comes from the URDF's ceiling mount, rpy (pi, 0, 0): sin(pi) = 1.2e-16
+#: in the rotation leaves 1.2e-15 m/s^2 of 9.81 across base z.
+MOUNT_ROUNDING = 1e-14  # [m/s^2]
 
 
 @pytest.fixture(scope="module")
@@ -112,7 +115,8 @@ def test_gravity_part_is_pinocchios_generalised_gravity_and_ratios(move):
     # gravity, reduced to the motors by the closures' null space, must be that remainder
     _, hexa, m = move
     chain = hexa.chain
-    assert np.array_equal(m.gravity, chain.model.gravity.linear)  # the move's is the model's
+    # the move's is the model's
+    np.testing.assert_allclose(m.gravity, chain.model.gravity.linear, rtol=0, atol=MOUNT_ROUNDING)
     start, end = np.array(m.start), np.array(m.end)
     u = (end - start) / np.linalg.norm(end - start)
     for k, q in enumerate(assemble(hexa, start + m.profile.s[:, None] * u)):

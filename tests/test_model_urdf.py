@@ -10,7 +10,7 @@ import pytest
 
 from hexa_pin.design import Design, random_designs
 from hexa_pin.errors import ModelFileError
-from hexa_pin.model.pinocchio_model import chain_from_files
+from hexa_pin.model.pinocchio_model import chain_from_files, in_base_axes
 from hexa_pin.model.urdf import (
     closures_path_for,
     render_urdf,
@@ -22,7 +22,7 @@ from hexa_pin.paper import PAPER_DESIGN_60
 
 #: Links that carry no mass on purpose: the universal-joint crosses (massless joints, as in
 #: the paper) and the frame links that only name the closure points.
-MASSLESS_PREFIXES = ("cross_", "rod_tip_", "platform_anchor_", "base")
+MASSLESS_PREFIXES = ("cross_", "rod_tip_", "platform_anchor_", "base", "world")
 #: xacro re-derives the joint angles and their cos/sin from the repr'd γ (θ_P through degrees
 #: and back); Pinocchio turns rpy into matrices and composes frames: a few ulps of 0.1-0.3 m
 #: points and unit axes (6e-16 seen).
@@ -48,9 +48,16 @@ def several_designs() -> list[Design]:
     ]
 
 
+@pytest.mark.parametrize("mount", ["ceiling", "floor"])
 @pytest.mark.parametrize("design", several_designs(), ids=lambda d: d.layout)
-def test_urdf_matches_design(design):
-    model = pin.buildModelFromXML(render_urdf(design))
+def test_urdf_matches_design(design, mount):
+    raw = pin.buildModelFromXML(render_urdf(design, mount))
+    # REP 103: world z up; the ceiling turns the base by pi about x (its z points down)
+    base = raw.frames[raw.getFrameId("base")]
+    assert base.parentJoint == 0 and not np.any(base.placement.translation)
+    flip = np.diag([1.0, -1.0, -1.0]) if mount == "ceiling" else np.eye(3)
+    np.testing.assert_allclose(base.placement.rotation, flip, atol=FRAME_TOL)
+    model = in_base_axes(raw)  # every number below is in base axes, whatever the mount
     # a free flyer (7 q, 6 v) and six legs of three revolutes
     assert (model.nq, model.nv, model.njoints) == (25, 24, 20)
     data = model.createData()
@@ -80,10 +87,16 @@ def test_every_massive_link_is_physical():
         robot = yourdfpy.URDF.load(io.StringIO(render_urdf(design)))
         assert robot.validate()
         links = robot.robot.links
-        assert len(links) == 1 + 1 + 6 * 5  # base, platform, arm/cross/rod/tip/anchor per leg
+        # world, base, platform, arm/cross/rod/tip/anchor per leg
+        assert len(links) == 1 + 1 + 1 + 6 * 5
         for link in links:
+            if link.name == "world":  # the fixed root: ROS tools refuse an inertia there
+                assert link.inertial is None
+                continue
             if link.name.startswith(MASSLESS_PREFIXES):
-                assert link.inertial is None or link.inertial.mass == 0.0, link.name
+                # explicit, so a loader's default mass (pybullet: 1 kg) never applies
+                assert link.inertial is not None and link.inertial.mass == 0.0, link.name
+                assert not np.any(link.inertial.inertia), link.name
                 continue
             assert link.inertial is not None and link.inertial.mass > 0.0, link.name
             eig = np.linalg.eigvalsh(link.inertial.inertia)

@@ -52,6 +52,8 @@ def task_model(design: Design, task: Task) -> HexaModel:
     armature = np.array(m.armature)
     armature[hexa.chain.actuated_v] = task.motor.rotor_inertia_kg_m2
     m.armature = armature
+    # set, not the file's mount: a task's gravity_m_s2 is any vector in base axes (a tilted
+    # mount too), where the URDF holds only ceiling or floor
     m.gravity = pin.Motion(np.array(task.gravity_m_s2), np.zeros(3))
     hexa.chain.data = m.createData()
     pin.initConstraintDynamics(m, hexa.chain.data, hexa.chain.constraints,

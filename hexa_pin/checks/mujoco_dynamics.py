@@ -120,8 +120,11 @@ def mujoco_torques(
     # centre, the MJCF's default, need not be for every design
     ref_x, ref_R = m.position[0], m.rotation[0]
     model = mujoco_model(design, load, ref_x, ref_R)
-    model.opt.gravity[:] = g
     data = mujoco.MjData(model)
+    mujoco.mj_kinematics(model, data)
+    # the file's base sits in the world by its mount: g (base axes) and twists turn with it
+    to_world = data.xmat[model.body("base").id].reshape(3, 3).copy()
+    model.opt.gravity[:] = to_world @ g
     n = len(m.position)
     out = np.empty((n, 6))
     passive, twist_err = np.empty(n), np.empty(n)
@@ -138,7 +141,8 @@ def mujoco_torques(
         twist = np.zeros(6)
         mujoco.mj_objectVelocity(model, data, mujoco.mjtObj.mjOBJ_BODY,
                                  model.body("platform").id, twist, 0)
-        twist_err[k] = np.max(np.abs(twist - np.r_[m.omega[k], m.velocity[k]]))
+        twist_err[k] = np.max(np.abs(twist - np.r_[to_world @ m.omega[k],
+                                                   to_world @ m.velocity[k]]))
         drift = _closure_jacobian(mujoco, model, data, derivative=True) @ data.qvel
         qacc = np.zeros(model.nv)
         qacc[motors] = thdd[k]

@@ -17,6 +17,7 @@ from hexa_pin.commands._run_design import (
 from hexa_pin.design import Design
 from hexa_pin.errors import InvalidInputError
 from hexa_pin.files import Output, check_output_path
+from hexa_pin.loads import DEFAULT_MOUNT, MOUNTS
 
 
 def register(sub: Any) -> None:
@@ -39,6 +40,10 @@ def register(sub: Any) -> None:
     p.add_argument("--mjcf", type=path_arg, metavar="FILE",
                    help="also write an MJCF (MuJoCo) model with the loops closed by "
                    "<connect> constraints, e.g. hexa.xml")
+    p.add_argument("--mount", choices=MOUNTS, default=DEFAULT_MOUNT,
+                   help="how the base hangs in the files' world (z up, gravity -9.81 along "
+                   "it, REP 103): ceiling (default: base z points down, hexa-pin's gravity "
+                   "+9.81 along base z) or floor")
     p.add_argument("--force", action="store_true", help="overwrite existing files")
     p.set_defaults(func=run)
 
@@ -62,9 +67,10 @@ def run(args: argparse.Namespace) -> int:
     if args.mjcf is not None:
         check_output_path(args.mjcf, True, "--mjcf")
         # an MJCF needs an assembled reference pose: find out it has one before writing
-        mjcf_text = mjcf_string(design, model_name=args.mjcf.stem or "hexa")
+        mjcf_text = mjcf_string(design, model_name=args.mjcf.stem or "hexa", mount=args.mount)
         extra.append(Output(args.mjcf, mjcf_text.encode("utf-8"), "--mjcf"))
-    urdf_path, yaml_path = write_model(design, args.output, force=args.force, extra=extra)
+    urdf_path, yaml_path = write_model(design, args.output, force=args.force, extra=extra,
+                                       mount=args.mount)
     print(f"wrote {urdf_path} and {yaml_path}")
     if args.mjcf is not None:
         print(f"wrote {args.mjcf}")
@@ -94,6 +100,6 @@ def _package(args: argparse.Namespace, design: Design) -> int:
     settings = settings_of_run_or_design(args, design)
     source = f"{args.run}, rank {args.rank}" if args.run is not None else "a design vector"
     folder = write_package(design, args.package, global_indices(design, settings=settings),
-                           settings, source=source, force=args.force)
+                           settings, source=source, force=args.force, mount=args.mount)
     print(f"wrote the description package {folder}")
     return 0

@@ -12,8 +12,10 @@ on three slides and a ball joint (MuJoCo allows a free joint only at top level),
 `<equality><connect>` elements tie each rod tip to its spherical joint on the platform.
 
 Every inertial is written explicitly (`inertiafromgeom="false"`): geoms are only visual,
-never collide, and carry no mass. Gravity is the package's (`hexa_pin.loads`: +z, the robot
-ceiling-mounted).
+never collide, and carry no mass. Gravity is MuJoCo's default, -9.81 along world z (z up, as
+REP 103 has it for the URDF); the mount places the base body in the world: `ceiling` turns it
+by pi about x (quat 0 1 0 0, exact), so base z points down and gravity is +9.81 along base z,
+the package's default (`hexa_pin.loads.MOUNT_GRAVITY`); `floor` leaves it as the world.
 """
 
 from __future__ import annotations
@@ -27,12 +29,14 @@ from scipy.spatial.transform import Rotation
 from hexa_pin.design import LEGS, Design
 from hexa_pin.geometry import Geometry
 from hexa_pin.kinematics import check_positions, check_rotations, leg_state, require_regular
-from hexa_pin.loads import DEFAULT_GRAVITY
+from hexa_pin.loads import DEFAULT_MOUNT, check_mount
 
 Array = NDArray[np.float64]
 
 #: The default reference pose: the centre of the paper's workspace [m].
 DEFAULT_REFERENCE = (0.0, 0.0, 0.30)
+#: The base body's orientation in the world (w, x, y, z) per mount: world z up.
+MOUNT_QUAT = {"ceiling": (0.0, 1.0, 0.0, 0.0), "floor": (1.0, 0.0, 0.0, 0.0)}
 
 
 
@@ -104,11 +108,15 @@ def mjcf_string(
     position: ArrayLike = DEFAULT_REFERENCE,
     rotation: ArrayLike | None = None,
     model_name: str = "hexa",
+    mount: str = DEFAULT_MOUNT,
 ) -> str:
-    """The MJCF text of `design` assembled at the platform pose (position [m], rotation).
+    """The MJCF text of `design` assembled at the platform pose (position [m], rotation in
+    base axes), its base placed in the world as `mount` ("ceiling" or "floor").
 
-    Raises `UnreachablePoseError` / `SingularPoseError` if the pose cannot be assembled.
+    Raises `UnreachablePoseError` / `SingularPoseError` if the pose cannot be assembled,
+    `InvalidInputError` for an unknown mount.
     """
+    quat = MOUNT_QUAT[check_mount(mount)]
     ref = _reference(design, position, rotation)
     B, h, e = design.base_points, design.hinge_axes, design.arm_directions
     r = design.link_radius
@@ -122,12 +130,12 @@ def mjcf_string(
         + ", ".join(f"{v:.10g}" for v in design.gamma)
         + f"; layout {design.layout}, mode {design.mode} -->",
         '  <compiler angle="radian" inertiafromgeom="false" autolimits="true"/>',
-        f'  <option gravity="{_f(DEFAULT_GRAVITY)}" jacobian="dense"/>',
+        '  <option jacobian="dense"/>  <!-- gravity: the default, -9.81 along world z -->',
         "  <default>",
         '    <geom contype="0" conaffinity="0" group="1"/>',
         "  </default>",
         "  <worldbody>",
-        '    <body name="base">',
+        f'    <body name="base" quat="{_f(quat)}">  <!-- mount: {mount} -->',
         "      <!-- the base is fixed: its mass never enters the dynamics -->",
         f'      <inertial pos="0 0 0" mass="{_f(base_mass)}" '
         f'diaginertia="{_f([base_t, base_t, base_mass * design.r_B**2 / 2.0])}"/>',

@@ -5,6 +5,8 @@
       README.md                     γ, layout, the scores, how to load it
       urdf/hexa.urdf                the tree URDF (`hexa_pin.model.urdf`)
       urdf/hexa.closures.yaml       its six 3D loop closures and motors (`hexa_pin.model.closures`)
+      urdf/hexa_legs.urdf,          the same robot in two bodies, for pybullet (which fixes a
+      urdf/hexa_platform.urdf       floating joint): the tree without the platform, the platform
       urdf/robot.yaml               the same closures in the form Gepetto's example-parallel-robots
                                     and toolbox-parallel-robots read: `closed_loop` (frame pairs),
                                     `type` ('3d' point contacts), `name_mot` (actuated joints)
@@ -34,14 +36,18 @@ from hexa_pin.files import _umask, atomic_write_text
 from hexa_pin.indices import GlobalIndices
 from hexa_pin.indices.binding import binding_constraint
 from hexa_pin.indices.settings import IndexSettings
+from hexa_pin.loads import DEFAULT_MOUNT
 from hexa_pin.model.closures import hexa_closures
 
 URDF = "urdf/hexa.urdf"
 CLOSURES = "urdf/hexa.closures.yaml"
 ROBOT_YAML = "urdf/robot.yaml"
 MJCF = "mjcf/hexa.xml"
+LEGS_URDF = "urdf/hexa_legs.urdf"
+PLATFORM_URDF = "urdf/hexa_platform.urdf"
 PACKAGE_FILES: tuple[str, ...] = (
     "package.xml", "CMakeLists.txt", "README.md", URDF, CLOSURES, ROBOT_YAML, MJCF,
+    LEGS_URDF, PLATFORM_URDF,
 )
 #: The mark package.xml carries: what tells a package of ours from any other folder.
 MARK = "<!-- written by hexa-pin (export-urdf with a package folder) -->"  # no "--" in XML comments
@@ -221,7 +227,7 @@ def check_package_folder(folder: Path, force: bool, option: str = "--package") -
 
 def write_package(design: Design, folder: Path, scores: GlobalIndices,
                   settings: IndexSettings, source: str = "a design vector",
-                  force: bool = False) -> Path:
+                  force: bool = False, mount: str = DEFAULT_MOUNT) -> Path:
     """Write `design` as a description package in `folder` (layout: the module's doc).
 
     Args:
@@ -230,6 +236,7 @@ def write_package(design: Design, folder: Path, scores: GlobalIndices,
         scores: the design's `global_indices` (for the README), with `settings`.
         source: where the design comes from, for the README (e.g. "runs/x, rank 3").
         force: replace an existing package of ours.
+        mount: "ceiling" or "floor", how the URDF's and the MJCF's base sits in the world.
 
     Returns:
         The folder written.
@@ -240,7 +247,7 @@ def write_package(design: Design, folder: Path, scores: GlobalIndices,
             (raised before anything is written).
     """
     from hexa_pin.model.mjcf import mjcf_string
-    from hexa_pin.model.urdf import write_model
+    from hexa_pin.model.urdf import render_urdf, write_model
 
     folder = Path(folder)
     check_package_folder(folder, force)
@@ -251,7 +258,9 @@ def write_package(design: Design, folder: Path, scores: GlobalIndices,
         "README.md": readme(name, design, scores, settings, source),
         ROBOT_YAML: yaml.safe_dump(robot_yaml(), sort_keys=False,
                                    default_flow_style=None),
-        MJCF: mjcf_string(design, model_name="hexa"),
+        MJCF: mjcf_string(design, model_name="hexa", mount=mount),
+        LEGS_URDF: render_urdf(design, mount, "legs"),
+        PLATFORM_URDF: render_urdf(design, mount, "platform"),
     }
     try:
         tmp = Path(tempfile.mkdtemp(dir=folder.parent, prefix=f".{folder.name}.", suffix=".tmp"))
@@ -262,7 +271,7 @@ def write_package(design: Design, folder: Path, scores: GlobalIndices,
     try:
         for sub in ("urdf", "mjcf"):
             (tmp / sub).mkdir()
-        write_model(design, tmp / URDF)
+        write_model(design, tmp / URDF, mount=mount)
         for rel, text in texts.items():
             atomic_write_text(tmp / rel, text)
         os.chmod(tmp, 0o777 & ~_umask())  # mkdtemp's 0700 is for its name, not the result

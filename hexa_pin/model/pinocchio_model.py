@@ -26,7 +26,7 @@ from hexa_pin.kinematics import (
     leg_state,
     require_regular,
 )
-from hexa_pin.loads import DEFAULT_GRAVITY
+from hexa_pin.loads import DEFAULT_MOUNT
 from hexa_pin.model import constrained as cc
 from hexa_pin.model.closures import LEG_NUMBERS, ClosureSpec, hexa_closures, parse_closures
 from hexa_pin.model.urdf import closures_path_for, render_urdf
@@ -34,6 +34,7 @@ from hexa_pin.model.urdf import closures_path_for, render_urdf
 Array = NDArray[np.float64]
 PLATFORM_FRAME = "platform"
 PLATFORM_JOINT = "platform_joint"
+BASE_FRAME = "base"
 
 
 def _load_urdf(urdf: str) -> pin.Model:
@@ -43,9 +44,35 @@ def _load_urdf(urdf: str) -> pin.Model:
         raise ModelFileError(f"Pinocchio cannot read the URDF: {exc}") from None
 
 
+def in_base_axes(model: pin.Model, base: str = BASE_FRAME) -> pin.Model:
+    """Re-express `model` (in place) in the axes of its frame `base`, when that frame is
+    fixed to the universe: the joints and frames on the universe move by base⁻¹, and the
+    world's gravity (Pinocchio's default, -9.81 along world z) turns into base axes.
+
+    The URDF mounts the robot in a `world` link (ceiling or floor), and every pose of
+    hexa-pin is in base axes: so positions and twists read from the model stay in base axes
+    whatever the mount, and the mount survives as the gravity it gives. Returns `model`.
+    """
+    if not model.existFrame(base) or model.frames[model.getFrameId(base)].parentJoint != 0:
+        return model
+    to_base = model.frames[model.getFrameId(base)].placement.inverse()
+    for j in range(1, model.njoints):
+        if model.parents[j] == 0:
+            model.jointPlacements[j] = to_base * model.jointPlacements[j]
+    for k in range(len(model.frames)):
+        frame = model.frames[k]
+        if frame.parentJoint == 0:
+            frame.placement = to_base * frame.placement
+            model.frames[k] = frame
+    model.inertias[0] = to_base.act(model.inertias[0])
+    model.gravity = pin.Motion(to_base.rotation @ model.gravity.linear, np.zeros(3))
+    return model
+
+
 def chain_from_urdf(urdf: str, spec: ClosureSpec) -> cc.ClosedChain:
-    """A closed chain from URDF text and a closures spec (any mechanism, not only Hexa)."""
-    model = _load_urdf(urdf)
+    """A closed chain from URDF text and a closures spec (any mechanism, not only Hexa),
+    in the axes of its `base` frame where it has one (`in_base_axes`)."""
+    model = in_base_axes(_load_urdf(urdf))
     pairs = [(c.frame_a, c.frame_b) for c in spec.closures]
     return cc.closed_chain(model, pairs, spec.actuated_joints)
 
@@ -84,12 +111,12 @@ class HexaModel:
         return np.array(pin.neutral(self.model))
 
 
-def build_hexa(design: Design) -> HexaModel:
-    """Render the URDF of `design` and build the closed-chain Pinocchio model, with the
-    package's gravity (`hexa_pin.loads.DEFAULT_GRAVITY`: ceiling-mounted, +z)."""
-    chain = chain_from_urdf(render_urdf(design), hexa_closures(design))
+def build_hexa(design: Design, mount: str = DEFAULT_MOUNT) -> HexaModel:
+    """Render the URDF of `design` mounted as `mount` and build the closed-chain Pinocchio
+    model in base axes (`in_base_axes`); its gravity is the one the file's mount gives under
+    Pinocchio's default (`hexa_pin.loads.MOUNT_GRAVITY`; ceiling: +9.81 along base z)."""
+    chain = chain_from_urdf(render_urdf(design, mount), hexa_closures(design))
     m = chain.model
-    m.gravity = pin.Motion(np.array(DEFAULT_GRAVITY), np.zeros(3))
 
     def q_index(name: str) -> int:
         return int(m.joints[m.getJointId(name)].idx_q)

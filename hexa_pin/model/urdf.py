@@ -16,6 +16,7 @@ from pathlib import Path
 from hexa_pin.design import Design
 from hexa_pin.errors import ModelFileError
 from hexa_pin.files import Output, write_together
+from hexa_pin.loads import DEFAULT_MOUNT, check_mount
 from hexa_pin.model.closures import dump_closures, hexa_closures
 
 XACRO_NAME = "hexa.urdf.xacro"
@@ -34,8 +35,12 @@ def xacro_path() -> Path:
     )
 
 
-def xacro_args(design: Design) -> dict[str, str]:
-    """The xacro arguments (strings) that render `design`; θ_P in degrees as in γ."""
+def xacro_args(design: Design, mount: str = DEFAULT_MOUNT, part: str = "all") -> dict[str, str]:
+    """The xacro arguments (strings) that render `design`; θ_P in degrees as in γ.
+
+    `mount` ("ceiling" or "floor") places the base in the URDF's `world` link; `part` is
+    "all", "legs" (no platform) or "platform" (the platform alone), see the xacro's header.
+    """
     r_B, r_P, theta_P_deg, l1, l2 = design.gamma
     values = {
         "r_B": r_B,
@@ -49,6 +54,8 @@ def xacro_args(design: Design) -> dict[str, str]:
     }
     args = {k: repr(float(v)) for k, v in values.items()}
     args["layout"] = design.layout
+    args["mount"] = check_mount(mount)
+    args["part"] = part
     return args
 
 
@@ -67,9 +74,10 @@ def render_xacro(path: Path, mappings: dict[str, str]) -> str:
 
 
 @functools.lru_cache(maxsize=64)
-def render_urdf(design: Design) -> str:
-    """The tree URDF of `design` (cached: designs are frozen and hashable)."""
-    return render_xacro(xacro_path(), xacro_args(design))
+def render_urdf(design: Design, mount: str = DEFAULT_MOUNT, part: str = "all") -> str:
+    """The tree URDF of `design` mounted as `mount` (cached: designs are frozen and
+    hashable); `part` as in `xacro_args`."""
+    return render_xacro(xacro_path(), xacro_args(design, mount, part))
 
 
 def check_urdf(text: str, actuated: tuple[str, ...]) -> None:
@@ -96,11 +104,11 @@ def closures_path_for(urdf_path: Path) -> Path:
     return p.with_name(stem + CLOSURES_SUFFIX)
 
 
-def model_outputs(design: Design, urdf_path: Path) -> list[Output]:
-    """The URDF of `design` and its closures YAML beside it, rendered and checked
-    (`check_urdf`), as outputs of one set (`hexa_pin.files.write_together`)."""
+def model_outputs(design: Design, urdf_path: Path, mount: str = DEFAULT_MOUNT) -> list[Output]:
+    """The URDF of `design` (mounted as `mount`) and its closures YAML beside it, rendered
+    and checked (`check_urdf`), as outputs of one set (`hexa_pin.files.write_together`)."""
     urdf_path = Path(urdf_path)
-    text = render_urdf(design)
+    text = render_urdf(design, mount)
     spec = hexa_closures(design, urdf=urdf_path.name)
     check_urdf(text, spec.actuated_joints)
     return [
@@ -110,9 +118,10 @@ def model_outputs(design: Design, urdf_path: Path) -> list[Output]:
 
 
 def write_model(design: Design, urdf_path: Path, force: bool = False,
-                extra: Sequence[Output] = ()) -> tuple[Path, Path]:
-    """Write the URDF and its closures YAML, with any `extra` outputs, as one set: all of
-    them or none appear (`write_together`); refuse to overwrite any unless `force`."""
-    outputs = model_outputs(design, urdf_path)
+                extra: Sequence[Output] = (), mount: str = DEFAULT_MOUNT) -> tuple[Path, Path]:
+    """Write the URDF (mounted as `mount`) and its closures YAML, with any `extra` outputs,
+    as one set: all of them or none appear (`write_together`); refuse to overwrite any
+    unless `force`."""
+    outputs = model_outputs(design, urdf_path, mount)
     write_together([*outputs, *extra], force)
     return outputs[0].path, outputs[1].path

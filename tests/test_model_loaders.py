@@ -1,0 +1,88 @@
+"""One gravity for every loader: the package of each mount, read by Pinocchio, MuJoCo and
+pybullet on their own defaults, holds the platform with hexa-pin's static motor torques."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from conftest import sample_poses
+
+from hexa_pin import paper
+from hexa_pin.checks import loaders
+from hexa_pin.design import Design
+from hexa_pin.indices import global_indices, settings_for
+from hexa_pin.loads import MOUNT_GRAVITY, MOUNTS
+from hexa_pin.model.package import write_package
+from hexa_pin.torques import inverse_dynamics
+
+#: Plain Pinocchio and MuJoCo against the analytic torques: all exact, what is left is the
+#: rounding through the closures' null space (1.1e-15 seen, both mounts).
+EXACT_LOADER_TOL = 1e-9
+#: pybullet's constraints are soft (iterated, ERP-corrected): at `loaders`' settings its
+#: held torques were off by up to 2.8e-4 relative (8 poses per mount; its defaults give 5e-3).
+PYBULLET_TOL = 1e-3
+
+
+@pytest.fixture(scope="module", params=MOUNTS)
+def package(request, tmp_path_factory) -> tuple[str, Design, Path]:
+    design = Design.from_gamma(paper.map_design().gamma)
+    settings = settings_for(design)
+    folder = write_package(design, tmp_path_factory.mktemp(request.param) / "hexa_description",
+                           global_indices(design, settings=settings), settings,
+                           mount=request.param)
+    return request.param, design, folder
+
+
+def _relative(tau: np.ndarray, mount: str, design: Design, x: np.ndarray,
+              R: np.ndarray) -> float:
+    rest = np.zeros_like(x)
+    ref = inverse_dynamics(design, x, rest, rest, R, gravity=MOUNT_GRAVITY[mount])
+    return float(np.max(np.max(np.abs(tau - ref), axis=-1) / np.max(np.abs(ref), axis=-1)))
+
+
+def test_plain_pinocchio_and_mujoco_give_hexa_pins_torques(package) -> None:
+    mount, design, folder = package
+    x, R = sample_poses(design, np.random.default_rng(11), 5, 10.0)
+    for load in (loaders.pinocchio_static_torques, loaders.mujoco_static_torques):
+        tau = load(folder, design, x, R)
+        assert _relative(tau, mount, design, x, R) <= EXACT_LOADER_TOL, load.__name__
+        # and not the other mount's: the mount is what sets the sign
+        other = "floor" if mount == "ceiling" else "ceiling"
+        assert _relative(tau, other, design, x, R) > 1.0, load.__name__
+
+
+def test_pybullet_holds_the_platform_with_hexa_pins_torques(package) -> None:
+    pytest.importorskip("pybullet")
+    mount, design, folder = package
+    x, R = sample_poses(design, np.random.default_rng(12), 2, 10.0)
+    tau = loaders.pybullet_static_torques(folder, design, x, R)
+    assert _relative(tau, mount, design, x, R) <= PYBULLET_TOL
+
+
+def test_pybullet_sees_every_mass_and_a_free_platform(package) -> None:
+    pb = pytest.importorskip("pybullet")
+    _, design, folder = package
+    client = pb.connect(pb.DIRECT)
+    try:
+        flags = pb.URDF_USE_INERTIA_FROM_FILE
+        legs = pb.loadURDF(str(folder / "urdf/hexa_legs.urdf"), useFixedBase=True, flags=flags,
+                           physicsClientId=client)
+        platform = pb.loadURDF(str(folder / "urdf/hexa_platform.urdf"), flags=flags,
+                               physicsClientId=client)
+        def masses(body: int) -> list[float]:
+            return [pb.getDynamicsInfo(body, j, physicsClientId=client)[0]
+                    for j in range(pb.getNumJoints(body, physicsClientId=client))]
+        # no default 1 kg anywhere: the links' masses sum to the design's moving mass
+        moving = sum(masses(legs)) + pb.getDynamicsInfo(platform, -1, physicsClientId=client)[0]
+        moving += sum(masses(platform))
+        expected = 6 * (design.arm_mass + design.rod_mass) + design.platform_mass
+        assert moving == pytest.approx(expected, rel=1e-12)
+        # the platform is a body of its own: it falls when nothing holds it
+        pb.setGravity(0, 0, -9.81, physicsClientId=client)
+        for _ in range(10):
+            pb.stepSimulation(physicsClientId=client)
+        assert pb.getBasePositionAndOrientation(platform, physicsClientId=client)[0][2] < 0.0
+    finally:
+        pb.disconnect(client)
