@@ -20,9 +20,12 @@ from hexa_pin.torques import inverse_dynamics
 #: Plain Pinocchio and MuJoCo against the analytic torques: all exact, what is left is the
 #: rounding through the closures' null space (1.1e-15 seen, both mounts).
 EXACT_LOADER_TOL = 1e-9
-#: pybullet's constraints are soft (iterated, ERP-corrected): at `loaders`' settings its
-#: held torques were off by up to 2.8e-4 relative (8 poses per mount; its defaults give 5e-3).
+#: pybullet's default solver iterates (sequential impulses, ERP-corrected): at `loaders`'
+#: settings its held torques were off by up to 2.2e-4 relative (design 60, 16 poses per
+#: layout and mount; with its default residual threshold, by up to 5e-3).
 PYBULLET_TOL = 1e-3
+#: Its Dantzig solver solves the constraints directly: 1.8e-11 seen.
+PYBULLET_DANTZIG_TOL = 1e-9
 
 
 @pytest.fixture(scope="module", params=MOUNTS)
@@ -59,6 +62,8 @@ def test_pybullet_holds_the_platform_with_hexa_pins_torques(package) -> None:
     x, R = sample_poses(design, np.random.default_rng(12), 2, 10.0)
     tau = loaders.pybullet_static_torques(folder, design, x, R)
     assert _relative(tau, mount, design, x, R) <= PYBULLET_TOL
+    tau = loaders.pybullet_static_torques(folder, design, x, R, solver="dantzig")
+    assert _relative(tau, mount, design, x, R) <= PYBULLET_DANTZIG_TOL
 
 
 def test_pybullet_sees_every_mass_and_a_free_platform(package) -> None:
@@ -86,3 +91,31 @@ def test_pybullet_sees_every_mass_and_a_free_platform(package) -> None:
         assert pb.getBasePositionAndOrientation(platform, physicsClientId=client)[0][2] < 0.0
     finally:
         pb.disconnect(client)
+
+
+def test_every_urdf_of_the_package_parses_with_yourdfpy_and_urdfdom(package) -> None:
+    import shutil
+    import subprocess
+
+    import yourdfpy
+
+    _, _, folder = package
+    for name in ("hexa.urdf", "hexa_legs.urdf", "hexa_platform.urdf"):
+        path = folder / "urdf" / name
+        robot = yourdfpy.URDF.load(str(path), build_scene_graph=False, load_meshes=False)
+        assert robot.validate(), name
+        check_urdf = shutil.which("check_urdf")  # urdfdom's, where installed
+        if check_urdf is not None:
+            run = subprocess.run([check_urdf, str(path)], capture_output=True, text=True,
+                                 timeout=60, check=False)
+            assert run.returncode == 0 and "Successfully Parsed" in run.stdout, run.stderr
+
+
+def test_the_readme_says_the_mount_and_what_each_loader_needs(package) -> None:
+    mount, _, folder = package
+    text = (folder / "README.md").read_text()
+    assert f"Mounted `{mount}`" in text and "REP 103" in text
+    assert "pinocchio.casadi" in text and "not tested" in text  # Gepetto's loader
+    for loader in ("Pinocchio (tested", "MuJoCo (tested", "pybullet (tested", "yourdfpy",
+                   "check_urdf"):
+        assert loader in text, loader

@@ -17,6 +17,8 @@ import pytest
         ("compare_optimisers", ["--jobs", "two"], "'two' is not an integer"),
         ("mjcf_agreement", ["--designs", "-1"], "--designs: -1 must be >= 0"),
         ("capsule_distances", ["--pairs", "0"], "--pairs: 0 must be >= 1"),
+        ("loader_torques", ["--tilt", "nan"], "--tilt: nan deg is outside [0, 45]"),
+        ("loader_torques", ["--poses", "0"], "--poses: 0 must be >= 1"),
     ],
 )
 def test_bad_flag_is_one_line_and_exit_2(tool, capsys, name, argv, fragment):

@@ -12,8 +12,9 @@ hexa-pin (its IK), mapped onto each loader's joints by name.
   of its equality rows (the closures' forces, whatever MuJoCo made of them, drop out).
 - pybullet: `urdf/hexa_legs.urdf` on a fixed base and `urdf/hexa_platform.urdf` free (pybullet
   turns a floating joint into a fixed one), six `JOINT_POINT2POINT` constraints, the motors held
-  by position control, stepped to rest; the motors' applied torques. pybullet's constraints are
-  soft (solved by iterations, corrected by ERP), so its torques carry that error.
+  by position control, stepped to rest; the motors' applied torques. pybullet's default
+  constraint solver iterates (sequential impulses, drift corrected by ERP), so its torques
+  carry the solver's error (PYBULLET_STEP's note); its Dantzig solver closes them exactly.
 
 The libraries are imported lazily: each is an optional test dependency.
 """
@@ -28,20 +29,23 @@ import yaml
 from numpy.typing import ArrayLike, NDArray
 
 from hexa_pin.design import Design
-from hexa_pin.errors import require
+from hexa_pin.errors import InvalidInputError, require
 from hexa_pin.model.constrained import null_space_from_jacobian
 from hexa_pin.model.package import LEGS_URDF, MJCF, PLATFORM_URDF, ROBOT_YAML, URDF
 
 Array = NDArray[np.float64]
 
-#: pybullet's time step [s] and solver iterations: at its defaults (1/240 s, 50 iterations)
-#: the held robot sags 0.1 mm and the torques are off by up to 5e-3 relative; at these, by
-#: up to 2.8e-4 (design 60, 8 poses tilted up to 10 deg; tools/loader_torques.py).
+#: pybullet's time step [s], solver iterations and steps to rest from the assembled pose. Its
+#: default solver (sequential impulses) stops at a residual threshold (1e-7) that leaves the
+#: motor torques off by up to 5e-3 relative at some poses whatever the iterations; with the
+#: threshold 0 and these settings by up to 2.2e-4 radial, 5e-6 tangential (design 60, 16
+#: poses tilted up to 10 deg per layout and mount, tools/loader_torques.py).
 PYBULLET_STEP = 1e-3
 PYBULLET_ITERATIONS = 100
-#: Steps to rest from the assembled pose: the torques are steady after them (2000 change
-#: nothing in the digits above).
-PYBULLET_STEPS = 1000
+PYBULLET_STEPS = 300
+#: pybullet's solvers by the names `pybullet_static_torques` takes: its default, and the
+#: direct MLCP solver (Dantzig), which closes the loops to rounding.
+PYBULLET_SOLVERS = ("si", "dantzig")
 
 
 def _configurations(design: Design, x: Array, R: Array) -> tuple[Any, Array]:
@@ -107,30 +111,37 @@ def mujoco_static_torques(package: Path, design: Design, x: ArrayLike, R: ArrayL
 
 
 def pybullet_static_torques(package: Path, design: Design, x: ArrayLike, R: ArrayLike,
-                            steps: int = PYBULLET_STEPS) -> Array:
+                            steps: int = PYBULLET_STEPS, solver: str = "si") -> Array:
     """Motor torques (N, 6) [N m] holding the poses in pybullet, the two-body way (module doc):
-    the motors held at their IK angles, the U joints free, stepped `steps` times."""
+    the motors held at their IK angles, the U joints free, stepped `steps` times with the
+    `solver` of PYBULLET_SOLVERS."""
     pb: Any = require("pybullet", "pybullet", "the pybullet loader check")
+    if solver not in PYBULLET_SOLVERS:
+        raise InvalidInputError(f"solver={solver!r} is not one of {PYBULLET_SOLVERS}")
     xs, Rs = np.asarray(x, float), np.asarray(R, float)
     model, qs = _configurations(design, xs, Rs)
     out = np.empty((len(qs), 6))
     client = pb.connect(pb.DIRECT)
     try:
         for k, q in enumerate(qs):
-            out[k] = _pybullet_hold(pb, client, Path(package), model, q, xs[k], Rs[k], steps)
+            out[k] = _pybullet_hold(pb, client, Path(package), model, q, xs[k], Rs[k], steps,
+                                    solver)
     finally:
         pb.disconnect(client)
     return out
 
 
 def _pybullet_hold(pb: Any, client: int, package: Path, model: Any, q: Array, x: Array,
-                   R: Array, steps: int) -> Array:
+                   R: Array, steps: int, solver: str) -> Array:
     from scipy.spatial.transform import Rotation
 
     pb.resetSimulation(physicsClientId=client)
     pb.setGravity(0.0, 0.0, -9.81, physicsClientId=client)
+    kind = {"si": pb.CONSTRAINT_SOLVER_LCP_SI, "dantzig": pb.CONSTRAINT_SOLVER_LCP_DANTZIG}
     pb.setPhysicsEngineParameter(fixedTimeStep=PYBULLET_STEP,
-                                 numSolverIterations=PYBULLET_ITERATIONS, physicsClientId=client)
+                                 numSolverIterations=PYBULLET_ITERATIONS,
+                                 solverResidualThreshold=0.0,
+                                 constraintSolverType=kind[solver], physicsClientId=client)
     flags = pb.URDF_USE_INERTIA_FROM_FILE
     legs = pb.loadURDF(str(package / LEGS_URDF), useFixedBase=True, flags=flags,
                        physicsClientId=client)
@@ -153,6 +164,9 @@ def _pybullet_hold(pb: Any, client: int, package: Path, model: Any, q: Array, x:
         if model.existJointName(name):
             pb.resetJointState(legs, j, q[model.joints[model.getJointId(name)].idx_q],
                                physicsClientId=client)
+    for body in (legs, platform):  # asleep, a body stops short of its rest
+        pb.changeDynamics(body, -1, activationState=pb.ACTIVATION_STATE_DISABLE_SLEEPING,
+                          physicsClientId=client)
     # the rods' ends overlap the disc at the joints: the two bodies must not collide
     for a in range(-1, pb.getNumJoints(legs, physicsClientId=client)):
         for b in range(-1, pb.getNumJoints(platform, physicsClientId=client)):

@@ -115,9 +115,105 @@ def _margin_rows(margins: Mapping[str, float], failing: Mapping[str, int]) -> li
     return rows
 
 
+_MOUNTED = {
+    "ceiling": "turned by pi about x, so base z points down (the base above, the platform "
+    "hanging below it) and gravity is +9.81 m/s^2 along base z.",
+    "floor": "not turned, so base z points up (the base below, the platform above it) and "
+    "gravity is -9.81 m/s^2 along base z.",
+}
+
+
+def _loading(mount: str) -> list[str]:
+    """The README's lines on the mount and on each loader: tested how, and what each needs."""
+    return [
+        "## Mounting and gravity",
+        "",
+        f"Mounted `{mount}`. As REP 103 has it, the world's z points up and every loader's "
+        "default gravity (-9.81 m/s^2 along world z) is the right one: leave it. The URDF's "
+        "root link `world` holds `base` by the fixed joint `world_joint`, the MJCF places its "
+        "`base` body the same way: " + _MOUNTED[mount] + " The base frame has z from the "
+        "base toward the platform; hexa-pin's poses are in it.",
+        "",
+        "## Load it",
+        "",
+        "Each loader below was run on this package by hexa-pin's tests, on its own defaults: "
+        "the torques that hold the platform at rest agree with hexa-pin's inverse dynamics "
+        "for this mount.",
+        "",
+        "Pinocchio (tested: `buildModelFromUrdf`, the closures of `robot.yaml` as 3D "
+        "contacts, the static torques Sᵀ g(q) with S the contacts' null space in the motor "
+        "rates; agree to 1e-9):",
+        "",
+        "```python",
+        "import pinocchio as pin, yaml",
+        f'model = pin.buildModelFromUrdf("{URDF}")',
+        f'spec = yaml.safe_load(open("{ROBOT_YAML}"))',
+        "loops = [pin.RigidConstraintModel(pin.ContactType.CONTACT_3D, model,",
+        "                                  model.frames[model.getFrameId(a)].parentJoint,",
+        "                                  model.frames[model.getFrameId(a)].placement,",
+        "                                  model.frames[model.getFrameId(b)].parentJoint,",
+        "                                  model.frames[model.getFrameId(b)].placement,",
+        "                                  pin.ReferenceFrame.LOCAL)",
+        '         for a, b in spec["closed_loop"]]',
+        "```",
+        "",
+        "hexa-pin: `hexa_pin.model.pinocchio_model.chain_from_files(\"urdf/hexa.urdf\")` reads "
+        "the URDF and `hexa.closures.yaml` beside it, in base axes (gravity turned with them).",
+        "",
+        'MuJoCo (tested: `mujoco.MjModel.from_xml_path("mjcf/hexa.xml")`, `mj_inverse` at '
+        "rest reduced by the null space of the six `connect` rows; agree to 1e-9). The file "
+        "is written at the workspace centre; `qpos` of the motors is the motor angle.",
+        "",
+        "pybullet (tested: agree to 1e-3 with its default solver, to 1e-9 with "
+        "`constraintSolverType=p.CONSTRAINT_SOLVER_LCP_DANTZIG`). pybullet turns a "
+        "`floating` joint into a fixed one, so `hexa.urdf` would weld the platform to the "
+        "base: load the two-body files instead, with the platform where the legs hold it, "
+        "and close the loops yourself:",
+        "",
+        "```python",
+        "import pybullet as p",
+        "p.connect(p.DIRECT); p.setGravity(0, 0, -9.81)",
+        "p.setPhysicsEngineParameter(fixedTimeStep=1e-3, numSolverIterations=100,",
+        "                            solverResidualThreshold=0)",
+        "flags = p.URDF_USE_INERTIA_FROM_FILE",
+        f'legs = p.loadURDF("{LEGS_URDF}", useFixedBase=True, flags=flags)',
+        f'platform = p.loadURDF("{PLATFORM_URDF}", basePosition=..., baseOrientation=..., '
+        "flags=flags)",
+        "link = {p.getJointInfo(b, j)[12].decode(): (b, j)",
+        "        for b in (legs, platform) for j in range(p.getNumJoints(b))}",
+        "for i in range(1, 7):  # the six spherical joints",
+        '    (b1, l1), (b2, l2) = link[f"rod_tip_{i}"], link[f"platform_anchor_{i}"]',
+        "    p.createConstraint(b1, l1, b2, l2, p.JOINT_POINT2POINT, [0, 0, 0], [0, 0, 0], "
+        "[0, 0, 0])",
+        "for a in range(-1, p.getNumJoints(legs)):  # the rods' ends overlap the disc",
+        "    for b in range(-1, p.getNumJoints(platform)):",
+        "        p.setCollisionFilterPair(legs, platform, a, b, 0)",
+        "```",
+        "",
+        "Set the legs' joints to an assembled pose (`resetJointState`) before the first step, "
+        "and free the universal joints of pybullet's default velocity motors "
+        "(`VELOCITY_CONTROL` with `forces=0`). What pybullet cannot do: hold a free joint "
+        "inside a tree (hence two bodies), and, with its default solver, close a loop "
+        "exactly: its point-to-point constraints are solved by iterations and corrected by "
+        "ERP, and its default residual threshold stops them early (the torques were then off "
+        "by up to 5e-3; with the threshold 0 as above, by up to 2.2e-4).",
+        "",
+        "yourdfpy reads and validates `hexa.urdf` (hexa-pin reads every URDF it writes back "
+        "with it); urdfdom's `check_urdf` accepts all three URDFs (tested where installed).",
+        "",
+        "Gepetto's example-parallel-robots: `robot.yaml` follows the keys of their parser "
+        "(`closed_loop`, `type`, `name_mot`), and their loader would be called as "
+        '`completeRobotLoader("urdf", name_urdf="hexa.urdf", name_yaml="robot.yaml")`. '
+        "That loader is not tested here: their toolbox needs `pinocchio.casadi`, which the "
+        "`pin` wheels on PyPI do not build, so it does not run with PyPI's packages.",
+        "",
+    ]
+
+
 def readme(name: str, design: Design, scores: GlobalIndices, settings: IndexSettings,
-           source: str) -> str:
-    """The package's README: γ, layout, the scores and the binding constraint, how to load."""
+           source: str, mount: str = DEFAULT_MOUNT) -> str:
+    """The package's README: γ, layout, the scores and the binding constraint, the mount,
+    which loaders were tested and how to load it in each."""
     r_B, r_P, theta_P, l1, l2 = design.gamma
     ws = scores.workspace
     binding = binding_constraint(scores.margins, settings)
@@ -157,34 +253,12 @@ def readme(name: str, design: Design, scores: GlobalIndices, settings: IndexSett
         "closures `rod_tip_i` = `platform_anchor_i`, and the actuated joints;",
         f"- `{ROBOT_YAML}`: the same closures for Gepetto's example-parallel-robots and "
         "toolbox-parallel-robots (`closed_loop`, `type`, `name_mot`);",
+        f"- `{LEGS_URDF}`, `{PLATFORM_URDF}`: the same robot as two bodies, the tree "
+        "without the platform and the platform alone with its anchor frames (for pybullet);",
         f"- `{MJCF}`: the MuJoCo model, each loop closed by a `<connect>` equality;",
         "- `package.xml`, `CMakeLists.txt`: a ROS 2 package installing `urdf/` and `mjcf/`.",
         "",
-        "## Load it",
-        "",
-        "Pinocchio, closures from `robot.yaml` (3D contacts between the frame pairs):",
-        "",
-        "```python",
-        "import pinocchio as pin, yaml",
-        f'model = pin.buildModelFromUrdf("{URDF}")',
-        f'spec = yaml.safe_load(open("{ROBOT_YAML}"))',
-        "loops = [pin.RigidConstraintModel(pin.ContactType.CONTACT_3D, model,",
-        "                                  model.frames[model.getFrameId(a)].parentJoint,",
-        "                                  model.frames[model.getFrameId(a)].placement,",
-        "                                  model.frames[model.getFrameId(b)].parentJoint,",
-        "                                  model.frames[model.getFrameId(b)].placement,",
-        "                                  pin.ReferenceFrame.LOCAL)",
-        '         for a, b in spec["closed_loop"]]',
-        "```",
-        "",
-        "hexa-pin: `hexa_pin.model.pinocchio_model.chain_from_files(\"urdf/hexa.urdf\")` reads "
-        "the URDF and `hexa.closures.yaml` beside it.",
-        "",
-        "Gepetto's example-parallel-robots: "
-        '`completeRobotLoader("urdf", name_urdf="hexa.urdf", name_yaml="robot.yaml")`.',
-        "",
-        'MuJoCo: `mujoco.MjModel.from_xml_path("mjcf/hexa.xml")`.',
-        "",
+        *_loading(mount),
         f"ROS 2: put this folder in a workspace's `src/`, `colcon build`, then "
         f"`package://{name}/urdf/hexa.urdf`.",
         "",
@@ -255,7 +329,7 @@ def write_package(design: Design, folder: Path, scores: GlobalIndices,
     texts = {
         "package.xml": _package_xml(name, design),
         "CMakeLists.txt": _cmake(name),
-        "README.md": readme(name, design, scores, settings, source),
+        "README.md": readme(name, design, scores, settings, source, mount),
         ROBOT_YAML: yaml.safe_dump(robot_yaml(), sort_keys=False,
                                    default_flow_style=None),
         MJCF: mjcf_string(design, model_name="hexa", mount=mount),
