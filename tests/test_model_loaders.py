@@ -119,3 +119,71 @@ def test_the_readme_says_the_mount_and_what_each_loader_needs(package) -> None:
     for loader in ("Pinocchio (tested", "MuJoCo (tested", "pybullet (tested", "yourdfpy",
                    "check_urdf"):
         assert loader in text, loader
+
+
+#: The ceiling's rpy (pi, 0, 0) in the URDF: sin(pi) = 1.2e-16 leaves 1.2e-15 m/s^2 across.
+MOUNT_ROUNDING = 1e-14  # [m/s^2]
+
+
+@pytest.mark.parametrize("mount", MOUNTS)
+def test_hexa_pins_model_takes_its_gravity_from_the_file(mount: str) -> None:
+    from hexa_pin.model.pinocchio_model import build_hexa
+
+    hexa = build_hexa(Design.from_gamma(paper.map_design().gamma), mount)
+    np.testing.assert_allclose(hexa.model.gravity.linear, MOUNT_GRAVITY[mount], rtol=0,
+                               atol=MOUNT_ROUNDING)
+    assert not np.any(hexa.model.gravity.angular)
+
+
+def test_cli_mount_reaches_both_files(tmp_path: Path, capsys) -> None:
+    import xml.etree.ElementTree as ET
+
+    from hexa_pin.cli import main
+
+    gamma = ",".join(f"{v:.10g}" for v in paper.map_design().gamma)
+    for mount, rpy, quat in (("floor", "0 0 0", "1.0 0.0 0.0 0.0"),
+                             ("ceiling", f"{np.pi!r} 0 0", "0.0 1.0 0.0 0.0")):
+        urdf, mjcf = tmp_path / f"{mount}.urdf", tmp_path / f"{mount}.xml"
+        argv = ["export-urdf", "--gamma", gamma, "-o", str(urdf), "--mjcf", str(mjcf)]
+        assert main([*argv, "--mount", mount] if mount == "floor" else argv) == 0
+        joint = ET.parse(urdf).getroot().find("joint[@name='world_joint']")
+        assert joint.find("parent").get("link") == "world"
+        assert joint.find("origin").get("rpy") == rpy
+        assert ET.parse(mjcf).getroot().find("worldbody/body").get("quat") == quat
+    capsys.readouterr()
+    assert main(["export-urdf", "--gamma", gamma, "-o", str(tmp_path / "x.urdf"),
+                 "--mount", "wall"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and "--mount" in err and "ceiling" in err, err
+
+
+def test_zero_inertials_and_the_floor_mount_change_no_number_in_pinocchio() -> None:
+    """The frame links' explicit zero inertials (for pybullet) and the world link at the
+    identity leave Pinocchio's model as it was without them, to the bit."""
+    import xml.etree.ElementTree as ET
+
+    import pinocchio as pin
+
+    from hexa_pin.model.urdf import render_urdf
+
+    text = render_urdf(Design.from_gamma(paper.map_design().gamma), "floor")
+    root = ET.fromstring(text)
+    for link in root.findall("link"):
+        inertial = link.find("inertial")
+        if inertial is not None and float(inertial.find("mass").get("value")) == 0.0 \
+                and not link.get("name").startswith("cross_"):
+            link.remove(inertial)
+    root.remove(root.find("link[@name='world']"))
+    root.remove(root.find("joint[@name='world_joint']"))
+    bare, ours = pin.buildModelFromXML(ET.tostring(root, encoding="unicode")), \
+        pin.buildModelFromXML(text)
+    assert bare.njoints == ours.njoints
+    for j in range(bare.njoints):
+        assert np.array_equal(bare.inertias[j].toDynamicParameters(),
+                              ours.inertias[j].toDynamicParameters())
+        assert np.array_equal(bare.jointPlacements[j].homogeneous,
+                              ours.jointPlacements[j].homogeneous)
+    for frame in bare.frames:
+        if frame.name != "universe":
+            placed = ours.frames[ours.getFrameId(frame.name)].placement
+            assert np.array_equal(frame.placement.homogeneous, placed.homogeneous), frame.name
