@@ -77,3 +77,27 @@ def test_xacro_accepts_the_edges_design_accepts() -> None:
                  "part:=legs")
     assert run.returncode == 0, run.stderr
     assert "<robot" in run.stdout and "platform_joint" not in run.stdout
+
+
+def test_hexa_pins_own_render_refuses_an_unknown_argument_too() -> None:
+    from hexa_pin.errors import ModelFileError
+    from hexa_pin.model.urdf import render_xacro
+
+    with pytest.raises(ModelFileError, match="unknown argument"):
+        render_xacro(xacro_path(), {"gamma": "0.2"})
+
+
+def test_the_xacros_bounds_are_designs() -> None:
+    """The xacro's ranges are typed out (xacro cannot import them): held equal here."""
+    import re
+
+    from hexa_pin import design as d
+
+    text = xacro_path().read_text(encoding="utf-8")
+    ranges = {m[0]: (float(m[1]), float(m[2])) for m in re.findall(
+        r'<xacro:in_range name="(\w+)" value="[^"]*" lo="([^"]+)" hi="([^"]+)"', text)}
+    lengths = ("r_B", "r_P", "l1", "l2", "link_radius", "plate_thickness")
+    assert {n: ranges[n] for n in lengths} == dict.fromkeys(lengths, (d.MIN_LENGTH,
+                                                                      d.MAX_LENGTH))
+    assert ranges["density"] == (d.MIN_DENSITY, d.MAX_DENSITY)
+    assert f"&lt;= {d.THETA_P_MAX_DEG:g} + 1e-9" in text  # Design's rounding allowance too
