@@ -22,8 +22,8 @@ import math
 import os
 import stat
 import tempfile
-from collections.abc import Sequence
-from contextlib import ExitStack, suppress
+from collections.abc import Iterator, Sequence
+from contextlib import ExitStack, contextmanager, nullcontext, suppress
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -80,15 +80,39 @@ def check_replaceable(path: Path, option: str | None = None) -> bool:
     return True
 
 
+#: Folders whose own files no output may name, `--force` or not: a run folder
+#: (`hexa_pin.optim.folder.RUN_FILES`) or a report folder (`hexa_pin.report.reproduce`), which
+#: would no longer load. A folder holding any of a group's names is such a folder; a test
+#: holds the groups equal to the modules'.
+OWN_FILES: tuple[tuple[str, tuple[str, ...]], ...] = (
+    ("run", ("run.json", "checkpoint.npz", "history.csv", "pareto.csv", "checkpoint.pkl")),
+    ("report", ("REPORT.md", "report.json")),
+)
+
+
+def check_not_owned(path: Path, option: str) -> None:
+    """Refuse an output that names one of the own files of the run or report folder it is
+    in (`OWN_FILES`): replacing it would break the run, so `--force` does not."""
+    path = Path(path)
+    for kind, names in OWN_FILES:
+        if path.name in names and any(os.path.lexists(path.parent / n) for n in names):
+            raise InvalidInputError(
+                f"{option} {str(path)!r} is the {kind} folder's own {path.name}; hexa-pin "
+                f"never writes an output over a {kind}'s files, --force or not: give another "
+                "name")
+
+
 def check_output_path(path: Path, force: bool, option: str) -> None:
-    """Refuse an output with no file name, whose folder is missing, that is anything but a
-    regular file (`check_replaceable`), or that exists without force."""
+    """Refuse an output with no file name, whose folder is missing, that names a run's own
+    file (`check_not_owned`), that is anything but a regular file (`check_replaceable`), or
+    that exists without force."""
     path = Path(path)
     if not path.name or path.name in (".", ".."):
         raise InvalidInputError(f"{option} {str(path)!r} has no file name; give one")
     if not path.parent.is_dir():
         folder = str(path.parent)
         raise InvalidInputError(f"{option} {str(path)!r}: folder {folder!r} does not exist")
+    check_not_owned(path, option)
     if path.is_dir() and not path.is_symlink():
         raise InvalidInputError(f"{option} {str(path)!r} is a folder; give a file name")
     if check_replaceable(path, option) and not force:
@@ -123,27 +147,43 @@ def write_together(outputs: Sequence[Output], force: bool, *, lock: bool = True)
         OSError: a write failed (filename set); nothing of the set is left half-written.
     """
     outputs = list(outputs)
-    seen: dict[Path, str] = {}
-    for out in outputs:
-        check_output_path(out.path, True, out.option)
-        other = seen.setdefault(out.path.resolve(), out.option)
-        if other != out.option:
-            raise InvalidInputError(
-                f"{out.option} {str(out.path)!r} is the same file as the {other} output; "
-                "give each output its own name"
-            )
+    check_distinct([(out.path, out.option) for out in outputs])
     note = _note_path(outputs[0].path)
-    with ExitStack() as stack:
-        if lock:
-            for out in sorted(outputs, key=lambda o: str(o.path.resolve())):
-                stack.enter_context(
-                    hold_lock(file_lock_path(out.path), _named(out.option, out.path)))
+    with hold_output_locks([(out.path, out.option) for out in outputs]) if lock \
+            else nullcontext():
         remove_stale_temps(note.parent, note.name)
         for out in outputs:
             remove_stale_temps(out.path.parent, out.path.name)
         check_together([(out.path, out.option) for out in outputs], force)
         _move_in(outputs, note)
     return [out.path for out in outputs]
+
+
+def check_distinct(paths: Sequence[tuple[Path, str]]) -> None:
+    """Refuse outputs (path, option) that `check_output_path` refuses whatever is there, or
+    two of them naming one file."""
+    seen: dict[Path, str] = {}
+    for path, option in paths:
+        check_output_path(Path(path), True, option)
+        other = seen.setdefault(Path(path).resolve(), option)
+        if other != option:
+            raise InvalidInputError(
+                f"{option} {str(path)!r} is the same file as the {other} output; "
+                "give each output its own name"
+            )
+
+
+@contextmanager
+def hold_output_locks(paths: Sequence[tuple[Path, str]]) -> Iterator[None]:
+    """Hold the lock of each output (path, option) until the block ends, in one order
+    (`hexa_pin.locks`), so that a command can own its outputs from its first check to its
+    last write; then `write_together(..., lock=False)` writes them. OutputInUseError names
+    the holder of one held elsewhere; InvalidInputError as `check_distinct`."""
+    check_distinct(paths)
+    with ExitStack() as stack:
+        for path, option in sorted(paths, key=lambda p: str(Path(p[0]).resolve())):
+            stack.enter_context(hold_lock(file_lock_path(Path(path)), _named(option, path)))
+        yield
 
 
 def check_together(paths: Sequence[tuple[Path, str]], force: bool) -> None:

@@ -18,6 +18,7 @@ from hexa_pin.dynamics import mass_matrix
 from hexa_pin.indices import global_indices, settings_for
 from hexa_pin.model import constrained as cc
 from hexa_pin.model.package import PACKAGE_FILES, ROBOT_YAML, URDF, write_package
+from hexa_pin.model.package_files import MANIFEST
 from hexa_pin.model.pinocchio_model import assemble, build_hexa
 
 #: The package's URDF against the analytic exact mass matrix: the same bar as the model's own
@@ -37,7 +38,7 @@ def _package(tmp_path: Path, name: str = "hexa_description") -> tuple[Design, Pa
 def test_package_has_the_layout_and_loads_with_the_analytic_mass(tmp_path: Path) -> None:
     design, folder = _package(tmp_path)
     files = sorted(p.relative_to(folder).as_posix() for p in folder.rglob("*") if p.is_file())
-    assert files == sorted(PACKAGE_FILES)
+    assert files == sorted([*PACKAGE_FILES, MANIFEST])  # and hexa-pin's list of them
     assert [p.name for p in tmp_path.iterdir()] == ["hexa_description"]  # no temporary left
     pkg = xml.dom.minidom.parse(str(folder / "package.xml"))
     assert pkg.getElementsByTagName("name")[0].firstChild.data == "hexa_description"
@@ -78,15 +79,14 @@ def test_cli_package_from_a_run_refuses_to_overwrite(tmp_path: Path, capsys) -> 
     argv = ["export-urdf", "--gamma", GAMMA, "--package", str(out)]
     assert main(argv) == 0
     assert sorted(p.name for p in out.iterdir()) == [
-        "CMakeLists.txt", "README.md", "mjcf", "package.xml", "urdf"]
+        ".hexa-pin-manifest.json", "CMakeLists.txt", "README.md", "mjcf", "package.xml", "urdf"]
     capsys.readouterr()
     assert main(argv) == 2
     err = capsys.readouterr().err.strip()
     assert err.count("\n") == 0 and "--force" in err, err
     assert main([*argv, "--force"]) == 0  # a package of ours: replaced
     (out / "notes.txt").write_text("mine")
-    assert main([*argv, "--force"]) == 2  # no longer only ours: refused, nothing lost
-    assert "not a description package" in capsys.readouterr().err
+    assert main([*argv, "--force"]) == 0  # our files replaced, the user's kept
     assert (out / "notes.txt").read_text() == "mine"
     assert main(["export-urdf", "--gamma", GAMMA, "--package", str(tmp_path / "no" / "p")]) == 2
     assert main(["export-urdf", "--gamma", GAMMA, "--package", str(tmp_path / "p2"),

@@ -48,7 +48,8 @@ def test_a_stale_lock_file_does_not_block(tmp_path: Path) -> None:
     assert leftovers(out) == []
 
 
-@pytest.mark.parametrize("command", ["resume", "plot", "export-urdf", "reproduce"])
+@pytest.mark.parametrize("command", ["resume", "plot", "export-urdf", "export-package",
+                                     "reproduce"])
 def test_every_writer_refuses_an_output_another_process_holds(
     command: str, run_dir: Path, tmp_path: Path, capsys: pytest.CaptureFixture
 ) -> None:
@@ -59,6 +60,8 @@ def test_every_writer_refuses_an_output_another_process_holds(
                                          "--map-grid", "3"]),
         "export-urdf": (file_lock_path(tmp_path / "h.urdf"),
                         ["export-urdf", "-o", str(tmp_path / "h.urdf")]),
+        "export-package": (file_lock_path(tmp_path / "pkg"),
+                           ["export-urdf", "--package", str(tmp_path / "pkg")]),
         "reproduce": (tmp_path / "report" / FOLDER_LOCK,
                       ["reproduce", "--quick", "--quiet", "--out", str(tmp_path / "report")]),
     }

@@ -16,7 +16,7 @@ from hexa_pin.commands._run_design import (
 )
 from hexa_pin.design import Design
 from hexa_pin.errors import InvalidInputError
-from hexa_pin.files import Output, check_output_path
+from hexa_pin.files import Output, check_output_path, check_together, hold_output_locks
 
 
 def register(sub: Any) -> None:
@@ -35,7 +35,7 @@ def register(sub: Any) -> None:
     out.add_argument("--package", type=path_arg, metavar="DIR",
                      help="write a description package instead (example-robot-data layout: "
                      "urdf/, mjcf/, package.xml, README.md, robot.yaml); --force replaces "
-                     "only a package hexa-pin wrote")
+                     "only the files hexa-pin's manifest of it lists and deletes nothing")
     p.add_argument("--mjcf", type=path_arg, metavar="FILE",
                    help="also write an MJCF (MuJoCo) model with the loops closed by "
                    "<connect> constraints, e.g. hexa.xml")
@@ -50,7 +50,7 @@ def design_for(args: argparse.Namespace) -> Design:
 
 def run(args: argparse.Namespace) -> int:
     from hexa_pin.model.mjcf import mjcf_string
-    from hexa_pin.model.urdf import write_model
+    from hexa_pin.model.urdf import closures_path_for, write_model
 
     design = design_for(args)
     if args.package is not None:
@@ -58,13 +58,19 @@ def run(args: argparse.Namespace) -> int:
     # what is refused whatever is there; an existing file is write_model's to judge, as a
     # crashed export's own files may be replaced without --force
     check_output_path(args.output, True, "-o")
-    extra = []
     if args.mjcf is not None:
         check_output_path(args.mjcf, True, "--mjcf")
-        # an MJCF needs an assembled reference pose: find out it has one before writing
-        mjcf_text = mjcf_string(design, model_name=args.mjcf.stem or "hexa")
-        extra.append(Output(args.mjcf, mjcf_text.encode("utf-8"), "--mjcf"))
-    urdf_path, yaml_path = write_model(design, args.output, force=args.force, extra=extra)
+    outputs = [(args.output, "-o"), (closures_path_for(args.output), "closures"),
+               *([(args.mjcf, "--mjcf")] if args.mjcf is not None else [])]
+    with hold_output_locks(outputs):  # one owner from the first check to the last write
+        check_together(outputs, args.force)
+        extra = []
+        if args.mjcf is not None:
+            # an MJCF needs an assembled reference pose: find out it has one before writing
+            mjcf_text = mjcf_string(design, model_name=args.mjcf.stem or "hexa")
+            extra.append(Output(args.mjcf, mjcf_text.encode("utf-8"), "--mjcf"))
+        urdf_path, yaml_path = write_model(design, args.output, force=args.force,
+                                           extra=extra, lock=False)
     print(f"wrote {urdf_path} and {yaml_path}")
     if args.mjcf is not None:
         print(f"wrote {args.mjcf}")
@@ -86,14 +92,15 @@ def _warn_unreachable(args: argparse.Namespace, design: Design) -> None:
 
 def _package(args: argparse.Namespace, design: Design) -> int:
     from hexa_pin.indices import global_indices
-    from hexa_pin.model.package import check_package_folder, write_package
+    from hexa_pin.model.package import check_package_folder, package_lock, write_package
 
     if args.mjcf is not None:
         raise InvalidInputError("--package writes its own mjcf/hexa.xml; drop --mjcf")
-    check_package_folder(args.package, args.force)  # before the scoring
-    settings = settings_of_run_or_design(args, design)
-    source = f"{args.run}, rank {args.rank}" if args.run is not None else "a design vector"
-    folder = write_package(design, args.package, global_indices(design, settings=settings),
-                           settings, source=source, force=args.force)
+    with package_lock(args.package):  # one owner from the first check to the last write
+        check_package_folder(args.package, args.force)  # before the scoring
+        settings = settings_of_run_or_design(args, design)
+        source = f"{args.run}, rank {args.rank}" if args.run is not None else "a design vector"
+        folder = write_package(design, args.package, global_indices(design, settings=settings),
+                               settings, source=source, force=args.force, lock=False)
     print(f"wrote the description package {folder}")
     return 0

@@ -10,19 +10,18 @@
                                     `type` ('3d' point contacts), `name_mot` (actuated joints)
       mjcf/hexa.xml                 the MJCF model, loops closed by <connect> (`model.mjcf`)
 
-The files are written into a temporary folder beside DIR and renamed into place together. An
-existing DIR is replaced only with `force`, and only when it is a package this module wrote
-(its files and nothing else); anything else is refused.
+The files are written as one set, under the package's lock, with hexa-pin's manifest of
+them (`hexa_pin.model.package_files`). An existing DIR is written into only with `force`, and
+only when our manifest is there: `force` replaces the files it lists and deletes nothing, and
+a file of anyone else's at a path the package writes is refused.
 """
 
 from __future__ import annotations
 
 import math
-import os
 import re
-import shutil
-import tempfile
 from collections.abc import Mapping
+from contextlib import nullcontext
 from pathlib import Path
 from typing import Any
 
@@ -30,11 +29,12 @@ import yaml
 
 from hexa_pin.design import Design
 from hexa_pin.errors import InvalidInputError
-from hexa_pin.files import _umask, atomic_write_text
+from hexa_pin.files import Output
 from hexa_pin.indices import GlobalIndices
 from hexa_pin.indices.binding import binding_constraint
 from hexa_pin.indices.settings import IndexSettings
 from hexa_pin.model.closures import hexa_closures
+from hexa_pin.model.package_files import check_package_files, package_lock, write_package_files
 
 URDF = "urdf/hexa.urdf"
 CLOSURES = "urdf/hexa.closures.yaml"
@@ -186,21 +186,10 @@ def readme(name: str, design: Design, scores: GlobalIndices, settings: IndexSett
     return "\n".join(lines)
 
 
-def _is_ours(folder: Path) -> bool:
-    files = {p.relative_to(folder).as_posix() for p in folder.rglob("*") if not p.is_dir()}
-    if not files <= set(PACKAGE_FILES) or any(
-        p.is_symlink() or not (p.is_file() or p.is_dir()) for p in folder.rglob("*")
-    ):
-        return False
-    try:
-        return MARK in (folder / "package.xml").read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError):
-        return False
-
-
 def check_package_folder(folder: Path, force: bool, option: str = "--package") -> None:
     """Refuse a package folder we may not write: missing parent, a file, an existing folder
-    without `force`, or an existing folder that is not a package of ours."""
+    without `force`, or one without our manifest or with a file of someone else's where the
+    package writes (`package_files.check_package_files`)."""
     folder = Path(folder)
     if not folder.name or folder.name in (".", ".."):
         raise InvalidInputError(f"{option} {str(folder)!r} has no folder name; give one")
@@ -209,19 +198,12 @@ def check_package_folder(folder: Path, force: bool, option: str = "--package") -
             f"{option} {str(folder)!r}: folder {str(folder.parent)!r} does not exist")
     if folder.is_symlink() or (folder.exists() and not folder.is_dir()):
         raise InvalidInputError(f"{option} {str(folder)!r} exists and is not a folder")
-    if folder.exists():
-        if not force:
-            raise InvalidInputError(
-                f"{option} {str(folder)!r} exists; pass --force to replace it")
-        if not _is_ours(folder):
-            raise InvalidInputError(
-                f"{option} {str(folder)!r} is not a description package hexa-pin wrote; "
-                "--force replaces only those: choose another folder")
+    check_package_files(folder, PACKAGE_FILES, force, option)
 
 
 def write_package(design: Design, folder: Path, scores: GlobalIndices,
                   settings: IndexSettings, source: str = "a design vector",
-                  force: bool = False) -> Path:
+                  force: bool = False, lock: bool = True) -> Path:
     """Write `design` as a description package in `folder` (layout: the module's doc).
 
     Args:
@@ -229,18 +211,21 @@ def write_package(design: Design, folder: Path, scores: GlobalIndices,
         folder: the package folder; its parent must exist.
         scores: the design's `global_indices` (for the README), with `settings`.
         source: where the design comes from, for the README (e.g. "runs/x, rank 3").
-        force: replace an existing package of ours.
+        force: replace the files of an existing package of ours (those its manifest lists).
+        lock: hold the package's lock while writing (`package_files.package_lock`); False
+            when the caller holds it already.
 
     Returns:
         The folder written.
 
     Raises:
         InvalidInputError: the folder is refused (`check_package_folder`) or cannot be written.
+        OutputInUseError: another process writes the package.
         UnreachablePoseError, SingularPoseError: the MJCF's reference pose cannot be assembled
             (raised before anything is written).
     """
     from hexa_pin.model.mjcf import mjcf_string
-    from hexa_pin.model.urdf import write_model
+    from hexa_pin.model.urdf import model_outputs
 
     folder = Path(folder)
     check_package_folder(folder, force)
@@ -253,26 +238,13 @@ def write_package(design: Design, folder: Path, scores: GlobalIndices,
                                    default_flow_style=None),
         MJCF: mjcf_string(design, model_name="hexa"),
     }
-    try:
-        tmp = Path(tempfile.mkdtemp(dir=folder.parent, prefix=f".{folder.name}.", suffix=".tmp"))
-    except OSError as exc:
-        raise InvalidInputError(
-            f"--package {str(folder)!r}: cannot write ({exc.strerror})") from None
-    old = folder.parent / f"{tmp.name[:-4]}.old"
-    try:
-        for sub in ("urdf", "mjcf"):
-            (tmp / sub).mkdir()
-        write_model(design, tmp / URDF)
-        for rel, text in texts.items():
-            atomic_write_text(tmp / rel, text)
-        os.chmod(tmp, 0o777 & ~_umask())  # mkdtemp's 0700 is for its name, not the result
-        if folder.exists():  # ours (checked): moved aside, the new one in, then dropped
-            os.replace(folder, old)
-        os.replace(tmp, folder)
-    except OSError as exc:
-        raise InvalidInputError(
-            f"--package {str(folder)!r}: cannot write ({exc.strerror})") from None
-    finally:
-        shutil.rmtree(tmp, ignore_errors=True)
-        shutil.rmtree(old, ignore_errors=True)
+    outputs = [*model_outputs(design, folder / URDF),
+               *(Output(folder / rel, text.encode("utf-8"), "--package")
+                 for rel, text in texts.items())]
+    with package_lock(folder) if lock else nullcontext():
+        try:
+            write_package_files(folder, outputs, force)
+        except OSError as exc:
+            raise InvalidInputError(
+                f"--package {str(folder)!r}: cannot write ({exc.strerror})") from None
     return folder

@@ -110,9 +110,10 @@ def model_outputs(design: Design, urdf_path: Path) -> list[Output]:
 
 
 def write_model(design: Design, urdf_path: Path, force: bool = False,
-                extra: Sequence[Output] = ()) -> tuple[Path, Path]:
+                extra: Sequence[Output] = (), lock: bool = True) -> tuple[Path, Path]:
     """Write the URDF and its closures YAML, with any `extra` outputs, as one set: all of
-    them or none appear (`write_together`); refuse to overwrite any unless `force`."""
+    them or none appear (`write_together`, holding their locks unless `lock` is False: the
+    caller holds them); refuse to overwrite any unless `force`."""
     outputs = model_outputs(design, urdf_path)
-    write_together([*outputs, *extra], force)
+    write_together([*outputs, *extra], force, lock=lock)
     return outputs[0].path, outputs[1].path

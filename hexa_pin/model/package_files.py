@@ -1,0 +1,145 @@
+"""Writing a description package's files: one owner at a time, and only files of ours.
+
+hexa-pin keeps a note of every package it writes, `MANIFEST` inside it: the files it wrote
+there. `--force` replaces exactly the files of that list and deletes nothing: a folder
+without our manifest is not ours to replace, and a file of the user's (anything the manifest
+does not list: a note, an empty folder, their own `urdf/hexa.urdf`) is kept, or, where the
+package would write over it, refused. The manifest is written before the files, listing what
+is there already and what comes, so that a crash leaves every file of ours on the list.
+
+The files are written as one set (`hexa_pin.files.write_together`): a reader sees all the old
+ones or all the new. The package's lock, `.DIR.hexa-pin.lock` beside the folder
+(`hexa_pin.locks`), is held by the caller from its first check to its last write
+(`package_lock`), so a second export into the same folder is refused naming the first.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import stat
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager, suppress
+from pathlib import Path, PurePosixPath
+
+from hexa_pin.errors import InvalidInputError
+from hexa_pin.files import Output, atomic_write_bytes, check_replaceable, write_together
+from hexa_pin.locks import file_lock_path, hold_lock
+
+#: hexa-pin's note of a package: the files it wrote there (module docstring).
+MANIFEST = ".hexa-pin-manifest.json"
+MANIFEST_FORMAT = "hexa-pin package manifest 1"
+#: Largest manifest read [bytes]: a list of a few dozen relative paths is under 2 kB.
+MAX_MANIFEST_BYTES = 64 * 1024
+
+
+def _named(option: str, folder: Path) -> str:
+    return f"{option} {str(folder)!r}"
+
+
+@contextmanager
+def package_lock(folder: Path, option: str = "--package") -> Iterator[None]:
+    """Own package folder `folder` (its lock beside it) until the block ends.
+
+    Raises:
+        InvalidInputError: the folder's parent does not exist.
+        OutputInUseError: another process writes the package; the message names its pid.
+    """
+    folder = Path(folder)
+    if not folder.parent.is_dir():
+        raise InvalidInputError(
+            f"{_named(option, folder)}: folder {str(folder.parent)!r} does not exist")
+    with hold_lock(file_lock_path(folder), _named(option, folder)):
+        yield
+
+
+def listed_files(folder: Path) -> set[str] | None:
+    """The files the manifest of `folder` lists (relative POSIX paths), or None when it has
+    no manifest of ours (missing, not a regular file, too large or malformed)."""
+    path = Path(folder) / MANIFEST
+    try:
+        st = os.lstat(path)
+        if not stat.S_ISREG(st.st_mode) or st.st_size > MAX_MANIFEST_BYTES:
+            return None
+        data = json.loads(path.read_bytes())
+    except (OSError, ValueError, RecursionError):
+        return None
+    if not isinstance(data, dict) or data.get("format") != MANIFEST_FORMAT:
+        return None
+    files = data.get("files")
+    if not isinstance(files, list) or not all(isinstance(f, str) and _relative(f)
+                                              for f in files):
+        return None
+    return set(files)
+
+
+def _relative(name: str) -> bool:
+    """Whether `name` is a plain relative path inside a folder (no '..', not absolute)."""
+    parts = PurePosixPath(name).parts
+    return bool(parts) and not PurePosixPath(name).is_absolute() and ".." not in parts
+
+
+def check_package_files(folder: Path, names: Sequence[str], force: bool,
+                        option: str = "--package") -> None:
+    """Refuse to write files `names` (relative paths) into package folder `folder` unless it
+    is new, or `force` is given and each of them that exists is a regular file our manifest
+    lists, inside real folders (no symbolic link on the way)."""
+    folder = Path(folder)
+    if not folder.exists() and not folder.is_symlink():
+        return
+    if not force:
+        raise InvalidInputError(f"{_named(option, folder)} exists; pass --force to replace "
+                                "the files hexa-pin wrote there")
+    ours = listed_files(folder)
+    if ours is None:
+        raise InvalidInputError(
+            f"{_named(option, folder)} is not a description package hexa-pin wrote (it has "
+            f"no {MANIFEST}); --force replaces only the files of one: choose another folder")
+    for name in names:
+        path = folder / name
+        for sub in reversed(path.relative_to(folder).parents[:-1]):
+            check_folder(folder / sub, option)
+        if check_replaceable(path, f"{option} file") and name not in ours:
+            raise InvalidInputError(
+                f"{_named(option, folder)}: {name!r} is not a file hexa-pin wrote there (its "
+                f"{MANIFEST} does not list it); --force keeps it: move it away first")
+
+
+def check_folder(path: Path, option: str) -> None:
+    """Refuse a path where a package needs a real folder: a symbolic link or a file."""
+    if path.is_symlink() or (path.exists() and not path.is_dir()):
+        raise InvalidInputError(f"{option} {str(path)!r} is not a folder; hexa-pin writes a "
+                                "package only into real folders")
+
+
+def write_package_files(folder: Path, outputs: Sequence[Output], force: bool,
+                        option: str = "--package") -> None:
+    """Write `outputs` (paths inside `folder`) as the package's files, with its manifest.
+
+    The caller holds `package_lock(folder)`. Checks again (`check_package_files`), makes the
+    folders that are missing, writes the manifest, then the files as one set; a failure
+    removes the folders it made, if empty. Raises InvalidInputError if refused, OSError
+    (filename set) if a write fails.
+    """
+    folder = Path(folder)
+    names = [out.path.relative_to(folder).as_posix() for out in outputs]
+    check_package_files(folder, names, force, option)
+    ours = listed_files(folder) or set()
+    made: list[Path] = []
+    try:
+        subs = {folder, *(out.path.parent for out in outputs)}
+        for sub in sorted(subs, key=lambda p: len(p.parts)):
+            check_folder(sub, option)
+            if not sub.exists():
+                sub.mkdir()
+                made.append(sub)
+        note = {"format": MANIFEST_FORMAT, "files": sorted(ours | set(names))}
+        atomic_write_bytes(folder / MANIFEST, (json.dumps(note, indent=1) + "\n").encode())
+        write_together(outputs, True, lock=False)
+    except BaseException:
+        if folder in made:  # a new package: nothing of it stays
+            (folder / MANIFEST).unlink(missing_ok=True)
+        for sub in reversed(made):
+            with suppress(OSError):
+                sub.rmdir()  # only if empty: nothing of the user's goes
+        raise
