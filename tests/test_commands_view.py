@@ -91,7 +91,7 @@ def test_ctrl_c_stops_the_server(servers: list, monkeypatch: pytest.MonkeyPatch)
         raise KeyboardInterrupt
 
     monkeypatch.setattr(view, "_block", interrupted)
-    assert main(["view"]) == 0
+    assert main(["view"]) == 130  # interrupted, as every command
     assert len(servers) == 1 and _gone(servers[0])
 
 
@@ -185,25 +185,31 @@ def _children(pid: int) -> list[int]:
 
 
 @pytest.mark.skipif(not Path("/proc/self/status").exists(), reason="needs Linux /proc")
-def test_sigterm_stops_the_server_too() -> None:
+@pytest.mark.parametrize(("sig", "status", "word"), [
+    ("SIGTERM", 143, "terminated"), ("SIGINT", 130, "interrupted")])
+def test_a_signal_stops_the_server_with_its_exit_status(sig: str, status: int,
+                                                        word: str) -> None:
     import signal
     import subprocess
     import sys
     import time
 
     proc = subprocess.Popen(
-        [sys.executable, "-m", "hexa_pin.cli", "view"], stdout=subprocess.PIPE, text=True
+        [sys.executable, "-m", "hexa_pin.cli", "view"], stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE, text=True
     )
     try:
         assert "meshcat: http://" in proc.stdout.readline()
         servers = _children(proc.pid)
         assert len(servers) == 1
-        proc.send_signal(signal.SIGTERM)
-        proc.wait(timeout=30)
+        proc.send_signal(getattr(signal, sig))
+        assert proc.wait(timeout=30) == status
+        assert proc.stderr.read().strip().splitlines()[-1] == f"hexa-pin view: {word}"
     finally:
         if proc.poll() is None:
             proc.kill()
         proc.stdout.close()
+        proc.stderr.close()
     deadline = time.monotonic() + 5.0
     while Path(f"/proc/{servers[0]}").exists() and time.monotonic() < deadline:
         time.sleep(0.05)

@@ -204,7 +204,7 @@ def test_ctrl_c_stops_the_server_and_leaves_nothing(run_dir: Path) -> None:
         children = _children(proc.pid)
         assert children == set(), children  # the server starts no process
         proc.send_signal(signal.SIGINT)
-        assert proc.wait(timeout=STOP_TIMEOUT_S) == 0
+        assert proc.wait(timeout=STOP_TIMEOUT_S) == 130  # interrupted, as every command
         assert proc.stdout is not None and "stopped" in proc.stdout.read()
         with pytest.raises(urllib.error.URLError):
             urllib.request.urlopen(url, timeout=5)

@@ -1,8 +1,9 @@
 """`hexa-pin explore RUN`: the front, the robot, its scores, margins and maps on one page.
 
 Live (default): a local server (`hexa_pin.viz.explorer_server`) on 127.0.0.1 and a free port;
-it prints the URL and runs until Ctrl-C; the sliders re-score on the compiled kernel and the
-page can write a description package. `--html FILE`: one self-contained page holding every
+it prints the URL and runs until Ctrl-C (exit 130; SIGTERM 143); the sliders re-score on the
+compiled kernel and the page can write a description package, under the folder explore was
+started in or `--export-dir`, and nowhere else. `--html FILE`: one self-contained page holding every
 design of the front (scores, maps, scene, sweep) that opens offline; it leaves out what needs
 Python: the sliders and the export button (it shows the export command instead).
 """
@@ -16,7 +17,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from hexa_pin.commands._common import positive_int
+from hexa_pin.commands._common import path_arg, positive_int
 from hexa_pin.errors import InvalidInputError
 from hexa_pin.files import check_output_path, write_output
 
@@ -47,6 +48,9 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg,
                    help="address to listen on (default 127.0.0.1: this machine only)")
     p.add_argument("--port", type=int, default=0, metavar="N",
                    help="port to listen on (default: a free one)")
+    p.add_argument("--export-dir", type=path_arg, metavar="DIR",
+                   help="the folder the page's export writes packages under (default: the "
+                   "one explore is started in); it writes nowhere else")
     p.add_argument("--task", type=Path, metavar="FILE",
                    help="a task file (as `hexa-pin cycle` reads): show each design's cycle time")
     p.add_argument("--limit", type=positive_int, metavar="K",
@@ -62,6 +66,11 @@ def run(args: argparse.Namespace) -> int:
         raise InvalidInputError(f"--port {args.port} must be in 0..65535 (0: a free port)")
     if args.html is not None:
         check_output_path(args.html, args.force, "--html")
+        if args.export_dir is not None:
+            raise InvalidInputError("--export-dir is where the live page exports; --html "
+                                    "writes a page with no export: drop one of them")
+    if args.export_dir is not None and not args.export_dir.is_dir():
+        raise InvalidInputError(f"--export-dir {str(args.export_dir)!r} is not a folder")
     if not args.run_dir.is_dir():
         raise InvalidInputError(f"RUN {str(args.run_dir)!r} is not a folder")
     task, motion = None, lambda lo, hi: sweep_path(lo, hi, SWEEP_STEPS)
@@ -84,8 +93,10 @@ def run(args: argparse.Namespace) -> int:
     def ready(url: str) -> None:
         print(f"explore: {url}  (Ctrl-C to stop)", flush=True)
 
-    serve(explored, args.host, args.port, ready)
-    print("explore: stopped", flush=True)
+    try:  # until Ctrl-C: exit 130 (SIGTERM 143), as every command
+        serve(explored, args.host, args.port, ready, export_root=args.export_dir)
+    finally:
+        print("explore: stopped", flush=True)
     return 0
 
 

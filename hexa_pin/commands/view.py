@@ -1,8 +1,8 @@
 """`hexa-pin view`: the robot in meshcat at one pose or sweeping the workspace.
 
-Starts meshcat's server, prints its URL and keeps it until Ctrl-C (or `--duration S`);
-`--html FILE` writes a self-contained static scene instead. Either way the server this
-command started is stopped before it returns.
+Starts meshcat's server, prints its URL and keeps it until Ctrl-C (exit 130; SIGTERM 143) or
+`--duration S` (exit 0); `--html FILE` writes a self-contained static scene instead. Either
+way the server this command started is stopped before it returns.
 """
 
 from __future__ import annotations
@@ -140,8 +140,9 @@ def run(args: argparse.Namespace) -> int:
         print(f"meshcat: {server.url}  ({until})", flush=True)
         try:
             _block(args.duration)
-        except KeyboardInterrupt:
+        except KeyboardInterrupt:  # exit 130 (Ctrl-C) or 143 (SIGTERM), the server stopped
             print("stopping meshcat", flush=True)
+            raise
     return 0
 
 

@@ -4,11 +4,15 @@ Tornado (meshcat's own web framework, so no new dependency) serves the page, plo
 meshcat's viewer, and four JSON routes: `api/design?rank=K` (a front design, as
 `explorer.design_panel`), `api/score` (a slider move, `explorer.live_score`), `api/maps`
 (its plane maps once the sliders rest, `explorer.live_maps`) and `api/export`
-(a description package, `hexa_pin.model.package`). The routes answer only requests that
-carry the page's token, so another site open in the same browser cannot drive them.
+(a description package, `hexa_pin.model.package`, under the export folder only). The
+routes answer only requests that carry the page's token, every request must be for the
+server's own address and a state-changing one come from its own page
+(`hexa_pin.viz.explorer_requests`), so another site open in the same browser cannot drive
+them; a refused request is a 4xx with a JSON message naming what is wrong, never a 500.
 
 `serve` binds 127.0.0.1 by default, on a free port unless one is asked for, prints the URL and
-runs until Ctrl-C (or SIGTERM / SIGHUP); it starts no process of its own.
+runs until Ctrl-C (or SIGTERM / SIGHUP), which it raises on (exit 130 / 143 at the command
+line) once it has stopped; it starts no process of its own.
 """
 
 from __future__ import annotations
@@ -32,6 +36,16 @@ import tornado.web
 from hexa_pin.errors import HexaPinError, InvalidInputError
 from hexa_pin.viz.explorer import ExplorerRun, design_panel, front_data, live_maps, live_score
 from hexa_pin.viz.explorer_page import page_html, run_scene
+from hexa_pin.viz.explorer_requests import (
+    MAX_BODY_BYTES,
+    BadField,
+    ExportRequest,
+    allowed_hosts,
+    export_request,
+    numbers,
+    origin_refusal,
+    parse_body,
+)
 from hexa_pin.viz.meshcat_scene import _stop_signals_interrupt, viewer_js
 
 TOKEN_HEADER = "X-Hexa-Token"
@@ -42,24 +56,39 @@ class _Handler(tornado.web.RequestHandler):
         self.explorer = app
 
     def prepare(self) -> None:
-        if self.request.path.startswith("/api/") and not secrets.compare_digest(
-            self.request.headers.get(TOKEN_HEADER, ""), self.explorer.token
-        ):
-            raise tornado.web.HTTPError(403)
+        headers = self.request.headers
+        why = origin_refusal(self.request.method or "", headers.get("Host"),
+                             headers.get("Origin"), headers.get("Content-Type"),
+                             self.explorer.hosts)
+        if why is None and self.request.path.startswith("/api/") and not \
+                secrets.compare_digest(headers.get(TOKEN_HEADER, ""), self.explorer.token):
+            why = f"no valid {TOKEN_HEADER} header: open the URL explore printed"
+        if why is not None:
+            self.refuse(403, why)
+
+    def refuse(self, status: int, message: str, field: str | None = None) -> None:
+        """Answer `status` with a JSON message (and the field it names, if any)."""
+        self.set_status(status)
+        self.reply({"ok": False, "error": message, "message": message, "field": field})
 
     def reply(self, body: dict[str, Any]) -> None:
         self.set_header("Content-Type", "application/json")
         self.set_header("Cache-Control", "no-store")
         self.finish(json.dumps(body, allow_nan=False))
 
-    def body(self) -> dict[str, Any]:
+
+class _JsonPost(_Handler):
+    """A POST route: its body a JSON object, its fields checked by `answer`; a bad body or
+    field is a 400 naming it."""
+
+    def post(self) -> None:
         try:
-            data = json.loads(self.request.body or b"{}")
-        except ValueError:
-            raise tornado.web.HTTPError(400) from None
-        if not isinstance(data, dict):
-            raise tornado.web.HTTPError(400)
-        return data
+            self.answer(parse_body(self.request.body or b""))
+        except BadField as exc:
+            self.refuse(400, str(exc), exc.field)
+
+    def answer(self, data: dict[str, Any]) -> None:
+        raise NotImplementedError
 
 
 class _Page(_Handler):
@@ -92,28 +121,29 @@ class _Design(_Handler):
             self.reply({"error": str(exc)})
 
 
-class _Score(_Handler):
-    def post(self) -> None:
-        data = self.body()
+class _Score(_JsonPost):
+    def answer(self, data: dict[str, Any]) -> None:
+        gamma, pose = numbers(data, "gamma", 5), numbers(data, "pose", 6)
         try:
-            self.reply(live_score(self.explorer.run, data.get("gamma"), data.get("pose")))
+            self.reply(live_score(self.explorer.run, gamma, pose))
         except HexaPinError as exc:
             self.reply({"design_error": str(exc), "gamma": [], "server_ms": 0.0})
 
 
-class _Maps(_Handler):
-    def post(self) -> None:
+class _Maps(_JsonPost):
+    def answer(self, data: dict[str, Any]) -> None:
+        gamma = numbers(data, "gamma", 5)
         try:
-            self.reply(live_maps(self.explorer.run, self.body().get("gamma")))
+            self.reply(live_maps(self.explorer.run, gamma))
         except HexaPinError as exc:
             self.reply({"design_error": str(exc)})
 
 
-class _Export(_Handler):
-    def post(self) -> None:
-        data = self.body()
+class _Export(_JsonPost):
+    def answer(self, data: dict[str, Any]) -> None:
+        request = export_request(data, self.explorer.export_root)
         try:
-            folder = self.explorer.export(data)
+            folder = self.explorer.export(request)
         except HexaPinError as exc:
             self.reply({"ok": False, "message": str(exc)})
             return
@@ -123,8 +153,10 @@ class _Export(_Handler):
 class _Explorer:
     """The state one server shares between its requests (read-only but for `export`)."""
 
-    def __init__(self, run: ExplorerRun) -> None:
+    def __init__(self, run: ExplorerRun, hosts: frozenset[str], export_root: Path) -> None:
         self.run = run
+        self.hosts = hosts
+        self.export_root = export_root
         self.token = secrets.token_urlsafe(24)
         first = 1 if run.front is not None else None
         front = front_data(run)
@@ -139,24 +171,25 @@ class _Explorer:
 
         self.assets = {"plotly.js": get_plotlyjs(), "meshcat.js": viewer_js()}
 
-    def export(self, data: dict[str, Any]) -> Path:
+    def export(self, request: ExportRequest) -> Path:
         """Write the package the page asks for: a front design by rank when its γ is the
-        front's, else the slider's γ."""
+        front's, else the slider's γ; under the package's lock, as `export-urdf --package`."""
         from hexa_pin.indices import global_indices
-        from hexa_pin.model.package import check_package_folder, write_package
+        from hexa_pin.model.package import check_package_folder, package_lock, write_package
 
-        folder = Path(str(data.get("folder") or ""))
-        force = bool(data.get("force"))
-        check_package_folder(folder, force, "folder")
-        rank, gamma = data.get("rank"), data.get("gamma")
-        front = self.run.front
-        if (isinstance(rank, int) and front is not None and 1 <= rank <= len(front)
-                and np.array_equal(np.asarray(gamma, float), front.gammas[rank - 1])):
-            design, source = self.run.ranked(rank), f"{self.run.run_dir}, rank {rank}"
-        else:
-            design, source = self.run.design(gamma), f"{self.run.run_dir}, a slider design"
-        scores = global_indices(design, settings=self.run.settings)
-        return write_package(design, folder, scores, self.run.settings, source, force)
+        folder, force, rank = request.folder, request.force, request.rank
+        with package_lock(folder, "folder"):
+            check_package_folder(folder, force, "folder")
+            front = self.run.front
+            if (rank is not None and front is not None and 1 <= rank <= len(front)
+                    and np.array_equal(np.asarray(request.gamma), front.gammas[rank - 1])):
+                design, source = self.run.ranked(rank), f"{self.run.run_dir}, rank {rank}"
+            else:
+                design = self.run.design(request.gamma)
+                source = f"{self.run.run_dir}, a slider design"
+            scores = global_indices(design, settings=self.run.settings)
+            return write_package(design, folder, scores, self.run.settings, source, force,
+                                 lock=False)
 
     def application(self) -> tornado.web.Application:
         args = {"app": self}
@@ -198,21 +231,33 @@ def bind(host: str, port: int) -> list[Any]:
 
 
 def serve(run: ExplorerRun, host: str = "127.0.0.1", port: int = 0,
-          ready: Callable[[str], None] = print) -> None:
-    """Serve the live explorer until Ctrl-C; `ready(url)` once it listens."""
+          ready: Callable[[str], None] = print, export_root: Path | None = None) -> None:
+    """Serve the live explorer until Ctrl-C; `ready(url)` once it listens.
+
+    Args:
+        run: the run explored.
+        host, port: where to listen (port 0: a free one).
+        ready: called with the URL once the server listens.
+        export_root: the folder the page's export writes under (default: the current one).
+
+    Raises:
+        InvalidInputError: the port is taken or the address cannot be listened on.
+        KeyboardInterrupt: Ctrl-C, or `hexa_pin.errors.Terminated` on SIGTERM, once the
+            server has stopped.
+    """
     sockets = bind(host, port)  # a port in use is refused before the page is built
-    explorer = _Explorer(run)
-    server = tornado.httpserver.HTTPServer(explorer.application())
-    server.add_sockets(sockets)
     bound = sockets[0].getsockname()
+    root = Path.cwd() if export_root is None else Path(export_root)
+    explorer = _Explorer(run, allowed_hosts(host, bound[1]), root)
+    server = tornado.httpserver.HTTPServer(explorer.application(),
+                                           max_body_size=MAX_BODY_BYTES)
+    server.add_sockets(sockets)
     shown = f"[{bound[0]}]" if ":" in bound[0] else bound[0]
     loop = tornado.ioloop.IOLoop.current()
     try:
         with _stop_signals_interrupt(), _ctrl_c():
             ready(f"http://{shown}:{bound[1]}/")
             loop.start()
-    except KeyboardInterrupt:
-        pass
     finally:
         server.stop()
         loop.close(all_fds=True)

@@ -29,6 +29,7 @@ from numpy.typing import NDArray
 from scipy.spatial.transform import Rotation
 
 from hexa_pin.design import Design
+from hexa_pin.errors import Terminated
 from hexa_pin.kinematics import LegState
 
 Array = NDArray[np.float64]
@@ -230,12 +231,15 @@ class Server:
 
 
 def _interrupt(signum: int, frame: object) -> None:
+    if signum == signal.SIGTERM:  # exit 143 at the command line, as the other commands
+        raise Terminated
     raise KeyboardInterrupt
 
 
 @contextlib.contextmanager
 def _stop_signals_interrupt() -> Iterator[None]:
-    """SIGTERM/SIGHUP raise KeyboardInterrupt, so `finally` blocks run as on Ctrl-C.
+    """SIGTERM (as `hexa_pin.errors.Terminated`) and SIGHUP raise KeyboardInterrupt, so
+    `finally` blocks run as on Ctrl-C.
 
     Without it a terminated viewer would leave meshcat's server running: the server sits in
     its own session and Python's default SIGTERM action skips cleanup.
