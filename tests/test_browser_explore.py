@@ -22,6 +22,7 @@ from hexa_pin.geometry import Geometry
 from hexa_pin.indices import evaluate_gammas, local_indices
 from hexa_pin.kinematics import leg_state
 from hexa_pin.model.package import PACKAGE_FILES
+from hexa_pin.model.package_files import MANIFEST
 from hexa_pin.viz.explorer import open_run
 
 pytestmark = pytest.mark.browser
@@ -65,8 +66,14 @@ def browser(tmp_path_factory: pytest.TempPathFactory):
 
 
 @pytest.fixture(scope="module")
-def server(run_dir: Path):
-    proc, url = start_server(run_dir)
+def exports(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """The folder the server's page exports under (--export-dir)."""
+    return tmp_path_factory.mktemp("exports")
+
+
+@pytest.fixture(scope="module")
+def server(run_dir: Path, exports: Path):
+    proc, url = start_server(run_dir, "--export-dir", str(exports))
     try:
         yield url
     finally:
@@ -147,7 +154,7 @@ def press(driver, name: str, key: str, times: int = 1) -> None:
              f"the {name} slider's update")
 
 
-def test_live_page_click_slide_export(browser, server, run_dir: Path, tmp_path: Path,
+def test_live_page_click_slide_export(browser, server, run_dir: Path, exports: Path,
                                       capsys) -> None:
     from selenium.webdriver.common.keys import Keys
 
@@ -185,7 +192,7 @@ def test_live_page_click_slide_export(browser, server, run_dir: Path, tmp_path: 
     print(f"\nslider move -> robot, scores and margins redrawn: {latencies} ms "
           f"(median {np.median(latencies):.0f} ms)")
 
-    folder = tmp_path / "hexa_slider_description"
+    folder = exports / "hexa_slider_description"
     field = browser.find_element("id", "export-dir")
     field.clear()
     field.send_keys(str(folder))
@@ -193,7 +200,7 @@ def test_live_page_click_slide_export(browser, server, run_dir: Path, tmp_path: 
     wait_for(browser, "document.getElementById('export-result').dataset.ok", "the export")
     assert browser.find_element("id", "export-result").get_attribute("data-ok") == "true"
     files = sorted(p.relative_to(folder).as_posix() for p in folder.rglob("*") if p.is_file())
-    assert files == sorted(PACKAGE_FILES)
+    assert files == sorted([*PACKAGE_FILES, MANIFEST])
     assert f"{gamma[4]:.10g}" in (folder / "README.md").read_text()
 
 

@@ -160,7 +160,11 @@ def test_the_export_writes_under_its_folder_only(explorer: Explorer, tmp_path: P
         status, reply = explorer.post("/api/export", {"folder": folder, "gamma": GAMMA})
         assert status == 400 and reply["field"] == "folder", (folder, reply)
         assert "outside the export folder" in reply["message"]
-    assert not outside.exists() and not (explorer.cwd.parent / "escaped").exists()
+    outside.mkdir()
+    (explorer.cwd / "link").symlink_to(outside)  # a way out through a symbolic link
+    status, reply = explorer.post("/api/export", {"folder": "link/pkg", "gamma": GAMMA})
+    assert status == 400 and reply["field"] == "folder", reply
+    assert list(outside.iterdir()) == [] and not (explorer.cwd.parent / "escaped").exists()
     status, reply = explorer.post("/api/export", {"folder": "pkg", "gamma": GAMMA, "rank": 1})
     assert status == 200 and reply["ok"], reply
     assert (explorer.cwd / "pkg" / "urdf" / "hexa.urdf").is_file()

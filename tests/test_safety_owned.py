@@ -124,3 +124,13 @@ def test_a_symbolic_link_inside_a_package_is_refused(tmp_path: Path, capsys) -> 
     assert _export(folder, "--force") == 2
     one_line_error(capsys, "export-urdf")
     assert list(elsewhere.iterdir()) == []
+
+
+def test_a_folder_of_the_user_s_holding_none_of_the_files_is_written_into(
+        tmp_path: Path) -> None:
+    folder = tmp_path / "pkg"
+    (folder / "meshes").mkdir(parents=True)
+    (folder / "notes.txt").write_text("mine")
+    assert _export(folder) == 0  # nothing of anyone's replaced: no --force needed
+    assert (folder / "notes.txt").read_text() == "mine" and (folder / "meshes").is_dir()
+    assert "notes.txt" not in json.loads((folder / MANIFEST).read_text())["files"]

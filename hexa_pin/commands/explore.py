@@ -45,7 +45,8 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg,
                    help="write a self-contained static page instead of serving (no sliders)")
     p.add_argument("--force", action="store_true", help="overwrite an existing --html FILE")
     p.add_argument("--host", default="127.0.0.1",
-                   help="address to listen on (default 127.0.0.1: this machine only)")
+                   help="address to listen on (default 127.0.0.1: this machine only); the "
+                   "server answers requests for it, 127.0.0.1 or localhost only")
     p.add_argument("--port", type=int, default=0, metavar="N",
                    help="port to listen on (default: a free one)")
     p.add_argument("--export-dir", type=path_arg, metavar="DIR",

@@ -11,9 +11,8 @@
       mjcf/hexa.xml                 the MJCF model, loops closed by <connect> (`model.mjcf`)
 
 The files are written as one set, under the package's lock, with hexa-pin's manifest of
-them (`hexa_pin.model.package_files`). An existing DIR is written into only with `force`, and
-only when our manifest is there: `force` replaces the files it lists and deletes nothing, and
-a file of anyone else's at a path the package writes is refused.
+them (`hexa_pin.model.package_files`). `force` replaces the files the manifest lists and
+deletes nothing; a file of anyone else's at a path the package writes is refused.
 """
 
 from __future__ import annotations
@@ -187,9 +186,9 @@ def readme(name: str, design: Design, scores: GlobalIndices, settings: IndexSett
 
 
 def check_package_folder(folder: Path, force: bool, option: str = "--package") -> None:
-    """Refuse a package folder we may not write: missing parent, a file, an existing folder
-    without `force`, or one without our manifest or with a file of someone else's where the
-    package writes (`package_files.check_package_files`)."""
+    """Refuse a package folder we may not write: missing parent, a file, or one where a file
+    the package writes exists and is not one of ours (its manifest's), or is ours without
+    `force` (`package_files.check_package_files`)."""
     folder = Path(folder)
     if not folder.name or folder.name in (".", ".."):
         raise InvalidInputError(f"{option} {str(folder)!r} has no folder name; give one")

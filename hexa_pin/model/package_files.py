@@ -1,11 +1,12 @@
 """Writing a description package's files: one owner at a time, and only files of ours.
 
 hexa-pin keeps a note of every package it writes, `MANIFEST` inside it: the files it wrote
-there. `--force` replaces exactly the files of that list and deletes nothing: a folder
-without our manifest is not ours to replace, and a file of the user's (anything the manifest
-does not list: a note, an empty folder, their own `urdf/hexa.urdf`) is kept, or, where the
-package would write over it, refused. The manifest is written before the files, listing what
-is there already and what comes, so that a crash leaves every file of ours on the list.
+there. `--force` replaces exactly the files of that list and deletes nothing: a file of the
+user's (anything the manifest does not list: a note, an empty folder, their own
+`urdf/hexa.urdf`) is kept, or, where the package would write over it, refused, `--force` or
+not; a folder without our manifest holds no file of ours. The manifest is written before
+the files, listing what is there already and what comes, so that a crash leaves every file
+of ours on the list.
 
 The files are written as one set (`hexa_pin.files.write_together`): a reader sees all the old
 ones or all the new. The package's lock, `.DIR.hexa-pin.lock` beside the folder
@@ -81,28 +82,29 @@ def _relative(name: str) -> bool:
 
 def check_package_files(folder: Path, names: Sequence[str], force: bool,
                         option: str = "--package") -> None:
-    """Refuse to write files `names` (relative paths) into package folder `folder` unless it
-    is new, or `force` is given and each of them that exists is a regular file our manifest
-    lists, inside real folders (no symbolic link on the way)."""
+    """Refuse to write files `names` (relative paths) into package folder `folder` where one
+    exists that is not a regular file our manifest lists, or exists without `force`, or lies
+    behind anything but a real folder (a symbolic link, a file). A new folder, or one holding
+    none of them, is written into."""
     folder = Path(folder)
     if not folder.exists() and not folder.is_symlink():
         return
-    if not force:
-        raise InvalidInputError(f"{_named(option, folder)} exists; pass --force to replace "
-                                "the files hexa-pin wrote there")
-    ours = listed_files(folder)
-    if ours is None:
-        raise InvalidInputError(
-            f"{_named(option, folder)} is not a description package hexa-pin wrote (it has "
-            f"no {MANIFEST}); --force replaces only the files of one: choose another folder")
+    ours = listed_files(folder) or set()
     for name in names:
         path = folder / name
         for sub in reversed(path.relative_to(folder).parents[:-1]):
             check_folder(folder / sub, option)
-        if check_replaceable(path, f"{option} file") and name not in ours:
+        if not check_replaceable(path, f"{option} file"):
+            continue
+        if name not in ours:
+            why = (f"its {MANIFEST} does not list it" if ours else
+                   f"the folder has no {MANIFEST}: it is no package hexa-pin wrote")
             raise InvalidInputError(
-                f"{_named(option, folder)}: {name!r} is not a file hexa-pin wrote there (its "
-                f"{MANIFEST} does not list it); --force keeps it: move it away first")
+                f"{_named(option, folder)}: {name!r} is not a file hexa-pin wrote there ({why}); "
+                "--force keeps it: move it away or choose another folder")
+        if not force:
+            raise InvalidInputError(f"{_named(option, folder)} exists; pass --force to "
+                                    "replace the files hexa-pin wrote there")
 
 
 def check_folder(path: Path, option: str) -> None:
