@@ -259,3 +259,17 @@ def test_export_dir_must_be_a_folder(tmp_path: Path, capsys) -> None:
     assert main(["explore", str(run_dir), "--export-dir", str(tmp_path / "missing")]) == 2
     err = capsys.readouterr().err.strip()
     assert err.count("\n") == 0 and "--export-dir" in err, err
+
+
+def test_body_depth_counts_brackets_outside_strings_only() -> None:
+    from hexa_pin.viz.explorer_requests import MAX_JSON_DEPTH, BadField, parse_body
+
+    deep_in_a_string = {"folder": "[[[[[[[[{{{{{{", "note": 'a "quoted" [[[[[[[[ text'}
+    assert parse_body(json.dumps(deep_in_a_string).encode()) == deep_in_a_string
+    nested: object = 1
+    for _ in range(MAX_JSON_DEPTH - 1):
+        nested = [nested]
+    assert parse_body(json.dumps({"a": nested}).encode()) == {"a": nested}  # at the cap
+    with pytest.raises(BadField, match=f"nests {MAX_JSON_DEPTH + 1} deep"):
+        parse_body(json.dumps({"a": [nested]}).encode())
+    assert parse_body(b"") == {}

@@ -22,6 +22,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from hexa_pin.errors import InvalidInputError
 
 #: Largest request body [bytes]: a request holds γ, a pose and a folder name, well under
@@ -41,6 +43,7 @@ SHOWN_CHARS = 60
 JSON_TYPE = "application/json"
 
 _STRING = re.compile(r'"(?:[^"\\]|\\.)*"', re.DOTALL)
+_OPEN, _CLOSE = np.frombuffer(b"[{", np.uint8), np.frombuffer(b"]}", np.uint8)
 
 
 class BadField(InvalidInputError):
@@ -88,14 +91,11 @@ def origin_refusal(method: str, host: str | None, origin: str | None,
 
 
 def _depth(text: str) -> int:
-    deepest = depth = 0
-    for ch in _STRING.sub("", text):
-        if ch in "[{":
-            depth += 1
-            deepest = max(deepest, depth)
-        elif ch in "]}":
-            depth -= 1
-    return deepest
+    """The deepest nesting of arrays and objects in JSON `text` (brackets inside strings left
+    out), in one pass of numpy over its bytes."""
+    bare = np.frombuffer(_STRING.sub("", text).encode("utf-8"), dtype=np.uint8)
+    steps = np.isin(bare, _OPEN).astype(np.int64) - np.isin(bare, _CLOSE)
+    return int(np.max(np.cumsum(steps), initial=0))
 
 
 def _no_constant(name: str) -> None:
@@ -111,7 +111,8 @@ def parse_body(raw: bytes) -> dict[str, Any]:
         text = raw.decode("utf-8") if raw else "{}"
     except UnicodeDecodeError:
         raise BadField("body", "body is not UTF-8 text") from None
-    if (deep := _depth(text)) > MAX_JSON_DEPTH:
+    brackets = text.count("[") + text.count("{")  # few: no need to look closer
+    if brackets > MAX_JSON_DEPTH and (deep := _depth(text)) > MAX_JSON_DEPTH:
         raise BadField("body", f"body nests {deep} deep; at most {MAX_JSON_DEPTH} allowed")
     try:
         data = json.loads(text, parse_constant=_no_constant)
