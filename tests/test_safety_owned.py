@@ -134,3 +134,12 @@ def test_a_folder_of_the_user_s_holding_none_of_the_files_is_written_into(
     assert _export(folder) == 0  # nothing of anyone's replaced: no --force needed
     assert (folder / "notes.txt").read_text() == "mine" and (folder / "meshes").is_dir()
     assert "notes.txt" not in json.loads((folder / MANIFEST).read_text())["files"]
+
+
+def test_a_package_is_not_written_into_a_run_folder(tmp_path: Path, capsys) -> None:
+    run = write_front(tmp_path / "run", [PAPER_DESIGN_60])
+    before = sorted(p.name for p in run.iterdir())
+    capsys.readouterr()
+    assert _export(run, "--force") == 2
+    assert "is a run folder" in one_line_error(capsys, "export-urdf")
+    assert sorted(p.name for p in run.iterdir()) == before

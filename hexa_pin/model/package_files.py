@@ -24,7 +24,13 @@ from contextlib import contextmanager, suppress
 from pathlib import Path, PurePosixPath
 
 from hexa_pin.errors import InvalidInputError
-from hexa_pin.files import Output, atomic_write_bytes, check_replaceable, write_together
+from hexa_pin.files import (
+    OWN_FILES,
+    Output,
+    atomic_write_bytes,
+    check_replaceable,
+    write_together,
+)
 from hexa_pin.locks import file_lock_path, hold_lock
 
 #: hexa-pin's note of a package: the files it wrote there (module docstring).
@@ -89,6 +95,10 @@ def check_package_files(folder: Path, names: Sequence[str], force: bool,
     folder = Path(folder)
     if not folder.exists() and not folder.is_symlink():
         return
+    for kind, own in OWN_FILES:  # a run's or report's folder is theirs, not a package's
+        if any(os.path.lexists(folder / n) for n in own):
+            raise InvalidInputError(f"{_named(option, folder)} is a {kind} folder; write the "
+                                    "package into a folder of its own")
     ours = listed_files(folder) or set()
     for name in names:
         path = folder / name
