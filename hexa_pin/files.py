@@ -8,6 +8,8 @@ The rules every writer here keeps:
   is refused, `--force` or not, and so is a symbolic link: replacing the link would break
   the user's layout (the link turns into a file, its target stays stale), and writing
   through it would write somewhere the user did not name;
+- no output names a run's or a report's own file in its folder (`OWN_FILES`), `--force` or
+  not: the run would no longer load;
 - files that belong together (`write_together`) are written in full under temporary names
   and then moved into place, the first-named file last; a crash leaves a note of the set, so
   that a rerun may replace what the crashed one had moved in without `--force`;
