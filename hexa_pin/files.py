@@ -130,9 +130,11 @@ class Output:
     option: str
 
 
-def write_output(path: Path, text: str, force: bool, option: str) -> Path:
-    """One user-named text file, checked (`check_output_path`) and written under its lock."""
-    write_together([Output(Path(path), text.encode("utf-8"), option)], force)
+def write_output(path: Path, text: str, force: bool, option: str, *,
+                 lock: bool = True) -> Path:
+    """One user-named text file, checked (`check_output_path`) and written under its lock
+    (held by the caller when `lock` is False: `hold_output_locks`)."""
+    write_together([Output(Path(path), text.encode("utf-8"), option)], force, lock=lock)
     return Path(path)
 
 

@@ -49,7 +49,7 @@ def test_a_stale_lock_file_does_not_block(tmp_path: Path) -> None:
 
 
 @pytest.mark.parametrize("command", ["resume", "plot", "export-urdf", "export-package",
-                                     "reproduce"])
+                                     "explore-html", "view-html", "reproduce"])
 def test_every_writer_refuses_an_output_another_process_holds(
     command: str, run_dir: Path, tmp_path: Path, capsys: pytest.CaptureFixture
 ) -> None:
@@ -62,6 +62,10 @@ def test_every_writer_refuses_an_output_another_process_holds(
                         ["export-urdf", "-o", str(tmp_path / "h.urdf")]),
         "export-package": (file_lock_path(tmp_path / "pkg"),
                            ["export-urdf", "--package", str(tmp_path / "pkg")]),
+        "explore-html": (file_lock_path(tmp_path / "f.html"),
+                         ["explore", str(run_dir), "--html", str(tmp_path / "f.html")]),
+        "view-html": (file_lock_path(tmp_path / "v.html"),
+                      ["view", "--html", str(tmp_path / "v.html")]),
         "reproduce": (tmp_path / "report" / FOLDER_LOCK,
                       ["reproduce", "--quick", "--quiet", "--out", str(tmp_path / "report")]),
     }

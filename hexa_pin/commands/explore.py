@@ -19,7 +19,7 @@ import numpy as np
 
 from hexa_pin.commands._common import path_arg, positive_int
 from hexa_pin.errors import InvalidInputError
-from hexa_pin.files import check_output_path, write_output
+from hexa_pin.files import check_output_path, hold_output_locks, write_output
 
 if TYPE_CHECKING:
     from hexa_pin.viz.explorer import ExplorerRun
@@ -60,6 +60,13 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg,
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.html is None:
+        return _explore(args)
+    with hold_output_locks([(args.html, "--html")]):  # one owner from the check to the write
+        return _explore(args)
+
+
+def _explore(args: argparse.Namespace) -> int:
     from hexa_pin.commands.view import sweep_path
     from hexa_pin.viz.explorer import open_run
 
@@ -119,6 +126,6 @@ def _static(run_: ExplorerRun, args: argparse.Namespace) -> int:
     data = {"mode": "static", "front": front, "panels": panels, "first": 1 if panels else None,
             "scene": run_scene(run_)}
     html = page_html(data, inline_assets=True)
-    print(f"wrote {write_output(args.html, html, args.force, '--html')} "
+    print(f"wrote {write_output(args.html, html, args.force, '--html', lock=False)} "
           f"({len(panels)} designs, {len(html) / 1e6:.1f} MB)")
     return 0

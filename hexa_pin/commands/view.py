@@ -24,7 +24,7 @@ from hexa_pin.commands._run_design import (
 )
 from hexa_pin.design import Design
 from hexa_pin.errors import InvalidInputError
-from hexa_pin.files import check_output_path, write_output
+from hexa_pin.files import check_output_path, hold_output_locks, write_output
 from hexa_pin.geometry import Geometry
 from hexa_pin.indices import IndexSettings, local_indices, position_indices
 from hexa_pin.kinematics import leg_state, require_regular, rotation_from_rpy_deg
@@ -87,6 +87,13 @@ def local_index(design: Design, settings: IndexSettings, positions: Array,
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.html is None:
+        return _view(args)
+    with hold_output_locks([(Path(args.html), "--html")]):  # one owner, check to write
+        return _view(args)
+
+
+def _view(args: argparse.Namespace) -> int:
     design = design_from_run_or_args(args)
     position = parse_vector(args.pose, 3, "--pose")
     rotation = rotation_from_rpy_deg(parse_vector(args.rpy, 3, "--rpy"))
@@ -134,7 +141,8 @@ def run(args: argparse.Namespace) -> int:
         else:
             scene.show(poses[0])
         if html is not None:
-            print(f"wrote {write_output(html, server.vis.static_html(), args.force, '--html')}")
+            text = server.vis.static_html()
+            print(f"wrote {write_output(html, text, args.force, '--html', lock=False)}")
             return 0
         until = "Ctrl-C to stop" if args.duration is None else f"for {args.duration:g} s"
         print(f"meshcat: {server.url}  ({until})", flush=True)
