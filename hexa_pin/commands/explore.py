@@ -103,8 +103,9 @@ def _explore(args: argparse.Namespace) -> int:
 
     try:  # until Ctrl-C: exit 130 (SIGTERM 143), as every command
         serve(explored, args.host, args.port, ready, export_root=args.export_dir)
-    finally:
+    except KeyboardInterrupt:
         print("explore: stopped", flush=True)
+        raise
     return 0
 
 
