@@ -156,7 +156,8 @@ def test_a_state_changing_request_needs_its_own_origin_and_json(explorer: Explor
 @pytest.mark.slow
 def test_the_export_writes_under_its_folder_only(explorer: Explorer, tmp_path: Path) -> None:
     outside = tmp_path / "outside"
-    for folder in ("../escaped", str(outside), "sub/../../escaped", "/tmp/x_hexa_pkg"):
+    for folder in ("../escaped", str(outside), "sub/../../escaped",
+                   str(explorer.cwd.parent / "abs_pkg")):
         status, reply = explorer.post("/api/export", {"folder": folder, "gamma": GAMMA})
         assert status == 400 and reply["field"] == "folder", (folder, reply)
         assert "outside the export folder" in reply["message"]
