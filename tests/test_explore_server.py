@@ -88,18 +88,23 @@ def start(run_dir: Path, cwd: Path, *extra: str) -> Explorer:
     proc = subprocess.Popen([sys.executable, "-m", "hexa_pin.cli", "explore", str(run_dir),
                              *extra], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             text=True, env=env, cwd=cwd)
-    deadline = time.monotonic() + START_TIMEOUT_S
-    assert proc.stdout is not None
-    line = proc.stdout.readline()
-    assert time.monotonic() < deadline and line.startswith("explore: http://"), line
-    port = int(line.split()[1].rstrip("/").rsplit(":", 1)[1])
-    explorer = Explorer(proc, port, "", cwd)
-    status, page = explorer.ask("GET", "/", headers={"Host": explorer.host})
-    assert status == 200
-    html = page["text"]
-    begin = html.index('<script type="application/json" id="explorer-data">') + 51
-    data = json.loads(html[begin: html.index("</script>", begin)].replace("<\\/", "</"))
-    explorer.token = data["token"]
+    try:
+        deadline = time.monotonic() + START_TIMEOUT_S
+        assert proc.stdout is not None
+        line = proc.stdout.readline()
+        assert time.monotonic() < deadline and line.startswith("explore: http://"), line
+        port = int(line.split()[1].rstrip("/").rsplit(":", 1)[1])
+        explorer = Explorer(proc, port, "", cwd)
+        status, page = explorer.ask("GET", "/", headers={"Host": explorer.host})
+        assert status == 200
+        html = page["text"]
+        begin = html.index('<script type="application/json" id="explorer-data">') + 51
+        data = json.loads(html[begin: html.index("</script>", begin)].replace("<\\/", "</"))
+        explorer.token = data["token"]
+    except BaseException:  # a server that never became usable is not left running
+        proc.kill()
+        proc.communicate()
+        raise
     return explorer
 
 
