@@ -1,8 +1,9 @@
 """`hexa-pin explore RUN`: the front, the robot, its scores, margins and maps on one page.
 
 Live (default): a local server (`hexa_pin.viz.explorer_server`) on 127.0.0.1 and a free port;
-it prints the URL and runs until Ctrl-C; the sliders re-score on the compiled kernel and the
-page can write a description package. `--html FILE`: one self-contained page holding every
+it prints the URL and runs until Ctrl-C (exit 130; SIGTERM 143); the sliders re-score on the
+compiled kernel and the page can write a description package, under the folder explore was
+started in or `--export-dir`, and nowhere else. `--html FILE`: one self-contained page holding every
 design of the front (scores, maps, scene, sweep) that opens offline; it leaves out what needs
 Python: the sliders and the export button (it shows the export command instead).
 """
@@ -16,9 +17,9 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from hexa_pin.commands._common import positive_int
+from hexa_pin.commands._common import path_arg, positive_int
 from hexa_pin.errors import InvalidInputError
-from hexa_pin.files import check_output_path, write_output
+from hexa_pin.files import check_output_path, hold_output_locks, write_output
 
 if TYPE_CHECKING:
     from hexa_pin.viz.explorer import ExplorerRun
@@ -44,9 +45,13 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg,
                    help="write a self-contained static page instead of serving (no sliders)")
     p.add_argument("--force", action="store_true", help="overwrite an existing --html FILE")
     p.add_argument("--host", default="127.0.0.1",
-                   help="address to listen on (default 127.0.0.1: this machine only)")
+                   help="address to listen on (default 127.0.0.1: this machine only); the "
+                   "server answers requests for it, 127.0.0.1 or localhost only")
     p.add_argument("--port", type=int, default=0, metavar="N",
                    help="port to listen on (default: a free one)")
+    p.add_argument("--export-dir", type=path_arg, metavar="DIR",
+                   help="the folder the page's export writes packages under (default: the "
+                   "one explore is started in); it writes nowhere else")
     p.add_argument("--task", type=Path, metavar="FILE",
                    help="a task file (as `hexa-pin cycle` reads): show each design's cycle time")
     p.add_argument("--limit", type=positive_int, metavar="K",
@@ -55,6 +60,13 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg,
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.html is None:
+        return _explore(args)
+    with hold_output_locks([(args.html, "--html")]):  # one owner from the check to the write
+        return _explore(args)
+
+
+def _explore(args: argparse.Namespace) -> int:
     from hexa_pin.commands.view import sweep_path
     from hexa_pin.viz.explorer import open_run
 
@@ -62,6 +74,11 @@ def run(args: argparse.Namespace) -> int:
         raise InvalidInputError(f"--port {args.port} must be in 0..65535 (0: a free port)")
     if args.html is not None:
         check_output_path(args.html, args.force, "--html")
+        if args.export_dir is not None:
+            raise InvalidInputError("--export-dir is where the live page exports; --html "
+                                    "writes a page with no export: drop one of them")
+    if args.export_dir is not None and not args.export_dir.is_dir():
+        raise InvalidInputError(f"--export-dir {str(args.export_dir)!r} is not a folder")
     if not args.run_dir.is_dir():
         raise InvalidInputError(f"RUN {str(args.run_dir)!r} is not a folder")
     task, motion = None, lambda lo, hi: sweep_path(lo, hi, SWEEP_STEPS)
@@ -84,8 +101,11 @@ def run(args: argparse.Namespace) -> int:
     def ready(url: str) -> None:
         print(f"explore: {url}  (Ctrl-C to stop)", flush=True)
 
-    serve(explored, args.host, args.port, ready)
-    print("explore: stopped", flush=True)
+    try:  # until Ctrl-C: exit 130 (SIGTERM 143), as every command
+        serve(explored, args.host, args.port, ready, export_root=args.export_dir)
+    except KeyboardInterrupt:
+        print("explore: stopped", flush=True)
+        raise
     return 0
 
 
@@ -107,6 +127,6 @@ def _static(run_: ExplorerRun, args: argparse.Namespace) -> int:
     data = {"mode": "static", "front": front, "panels": panels, "first": 1 if panels else None,
             "scene": run_scene(run_)}
     html = page_html(data, inline_assets=True)
-    print(f"wrote {write_output(args.html, html, args.force, '--html')} "
+    print(f"wrote {write_output(args.html, html, args.force, '--html', lock=False)} "
           f"({len(panels)} designs, {len(html) / 1e6:.1f} MB)")
     return 0

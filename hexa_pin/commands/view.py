@@ -1,8 +1,8 @@
 """`hexa-pin view`: the robot in meshcat at one pose or sweeping the workspace.
 
-Starts meshcat's server, prints its URL and keeps it until Ctrl-C (or `--duration S`);
-`--html FILE` writes a self-contained static scene instead. Either way the server this
-command started is stopped before it returns.
+Starts meshcat's server, prints its URL and keeps it until Ctrl-C (exit 130; SIGTERM 143) or
+`--duration S` (exit 0); `--html FILE` writes a self-contained static scene instead. Either
+way the server this command started is stopped before it returns.
 """
 
 from __future__ import annotations
@@ -24,7 +24,7 @@ from hexa_pin.commands._run_design import (
 )
 from hexa_pin.design import Design
 from hexa_pin.errors import InvalidInputError
-from hexa_pin.files import check_output_path, write_output
+from hexa_pin.files import check_output_path, hold_output_locks, write_output
 from hexa_pin.geometry import Geometry
 from hexa_pin.indices import IndexSettings, local_indices, position_indices
 from hexa_pin.kinematics import leg_state, require_regular, rotation_from_rpy_deg
@@ -87,6 +87,13 @@ def local_index(design: Design, settings: IndexSettings, positions: Array,
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.html is None:
+        return _view(args)
+    with hold_output_locks([(Path(args.html), "--html")]):  # one owner, check to write
+        return _view(args)
+
+
+def _view(args: argparse.Namespace) -> int:
     design = design_from_run_or_args(args)
     position = parse_vector(args.pose, 3, "--pose")
     rotation = rotation_from_rpy_deg(parse_vector(args.rpy, 3, "--rpy"))
@@ -134,14 +141,16 @@ def run(args: argparse.Namespace) -> int:
         else:
             scene.show(poses[0])
         if html is not None:
-            print(f"wrote {write_output(html, server.vis.static_html(), args.force, '--html')}")
+            text = server.vis.static_html()
+            print(f"wrote {write_output(html, text, args.force, '--html', lock=False)}")
             return 0
         until = "Ctrl-C to stop" if args.duration is None else f"for {args.duration:g} s"
         print(f"meshcat: {server.url}  ({until})", flush=True)
         try:
             _block(args.duration)
-        except KeyboardInterrupt:
+        except KeyboardInterrupt:  # exit 130 (Ctrl-C) or 143 (SIGTERM), the server stopped
             print("stopping meshcat", flush=True)
+            raise
     return 0
 
 
