@@ -32,11 +32,12 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from hexa_pin.cycle_rms import rms_scale
 from hexa_pin.design import Design
 from hexa_pin.errors import HexaPinError
 from hexa_pin.loads import Payload
 from hexa_pin.motion import motor_motion
-from hexa_pin.path import BlendedPath, PathSamples
+from hexa_pin.path import MIN_BLEND_INTERVALS, BlendedPath, PathSamples
 from hexa_pin.task import Task
 from hexa_pin.torques import inverse_dynamics
 
@@ -58,8 +59,6 @@ MAX_GRID = 20000
 #: fastest there (the curvature rises from 0); 4 brought the overshoot between grid points
 #: at 100 intervals from 4 % to 0.3-0.4 % on the shipped tasks (tools/README.md).
 BLEND_DENSITY = 4.0
-#: Bisection steps on the RMS time scale: 2⁻⁶⁰ of its bracket, rounding.
-RMS_BISECTIONS = 60
 
 
 @dataclass(frozen=True)
@@ -208,55 +207,6 @@ def _times(grid: Array, sd: Array) -> Array:
     return np.concatenate([[0.0], np.cumsum(2.0 * np.diff(grid) / mean)])
 
 
-def _interval_square_integrals(dyn: PathDynamics, sd: Array, sdd: Array,
-                               t: Array) -> tuple[Array, Array, Array]:
-    """∫ d², ∫ d C, ∫ C² dt (6,) over the motion, d = τ - C, by the trapezoid on each
-    interval with that interval's s̈ at both ends (so s̈'s jumps are not smeared)."""
-    x = sd**2
-    start = dyn.A[:-1] * sdd[:, None] + dyn.B[:-1] * x[:-1, None]
-    end = dyn.A[1:] * sdd[:, None] + dyn.B[1:] * x[1:, None]
-    dt = np.diff(t)[:, None]
-    c0, c1 = dyn.C[:-1], dyn.C[1:]
-    d2 = np.sum(0.5 * dt * (start**2 + end**2), axis=0)
-    dc = np.sum(0.5 * dt * (start * c0 + end * c1), axis=0)
-    c2 = np.sum(0.5 * dt * (c0**2 + c1**2), axis=0)
-    return d2, dc, c2
-
-
-def _rms_scale(dyn: PathDynamics, task: Task, sd: Array, sdd: Array,
-               t: Array) -> tuple[float, Array]:
-    """The least time scale λ >= 1 that brings every motor's RMS torque over the cycle to
-    the task's limit, and the RMS torques (6,) [N m] at that λ. Raises HexaPinError if
-    holding against gravity alone exceeds it."""
-    d2, dc, c2 = _interval_square_integrals(dyn, sd, sdd, t)
-    legs = 2.0 if task.path.back else 1.0
-    dwell = task.path.dwell_s
-    hold = dwell * (dyn.C[0] ** 2 + dyn.C[-1] ** 2) if task.path.back else dwell * dyn.C[0] ** 2
-    move = float(t[-1])
-
-    def rms(lam: float) -> Array:
-        mu = 1.0 / lam**2
-        energy = legs * lam * (mu**2 * d2 + 2.0 * mu * dc + c2) + hold
-        return np.sqrt(energy / (legs * lam * move + task.path.stops * dwell))
-
-    limit = task.motor.rms_torque_Nm
-    if limit is None or np.max(rms(1.0)) <= limit:
-        return 1.0, rms(1.0)
-    floor = np.sqrt((legs * c2 + hold) / (legs * move + task.path.stops * dwell))
-    if np.max(floor) >= limit:
-        motor = int(np.argmax(floor))
-        raise HexaPinError(f"holding against gravity alone needs an RMS torque of "
-                           f"{floor[motor]:.4g} N m on motor {motor + 1}, above the RMS limit "
-                           f"{limit:g} N m")
-    lo, hi = 1.0, 2.0
-    while np.max(rms(hi)) > limit:
-        lo, hi = hi, 2.0 * hi
-    for _ in range(RMS_BISECTIONS):
-        mid = 0.5 * (lo + hi)
-        lo, hi = (mid, hi) if np.max(rms(mid)) > limit else (lo, mid)
-    return hi, rms(hi)
-
-
 def _binding(dyn: PathDynamics, torque: Array, x: Array, task: Task) -> tuple[str, ...]:
     """Per grid point, the limit that binds there ('' none), as 'torque 1,2' or 'speed 3':
     the kind and the motors within BIND_TOL of it (the torque first: it binds the
@@ -309,7 +259,9 @@ def cycle_time(design: Design, task: Task, grid: int = DEFAULT_GRID,
     Args:
         design: the Design (its mass model, as the rest of hexa-pin).
         task: a validated Task (`load_task`): path, payload, gravity, motor limits.
-        grid: intervals of the solver's grid along the path (uniform in s).
+        grid: intervals of the solver's grid along the path (`BlendedPath.grid`: a point
+            at every waypoint and blend end, BLEND_DENSITY times as dense in the blends, at
+            least MIN_BLEND_INTERVALS in each; an unblended corner is a stop).
         scheme: TOPP-RA's discretisation, "interpolation" (default) or "collocation".
 
     Returns:
@@ -319,8 +271,9 @@ def cycle_time(design: Design, task: Task, grid: int = DEFAULT_GRID,
         with the reason, cycle_time inf: this function raises for no design.
 
     Raises:
-        InvalidInputError: grid outside [2, MAX_GRID], or a task path that is no path
-        (coinciding waypoints, overlapping blends), for every design alike.
+        InvalidInputError: grid outside [2, MAX_GRID] or too few for the path's pieces, or
+        a task path that is no path (coinciding waypoints, overlapping blends, a blend
+        below the smallest), for every design alike.
     """
     from hexa_pin import topp
     from hexa_pin.errors import InvalidInputError
@@ -328,10 +281,14 @@ def cycle_time(design: Design, task: Task, grid: int = DEFAULT_GRID,
     if not 2 <= grid <= MAX_GRID:
         raise InvalidInputError(f"grid={grid} intervals is outside [2, {MAX_GRID}]")
     path = task_path(task)
-    s = path.grid(grid, BLEND_DENSITY)
+    s = path.grid(grid, BLEND_DENSITY, MIN_BLEND_INTERVALS)
+    stops = np.searchsorted(s, path.corner_stops)  # grid points, at rest (path.grid)
     t0 = time.perf_counter()
     try:
         dyn = path_dynamics(design, task, path.sample(s))
+        # arriving at a stop, the torque is the incoming segment's (the tangent jumps there)
+        arrive = path_dynamics(design, task, path.sample(s[stops], side="left")) \
+            if stops.size else None
     except HexaPinError as exc:
         return infeasible(str(exc), 1e3 * (time.perf_counter() - t0))
     ik_ms = 1e3 * (time.perf_counter() - t0)
@@ -343,12 +300,16 @@ def cycle_time(design: Design, task: Task, grid: int = DEFAULT_GRID,
     t1 = time.perf_counter()
     try:
         sd, sdd = topp.solve(s, dyn.A, dyn.B, dyn.C, task.motor.peak_torque_Nm, xmax,
-                             scheme or topp.DEFAULT_SCHEME)
+                             scheme or topp.DEFAULT_SCHEME, stops,
+                             None if arrive is None else (arrive.A, arrive.B))
         t = _times(s, sd)
     except HexaPinError as exc:
         return infeasible(str(exc), ik_ms, 1e3 * (time.perf_counter() - t1))
     solver_ms = 1e3 * (time.perf_counter() - t1)
-    return _result(dyn, task, sd, sdd, t, ik_ms, solver_ms)
+    ends = dyn.A[1:].copy(), dyn.B[1:].copy()
+    if arrive is not None:
+        ends[0][stops - 1], ends[1][stops - 1] = arrive.A, arrive.B
+    return _result(dyn, task, sd, sdd, t, ends, ik_ms, solver_ms)
 
 
 def checked_task(data: object, source: str = "the run's task") -> Task:
@@ -371,13 +332,13 @@ def task_path(task: Task) -> BlendedPath:
 
 
 def _result(dyn: PathDynamics, task: Task, sd: Array, sdd: Array, t: Array,
-            ik_ms: float, solver_ms: float) -> CycleResult:
+            ends: tuple[Array, Array], ik_ms: float, solver_ms: float) -> CycleResult:
     s = dyn.samples.s
     u = np.concatenate([sdd, sdd[-1:]])
     torque = dyn.torque(u, sd**2)
     labels = _binding(dyn, torque, sd**2, task)
     try:
-        lam, rms = _rms_scale(dyn, task, sd, sdd, t)
+        lam, rms = rms_scale(dyn, task, sd, sdd, t, ends)
     except HexaPinError as exc:
         return infeasible(str(exc), ik_ms, solver_ms)
     limit_rms = task.motor.rms_torque_Nm or math.inf

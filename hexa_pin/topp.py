@@ -11,6 +11,7 @@ refinement table in tools/README.md compares the two.
 from __future__ import annotations
 
 import functools
+import itertools
 import logging
 from typing import Any, Literal
 
@@ -94,9 +95,14 @@ def _classes() -> tuple[type, type]:
 
 
 def solve(grid: Array, A: Array, B: Array, C: Array, peak: float, xmax: Array,
-          scheme: Scheme | str = DEFAULT_SCHEME) -> tuple[Array, Array]:
+          scheme: Scheme | str = DEFAULT_SCHEME, stops: NDArray[np.intp] | None = None,
+          arrive: tuple[Array, Array] | None = None) -> tuple[Array, Array]:
     """The fastest rest-to-rest profile on `grid` (N + 1,) [m] under |τ_i| <= peak [N m] and
     ṡ² <= xmax (N + 1,) [m²/s²], τ = A s̈ + B ṡ² + C with A, B, C (N + 1, dof).
+
+    `stops` (S,): interior grid points where the path stops (an unblended corner, where the
+    tangent jumps): the profile is rest-to-rest on each piece between them, and `arrive`,
+    A and B (S, dof) from the incoming side, hold the torque on arrival there.
 
     Returns:
         ṡ (N + 1,) [m/s] and s̈ (N,) [m/s²], constant over each interval.
@@ -107,6 +113,22 @@ def solve(grid: Array, A: Array, B: Array, C: Array, peak: float, xmax: Array,
     """
     if scheme not in SCHEMES:
         raise InvalidInputError(f"scheme {scheme!r} is not one of {SCHEMES}")
+    cuts = [0, *([] if stops is None else [int(k) for k in stops]), len(grid) - 1]
+    sd, sdd = [np.zeros(1)], []
+    for j, (a, b) in enumerate(itertools.pairwise(cuts)):
+        Ap, Bp = A[a:b + 1].copy(), B[a:b + 1].copy()
+        if arrive is not None and j < len(cuts) - 2:
+            Ap[-1], Bp[-1] = arrive[0][j], arrive[1][j]
+        piece = _solve_piece(grid[a:b + 1] - grid[a], Ap, Bp, C[a:b + 1], peak,
+                             xmax[a:b + 1], scheme)
+        sd.append(piece[0][1:])
+        sdd.append(piece[1])
+    return np.concatenate(sd), np.concatenate(sdd)
+
+
+def _solve_piece(grid: Array, A: Array, B: Array, C: Array, peak: float, xmax: Array,
+                 scheme: str) -> tuple[Array, Array]:
+    """`solve` on one piece from rest to rest, its grid from 0."""
     Precomputed, Interval = _classes()
     tp = _toppra()
     constraint = Precomputed(A, B, C, peak, xmax, scheme)

@@ -85,10 +85,53 @@ def test_bad_paths_are_refused():
         BlendedPath.build([[0, 0, 0.3], [0.1, 0, 0.3], [0.1, 0, 0.3]], blend_m=0.0)
 
 
-def test_grid_is_denser_in_the_blends():
+def _intervals_within(s: np.ndarray, lo: float, hi: float) -> int:
+    return int(np.sum((s[:-1] >= lo - 1e-15) & (s[1:] <= hi + 1e-15)))
+
+
+def test_grid_holds_every_knot_and_is_denser_in_the_blends():
     path = BlendedPath.build(CYCLE, blend_m=BLEND)
-    s = path.grid(100, blend_density=4.0)
-    assert s[0] == 0.0 and s[-1] == path.length and np.all(np.diff(s) > 0)
+    s = path.grid(100, blend_density=4.0, min_blend_intervals=16)
+    assert len(s) == 101 and s[0] == 0.0 and s[-1] == path.length and np.all(np.diff(s) > 0)
+    corners = np.cumsum(path.lengths)[:-1]
+    for knot in np.concatenate([corners, corners - BLEND, corners + BLEND]):
+        assert np.min(np.abs(s - knot)) <= 1e-15  # waypoints, blend ends and midpoints
     step = np.diff(s)
-    np.testing.assert_allclose(step.max() / step.min(), 4.0, rtol=1e-6)
-    np.testing.assert_allclose(path.grid(10), np.linspace(0, path.length, 11), atol=1e-15)
+    inside = np.any(np.abs(0.5 * (s[1:] + s[:-1])[:, None] - corners) < BLEND, axis=1)
+    # 4 times as dense, to the rounding of whole intervals per piece
+    assert 3.0 < step[~inside].mean() / step[inside].mean() < 5.0
+    assert path.corner_stops.size == 0
+
+
+def test_every_blend_however_small_gets_its_intervals():
+    """The grid's bug: a 1 µm blend (curvature ~1e6 /m) fell between two grid points."""
+    for blend in (1e-4, 1e-6):
+        path = BlendedPath.build(CYCLE, blend_m=blend)
+        s = path.grid(100, blend_density=4.0, min_blend_intervals=16)
+        for c in np.cumsum(path.lengths)[:-1]:
+            assert _intervals_within(s, c - blend, c) == 8
+            assert _intervals_within(s, c, c + blend) == 8
+
+
+def test_an_unblended_corner_is_a_stop_on_the_grid():
+    path = BlendedPath.build(CYCLE, blend_m=0.0)
+    corners = np.cumsum(path.lengths)[:-1]
+    np.testing.assert_array_equal(path.corner_stops, corners)
+    s = path.grid(100, blend_density=4.0, min_blend_intervals=16)
+    assert np.all(np.isin(corners, s))
+    # the two sides of a stop: the segment before it and the one after
+    left, right = path.sample(corners, side="left"), path.sample(corners, side="right")
+    np.testing.assert_allclose(left.dx, [[0, 0, -1], [1, 0, 0]], atol=1e-15)
+    np.testing.assert_allclose(right.dx, [[1, 0, 0], [0, 0, 1]], atol=1e-15)
+    np.testing.assert_allclose(left.x, right.x, atol=1e-15)
+    # collinear waypoints are no corner
+    line = BlendedPath.build([[0, 0, 0.3], [0.05, 0, 0.3], [0.1, 0, 0.3]], blend_m=0.0)
+    assert line.corner_stops.size == 0
+
+
+def test_a_grid_too_coarse_for_the_pieces_is_refused():
+    path = BlendedPath.build(CYCLE, blend_m=BLEND)
+    with pytest.raises(InvalidInputError, match=r"grid=5 intervals is too few .* at least 10"):
+        path.grid(5, blend_density=4.0, min_blend_intervals=16)
+    with pytest.raises(InvalidInputError, match="blend_m=1e-07 m is below the smallest"):
+        BlendedPath.build(CYCLE, blend_m=1e-7)

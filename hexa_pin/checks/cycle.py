@@ -27,12 +27,16 @@ from numpy.typing import NDArray
 
 from hexa_pin.cycle import CycleResult, PathDynamics, path_dynamics, speed_bound, task_path
 from hexa_pin.design import Design
+from hexa_pin.path import MIN_BLEND_M, STRAIGHT_TOL
 from hexa_pin.task import Task
 
 Array = NDArray[np.float64]
 
 #: Bisection steps of the checks: 2⁻⁶⁰ of the bracket, rounding.
 BISECTIONS = 60
+#: Extra points of the reference across each corner: 0.1 % of its blend's length apart,
+#: finer than any TOPP grid there.
+REFERENCE_BLEND_POINTS = 2001
 #: RK4 steps per solver interval in the replay.
 REPLAY_SUBSTEPS = 4
 
@@ -69,11 +73,11 @@ def overshoot(design: Design, task: Task, result: CycleResult, sub: int = 10) ->
     """Torques and speeds of `result`'s profile against the task's limits (see module)."""
     path = task_path(task)
     s, sd, sdd = result.s, result.sd, result.sdd
-    ends = np.concatenate([s[:-1], s[1:]])
-    dyn = path_dynamics(design, task, path.sample(ends))
-    u = np.concatenate([sdd, sdd])
-    x = np.concatenate([sd[:-1] ** 2, sd[1:] ** 2])
-    grid = float(np.max(_limit_ratio(dyn, u, x, task))) - 1.0
+    # each interval's end from its own side: arriving at a stop, the incoming segment's
+    starts = path_dynamics(design, task, path.sample(s[:-1]))
+    ends = path_dynamics(design, task, path.sample(s[1:], side="left"))
+    grid = float(max(np.max(_limit_ratio(starts, sdd, sd[:-1] ** 2, task)),
+                     np.max(_limit_ratio(ends, sdd, sd[1:] ** 2, task)))) - 1.0
     si, xi, ui = _between(result, sub)
     inner = path_dynamics(design, task, path.sample(si))
     return Overshoot(grid, float(np.max(_limit_ratio(inner, ui, xi, task))) - 1.0)
@@ -157,15 +161,35 @@ def max_velocity_curve(dyn: PathDynamics, peak: float, top: Array) -> Array:
     return np.where(done, top, lo)
 
 
+def reference_grid(design: Design, task: Task, grid: int) -> Array:
+    """s (M,) [m]: `grid` uniform intervals over the path, with REFERENCE_BLEND_POINTS
+    more across every corner (its blend, or MIN_BLEND_M either side of a stop), so that
+    no blend's curvature falls between two points however small it is."""
+    path = task_path(task)
+    corners = np.cumsum(path.lengths)[:-1]
+    d = path.blend_m or MIN_BLEND_M
+    near = (corners[:, None] + np.linspace(-d, d, REFERENCE_BLEND_POINTS)[None, :]).ravel()
+    return np.unique(np.clip(np.concatenate([np.linspace(0.0, path.length, grid + 1), near]),
+                             0.0, path.length))
+
+
 def reference_time(design: Design, task: Task, grid: int = 20000) -> float:
     """The way there's minimum time [s] by forward-backward phase-plane integration on a
-    grid of `grid` intervals (module doc), without RMS limit or rests."""
+    grid of `grid` intervals and more in the corners (`reference_grid`; module doc),
+    without RMS limit or rests. Where the path's tangent jumps (an unblended corner),
+    the maximum-velocity curve is 0: no speed turns it."""
     path = task_path(task)
-    s = np.linspace(0.0, path.length, grid + 1)
-    dyn = path_dynamics(design, task, path.sample(s))
+    s = reference_grid(design, task, grid)
+    grid = len(s) - 1
+    after = path.sample(s)
+    dyn = path_dynamics(design, task, after)
+    before = path.sample(s, side="left")
+    arrive = path_dynamics(design, task, before)  # the backward pass arrives from behind
     peak = task.motor.peak_torque_Nm
     top = speed_bound(dyn, task.motor.max_speed_rad_s)
-    mvc = max_velocity_curve(dyn, peak, top)
+    jump = np.linalg.norm(after.dx - before.dx, axis=1) + np.linalg.norm(
+        after.dw - before.dw, axis=1) > STRAIGHT_TOL
+    mvc = np.where(jump, 0.0, max_velocity_curve(dyn, peak, top))
     delta = np.diff(s)
     fwd = np.zeros_like(s)
     for k in range(grid):
@@ -173,7 +197,7 @@ def reference_time(design: Design, task: Task, grid: int = 20000) -> float:
         fwd[k + 1] = min(mvc[k + 1], fwd[k] + 2.0 * delta[k] * float(up))
     bwd = np.zeros_like(s)
     for k in range(grid, 0, -1):
-        down = _accel_range(dyn.A[k], dyn.B[k], dyn.C[k], bwd[k], peak)[0]
+        down = _accel_range(arrive.A[k], arrive.B[k], arrive.C[k], bwd[k], peak)[0]
         bwd[k - 1] = min(mvc[k - 1], bwd[k] - 2.0 * delta[k - 1] * float(down))
     sd = np.sqrt(np.maximum(np.minimum(fwd, bwd), 0.0))
     return float(np.sum(2.0 * delta / (sd[1:] + sd[:-1])))

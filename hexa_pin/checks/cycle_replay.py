@@ -22,7 +22,7 @@ from hexa_pin.design import Design
 from hexa_pin.model import constrained as cc
 from hexa_pin.model.pinocchio_model import HexaModel, assemble, build_hexa, platform_pose
 from hexa_pin.motion import motor_motion
-from hexa_pin.path import BlendedPath
+from hexa_pin.path import BlendedPath, Side
 from hexa_pin.task import Task
 from hexa_pin.torques import inverse_dynamics
 
@@ -71,12 +71,13 @@ def _planned(result: CycleResult, times: Array,
 
 
 def planned_torques(design: Design, task: Task, path: BlendedPath, result: CycleResult,
-                    times: Array, interval: NDArray[np.intp] | None = None
-                    ) -> tuple[Array, Array, Array]:
+                    times: Array, interval: NDArray[np.intp] | None = None,
+                    side: Side = "right") -> tuple[Array, Array, Array]:
     """Analytic motor torques (M, 6) [N m] of the planned motion at times (M,) [s], with
-    the planned platform centres (M, 3) [m] and motor angles (M, 6) [rad]."""
+    the planned platform centres (M, 3) [m] and motor angles (M, 6) [rad]; `side` as in
+    `BlendedPath.sample` (a step's end arrives at a stop from behind)."""
     s, sd, sdd = _planned(result, times, interval)
-    p = path.sample(np.clip(s, 0.0, path.length))
+    p = path.sample(np.clip(s, 0.0, path.length), side=side)
     v, a = p.dx * sd[:, None], p.dx * sdd[:, None] + p.ddx * (sd**2)[:, None]
     w, al = p.dw * sd[:, None], p.dw * sdd[:, None] + p.ddw * (sd**2)[:, None]
     tau = inverse_dynamics(design, p.x, v, a, rotations=p.rotation, omega=w, alpha=al,
@@ -99,10 +100,11 @@ def replay(design: Design, task: Task, result: CycleResult,
     h = ends - starts
     n = len(h)
     own = np.repeat(np.arange(len(result.sdd)), substeps)  # each step's interval
-    stages = np.concatenate([starts, starts + 0.5 * h, ends])
-    tau, _, _ = planned_torques(design, task, path, result, stages, np.tile(own, 3))
+    stages = np.concatenate([starts, starts + 0.5 * h])
+    tau, _, _ = planned_torques(design, task, path, result, stages, np.tile(own, 2))
+    t_end, _, _ = planned_torques(design, task, path, result, ends, own, side="left")
     edges = np.append(starts, ends[-1])
-    t_start, t_mid, t_end = tau[:n], tau[n:2 * n], tau[2 * n:]
+    t_start, t_mid = tau[:n], tau[n:2 * n]
     _, x_plan, th_plan = planned_torques(design, task, path, result, edges)
     first = path.sample([0.0])
     q = assemble(hexa, first.x[0], first.rotation[0])
