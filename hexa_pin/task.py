@@ -11,6 +11,7 @@ standard cycle and a version scaled into the paper's cube):
       orientations_deg: [[r, p, y], ...] # optional, roll-pitch-yaw per waypoint [deg]
       blend_m: 0.0125                    # corners rounded from this far before to this far
                                          # after each corner [m] (hexa_pin.path)
+                                         # (>= 1e-6, or 0: a stop at each corner)
       back: true                         # the cycle returns along the same path
       dwell_s: 0.0                       # optional rest at each end of the path [s]
     payload:                             # optional (default none)

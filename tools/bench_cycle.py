@@ -46,7 +46,7 @@ def measure(designs: list[Design], task_path: Path, grid: int, rounds: int) -> n
     design: `cycle_time` whole, then its two parts alone on the same grid."""
     task = load_task(task_path)
     path = cycle.task_path(task)
-    s = path.grid(grid, cycle.BLEND_DENSITY)
+    s = path.grid(grid, cycle.BLEND_DENSITY, cycle.MIN_BLEND_INTERVALS)
     rows = []
     for design in designs:
         if not cycle.cycle_time(design, task, grid=grid).feasible:  # also the warm-up

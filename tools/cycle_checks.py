@@ -4,17 +4,22 @@ time scaling, the limits between grid points and the replay in Pinocchio.
     python tools/cycle_checks.py [--task tools/tasks/paper_cube.yaml] [--layout radial]
 
 For the paper's design 60 on the task: the way there's time by TOPP-RA on grids of 25 to
-800 intervals (both of toppra's discretisations, the default blend-dense grid and a uniform
-one) against the forward-backward phase-plane reference on `--reference-grid` intervals,
-with each profile's largest excess over the limits at the grid points and between them;
-the fastest quintic rest-to-rest law (bisection on its duration) and the least speed-up of
-TOPP's own profile; the replay's drift against the RK4 steps per interval.
+800 intervals (both of toppra's discretisations, the default blend-dense grid and one as
+dense in the blends as elsewhere) against the forward-backward phase-plane reference on
+`--reference-grid` intervals, with each profile's largest excess over the limits at the
+grid points and between them; the same at the default grid for blends from the task's
+down to none (a stop at each corner), with the speed at the corners; the fastest quintic
+rest-to-rest law (bisection on its duration) and the least speed-up of TOPP's own
+profile; the replay's drift against the RK4 steps per interval.
 """
 
 from __future__ import annotations
 
 import argparse
+from dataclasses import replace
 from pathlib import Path
+
+import numpy as np
 
 from hexa_pin import cycle
 from hexa_pin.checks import cycle as checks
@@ -26,6 +31,8 @@ from hexa_pin.task import load_task
 
 TASK = Path(__file__).resolve().parent / "tasks" / "paper_cube.yaml"
 GRIDS = (25, 50, 100, 200, 400, 800)
+#: Blends [m] below the task's: down to none, where each corner is a stop.
+BLENDS_M = (1e-3, 1e-4, 1e-5, 1e-6, 0.0)
 
 
 def refinement(design: Design, task_file: Path, reference_grid: int) -> None:
@@ -43,12 +50,33 @@ def refinement(design: Design, task_file: Path, reference_grid: int) -> None:
                 for n in GRIDS:
                     r = cycle.cycle_time(design, task, grid=n, scheme=scheme)
                     over = checks.overshoot(design, task, r, sub=10)
-                    kind = "uniform" if density == 1.0 else f"blends x{density:g}"
+                    kind = f"blends x{density:g}"
                     print(f"| {n} | {scheme} | {kind} | {r.move_time:.6f} | "
                           f"{100 * (r.move_time / ref - 1):+.2f} % | "
                           f"{100 * over.at_grid:+.3f} % | {100 * over.between:+.3f} % |")
             finally:
                 cycle.BLEND_DENSITY = saved
+
+
+def blends(design: Design, task_file: Path, reference_grid: int) -> None:
+    task = load_task(task_file)
+    print(f"blends at the default grid ({cycle.DEFAULT_GRID}), reference on {reference_grid} "
+          "intervals and every blend")
+    print("| blend [mm] | picks/min | way there [s] | vs reference | over limits between | "
+          "ṡ at the corners [m/s] |")
+    print("|---|---|---|---|---|---|")
+    for blend in sorted({task.path.blend_m, *BLENDS_M}, reverse=True):
+        if blend > task.path.blend_m:
+            continue
+        t = replace(task, path=replace(task.path, blend_m=blend))
+        r = cycle.cycle_time(design, t)
+        ref = checks.reference_time(design, t, grid=reference_grid)
+        over = checks.overshoot(design, t, r, sub=10)
+        corners = np.cumsum(cycle.task_path(t).lengths)[:-1]
+        at = np.interp(corners, r.s, r.sd)  # grid points (the blends' midpoints, stops)
+        print(f"| {1e3 * blend:g} | {r.picks_per_minute:.1f} | {r.move_time:.6f} | "
+              f"{100 * (r.move_time / ref - 1):+.2f} % | {100 * over.between:+.2f} % | "
+              f"{', '.join(f'{v:.3g}' for v in at)} |")
 
 
 def scaling_and_replay(design: Design, task_file: Path) -> None:
@@ -82,6 +110,7 @@ def main(argv: list[str] | None = None) -> int:
     design = Design.from_gamma(PAPER_DESIGN_60, layout=args.layout)
     print(f"design 60 ({args.layout}), task {args.task.name}")
     refinement(design, args.task, args.reference_grid)
+    blends(design, args.task, args.reference_grid)
     scaling_and_replay(design, args.task)
     return 0
 
