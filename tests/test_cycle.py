@@ -28,12 +28,12 @@ TASKS = Path(__file__).resolve().parents[1] / "tools" / "tasks"
 #: velocity: they give its torque back to rounding (torques ~10 N m, 1e-15 relative).
 COEFFICIENT_TOL = 1e-10
 #: The replay's platform drift bound [m] over the way there at grid 40 with 8 RK4 steps per
-#: interval: 1.6e-5 m measured (2-6e-6 m at the default grid, tools/README.md), the
-#: integration's error grown along the open-loop chain. A torque off by the payload (0.5 kg)
-#: drifts by 15 mm.
+#: interval: 1e-8 m measured (1.8e-6 m turning, 2e-8 m at the default grid,
+#: tools/README.md), the integration's error grown along the open-loop chain. A torque off
+#: by the payload (0.5 kg) drifts by 15 mm.
 REPLAY_TOL = 1e-4
 #: TOPP-RA's time at 100 intervals against the fine-grid reference: its first-order
-#: discretisation error there, 0.7 % measured (refinement table, tools/README.md).
+#: discretisation error there, 0.9 % measured (refinement table, tools/README.md).
 OPTIMALITY_TOL = 0.02
 #: Limits may be exceeded between the grid points of 100 intervals by at most this: 0.3-0.4 %
 #: measured on the shipped tasks (tools/README.md); at the grid points, rounding.

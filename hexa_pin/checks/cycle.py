@@ -161,7 +161,7 @@ def max_velocity_curve(dyn: PathDynamics, peak: float, top: Array) -> Array:
     return np.where(done, top, lo)
 
 
-def reference_grid(design: Design, task: Task, grid: int) -> Array:
+def reference_grid(task: Task, grid: int) -> Array:
     """s (M,) [m]: `grid` uniform intervals over the path, with REFERENCE_BLEND_POINTS
     more across every corner (its blend, or MIN_BLEND_M either side of a stop), so that
     no blend's curvature falls between two points however small it is."""
@@ -179,7 +179,7 @@ def reference_time(design: Design, task: Task, grid: int = 20000) -> float:
     without RMS limit or rests. Where the path's tangent jumps (an unblended corner),
     the maximum-velocity curve is 0: no speed turns it."""
     path = task_path(task)
-    s = reference_grid(design, task, grid)
+    s = reference_grid(task, grid)
     grid = len(s) - 1
     after = path.sample(s)
     dyn = path_dynamics(design, task, after)
