@@ -298,7 +298,7 @@ def _volume_values(gammas: Array, rows: NDArray[np.intp], spec: ObjectiveSetting
     for i in rows:
         w = workspace_volume(spec.settings.design(gammas[i]), spec.settings,
                              steps=spec.volume_steps, refine_steps=spec.volume_refine_steps,
-                             scan=False, reachable=False, inscribed=shapes)
+                             scan=False, reachable=False, inscribed=shapes, error=False)
         out["volume"][i] = w.usable_volume
         out["box_side"][i] = w.box_side
         out["cylinder_radius"][i] = w.cylinder_radius

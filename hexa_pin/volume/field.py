@@ -41,10 +41,17 @@ BASE_PLANE = "base_plane"
 @dataclass(frozen=True)
 class FieldValues:
     """f (M,): the least scaled margin, >= 0 inside; code (M,): the index of the deciding
-    constraint in the field's names (the failing one where f < 0, the tightest where not)."""
+    constraint in the field's names (the failing one where f < 0, the tightest where not);
+    margins (M, K): every scaled margin in the order of the names (+inf where not computed),
+    or None for a field that has only f (then f stands for its one margin)."""
 
     f: Array
     code: NDArray[np.int8]
+    margins: Array | None = None
+
+    def all_margins(self) -> Array:
+        """The margins (M, K), or f as (M, 1) for a field without them."""
+        return self.f[:, None] if self.margins is None else self.margins
 
 
 def orientations(settings: IndexSettings) -> Array | None:
@@ -188,4 +195,4 @@ def _reduce(scaled: Array) -> FieldValues:
     code = np.argmin(scaled, axis=1).astype(np.int8)
     f = scaled[np.arange(len(scaled)), code]
     code[scaled[:, 0] < 0.0] = 0
-    return FieldValues(f, code)
+    return FieldValues(f, code, scaled)

@@ -88,16 +88,25 @@ class Lattice:
 @dataclass(frozen=True)
 class Evaluated:
     """What a pass learnt, per grid point (flat, lattice.size): its state, and where it was
-    evaluated its f and code; `inside` lists the inside points (sorted flat indices).
+    evaluated its f and code; `inside` lists the inside points (sorted flat indices);
+    `evaluated` (E,) every evaluated point (sorted flat indices) and `margins` (E, K) the
+    field's scaled margins there, which the boundary's locator reads (`margins_at`).
 
-    The arrays are allocated as zeros, which the operating system provides lazily: a pass
-    touches the pages of the points it evaluates, not the whole lattice."""
+    The per-point arrays are allocated as zeros, which the operating system provides lazily:
+    a pass touches the pages of the points it evaluates, not the whole lattice."""
 
     lattice: Lattice
     state: NDArray[np.int8]
     f: NDArray[np.float32]
     code: NDArray[np.int8]
     inside: NDArray[np.int64]
+    evaluated: NDArray[np.int64]
+    margins: NDArray[np.float32]
+
+    def margins_at(self, flat: NDArray[np.int64]) -> Array:
+        """The scaled margins (M, K) at evaluated grid points (flat indices)."""
+        at = np.searchsorted(self.evaluated, flat)
+        return self.margins[at].astype(np.float64)
 
     def ijk(self, flat: NDArray[np.int64] | None = None) -> NDArray[np.int64]:
         """Grid indices (M, 3) of flat indices (default: the inside points)."""
@@ -140,7 +149,19 @@ def evaluate_once(field: Field, lattice: Lattice, flat: NDArray[np.int64]) -> Fi
         return field(lattice.positions(flat))
     keys, inverse = np.unique(lattice.canonical(flat), return_inverse=True)
     values = field(lattice.positions(keys))
-    return FieldValues(values.f[inverse], values.code[inverse])
+    return FieldValues(values.f[inverse], values.code[inverse], values.all_margins()[inverse])
+
+
+def evaluated_margins(flats: list[NDArray[np.int64]], values: list[FieldValues]
+                      ) -> tuple[NDArray[np.int64], NDArray[np.float32]]:
+    """The points evaluated in a pass's rounds, sorted, and their margins (E, K) as float32
+    (the locator's interpolation needs a few digits, and the fine pass may hold millions)."""
+    if not flats:
+        return np.empty(0, np.int64), np.empty((0, 1), np.float32)
+    flat = np.concatenate(flats)
+    order = np.argsort(flat, kind="stable")
+    margins = np.concatenate([v.all_margins() for v in values]).astype(np.float32)
+    return flat[order], margins[order]
 
 
 def _neighbour_offsets(shape: tuple[int, int, int]) -> NDArray[np.int64]:
@@ -161,8 +182,11 @@ def flood_fill(field: Field, lattice: Lattice, seeds: NDArray[np.int64] | None =
     seeds = lattice.column() if seeds is None else seeds
     todo = np.unique(seeds[state[seeds] == UNKNOWN])
     found = []
+    rounds: tuple[list[NDArray[np.int64]], list[FieldValues]] = ([], [])
     while todo.size:
         values = evaluate_once(field, lattice, todo)
+        rounds[0].append(todo)
+        rounds[1].append(values)
         inside = values.f >= 0.0
         state[todo] = np.where(inside, INSIDE, OUTSIDE)
         f[todo] = values.f
@@ -171,4 +195,4 @@ def flood_fill(field: Field, lattice: Lattice, seeds: NDArray[np.int64] | None =
         near = (found[-1][:, None] + offsets).ravel()
         todo = np.unique(near[state[near] == UNKNOWN])
     inside_all = np.sort(np.concatenate(found)) if found else np.empty(0, np.int64)
-    return Evaluated(lattice, state, f, code, inside_all)
+    return Evaluated(lattice, state, f, code, inside_all, *evaluated_margins(*rounds))

@@ -27,6 +27,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hexa_pin.errors import InvalidInputError
+from hexa_pin.volume.error import volume_error
 from hexa_pin.volume.field import FieldValues
 from hexa_pin.volume.lattice import (
     INSIDE,
@@ -37,6 +38,7 @@ from hexa_pin.volume.lattice import (
     Lattice,
     empty_arrays,
     evaluate_once,
+    evaluated_margins,
     flood_fill,
 )
 from hexa_pin.volume.surface import REFINE_STEPS, Surface, boundary_surface
@@ -67,13 +69,15 @@ MAX_POSES = 20_000_000
 class Plan:
     """How finely to measure: `steps` across the set's widest extent, or a `resolution`
     [m]; `refine_steps` evaluations per boundary edge; `scan` for components off the column;
-    `mirror` when the field is symmetric under y -> -y (each mirror pair evaluated once)."""
+    `mirror` when the field is symmetric under y -> -y (each mirror pair evaluated once);
+    `error` for each central volume's error bound (`hexa_pin.volume.error`)."""
 
     steps: int
     resolution: float | None = None
     refine_steps: int = REFINE_STEPS
     scan: bool = True
     mirror: bool = False
+    error: bool = True
 
 
 @dataclass(frozen=True)
@@ -84,7 +88,8 @@ class Measured:
     volume; other_volumes [m³]: those of the components off the column (at the scan's step;
     empty without a scan); fine: the fine pass (None if the column has no inside point);
     column_codes: the deciding constraint at each column height; evaluations: field
-    evaluations spent (positions; each costs one pose per orientation)."""
+    evaluations spent (positions; each costs one pose per orientation); central_errors
+    [m³]: each central volume's error bound (empty without `Plan.error`)."""
 
     surface: Surface
     central_volumes: tuple[float, ...]
@@ -92,10 +97,16 @@ class Measured:
     fine: Evaluated | None
     column_codes: NDArray[np.int8]
     evaluations: int
+    central_errors: tuple[float, ...] = ()
 
     @property
     def volume(self) -> float:
         return float(sum(self.central_volumes))
+
+    @property
+    def error(self) -> float:
+        """The error bound [m³] of `volume` (`hexa_pin.volume.error`; 0 if not asked for)."""
+        return float(sum(self.central_errors))
 
     @property
     def step(self) -> float | None:
@@ -115,7 +126,7 @@ def measure(field: Field, names: tuple[str, ...], lower: Array, upper: Array, pl
     if not runs:
         empty = Surface(np.empty((0, 3)), np.empty((0, 3), np.int64), np.empty(0, np.int8), names)
         others = _other_volumes(field, names, lower, upper, None, plan)
-        return Measured(empty, (), others, None, column.code, field.count)
+        return Measured(empty, (), others, None, column.code, field.count, ())
     longest = max(runs, key=len)
     anchor = float(np.mean(heights[[longest.start, longest.stop - 1]]))
     width = float(np.max(upper - lower))
@@ -137,11 +148,13 @@ def measure(field: Field, names: tuple[str, ...], lower: Array, upper: Array, pl
         step = plan.resolution or max(step, float(np.max(seen_hi - seen_lo)) / plan.steps)
         half = (hi - lo) / 2.0
         lo, hi = np.maximum(lo - half, lower), np.minimum(hi + half, upper)
-    parts = [boundary_surface(fine, part, field, names, plan.refine_steps)
-             for part in fine.components()]
+    members = fine.components()
+    parts = [boundary_surface(fine, part, field, names, plan.refine_steps) for part in members]
+    errors = tuple(volume_error(fine, m, p, field, names, plan.refine_steps)
+                   for m, p in zip(members, parts, strict=True)) if plan.error else ()
     others = _other_volumes(field, names, lower, upper, fine, plan)
     return Measured(_join(parts), tuple(p.volume for p in parts), others, fine, column.code,
-                    field.count)
+                    field.count, errors)
 
 
 class _Counted:
@@ -201,7 +214,8 @@ def _scan(field: Field, lattice: Lattice) -> Evaluated:
     values = evaluate_once(field, lattice, idx)
     state[idx] = np.where(values.f >= 0.0, INSIDE, OUTSIDE)
     f[idx], code[idx] = values.f, values.code
-    return Evaluated(lattice, state, f, code, idx[values.f >= 0.0])
+    return Evaluated(lattice, state, f, code, idx[values.f >= 0.0],
+                     *evaluated_margins([idx], [values]))
 
 
 def _reaches_edge(ev: Evaluated) -> bool:
@@ -239,4 +253,5 @@ def _join(parts: list[Surface]) -> Surface:
         np.vstack([p.faces + o for p, o in zip(parts, offsets, strict=False)]),
         np.concatenate([p.code for p in parts]),
         parts[0].names,
+        sum(p.locator_slack for p in parts),
     )

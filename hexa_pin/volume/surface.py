@@ -3,13 +3,24 @@
 Marching cubes (scikit-image's, Lewiner's variant, which gives a closed manifold surface)
 runs on the component's indicator (+1 at its grid points, -1 elsewhere), so every vertex it
 makes sits at the midpoint of a grid edge that joins a point of the component to a point
-outside it. Each such edge is then searched for the boundary itself: regula falsi on the
-field's f, with the Illinois rule so that a kink or jump in f (where the deciding constraint
-changes) cannot stall it, `REFINE_STEPS` evaluations per edge, the estimate being the linear
-interpolation within the last bracket. The vertex is moved there. The volume is that of the
-closed triangle mesh (the divergence theorem: the sum of the signed tetrahedra that its
-triangles make with the origin), exact for the mesh; what remains is the mesh's chords of a
-curved surface, second order in the grid step (the convergence table in tools/README.md).
+outside it. Each such edge is then searched for the boundary itself (`locate`) and the vertex
+moved there. The search works on the margin of the constraint that fails at the outside end
+of the bracket, not on f, the least of the margins: f is continuous but, where another
+constraint's margin is tiny everywhere inside (rods passing 0.6 mm apart across the whole
+set, say), f's secant between +0.0005 inside and -0.03 outside lands 2 % of the edge from the
+inside end wherever the boundary is, and the set shrinks by up to a cell all round. The
+failing constraint's own margin is smooth across its zero. Each step takes, over the
+constraints failing at the outside end, the nearest zero of the line through their margins at
+the bracket's ends (regula falsi, with the Illinois rule so that one end cannot stay put),
+evaluates the field there and keeps the half that still brackets the boundary; the estimate
+is that nearest zero within the last bracket, `REFINE_STEPS` evaluations per edge. A field
+without per-constraint margins (a test's solid) is searched on f.
+
+The volume is that of the closed triangle mesh (the divergence theorem: the sum of the signed
+tetrahedra that its triangles make with the origin), exact for the mesh; what remains is the
+mesh's chords of a curved surface, second order in the grid step (the convergence table in
+tools/README.md), and each vertex's place within its last bracket (`Surface.locator_slack`,
+part of the error bound in `hexa_pin.volume.error`).
 """
 
 from __future__ import annotations
@@ -23,8 +34,9 @@ from hexa_pin.volume.lattice import OUTSIDE, Evaluated, Field
 
 Array = NDArray[np.float64]
 
-#: Field evaluations per boundary edge. With f smooth along the edge the first falsi step
-#: alone is second order; the Illinois steps make a kink cost a few more, not a stall.
+#: Field evaluations per boundary edge. On the deciding constraint's smooth margin the first
+#: falsi step alone is second order; the Illinois steps settle an edge where the deciding
+#: constraint changes along it (tools/README.md: the error against steps).
 REFINE_STEPS = 3
 #: A falsi step is kept this fraction of the bracket away from its ends, so a bracket
 #: always shrinks even where f is flat on one side.
@@ -43,14 +55,14 @@ class Surface:
     faces: NDArray[np.int64]
     code: NDArray[np.int8]
     names: tuple[str, ...]
+    #: How much the volume [m³] could change with each vertex anywhere within the bracket
+    #: its locator left (to first order in the vertices' moves).
+    locator_slack: float = 0.0
 
     @property
     def volume(self) -> float:
         """The enclosed volume [m³]."""
-        if self.faces.size == 0:
-            return 0.0
-        a, b, c = (self.vertices[self.faces[:, k]] for k in range(3))
-        return float(np.einsum("ij,ij->", a, np.cross(b, c)) / 6.0)
+        return _signed_volume(self.vertices, self.faces)
 
     def face_normals(self) -> tuple[Array, Array]:
         """Outward unit normals (F, 3) and areas (F,) [m²] of the faces."""
@@ -126,14 +138,34 @@ def boundary_surface(
     # a mirror pair of edges has one boundary fraction: each pair searched once
     keys = lat.canonical(inner) * lat.size + lat.canonical(outer)
     _, first, inverse = np.unique(keys, return_index=True, return_inverse=True)
-    t, code = _refine(evaluated, field, inner[first], outer[first], refine_steps)
-    t, code = t[inverse], code[inverse]
+    located = _refine(evaluated, field, inner[first], outer[first], refine_steps)
+    t, code = located.t[inverse], located.code[inverse]
     p_in, p_out = lat.positions(inner), lat.positions(outer)
     vertices = p_in + t[:, None] * (p_out - p_in)
-    surface = Surface(vertices, faces.astype(np.int64), code, names)
-    if surface.volume < 0.0:  # marching cubes' winding, turned outward
-        surface = Surface(vertices, surface.faces[:, ::-1].copy(), code, names)
-    return surface
+    faces = faces.astype(np.int64)
+    if _signed_volume(vertices, faces) < 0.0:  # marching cubes' winding, turned outward
+        faces = faces[:, ::-1].copy()
+    # how far the volume could move with each vertex anywhere in its bracket
+    gradient = _volume_gradient(vertices, faces)
+    along = np.abs(np.einsum("ij,ij->i", gradient, p_out - p_in))
+    slack = np.maximum(t - located.t_a[inverse], located.t_b[inverse] - t)
+    return Surface(vertices, faces, code, names, float(along @ slack))
+
+
+def _signed_volume(vertices: Array, faces: NDArray[np.int64]) -> float:
+    if faces.size == 0:
+        return 0.0
+    a, b, c = (vertices[faces[:, k]] for k in range(3))
+    return float(np.einsum("ij,ij->", a, np.cross(b, c)) / 6.0)
+
+
+def _volume_gradient(vertices: Array, faces: NDArray[np.int64]) -> Array:
+    """d(volume)/d(vertex) (V, 3) [m²]: a face (a, b, c) adds a·(b×c)/6 to the volume."""
+    a, b, c = (vertices[faces[:, k]] for k in range(3))
+    g = np.zeros_like(vertices)
+    for k, part in enumerate((np.cross(b, c), np.cross(c, a), np.cross(a, b))):
+        np.add.at(g, faces[:, k], part / 6.0)
+    return g
 
 
 def _is_member(member: NDArray[np.int64], flat: NDArray[np.int64]) -> NDArray[np.bool_]:
@@ -147,38 +179,68 @@ def _refine(
     inner: NDArray[np.int64],
     outer: NDArray[np.int64],
     steps: int,
-) -> tuple[Array, NDArray[np.int8]]:
-    """The boundary's fraction t in [0, 1] along each edge inner -> outer, and the code of
-    the constraint failing just beyond it."""
+) -> Located:
+    """The boundary along each edge inner -> outer (module docstring)."""
     lat = evaluated.lattice
     p_in, p_out = lat.positions(inner), lat.positions(outer)
-    f_a = evaluated.f[inner].astype(np.float64)
-    f_b = evaluated.f[outer].astype(np.float64)
+    m_a = evaluated.margins_at(inner)
+    m_b = np.empty_like(m_a)
     code = evaluated.code[outer].copy()
-    unknown = evaluated.state[outer] != OUTSIDE  # the lattice's border: never evaluated
-    if unknown.any():
-        values = field(p_out[unknown])
-        f_b[unknown], code[unknown] = values.f, values.code
-    t_a, t_b = np.zeros(len(inner)), np.ones(len(inner))
-    w_a, w_b = np.ones(len(inner)), np.ones(len(inner))  # Illinois weights on f_a, f_b
-    last = np.zeros(len(inner), np.int8)  # the end the last step moved: -1 a, +1 b
+    known = evaluated.state[outer] == OUTSIDE
+    m_b[known] = evaluated.margins_at(outer[known])
+    if not known.all():  # the lattice's border: never evaluated
+        values = field(p_out[~known])
+        m_b[~known], code[~known] = values.all_margins(), values.code
+    return locate(field, p_in, p_out, m_a, m_b, code, steps)
+
+
+def locate(field: Field, p_in: Array, p_out: Array, m_in: Array, m_out: Array,
+           code_out: NDArray[np.int8], steps: int = REFINE_STEPS) -> Located:
+    """The boundary of {f >= 0} on each segment p_in -> p_out (E, 3) [m], p_in inside and
+    p_out outside, given the field's scaled margins (E, K) at both ends and the code of the
+    constraint failing at p_out: `steps` Illinois regula-falsi steps on the margin of the
+    constraint that fails at the bracket's outside end, nearest crossing first (module
+    docstring); each step one evaluation of `field` per segment."""
+    n = len(p_in)
+    m_a, m_b, code = m_in, m_out, code_out.copy()
+    t_a, t_b = np.zeros(n), np.ones(n)
+    w_a, w_b = np.ones(n), np.ones(n)  # Illinois weights on m_a, m_b
+    last = np.zeros(n, np.int8)  # the end the last step moved: -1 a, +1 b
     for _ in range(steps):
-        t = _falsi(t_a, t_b, w_a * f_a, w_b * f_b)
+        t = _crossing(t_a, t_b, w_a[:, None] * m_a, w_b[:, None] * m_b)
         values = field(p_in + t[:, None] * (p_out - p_in))
         to_a = values.f >= 0.0
         # Illinois: an end kept twice in a row weighs half, so that the next step moves it
         w_b = np.where(to_a, np.where(last == -1, w_b / 2.0, w_b), 1.0)
         w_a = np.where(to_a, 1.0, np.where(last == 1, w_a / 2.0, w_a))
-        t_a, f_a = np.where(to_a, t, t_a), np.where(to_a, values.f, f_a)
-        t_b, f_b = np.where(to_a, t_b, t), np.where(to_a, f_b, values.f)
+        t_a, t_b = np.where(to_a, t, t_a), np.where(to_a, t_b, t)
+        m = values.all_margins()
+        m_a, m_b = np.where(to_a[:, None], m, m_a), np.where(to_a[:, None], m_b, m)
         code = np.where(to_a, code, values.code).astype(np.int8)
         last = np.where(to_a, -1, 1).astype(np.int8)
-    return _falsi(t_a, t_b, f_a, f_b), code
+    return Located(_crossing(t_a, t_b, m_a, m_b), t_a, t_b, code)
 
 
-def _falsi(t_a: Array, t_b: Array, f_a: Array, f_b: Array) -> Array:
-    """The zero of the line through (t_a, f_a >= 0) and (t_b, f_b < 0), kept FALSI_GUARD of
-    the bracket inside it."""
-    w = f_a / (f_a - f_b)
-    w = np.clip(np.nan_to_num(w, nan=0.5), FALSI_GUARD, 1.0 - FALSI_GUARD)
+@dataclass(frozen=True)
+class Located:
+    """Where the boundary crosses each edge: the estimate t, and the bracket t_a <= t <= t_b
+    that holds it (fractions of the edge from its inside end, (E,) each), and the code of the
+    constraint failing at the bracket's outside end."""
+
+    t: Array
+    t_a: Array
+    t_b: Array
+    code: NDArray[np.int8]
+
+
+def _crossing(t_a: Array, t_b: Array, m_a: Array, m_b: Array) -> Array:
+    """The nearest zero, from t_a, of the lines through (t_a, m_a[k] >= 0) and
+    (t_b, m_b[k]) over the constraints k that fail at t_b (m_b[k] < 0), kept FALSI_GUARD of
+    the bracket inside it. One constraint's margin is smooth across its own zero where the
+    least of them (f) is not: f's secant from a tiny inside margin of another constraint
+    lands next to the inside end whatever the boundary's position."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        w = np.where(m_b < 0.0, m_a / (m_a - m_b), np.inf)
+    w = np.nan_to_num(w, nan=np.inf).min(axis=1)
+    w = np.clip(np.where(np.isfinite(w), w, 0.5), FALSI_GUARD, 1.0 - FALSI_GUARD)
     return t_a + w * (t_b - t_a)

@@ -48,7 +48,10 @@ class WorkspaceVolume:
     """How much room a design has (see `workspace_volume`). Lengths [m], volumes [m³].
 
     usable_volume: the components of the usable set connected to the central column;
-    reachable_volume: the same for the reachable set; components / component_volumes: those
+    reachable_volume: the same for the reachable set; usable_volume_error /
+    reachable_volume_error: their error bounds, from the measurement itself
+    (`hexa_pin.volume.error`: the volume on the grid of twice the step, and the locator's
+    brackets; 0 for an empty set or one not measured); components / component_volumes: those
     central components; other_volumes: components off the column (scan's step; empty
     without a scan); box_*: the largest box of side ratios `aspect` in the usable set
     (box_side its longest side); cylinder_*: the largest vertical cylinder of height/diameter
@@ -61,6 +64,8 @@ class WorkspaceVolume:
     settings: IndexSettings
     usable_volume: float
     reachable_volume: float
+    usable_volume_error: float
+    reachable_volume_error: float
     component_volumes: tuple[float, ...]
     other_volumes: tuple[float, ...]
     box_side: float
@@ -95,6 +100,8 @@ class WorkspaceVolume:
             "orientations": self.settings.orientations,
             "usable_volume": self.usable_volume,
             "reachable_volume": self.reachable_volume,
+            "usable_volume_error": self.usable_volume_error,
+            "reachable_volume_error": self.reachable_volume_error,
             "components": self.components,
             "component_volumes": list(self.component_volumes),
             "other_components": len(self.other_volumes),
@@ -162,6 +169,7 @@ def workspace_volume(
     refine_steps: int | None = None,
     backend: str = "numba",
     inscribed: tuple[str, ...] = INSCRIBED,
+    error: bool = True,
 ) -> WorkspaceVolume:
     """The usable and reachable workspace volumes of one design, and the largest task box
     and cylinder in its usable set.
@@ -221,7 +229,7 @@ def workspace_volume(
 
     geom = Geometry.of(design)
     plan = Plan(steps, resolution, REFINE_STEPS if refine_steps is None else refine_steps, scan,
-                mirror=is_mirror_symmetric(geom, settings.limits.rod_pairs))
+                mirror=is_mirror_symmetric(geom, settings.limits.rod_pairs), error=error)
     lower, upper = design_bounds(design, settings)
     usable = UsableField(geom, settings, backend)
     used = measure(usable, usable.names, lower, upper, plan, settings.orientations)
@@ -229,13 +237,15 @@ def workspace_volume(
     if reachable:
         field_r = ReachField(geom, settings)
         reach = measure(field_r, field_r.names, lower, upper,
-                        Plan(steps, resolution, plan.refine_steps, False, plan.mirror),
+                        Plan(steps, resolution, plan.refine_steps, False, plan.mirror, error),
                         settings.orientations)
     box, cylinder = _inscribed(used, sides, cylinder_aspect, inscribed)
     return WorkspaceVolume(
         design=design, settings=settings,
         usable_volume=used.volume,
         reachable_volume=0.0 if reach is None else reach.volume,
+        usable_volume_error=used.error,
+        reachable_volume_error=0.0 if reach is None else reach.error,
         component_volumes=used.central_volumes, other_volumes=used.other_volumes,
         box_side=float(box.size.max()), box_size=box.size, box_center=box.center, aspect=sides,
         cylinder_radius=float(cylinder.size[0] / 2.0), cylinder_height=float(cylinder.size[2]),
