@@ -39,8 +39,9 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg,
         "its reachable workspace (every leg reaches), as volumes [m^3] of what is connected "
         "to the central column x = y = 0; the largest box of the given side ratios and the "
         "largest vertical cylinder inside the usable set; and which constraint bounds it, "
-        "where. The boundary is located between grid points; see tools/README.md for the "
-        "accuracy.",
+        "where. The boundary is located between grid points; each volume comes with an error "
+        "bound from the measurement itself (+- in the table, *_volume_error in --json); see "
+        "tools/README.md for the accuracy.",
     )
     add_design_args(p)
     add_run_args(p)
@@ -60,7 +61,8 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg,
                    help="grid step [m] (default: the set's widest extent over --steps)")
     m.add_argument("--steps", type=int_at_least(2), default=DEFAULT_STEPS,
                    help=f"grid steps across the set when --resolution is not given "
-                   f"(default {DEFAULT_STEPS}: <= 0.5 %% error on the paper's Table 2 designs)")
+                   f"(default {DEFAULT_STEPS}: <= 0.5 %% error on the designs measured in "
+                   "tools/README.md)")
     m.add_argument("--aspect", default="1,1,1", metavar="X,Y,Z",
                    help="the box's side ratios (default 1,1,1: a cube)")
     m.add_argument("--cylinder-aspect", type=float, default=1.0, metavar="H/D",
@@ -145,12 +147,13 @@ def _print_table(r: WorkspaceVolume) -> None:
         others = (f"; {len(r.other_volumes)} more off the column, "
                   f"{sum(r.other_volumes):.4g} m^3 in all" if r.other_volumes else
                   "; none off the column")
-        print(f"usable     {r.usable_volume:.5g} m^3  ({r.components} component(s) on the "
+        print(f"usable     {r.usable_volume:.5g} +- {r.usable_volume_error:.2g} m^3  "
+              f"({r.components} component(s) on the "
               f"central column{others}; grid step {r.resolution:.4g} m)")
     else:
         print(f"usable     0 m^3: {r.reason}")
     step = "" if r.reachable_resolution is None else f"  (grid step {r.reachable_resolution:.4g} m)"
-    print(f"reachable  {r.reachable_volume:.5g} m^3{step}")
+    print(f"reachable  {r.reachable_volume:.5g} +- {r.reachable_volume_error:.2g} m^3{step}")
     if r.usable_volume > 0.0:
         shape = "cube" if len(set(r.aspect)) == 1 else "box " + ":".join(f"{a:g}" for a in r.aspect)
         print(f"largest {shape}  side {r.box_side:.4f} m, size {_point(r.box_size)} m, "

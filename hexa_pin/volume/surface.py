@@ -218,7 +218,7 @@ def locate(field: Field, p_in: Array, p_out: Array, m_in: Array, m_out: Array,
         m_a, m_b = np.where(to_a[:, None], m, m_a), np.where(to_a[:, None], m_b, m)
         code = np.where(to_a, code, values.code).astype(np.int8)
         last = np.where(to_a, -1, 1).astype(np.int8)
-    return Located(_crossing(t_a, t_b, m_a, m_b), t_a, t_b, code)
+    return Located(_crossing(t_a, t_b, m_a, m_b, guard=0.0), t_a, t_b, code)
 
 
 @dataclass(frozen=True)
@@ -233,14 +233,16 @@ class Located:
     code: NDArray[np.int8]
 
 
-def _crossing(t_a: Array, t_b: Array, m_a: Array, m_b: Array) -> Array:
+def _crossing(t_a: Array, t_b: Array, m_a: Array, m_b: Array,
+              guard: float = FALSI_GUARD) -> Array:
     """The nearest zero, from t_a, of the lines through (t_a, m_a[k] >= 0) and
-    (t_b, m_b[k]) over the constraints k that fail at t_b (m_b[k] < 0), kept FALSI_GUARD of
-    the bracket inside it. One constraint's margin is smooth across its own zero where the
-    least of them (f) is not: f's secant from a tiny inside margin of another constraint
-    lands next to the inside end whatever the boundary's position."""
+    (t_b, m_b[k]) over the constraints k that fail at t_b (m_b[k] < 0), kept `guard` of the
+    bracket inside it (a point to evaluate next; 0 for the estimate). One constraint's
+    margin is smooth across its own zero where the least of them (f) is not: f's secant
+    from a tiny inside margin of another constraint lands next to the inside end whatever
+    the boundary's position."""
     with np.errstate(divide="ignore", invalid="ignore"):
         w = np.where(m_b < 0.0, m_a / (m_a - m_b), np.inf)
     w = np.nan_to_num(w, nan=np.inf).min(axis=1)
-    w = np.clip(np.where(np.isfinite(w), w, 0.5), FALSI_GUARD, 1.0 - FALSI_GUARD)
+    w = np.clip(np.where(np.isfinite(w), w, 0.5), guard, 1.0 - guard)
     return t_a + w * (t_b - t_a)

@@ -25,8 +25,9 @@ from hexa_pin.volume.surface import Bound, Surface
 Array = NDArray[np.float64]
 
 #: Steps across the usable set's widest extent by default: from the convergence table in
-#: tools/README.md (`python tools/workspace_volume.py convergence`), the coarsest giving
-#: <= 0.5 % relative error on every Table 2 design, layout and mode.
+#: tools/README.md (`python tools/workspace_spread.py check`), the coarsest giving <= 0.5 %
+#: relative error against an independent reference on a spread of designs (Table 2, random,
+#: the optimiser's fronts), tangential/plus's necked sets apart.
 DEFAULT_STEPS = 48
 #: The optimiser's setting (`COARSE_STEPS` across, one falsi step per boundary edge, no scan
 #: for components off the column, no reachable set): its error is in the same table.
@@ -183,8 +184,10 @@ def workspace_volume(
     face neighbours on the grid); components off it are reported apart.
 
     Method (hexa_pin.volume.measure): the sets are evaluated on grids by flood fill from the
-    column, their boundary located between grid points by regula falsi along each grid edge
-    that crosses it, and the volume taken as that of the closed surface (marching cubes).
+    column, their boundary located between grid points along each grid edge that crosses it
+    (regula falsi on the margin of the constraint failing at the edge's outside end), and the
+    volume taken as that of the closed surface (marching cubes). The error bound: the volume
+    again on the grid of twice the step, and what the locator left (hexa_pin.volume.error).
 
     Args:
         design: the design.
@@ -194,7 +197,7 @@ def workspace_volume(
         resolution: the fine grid step [m]; default: the usable set's widest extent over
             `steps` (the reachable set's over `steps` for that one).
         steps: grid steps across the widest extent when `resolution` is None (>= 2);
-            DEFAULT_STEPS gives <= 0.5 % relative error on the paper's Table 2 designs,
+            DEFAULT_STEPS gives <= 0.5 % relative error on the designs of tools/README.md,
             COARSE_STEPS is the optimiser's.
         aspect: the box's side ratios x : y : z (default a cube); box_side is its longest.
         cylinder_aspect: the cylinder's height over its diameter (default 1).
