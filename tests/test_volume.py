@@ -32,14 +32,15 @@ from hexa_pin.workspace import tilt_set
 
 #: Steps across the set in these tests: coarse, so each measurement takes well under a second.
 STEPS = 24
-#: A ball of radius 0.1 m measured at STEPS steps across: -0.45 % (the chords of the
-#: surface), 0.7 % allowed. The error is second order in the step: halving the steps
-#: multiplies it by about 4 (measured 4.0); at least BALL_ORDER_RATIO, where a first-order
-#: error (cells counted whole, say) would give 2.
+#: A ball of radius 0.1 m measured at STEPS steps across: -0.12 % (-0.45 % without the chord
+#: correction), 0.7 % allowed. The error falls faster than the step: halving the steps
+#: multiplies it by about 5 (measured 4.9; 4.1 without the correction); at least
+#: BALL_ORDER_RATIO, where a first-order error (cells counted whole, say) would give 2.
 BALL_TOL = 7e-3
 BALL_ORDER_RATIO = 3.0
-#: One leg's reachable set at 32 steps against its closed form: -0.27 % measured (the
-#: solid's cusps on the motor axis converge more slowly than a smooth surface), 0.5 % allowed.
+#: One leg's reachable set at 32 steps against its closed form: -0.03 % measured (-0.23 %
+#: without the chord correction; the solid's cusps on the motor axis converge more slowly
+#: than a smooth surface), 0.5 % allowed.
 ONE_LEG_TOL = 5e-3
 #: The closed form against scipy's quad of the same integral: both to ~1e-12.
 QUAD_TOL = 1e-9
@@ -77,6 +78,7 @@ def test_a_ball_on_the_column_and_one_off_it():
     exact = 4.0 / 3.0 * math.pi * radius**3
     assert len(m.central_volumes) == 1
     assert abs(m.volume / exact - 1.0) < BALL_TOL
+    assert abs(m.volume - exact) <= m.error  # the estimator's own bound holds the answer
     coarse = measure(field, field.names, lower, upper, Plan(STEPS // 2, scan=False))
     assert abs(coarse.volume / exact - 1) > BALL_ORDER_RATIO * abs(m.volume / exact - 1)
     # the scan finds the other ball, at its own coarse step (0.067 m: a rough volume)
@@ -104,8 +106,10 @@ def test_one_leg_closed_form_against_quadrature():
 
 def test_one_leg_reachable_set_against_its_closed_form():
     d = Design.from_gamma(PAPER_DESIGN_60)
-    measured = measure_one_leg(d, settings_for(d), 32).volume
-    assert abs(measured / one_leg_volume(d.l1, d.l2) - 1.0) < ONE_LEG_TOL
+    m = measure_one_leg(d, settings_for(d), 32)
+    exact = one_leg_volume(d.l1, d.l2)
+    assert abs(m.volume / exact - 1.0) < ONE_LEG_TOL
+    assert abs(m.volume - exact) <= m.error
 
 
 @pytest.mark.parametrize("layout", ["radial", "tangential"])

@@ -159,3 +159,24 @@ def test_workspace_command_reports_the_bound(capsys):
     assert main(["workspace", "--gamma", gamma, "--layout", "radial", "--steps", "16"]) == 0
     table = capsys.readouterr().out
     assert "usable" in table and "+-" in table
+
+
+def test_largest_box_and_cylinder_of_the_issue_design_are_usable_and_tight():
+    """On the design whose volume read 6 % low: the shapes inside the usable set (every
+    sampled point usable, on the numpy reference), and grown by a grid step they are not."""
+    from hexa_pin.checks.volume import box_samples, cylinder_samples
+
+    design = Design.from_gamma(ISSUE_GAMMA, "radial", "minus")
+    s = settings_for(design)
+    r = workspace_volume(design, s, reachable=False, scan=False)
+    h = r.resolution
+    usable, total = box_samples(design, s, r.box_center, r.box_size, 9)
+    assert usable == total
+    grown, more = box_samples(design, s, r.box_center, r.box_size + h, 17)
+    assert grown < more
+    usable, total = cylinder_samples(design, s, r.cylinder_center, r.cylinder_radius,
+                                     r.cylinder_height, 9)
+    assert usable == total
+    grown, more = cylinder_samples(design, s, r.cylinder_center, r.cylinder_radius + h / 2,
+                                   r.cylinder_height + h, 17)
+    assert grown < more

@@ -2,6 +2,7 @@
 
     python tools/workspace_spread.py build --fronts runs/room-radial,runs/room-tangential
     python tools/workspace_spread.py check [--steps 16,24,32,48,64,96]
+    python tools/workspace_spread.py rank --fronts runs/room-radial,runs/room-tangential
 
 `build` gathers the spread and its references into tools/workspace_spread.json: the paper's
 Table 2 designs 1, 60 and 120 in every layout and mode with a usable set (the paper's rod
@@ -15,7 +16,8 @@ checked against the numpy reference on random points of the counting box.
 `check` measures every design of the file with `workspace_volume` at each number of steps
 (3 falsi steps; the optimiser's 16 steps with one falsi step as its own row) and prints the
 error against the reference, the error bound's coverage, the coarse setting's bias and its
-Spearman rank correlation with the default over each front.
+Spearman rank correlation with the default over each group; `rank` the same over whole
+fronts (no reference needed).
 """
 
 from __future__ import annotations
@@ -218,6 +220,23 @@ def check(args: argparse.Namespace) -> int:
     return 0
 
 
+def rank(args: argparse.Namespace) -> int:
+    """The optimiser's setting against the default over a whole front (no reference)."""
+    from scipy.stats import spearmanr
+
+    for folder in args.fronts.split(","):
+        entries = _front(Path(folder), args.front_designs)
+        coarse = np.array([_measure(e, COARSE_STEPS, COARSE_REFINE_STEPS)["usable"]
+                           for e in entries])
+        default = np.array([_measure(e, DEFAULT_STEPS, 3)["usable"] for e in entries])
+        r = coarse / default - 1.0
+        print(f"{folder}: {len(entries)} front designs, coarse ({COARSE_STEPS} steps, "
+              f"{COARSE_REFINE_STEPS} falsi step) / default ({DEFAULT_STEPS}, 3) - 1: median "
+              f"{np.median(r):+.2%}, range {r.min():+.2%}..{r.max():+.2%}; Spearman rho "
+              f"{spearmanr(coarse, default)[0]:.4f}")
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     sub = p.add_subparsers(dest="what", required=True)
@@ -235,6 +254,11 @@ def main(argv: list[str] | None = None) -> int:
     c.add_argument("--steps", default="16,24,32,48,64,96",
                    help="steps across the set, 3 falsi steps each (default 16,24,32,48,64,96)")
     c.set_defaults(func=check)
+    r = sub.add_parser("rank", help="the optimiser's setting against the default on fronts")
+    r.add_argument("--fronts", required=True, help="optimize run folders, comma-separated")
+    r.add_argument("--front-designs", type=positive_int, default=40,
+                   help="designs taken evenly along each front (default 40)")
+    r.set_defaults(func=rank)
     args = p.parse_args(argv)
     return int(args.func(args))
 

@@ -31,6 +31,7 @@ from hexa_pin.commands._common import positive_int, seed_int
 from hexa_pin.constraints import ConstraintLimits
 from hexa_pin.design import LAYOUTS, MODES, Design
 from hexa_pin.indices import settings_for
+from hexa_pin.indices.batch import evaluate_gammas
 from hexa_pin.paper import PAPER_DESIGN_60, TABLE2
 from hexa_pin.volume import COARSE_STEPS, DEFAULT_STEPS, design_bounds, workspace_volume
 from hexa_pin.volume.volumes import COARSE_REFINE_STEPS
@@ -138,10 +139,14 @@ def speed(args: argparse.Namespace) -> int:
     settings = settings_for(design, limits=PAPER_PAIRS)
     workspace_volume(design, settings, steps=COARSE_STEPS)  # compile and import first
     coarse = dict(steps=COARSE_STEPS, refine_steps=COARSE_REFINE_STEPS, scan=False,
-                  reachable=False)
+                  reachable=False, error=False)  # as the optimiser measures
     settings_list = {
-        f"default ({DEFAULT_STEPS} steps): usable volume": dict(reachable=False, scan=False,
-                                                                inscribed=()),
+        f"default ({DEFAULT_STEPS} steps): usable volume and its bound": dict(
+            reachable=False, scan=False, inscribed=()),
+        f"default ({DEFAULT_STEPS} steps): usable volume, no bound": dict(
+            reachable=False, scan=False, inscribed=(), error=False),
+        f"default ({DEFAULT_STEPS} steps): usable and reachable volumes, bounds": dict(
+            scan=False, inscribed=()),
         f"default ({DEFAULT_STEPS} steps): usable, box, cylinder": dict(reachable=False,
                                                                         scan=False),
         f"default ({DEFAULT_STEPS} steps): usable, reachable, box, cylinder, scan": {},
@@ -151,7 +156,10 @@ def speed(args: argparse.Namespace) -> int:
         "optimiser: usable volume, box, cylinder": coarse,
     }
     print(f"design 60, {args.layout}/{args.mode}, the paper's pairs; best of {args.repeats}")
-    print(f"kernel here now: {_kernel_us_per_pose(design):.2f} µs per pose\n")
+    print(f"kernel here now: {_kernel_us_per_pose(design):.2f} µs per pose")
+    scoring = _best(lambda: evaluate_gammas(np.array([design.gamma]), settings), args.repeats)[1]
+    print(f"one 729-pose scoring (evaluate_gammas, one design): {1e3 * scoring:.2f} CPU ms; "
+          f"the bar for the default, 320 times that: {320e3 * scoring:.0f} ms\n")
     print("| setting | usable volume [m^3] | field evaluations | wall ms | CPU ms |")
     print("|---|---|---|---|---|")
     for name, kw in settings_list.items():

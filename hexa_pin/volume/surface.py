@@ -17,10 +17,13 @@ is that nearest zero within the last bracket, `REFINE_STEPS` evaluations per edg
 without per-constraint margins (a test's solid) is searched on f.
 
 The volume is that of the closed triangle mesh (the divergence theorem: the sum of the signed
-tetrahedra that its triangles make with the origin), exact for the mesh; what remains is the
-mesh's chords of a curved surface, second order in the grid step (the convergence table in
-tools/README.md), and each vertex's place within its last bracket (`Surface.locator_slack`,
-part of the error bound in `hexa_pin.volume.error`).
+tetrahedra that its triangles make with the origin), exact for the mesh, plus the volume
+between the triangles and the curved surface through their vertices, to second order in the
+step, from the vertex normals' turn along each edge (`Surface.chord_correction`): without it
+the chords left the volume 2 % low at the optimiser's 16 steps and 0.24 % at 48 (median over
+the designs of tools/README.md), with it 0.8 % and 0.07 %. What remains, and each vertex's
+place within its last bracket (`Surface.locator_slack`), make the error bound of
+`hexa_pin.volume.error`.
 """
 
 from __future__ import annotations
@@ -61,8 +64,34 @@ class Surface:
 
     @property
     def volume(self) -> float:
-        """The enclosed volume [m³]."""
+        """The enclosed volume [m³]: the mesh's, with the chord correction."""
+        return self.mesh_volume + self.chord_correction
+
+    @property
+    def mesh_volume(self) -> float:
+        """The volume [m³] the triangles enclose."""
         return _signed_volume(self.vertices, self.faces)
+
+    @property
+    def chord_correction(self) -> float:
+        """What lies between the triangles and the curved surface through their vertices
+        [m³], to second order in the step: on a triangle T the surface's height above it
+        averages -(1/24) Σ_e eᵀ H e over its edges e (H the height's Hessian; exact for a
+        quadratic), and along an edge e from p to q, eᵀ H e ≈ -e·(n_q - n_p) with n the
+        outward vertex normals (area-weighted). Positive where the set is convex."""
+        if self.faces.size == 0:
+            return 0.0
+        v, f = self.vertices, self.faces
+        a, b, c = (v[f[:, k]] for k in range(3))
+        n = np.cross(b - a, c - a)  # 2 area times the unit normal
+        normals = np.zeros_like(v)
+        for k in range(3):
+            np.add.at(normals, f[:, k], n)
+        normals /= np.maximum(np.linalg.norm(normals, axis=1), np.finfo(float).tiny)[:, None]
+        bend = sum(np.einsum("ij,ij->i", v[f[:, j]] - v[f[:, i]],
+                             normals[f[:, j]] - normals[f[:, i]])
+                   for i, j in ((0, 1), (1, 2), (2, 0)))
+        return float(np.linalg.norm(n, axis=1) / 2.0 @ bend) / 24.0
 
     def face_normals(self) -> tuple[Array, Array]:
         """Outward unit normals (F, 3) and areas (F,) [m²] of the faces."""
