@@ -3,7 +3,8 @@ the usable set, and the largest task box and cylinder inside it.
 
 `field` says at each position whether it is usable (or reachable) and which constraint
 decides; `lattice` is the grid and its flood fill; `surface` locates the boundary between
-grid points and measures the volume it encloses; `measure` puts those together for one set;
+grid points and measures the volume it encloses; `error` bounds that volume's error from the
+measurement itself; `measure` puts those together for one set;
 `inscribed` finds the largest box and cylinder; `volumes` is the public entry point,
 `workspace_volume`.
 """
