@@ -39,6 +39,10 @@ VOLUME_TOL = 5e-3
 #: at the grid point. These pass only the first, with a factor 2.4 on each side.
 LOCATE_MEAN_TOL = 6e-4
 LOCATE_P99_TOL = 1e-2
+#: The reference's adaptive cell count of a ball of radius 0.1 m (cells to 1/256 of its box):
+#: centres in or out, the error averaging out over the boundary cells (measured -0.003 %;
+#: +0.13 % and -0.08 % at the two coarser levels).
+CELL_COUNT_TOL = 5e-4
 #: Samples along each edge to find where f changes sign, then bisection steps to the truth
 #: (2^-5 / 2^30 of the edge: far below LOCATE_MEAN_TOL).
 EDGE_SAMPLES, TRUTH_STEPS = 33, 30
@@ -121,7 +125,8 @@ def test_a_field_without_margins_is_located_on_f():
     assert located.t == pytest.approx([0.5, 1.0 / 3.0], abs=1e-12)
 
 
-@pytest.mark.parametrize("name", ["issue-radial-front", "table2-60-tangential-minus"])
+@pytest.mark.parametrize("name", ["issue-radial-front", "table2-60-tangential-minus",
+                                  "front-tangential-37", "random-radial-minus-0"])
 def test_default_volume_within_half_a_percent_and_its_bound_holds(name):
     entry = _spread(name)
     design, settings = _design(entry)
@@ -180,3 +185,20 @@ def test_largest_box_and_cylinder_of_the_issue_design_are_usable_and_tight():
     grown, more = cylinder_samples(design, s, r.cylinder_center, r.cylinder_radius + h / 2,
                                    r.cylinder_height + h, 17)
     assert grown < more
+
+
+def test_the_reference_cell_count_of_a_ball_and_of_two():
+    """The reference itself against a closed form: a ball on the column, and a second ball
+    off it that is not counted (not face-connected to the column), and the counts converge."""
+    from hexa_pin.checks.cell_count import reference_volume
+
+    centres, radius = np.array([[0.0, 0.0, 0.3], [0.45, 0.0, 0.3]]), 0.1
+
+    def inside(p: np.ndarray) -> np.ndarray:
+        return np.linalg.norm(p[:, None] - centres[None], axis=-1).min(axis=1) <= radius
+
+    count = reference_volume(inside, np.array([-0.8, -0.8, 0.0]), np.array([0.8, 0.8, 0.7]))
+    exact = 4.0 / 3.0 * np.pi * radius**3
+    assert abs(count.volume / exact - 1.0) < CELL_COUNT_TOL
+    assert not count.touches_box and len(count.volumes) == 3
+    assert abs(count.volumes[-1] / exact - 1) < abs(count.volumes[0] / exact - 1)
