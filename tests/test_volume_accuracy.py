@@ -102,7 +102,7 @@ def test_the_boundary_is_located_on_the_constraint_that_decides_it():
     lat = fine.lattice
     p_in, p_out = lat.positions(inner), lat.positions(outer)
     truth, single = _true_crossings(field, p_in, p_out)
-    located = locate(field, p_in, p_out, fine.margins_at(inner), fine.margins_at(outer),
+    located = locate(field, p_in, p_out, field(p_in).all_margins(), fine.margins_at(outer),
                      fine.code[outer])
     error = np.abs(located.t - truth)[single]
     assert single.mean() > 0.9 and len(error) > 1000

@@ -21,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from hexa_pin.volume.lattice import Evaluated, Field, Lattice, empty_arrays
+from hexa_pin.volume.lattice import INSIDE, Evaluated, Field, Lattice, empty_arrays
 from hexa_pin.volume.surface import Surface, boundary_surface
 
 
@@ -58,11 +58,12 @@ def half_resolution(evaluated: Evaluated, member: NDArray[np.int64]
         return keep, np.ravel_multi_index((ijk[keep] // 2).T, shape)
 
     state, f, code = empty_arrays(coarse)
-    keep, flat = on_coarse(evaluated.evaluated)
-    source = evaluated.evaluated[keep]
+    keep, flat = on_coarse(evaluated.shell)
+    source = evaluated.shell[keep]
     state[flat], f[flat], code[flat] = (evaluated.state[source], evaluated.f[source],
                                         evaluated.code[source])
     _, inside = on_coarse(evaluated.inside)
+    state[inside] = INSIDE
     _, members = on_coarse(member)
     # a member on the coarse lattice's border layer has no outside neighbour there
     ijk = np.stack(np.unravel_index(members, shape), axis=-1)

@@ -89,8 +89,10 @@ class Lattice:
 class Evaluated:
     """What a pass learnt, per grid point (flat, lattice.size): its state, and where it was
     evaluated its f and code; `inside` lists the inside points (sorted flat indices);
-    `evaluated` (E,) every evaluated point (sorted flat indices) and `margins` (E, K) the
-    field's scaled margins there, which the boundary's locator reads (`margins_at`).
+    `shell` (E,) the evaluated points outside the set (sorted flat indices) and `margins`
+    (E, K) the field's scaled margins there, which the boundary's locator reads at the
+    outside ends of its edges (`margins_at`). Only the outside points' are kept: they are the
+    set's surface, a few per boundary edge, where the inside points are its volume.
 
     The per-point arrays are allocated as zeros, which the operating system provides lazily:
     a pass touches the pages of the points it evaluates, not the whole lattice."""
@@ -100,12 +102,12 @@ class Evaluated:
     f: NDArray[np.float32]
     code: NDArray[np.int8]
     inside: NDArray[np.int64]
-    evaluated: NDArray[np.int64]
+    shell: NDArray[np.int64]
     margins: NDArray[np.float32]
 
     def margins_at(self, flat: NDArray[np.int64]) -> Array:
-        """The scaled margins (M, K) at evaluated grid points (flat indices)."""
-        at = np.searchsorted(self.evaluated, flat)
+        """The scaled margins (M, K) at evaluated outside points (flat indices)."""
+        at = np.searchsorted(self.shell, flat)
         return self.margins[at].astype(np.float64)
 
     def ijk(self, flat: NDArray[np.int64] | None = None) -> NDArray[np.int64]:
@@ -152,16 +154,22 @@ def evaluate_once(field: Field, lattice: Lattice, flat: NDArray[np.int64]) -> Fi
     return FieldValues(values.f[inverse], values.code[inverse], values.all_margins()[inverse])
 
 
-def evaluated_margins(flats: list[NDArray[np.int64]], values: list[FieldValues]
-                      ) -> tuple[NDArray[np.int64], NDArray[np.float32]]:
-    """The points evaluated in a pass's rounds, sorted, and their margins (E, K) as float32
-    (the locator's interpolation needs a few digits, and the fine pass may hold millions)."""
+def shell_margins(flats: list[NDArray[np.int64]], margins: list[NDArray[np.float32]]
+                  ) -> tuple[NDArray[np.int64], NDArray[np.float32]]:
+    """The outside points of a pass's rounds, sorted, and their margins (E, K)."""
     if not flats:
         return np.empty(0, np.int64), np.empty((0, 1), np.float32)
     flat = np.concatenate(flats)
     order = np.argsort(flat, kind="stable")
-    margins = np.concatenate([v.all_margins() for v in values]).astype(np.float32)
-    return flat[order], margins[order]
+    return flat[order], np.concatenate(margins)[order]
+
+
+def outside_margins(flat: NDArray[np.int64], values: FieldValues
+                    ) -> tuple[NDArray[np.int64], NDArray[np.float32]]:
+    """The outside points among `flat` and their margins as float32 (the locator's
+    interpolation needs a few digits, not sixteen)."""
+    out = values.f < 0.0
+    return flat[out], values.all_margins()[out].astype(np.float32)
 
 
 def _neighbour_offsets(shape: tuple[int, int, int]) -> NDArray[np.int64]:
@@ -182,11 +190,13 @@ def flood_fill(field: Field, lattice: Lattice, seeds: NDArray[np.int64] | None =
     seeds = lattice.column() if seeds is None else seeds
     todo = np.unique(seeds[state[seeds] == UNKNOWN])
     found = []
-    rounds: tuple[list[NDArray[np.int64]], list[FieldValues]] = ([], [])
+    shell: list[NDArray[np.int64]] = []
+    shell_m: list[NDArray[np.float32]] = []
     while todo.size:
         values = evaluate_once(field, lattice, todo)
-        rounds[0].append(todo)
-        rounds[1].append(values)
+        out, margins = outside_margins(todo, values)
+        shell.append(out)
+        shell_m.append(margins)
         inside = values.f >= 0.0
         state[todo] = np.where(inside, INSIDE, OUTSIDE)
         f[todo] = values.f
@@ -195,4 +205,4 @@ def flood_fill(field: Field, lattice: Lattice, seeds: NDArray[np.int64] | None =
         near = (found[-1][:, None] + offsets).ravel()
         todo = np.unique(near[state[near] == UNKNOWN])
     inside_all = np.sort(np.concatenate(found)) if found else np.empty(0, np.int64)
-    return Evaluated(lattice, state, f, code, inside_all, *evaluated_margins(*rounds))
+    return Evaluated(lattice, state, f, code, inside_all, *shell_margins(shell, shell_m))

@@ -38,8 +38,8 @@ from hexa_pin.volume.lattice import (
     Lattice,
     empty_arrays,
     evaluate_once,
-    evaluated_margins,
     flood_fill,
+    outside_margins,
 )
 from hexa_pin.volume.surface import REFINE_STEPS, Surface, boundary_surface
 
@@ -58,7 +58,8 @@ LOCATE_COARSEST = 16
 #: out 20 % short of the Monte-Carlo estimate, at 48 inside its interval (tools/README.md).
 SCAN_STEPS = 24
 #: Grid points the fine lattice may have (about 6 bytes each: state, code, f as float32):
-#: 20 million is ~120 MB.
+#: 20 million is ~120 MB. The outside points evaluated also keep their margins (4 bytes per
+#: constraint and an 8-byte index each): the set's shell, a few per boundary edge.
 MAX_LATTICE_POINTS = 20_000_000
 #: Field evaluations (positions x orientations) a fine pass may need, estimated from the
 #: locating pass before it starts: 20 million poses are ~25 s on the compiled kernel.
@@ -215,7 +216,7 @@ def _scan(field: Field, lattice: Lattice) -> Evaluated:
     state[idx] = np.where(values.f >= 0.0, INSIDE, OUTSIDE)
     f[idx], code[idx] = values.f, values.code
     return Evaluated(lattice, state, f, code, idx[values.f >= 0.0],
-                     *evaluated_margins([idx], [values]))
+                     *outside_margins(idx, values))
 
 
 def _reaches_edge(ev: Evaluated) -> bool:

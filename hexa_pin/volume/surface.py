@@ -33,7 +33,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from hexa_pin.volume.lattice import OUTSIDE, Evaluated, Field
+from hexa_pin.volume.lattice import OUTSIDE, Evaluated, Field, evaluate_once
 
 Array = NDArray[np.float64]
 
@@ -212,12 +212,15 @@ def _refine(
     """The boundary along each edge inner -> outer (module docstring)."""
     lat = evaluated.lattice
     p_in, p_out = lat.positions(inner), lat.positions(outer)
-    m_a = evaluated.margins_at(inner)
+    # the inside ends' margins again (the pass keeps only the outside points'): one more
+    # evaluation per boundary point, where keeping them all would cost memory per volume
+    points, back = np.unique(inner, return_inverse=True)
+    m_a = evaluate_once(field, lat, points).all_margins()[back]
     m_b = np.empty_like(m_a)
     code = evaluated.code[outer].copy()
     known = evaluated.state[outer] == OUTSIDE
     m_b[known] = evaluated.margins_at(outer[known])
-    if not known.all():  # the lattice's border: never evaluated
+    if not known.all():  # the lattice's border, or beyond a coarser grid's shell
         values = field(p_out[~known])
         m_b[~known], code[~known] = values.all_margins(), values.code
     return locate(field, p_in, p_out, m_a, m_b, code, steps)
