@@ -202,3 +202,18 @@ def test_the_reference_cell_count_of_a_ball_and_of_two():
     assert abs(count.volume / exact - 1.0) < CELL_COUNT_TOL
     assert not count.touches_box and len(count.volumes) == 3
     assert abs(count.volumes[-1] / exact - 1) < abs(count.volumes[0] / exact - 1)
+
+
+@pytest.mark.parametrize(
+    ("argv", "fragment"),
+    [
+        (["check", "--file", "no-such-spread.json"], "no such file"),
+        (["rank", "--fronts", "no-such-run"], "not a finished optimize run"),
+        (["build", "--out", str(SPREAD)], "give --force to replace it"),
+    ],
+)
+def test_spread_tool_refuses_bad_input_in_one_line(tool, capsys, argv, fragment):
+    with pytest.raises(SystemExit) as exit_:
+        tool("workspace_spread").main(argv)
+    assert exit_.value.code == 2
+    assert fragment in capsys.readouterr().err.strip().splitlines()[-1]

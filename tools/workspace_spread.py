@@ -248,6 +248,7 @@ def main(argv: list[str] | None = None) -> int:
                    help="random feasible designs per layout and mode (default 4)")
     b.add_argument("--seed", type=seed_int, default=1, help="(default 1)")
     b.add_argument("--out", default=str(SPREAD), help="(default tools/workspace_spread.json)")
+    b.add_argument("--force", action="store_true", help="replace --out if it exists")
     b.set_defaults(func=build)
     c = sub.add_parser("check", help="the volume against the references, by steps")
     c.add_argument("--file", default=str(SPREAD), help="(default tools/workspace_spread.json)")
@@ -260,6 +261,13 @@ def main(argv: list[str] | None = None) -> int:
                    help="designs taken evenly along each front (default 40)")
     r.set_defaults(func=rank)
     args = p.parse_args(argv)
+    for folder in getattr(args, "fronts", "").split(",") if getattr(args, "fronts", "") else []:
+        if not all((Path(folder) / name).is_file() for name in ("run.json", "pareto.csv")):
+            p.error(f"--fronts {folder!r}: not a finished optimize run (run.json, pareto.csv)")
+    if args.what == "check" and not Path(args.file).is_file():
+        p.error(f"--file {args.file!r}: no such file (make it with `build`)")
+    if args.what == "build" and Path(args.out).exists() and not args.force:
+        p.error(f"--out {args.out!r} exists: give --force to replace it")
     return int(args.func(args))
 
 
