@@ -13,7 +13,7 @@ Two parts, both from the measurement itself:
 
 The bound is their sum. It is a measured estimate, not a proof: a piece thinner than the
 coarse step that both grids miss is in neither (tested to contain an independent reference
-on a spread of designs, tools/workspace_volume.py `spread`).
+on a spread of designs, `python tools/workspace_spread.py check`).
 """
 
 from __future__ import annotations

@@ -25,9 +25,10 @@ from hexa_pin.volume.surface import Bound, Surface
 Array = NDArray[np.float64]
 
 #: Steps across the usable set's widest extent by default: from the convergence table in
-#: tools/README.md (`python tools/workspace_spread.py check`), the coarsest giving <= 0.5 %
-#: relative error against an independent reference on a spread of designs (Table 2, random,
-#: the optimiser's fronts), tangential/plus's necked sets apart.
+#: tools/README.md (`python tools/workspace_spread.py check`), against an independent
+#: reference on a spread of designs (Table 2, random, the optimiser's fronts), tangential/
+#: plus's necked sets apart: -0.13 % at worst, four times inside the 0.5 % promised (32 steps
+#: give -0.41 %, too close to it).
 DEFAULT_STEPS = 48
 #: The optimiser's setting (`COARSE_STEPS` across, one falsi step per boundary edge, no scan
 #: for components off the column, no reachable set): its error is in the same table.
