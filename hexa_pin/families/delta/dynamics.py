@@ -75,7 +75,7 @@ def _spin_factor(u: Array, a: Array) -> tuple[Array, Array]:
 
 def rod_maps(design: DeltaDesign, st: ArmState) -> RodMaps:
     """The `RodMaps` at an `ArmState` (K from J's inverse)."""
-    K: Array = np.linalg.inv(jacobian_of(st))
+    K = np.linalg.inv(jacobian_of(st)).astype(float, copy=False)
     eye = np.eye(3)
     G = st.g[..., :, None] * eye[:, None, :]  # (N, i, 3, 3): column i of G_i is g_i
     V = 0.5 * (G + K[:, None])

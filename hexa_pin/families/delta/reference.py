@@ -105,7 +105,7 @@ def reference(ref: PinocchioDelta, q: Array, dtheta: Array, ddtheta: Array) -> R
     chain = ref.chain
     S = null_space_map(chain, q)
     lin = S[ref.platform_v:ref.platform_v + 3]
-    J: Array = np.linalg.inv(lin)
+    J = np.linalg.inv(lin).astype(float, copy=False)
     dq = S @ dtheta
     ddq = consistent_acceleration(chain, q, dq, ddtheta, chain.actuated_v)
     tau = actuator_forces(chain, q, dq, ddq)
