@@ -9,6 +9,8 @@ from typing import Any
 import numpy as np
 
 from hexa_pin.commands._common import add_design_args, path_arg
+from hexa_pin.commands._delta import add_family_arg
+from hexa_pin.commands._delta import export as delta_export
 from hexa_pin.commands._run_design import (
     add_run_args,
     design_from_run_or_args,
@@ -45,6 +47,7 @@ def register(sub: Any) -> None:
                    "it, REP 103): ceiling (default: base z points down, hexa-pin's gravity "
                    "+9.81 along base z) or floor")
     p.add_argument("--force", action="store_true", help="overwrite existing files")
+    add_family_arg(p)  # --family delta: -o writes robot.yaml beside OUT
     p.set_defaults(func=run)
 
 
@@ -57,6 +60,8 @@ def run(args: argparse.Namespace) -> int:
     from hexa_pin.model.mjcf import mjcf_string
     from hexa_pin.model.urdf import closures_path_for, write_model
 
+    if args.family == "delta":
+        return delta_export(args)
     design = design_for(args)
     if args.package is not None:
         return _package(args, design)

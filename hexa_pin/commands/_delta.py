@@ -1,0 +1,71 @@
+"""`--family delta` of the commands: the Delta's design from the command line and its export.
+
+The Delta's design vector comes in `--gamma` as r_B,r_P,l_a,l_b,w [m]; --link-radius,
+--plate-thickness and --density apply as for the Hexa; the Hexa's --layout, --mode and
+--from RUN do not.
+"""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+from hexa_pin.errors import InvalidInputError
+
+FAMILIES: tuple[str, ...] = ("hexa", "delta")
+DELTA_GAMMA = "r_B,r_P,l_a,l_b,w"
+
+
+def add_family_arg(parser: argparse.ArgumentParser) -> None:
+    """--family hexa | delta (default hexa)."""
+    parser.add_argument("--family", choices=FAMILIES, default="hexa",
+                        help="robot family: hexa (default) or delta (the Clavel Delta; "
+                        f"--gamma is then {DELTA_GAMMA} [m])")
+
+
+def delta_design(args: argparse.Namespace) -> Any:
+    """The `DeltaDesign` the options give (the default Delta without --gamma).
+
+    Raises:
+        InvalidInputError: a Hexa-only option given, or --gamma malformed.
+        InvalidDesignError: a value out of range.
+    """
+    from hexa_pin.families.delta.design import VECTOR_NAMES, DeltaDesign
+
+    for option, dest in (("--layout", "layout"), ("--mode", "mode"), ("--from", "run")):
+        if getattr(args, dest, None) is not None:
+            raise InvalidInputError(f"{option} is the Hexa's; --family delta takes none")
+    bodies = {k: getattr(args, k) for k in ("link_radius", "plate_thickness", "density")
+              if getattr(args, k, None) is not None}
+    if getattr(args, "gamma", None) is None:
+        return DeltaDesign(**bodies)
+    parts = [p.strip() for p in str(args.gamma).split(",")]
+    try:
+        values = [float(p) for p in parts]
+    except ValueError:
+        raise InvalidInputError(f"--gamma {args.gamma!r}: need {len(VECTOR_NAMES)} numbers "
+                                f"{DELTA_GAMMA} [m] for --family delta") from None
+    return DeltaDesign.from_vector(values, **bodies)
+
+
+def export(args: argparse.Namespace) -> int:
+    """`export-urdf --family delta`: -o OUT (URDF, and robot.yaml beside it) or --package."""
+    from hexa_pin.families.delta.model import ROBOT_YAML_NAME, model_outputs
+    from hexa_pin.files import Output, check_output_path, write_together
+
+    design = delta_design(args)
+    if args.mjcf is not None:
+        raise InvalidInputError("--mjcf is not written for --family delta yet; drop it")
+    if args.package is not None:
+        from hexa_pin.families.delta.package import write_package
+
+        folder = write_package(design, args.package, force=args.force, mount=args.mount)
+        print(f"wrote the description package {folder}")
+        return 0
+    check_output_path(args.output, True, "-o")
+    urdf, robot = model_outputs(design, args.output.parent, args.mount, "-o")
+    outputs = [Output(args.output, urdf.data, "-o"),
+               Output(args.output.parent / ROBOT_YAML_NAME, robot.data, "robot.yaml")]
+    paths = write_together(outputs, args.force)
+    print(f"wrote {paths[0]} and {paths[1]}")
+    return 0

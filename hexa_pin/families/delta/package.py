@@ -1,0 +1,140 @@
+"""A Delta design as a robot description package, in the Hexa's layout (less its MJCF):
+
+    DIR/
+      package.xml, CMakeLists.txt   a ROS 2 (ament_cmake) package installing urdf/
+      README.md                     the design and how to load it
+      urdf/delta.urdf               the tree URDF (`model.render_urdf`)
+      urdf/robot.yaml               its closures as Gepetto's loaders read them: `closed_loop`
+                                    (frame pairs), `type` ('3d'), `name_mot` (motors)
+
+Written as one set under the package's lock, with hexa-pin's manifest of its files
+(`hexa_pin.model.package_files`): `force` replaces only the files the manifest lists.
+"""
+
+from __future__ import annotations
+
+import re
+from contextlib import nullcontext
+from pathlib import Path
+
+from hexa_pin.errors import InvalidInputError
+from hexa_pin.families.delta.design import DeltaDesign
+from hexa_pin.families.delta.model import ROBOT_YAML_NAME, URDF_NAME, model_outputs
+from hexa_pin.files import Output
+from hexa_pin.model.package_files import check_package_files, package_lock, write_package_files
+
+URDF = f"urdf/{URDF_NAME}"
+ROBOT_YAML = f"urdf/{ROBOT_YAML_NAME}"
+PACKAGE_FILES: tuple[str, ...] = ("package.xml", "CMakeLists.txt", "README.md", URDF,
+                                  ROBOT_YAML)
+MARK = "<!-- written by hexa-pin (export-urdf --family delta with a package folder) -->"
+DEFAULT_NAME = "delta_description"
+_ROS_NAME = re.compile(r"^[a-z][a-z0-9_]*$")  # REP 144 package names
+
+
+def package_name(folder: Path) -> str:
+    """The folder's name when it is a valid ROS package name, else `delta_description`."""
+    name = Path(folder).name
+    return name if _ROS_NAME.match(name) else DEFAULT_NAME
+
+
+def _vector(design: DeltaDesign) -> str:
+    return ", ".join(f"{v:.10g}" for v in design.vector)
+
+
+def _package_xml(name: str, design: DeltaDesign) -> str:
+    return f"""<?xml version="1.0"?>
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd"
+  schematypens="http://www.w3.org/2001/XMLSchema"?>
+{MARK}
+<package format="3">
+  <name>{name}</name>
+  <version>0.1.0</version>
+  <description>Clavel Delta robot, [r_B, r_P, l_a, l_b, w] = [{_vector(design)}] m: URDF
+    with its loop closures (robot.yaml), exported by hexa-pin.</description>
+  <maintainer email="nobody@example.invalid">hexa-pin user</maintainer>
+  <license>BSD-3-Clause</license>
+  <buildtool_depend>ament_cmake</buildtool_depend>
+  <export>
+    <build_type>ament_cmake</build_type>
+  </export>
+</package>
+"""
+
+
+def _cmake(name: str) -> str:
+    return f"""cmake_minimum_required(VERSION 3.10)
+project({name} NONE)
+find_package(ament_cmake REQUIRED)
+install(DIRECTORY urdf DESTINATION share/${{PROJECT_NAME}})
+ament_package()
+"""
+
+
+def readme(name: str, design: DeltaDesign, mount: str) -> str:
+    """The package's README: the design, the files, and how to close the loops."""
+    return f"""# {name}
+
+A Clavel Delta robot exported by hexa-pin: three rotary arms, each driving a parallelogram
+of two rods, so six spherical-joint loop closures and three translational freedoms.
+
+- design [r_B, r_P, l_a, l_b, w] = [{_vector(design)}] m; link radius {design.link_radius:g}
+  m, platform thickness {design.plate_thickness:g} m, density {design.density:g} kg/m^3
+- mount: {mount} (the URDF's `world` z is up; gravity -9.81 along it)
+
+Files: `urdf/delta.urdf`, the robot as a tree (each rod hangs from its elbow by a universal
+joint and is cut open at the platform); `urdf/robot.yaml`, the six closures in the form
+Gepetto's example-parallel-robots and toolbox-parallel-robots read (`closed_loop`: frame
+pairs whose origins coincide; `type`: '3d'; `name_mot`: the motors).
+
+With Pinocchio, close the loops with one `RigidConstraintModel(CONTACT_3D, ...)` per pair
+of `closed_loop` between the two frames' parent joints and placements.
+"""
+
+
+def check_package_folder(folder: Path, force: bool, option: str = "--package") -> None:
+    """Refuse a package folder (its parent missing, not a folder, files not ours)."""
+    folder = Path(folder)
+    if not folder.name or folder.name in (".", ".."):
+        raise InvalidInputError(f"{option} {str(folder)!r} has no folder name; give one")
+    if not folder.parent.is_dir():
+        raise InvalidInputError(
+            f"{option} {str(folder)!r}: folder {str(folder.parent)!r} does not exist")
+    if folder.is_symlink() or (folder.exists() and not folder.is_dir()):
+        raise InvalidInputError(f"{option} {str(folder)!r} exists and is not a folder")
+    check_package_files(folder, PACKAGE_FILES, force, option)
+
+
+def write_package(design: DeltaDesign, folder: Path, force: bool = False,
+                  mount: str = "ceiling", lock: bool = True) -> Path:
+    """Write `design` as a description package in `folder` (layout: the module's doc).
+
+    Args:
+        design: the Delta exported.
+        folder: the package folder; its parent must exist.
+        force: replace the files of an existing package of ours (its manifest's).
+        mount: "ceiling" or "floor".
+        lock: hold the package's lock (False when the caller holds it).
+
+    Returns:
+        The folder written.
+
+    Raises:
+        InvalidInputError: the folder is refused or cannot be written.
+        OutputInUseError: another process writes the package.
+    """
+    folder = Path(folder)
+    check_package_folder(folder, force)
+    name = package_name(folder)
+    texts = {"package.xml": _package_xml(name, design), "CMakeLists.txt": _cmake(name),
+             "README.md": readme(name, design, mount)}
+    outputs = [*model_outputs(design, folder / "urdf", mount, "--package"),
+               *(Output(folder / rel, text.encode("utf-8"), "--package")
+                 for rel, text in texts.items())]
+    with package_lock(folder) if lock else nullcontext():
+        try:
+            write_package_files(folder, outputs, force)
+        except OSError as exc:
+            raise InvalidInputError(
+                f"--package {str(folder)!r}: cannot write ({exc.strerror})") from None
+    return folder
