@@ -52,3 +52,41 @@ def test_bad_delta_options_are_one_line(tmp_path: Path, capsys: pytest.CaptureFi
     err = capsys.readouterr().err
     assert word in err and len(err.strip().splitlines()) == 1
     assert not (tmp_path / "x.urdf").exists()
+
+
+def test_view_writes_a_static_scene(tmp_path: Path) -> None:
+    html = tmp_path / "delta.html"
+    assert main(["view", "--family", "delta", "--sweep", "workspace", "--html", str(html)]) == 0
+    text = html.read_text()
+    assert "MeshCat.Viewer" in text and len(text) > 100_000  # viewer inlined
+
+
+def test_scene_rods_end_on_the_platform_anchors() -> None:
+    import numpy as np
+
+    from hexa_pin.families.delta.design import DEFAULT_DELTA as d
+    from hexa_pin.families.delta.kinematics import home_position
+    from hexa_pin.families.delta.scene import DeltaScene
+
+    x = home_position(d) + np.array([0.1, -0.05, 0.02])
+    scene = DeltaScene.__new__(DeltaScene)  # the transforms need no visualizer
+    scene.design = d
+    T = dict(scene._transforms(x))
+    e, a = d.arm_axes()
+    for k in range(6):
+        i, side = divmod(k, 2)
+        anchor = x + d.r_P * e[i] + (side - 0.5) * d.w * a[i]
+        tip = T[f"rod_{k + 1}"][:3, 3] + 0.5 * d.l_b * T[f"rod_{k + 1}"][:3, 1]
+        assert np.allclose(tip, anchor, atol=1e-12)
+
+
+@pytest.mark.parametrize("extra,word", [(["--pose", "0,0,3"], "out of reach"),
+                                        (["--rpy", "0,5,0"], "only translates"),
+                                        (["--color", "inv_kJ"], "--color")])
+def test_view_refusals_are_one_line(tmp_path: Path, capsys: pytest.CaptureFixture[str],
+                                    extra: list[str], word: str) -> None:
+    html = tmp_path / "x.html"
+    assert main(["view", "--family", "delta", "--html", str(html), *extra]) == 2
+    err = capsys.readouterr().err
+    assert word in err and len(err.strip().splitlines()) == 1
+    assert not html.exists()

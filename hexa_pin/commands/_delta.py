@@ -69,3 +69,58 @@ def export(args: argparse.Namespace) -> int:
     paths = write_together(outputs, args.force)
     print(f"wrote {paths[0]} and {paths[1]}")
     return 0
+
+
+#: Half-extent [m] of the box `view --family delta --sweep workspace` tours, about home:
+#: within reach of the default Delta's arms at every corner.
+SWEEP_HALF = (0.25, 0.25, 0.1)
+
+
+def view(args: argparse.Namespace) -> int:
+    """`view --family delta`: the Delta at --pose (default: home) or touring a box about home."""
+    import numpy as np
+
+    from hexa_pin.commands._common import parse_vector
+    from hexa_pin.commands.view import _block, sweep_path
+    from hexa_pin.families.delta import kinematics
+    from hexa_pin.files import check_output_path, write_output
+
+    design = delta_design(args)
+    if args.color != "none" or args.workspace:
+        raise InvalidInputError("--color and --workspace are the Hexa's; --family delta "
+                                "draws the robot alone")
+    if np.any(parse_vector(args.rpy, 3, "--rpy") != 0.0):
+        raise InvalidInputError(f"--rpy {args.rpy}: the Delta's platform only translates")
+    if args.duration is not None and (not args.duration >= 0.0 or args.html is not None):
+        raise InvalidInputError(f"--duration={args.duration}: need >= 0 s, and no --html")
+    if args.html is not None:
+        check_output_path(args.html, args.force, "--html")
+    home = kinematics.home_position(design)
+    position = home if args.pose is None else parse_vector(args.pose, 3, "--pose")
+    half = np.array(SWEEP_HALF)
+    path = sweep_path(home - half, home + half) if args.sweep else position[None, :]
+    kinematics.jacobian(design, path)  # one line (exit 2) if out of reach or singular
+
+    from hexa_pin.families.delta.scene import DeltaScene
+    from hexa_pin.viz.meshcat_scene import running_visualizer
+
+    with running_visualizer() as server:
+        scene = DeltaScene(server.vis, design)
+        scene.frame_camera(0.5 * home, 2.5 * (design.r_B + design.l_a + design.l_b))
+        if args.sweep:
+            scene.animate(path)
+        else:
+            scene.show(path[0])
+        if args.html is not None:
+            out = write_output(args.html, server.vis.static_html(), args.force, "--html",
+                               lock=False)
+            print(f"wrote {out}")
+            return 0
+        until = "Ctrl-C to stop" if args.duration is None else f"for {args.duration:g} s"
+        print(f"meshcat: {server.url}  ({until})", flush=True)
+        try:
+            _block(args.duration)
+        except KeyboardInterrupt:
+            print("stopping meshcat", flush=True)
+            raise
+    return 0

@@ -17,6 +17,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hexa_pin.commands._common import add_design_args, parse_vector, path_arg, positive_int
+from hexa_pin.commands._delta import add_family_arg
+from hexa_pin.commands._delta import view as delta_view
 from hexa_pin.commands._run_design import (
     add_run_args,
     design_from_run_or_args,
@@ -36,6 +38,7 @@ if TYPE_CHECKING:  # meshcat is imported only when viewing
 Array = NDArray[np.float64]
 
 COLOUR_CHOICES = ("none", "inv_kJ", "inv_kM")
+DEFAULT_POSE = "0,0,0.30"  # the Hexa's platform centre [m] when --pose is not given
 #: Key frames per edge of the sweep's path; at 30 fps one edge takes half a second.
 SWEEP_STEPS = 15
 #: Grid points per axis of the dexterity point cloud drawn with `--color` (343 points: a
@@ -47,7 +50,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("view", help="show a design in meshcat (or write a static HTML scene)")
     add_design_args(p)
     add_run_args(p)
-    p.add_argument("--pose", default="0,0,0.30", metavar="x,y,z", help="platform centre [m]")
+    p.add_argument("--pose", metavar="x,y,z",
+                   help="platform centre [m] (default 0,0,0.30; the Delta's home)")
     p.add_argument("--rpy", default="0,0,0", metavar="r,p,y", help="platform roll,pitch,yaw [deg]")
     p.add_argument("--sweep", choices=("workspace",),
                    help="animate a path through the workspace: the run's box, or the paper's cube")
@@ -65,6 +69,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--force", action="store_true", help="overwrite an existing --html FILE")
     p.add_argument("--duration", type=float, metavar="S",
                    help="keep the server S seconds instead of until Ctrl-C (not with --html)")
+    add_family_arg(p)
     p.set_defaults(func=run)
 
 
@@ -94,8 +99,10 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _view(args: argparse.Namespace) -> int:
+    if args.family == "delta":
+        return delta_view(args)
     design = design_from_run_or_args(args)
-    position = parse_vector(args.pose, 3, "--pose")
+    position = parse_vector(args.pose or DEFAULT_POSE, 3, "--pose")
     rotation = rotation_from_rpy_deg(parse_vector(args.rpy, 3, "--rpy"))
     html = Path(args.html) if args.html is not None else None
     if html is not None:

@@ -180,3 +180,13 @@ def forward_kinematics(design: DeltaDesign, theta: object) -> Array:
     cand = p0[:, None, :] + roots[..., None] * n[:, None, :]  # (N, 2, 3)
     pick = np.argmax(cand[..., 2], axis=1)
     return cand[np.arange(len(th)), pick]
+
+
+#: The arms' angle at the home pose [rad]: about 29° below the horizontal, mid-range of a
+#: pick-and-place Delta's arms.
+HOME_THETA = 0.5
+
+
+def home_position(design: DeltaDesign) -> Array:
+    """The platform position (3,) [m] with every arm at `HOME_THETA` (on the base's axis)."""
+    return forward_kinematics(design, np.full((1, 3), HOME_THETA))[0]
