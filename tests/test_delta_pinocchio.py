@@ -126,3 +126,16 @@ def test_lumped_model_departs_and_is_measured(model: DeltaModel, case: Case) -> 
     m_err = max(rel(M[n], r.M) for n, r in enumerate(case.refs))
     t_err = max(rel(tau[n], r.tau) for n, r in enumerate(case.refs))
     assert 1e-3 < m_err < 1.0 and 1e-3 < t_err < 1.0
+
+
+def test_reference_configuration_is_closed_at_home(model: DeltaModel) -> None:
+    from hexa_pin.families.delta.reference import ASSEMBLY_TOL
+    from hexa_pin.model.constrained import closure_residual
+
+    ref = pinocchio_delta(model)
+    q = model.reference_configuration()
+    assert q.shape == (ref.chain.model.nq,)
+    assert np.max(np.abs(closure_residual(ref.chain, q))) < ASSEMBLY_TOL
+    home = kinematics.home_position(model.design)
+    assert np.allclose(q[ref.platform_q:ref.platform_q + 3], home, atol=ASSEMBLY_TOL)
+    assert np.allclose(q[ref.chain.actuated_v], kinematics.HOME_THETA, atol=1e-12)

@@ -161,6 +161,17 @@ class DeltaModel:
         urdf, closures = write_files(design, folder, mount, force)
         return cls(design, urdf, closures, lumped)
 
+    def reference_configuration(self) -> Array:
+        """A closed configuration q (nq,) of the URDF's Pinocchio model at the home pose
+        (`kinematics.home_position`), on the knee-out branch IK keeps: where the battery
+        starts forward kinematics (the URDF's zero configuration, every rod along its arm,
+        is far from any assembly). Needs Pinocchio."""
+        from hexa_pin.families.delta.reference import assemble, pinocchio_delta
+
+        x = kinematics.home_position(self.design)
+        theta = kinematics.inverse_kinematics(self.design, x[None])[0]
+        return assemble(pinocchio_delta(self), self.design, x, theta)
+
     def inverse_kinematics(self, x: Array, R: Array | None = None) -> Array:
         """Motor angles (N, 3) [rad], knee-out branch (`kinematics.inverse_kinematics`)."""
         x = kinematics.as_positions(x)
