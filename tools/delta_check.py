@@ -27,6 +27,27 @@ from hexa_pin.families.delta.model import DeltaModel
 from hexa_pin.families.delta.reference import assemble, pinocchio_delta, reference
 
 FD_STEP = 1e-6  # [m]
+#: The IRB 360-1/1130's working range: a cylinder of this diameter and height [m].
+ENVELOPE = (1.13, 0.25)
+
+
+def _envelope_top(design: DeltaDesign) -> float | None:
+    """The least z0 [m] (searched in steps of 1 cm from 0.2 m) at which the cylinder
+    `ENVELOPE` from z = z0 to z0 + its height (z away from the base) is reached off any
+    serial singularity at 24 points on each rim and 2 on its axis; None if at none."""
+    from hexa_pin.errors import HexaPinError
+
+    radius, height = ENVELOPE[0] / 2, ENVELOPE[1]
+    angles = np.linspace(0.0, 2 * np.pi, 24, endpoint=False)
+    for z0 in np.arange(0.2, 1.5, 0.01):
+        pts = [[radius * np.cos(t), radius * np.sin(t), z] for t in angles
+               for z in (z0, z0 + height)] + [[0.0, 0.0, z0], [0.0, 0.0, z0 + height]]
+        try:
+            kinematics.jacobian(design, np.array(pts))
+        except HexaPinError:
+            continue
+        return float(z0)
+    return None
 
 
 class _NoSpin(DeltaDesign):
@@ -97,6 +118,9 @@ def main() -> int:
           f"{d.density} kg/m^3; {len(x)} poses, seed {args.seed}")
     print(f"masses [kg]: arm {d.arm_mass:.4f}, elbow bar {d.elbow_mass:.4f}, rod "
           f"{d.rod_mass:.4f}, platform {d.platform_mass:.4f}")
+    top = _envelope_top(d)
+    print(f"reaches the cylinder of {ENVELOPE[0]} m diameter and {ENVELOPE[1]} m height "
+          + ("nowhere" if top is None else f"from z = {top:.2f} m below the base"))
     print(f"{'row':36s} {'worst':>10s} {'median':>10s}")
     for name, err in rows:
         print(f"{name:36s} {err.max():10.2e} {np.median(err):10.2e}")
