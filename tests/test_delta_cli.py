@@ -8,7 +8,7 @@ import pytest
 import yaml
 
 from hexa_pin.cli import main
-from hexa_pin.families.delta.model import CLOSED_LOOP, MOTORS
+from hexa_pin.families.delta.design import CLOSED_LOOP, MOTORS
 from hexa_pin.families.delta.package import PACKAGE_FILES
 
 

@@ -18,10 +18,8 @@ from hexa_pin.errors import (
     UnreachablePoseError,
 )
 from hexa_pin.families.delta import kinematics
-from hexa_pin.families.delta.design import DEFAULT_DELTA, DeltaDesign
+from hexa_pin.families.delta.design import CLOSED_LOOP, DEFAULT_DELTA, MOTORS, DeltaDesign
 from hexa_pin.families.delta.model import (
-    CLOSED_LOOP,
-    MOTORS,
     DeltaModel,
     default_model,
     render_urdf,
@@ -170,3 +168,23 @@ def test_missing_xacro_is_named(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setattr(mod, "XACRO_NAME", "absent.urdf.xacro")
     with pytest.raises(ModelFileError, match="absent"):
         mod.xacro_path()
+
+
+def test_the_math_needs_no_engine() -> None:
+    """The closed form runs with Pinocchio, meshcat, MuJoCo and xacro blocked."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys\n"
+        "for n in ('pinocchio', 'meshcat', 'mujoco', 'xacro', 'yourdfpy'): sys.modules[n] = None\n"
+        "import numpy as np\n"
+        "from hexa_pin.families.delta import dynamics, kinematics, model\n"
+        "from hexa_pin.families.delta.design import DEFAULT_DELTA as d\n"
+        "x = kinematics.home_position(d)[None]\n"
+        "M = dynamics.mass_matrix(d, x)\n"
+        "tau = dynamics.inverse_dynamics(d, x, x * 0, x * 0, np.array([0, 0, 9.81]))\n"
+        "assert np.isfinite(M).all() and np.isfinite(tau).all()\n"
+    )
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr

@@ -37,7 +37,7 @@ class Case:
 
 
 def _case(model: DeltaModel, seed: int) -> Case:
-    ref = pinocchio_delta(model)
+    ref = pinocchio_delta(model.urdf)
     x, _ = model.sample_poses(N_POSES, seed=seed)
     rng = np.random.default_rng(seed)
     v = rng.normal(scale=2.0, size=x.shape)  # [m/s]: pick-and-place speeds
@@ -132,7 +132,7 @@ def test_reference_configuration_is_closed_at_home(model: DeltaModel) -> None:
     from hexa_pin.families.delta.reference import ASSEMBLY_TOL
     from hexa_pin.model.constrained import closure_residual
 
-    ref = pinocchio_delta(model)
+    ref = pinocchio_delta(model.urdf)
     q = model.reference_configuration()
     assert q.shape == (ref.chain.model.nq,)
     assert np.max(np.abs(closure_residual(ref.chain, q))) < ASSEMBLY_TOL

@@ -70,7 +70,7 @@ def main() -> int:
     args = p.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         model = DeltaModel.build(DEFAULT_DELTA, folder=Path(tmp))
-        ref = pinocchio_delta(model)
+        ref = pinocchio_delta(model.urdf)
         x, _ = model.sample_poses(args.poses, seed=args.seed)
         rng = np.random.default_rng(args.seed)
         v = rng.normal(scale=2.0, size=x.shape)

@@ -8,6 +8,7 @@ The Delta's design vector comes in `--gamma` as r_B,r_P,l_a,l_b,w [m]; --link-ra
 from __future__ import annotations
 
 import argparse
+from collections.abc import Callable
 from typing import Any
 
 from hexa_pin.errors import InvalidInputError
@@ -76,12 +77,13 @@ def export(args: argparse.Namespace) -> int:
 SWEEP_HALF = (0.25, 0.25, 0.1)
 
 
-def view(args: argparse.Namespace) -> int:
-    """`view --family delta`: the Delta at --pose (default: home) or touring a box about home."""
+def view(args: argparse.Namespace, sweep_path: Callable[[Any, Any], Any],
+         block: Callable[[float | None], None]) -> int:
+    """`view --family delta`: the Delta at --pose (default: home) or touring a box about home,
+    with the Hexa's view's `sweep_path` (box corners -> path) and `block` (keep the server)."""
     import numpy as np
 
     from hexa_pin.commands._common import parse_vector
-    from hexa_pin.commands.view import _block, sweep_path
     from hexa_pin.families.delta import kinematics
     from hexa_pin.files import check_output_path, write_output
 
@@ -119,7 +121,7 @@ def view(args: argparse.Namespace) -> int:
         until = "Ctrl-C to stop" if args.duration is None else f"for {args.duration:g} s"
         print(f"meshcat: {server.url}  ({until})", flush=True)
         try:
-            _block(args.duration)
+            block(args.duration)
         except KeyboardInterrupt:
             print("stopping meshcat", flush=True)
             raise

@@ -100,7 +100,7 @@ def run(args: argparse.Namespace) -> int:
 
 def _view(args: argparse.Namespace) -> int:
     if args.family == "delta":
-        return delta_view(args)
+        return delta_view(args, sweep_path, _block)
     design = design_from_run_or_args(args)
     position = parse_vector(args.pose or DEFAULT_POSE, 3, "--pose")
     rotation = rotation_from_rpy_deg(parse_vector(args.rpy, 3, "--rpy"))

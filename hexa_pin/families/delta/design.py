@@ -28,6 +28,11 @@ MIN_DENSITY, MAX_DENSITY = 1e-3, 1e5  # [kg/m³]
 #: The arms' angles φ_i about the base z axis [rad].
 ARM_ANGLES = np.deg2rad([0.0, 120.0, 240.0])
 ARMS = range(3)
+#: The model files' names: the motors in θ's order, and the six point closures (rod k, 1..6,
+#: closes at rod_tip_k == platform_anchor_k; rods 2i-1 and 2i belong to arm i).
+MOTORS: tuple[str, ...] = ("motor_1", "motor_2", "motor_3")
+CLOSED_LOOP: tuple[tuple[str, str], ...] = tuple(
+    (f"rod_tip_{k}", f"platform_anchor_{k}") for k in range(1, 7))
 
 
 @dataclass(frozen=True)

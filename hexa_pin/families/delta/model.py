@@ -28,7 +28,7 @@ from hexa_pin.errors import (
     UnreachablePoseError,
 )
 from hexa_pin.families.delta import dynamics, kinematics
-from hexa_pin.families.delta.design import DEFAULT_DELTA, DeltaDesign
+from hexa_pin.families.delta.design import CLOSED_LOOP, DEFAULT_DELTA, MOTORS, DeltaDesign
 from hexa_pin.files import Output, write_together
 
 Array = NDArray[np.float64]
@@ -37,10 +37,6 @@ XACRO_NAME = "delta.urdf.xacro"
 URDF_NAME = "delta.urdf"
 ROBOT_YAML_NAME = "robot.yaml"
 MOUNTS: tuple[str, ...] = ("ceiling", "floor")
-MOTORS: tuple[str, ...] = ("motor_1", "motor_2", "motor_3")
-#: Rod k (1..6) closes at rod_tip_k == platform_anchor_k; rods 2i-1 and 2i belong to arm i.
-CLOSED_LOOP: tuple[tuple[str, str], ...] = tuple(
-    (f"rod_tip_{k}", f"platform_anchor_{k}") for k in range(1, 7))
 #: `sample_poses` draws each θ_i uniformly in this range [rad] (arms from 0.3 rad above the
 #: horizontal to 1.2 rad below it: the working range of a pick-and-place Delta) ...
 SAMPLE_THETA = (-0.3, 1.2)
@@ -170,7 +166,7 @@ class DeltaModel:
 
         x = kinematics.home_position(self.design)
         theta = kinematics.inverse_kinematics(self.design, x[None])[0]
-        return assemble(pinocchio_delta(self), self.design, x, theta)
+        return assemble(pinocchio_delta(self.urdf, self.base_frame), self.design, x, theta)
 
     def inverse_kinematics(self, x: Array, R: Array | None = None) -> Array:
         """Motor angles (N, 3) [rad], knee-out branch (`kinematics.inverse_kinematics`)."""

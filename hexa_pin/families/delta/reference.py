@@ -9,15 +9,15 @@ closures' null space S, M is Sᵀ M S and τ is Sᵀ rnea at a closure-consisten
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
 
 from hexa_pin.errors import ConvergenceError
-from hexa_pin.families.delta.design import DeltaDesign
+from hexa_pin.families.delta.design import CLOSED_LOOP, MOTORS, DeltaDesign
 from hexa_pin.families.delta.kinematics import arm_state
-from hexa_pin.families.delta.model import CLOSED_LOOP, MOTORS, DeltaModel
 from hexa_pin.model.constrained import (
     ClosedChain,
     actuator_forces,
@@ -47,12 +47,12 @@ class PinocchioDelta:
     gravity_base: Array  # the model's gravity in base axes (3,) [m/s²]
 
 
-def pinocchio_delta(model: DeltaModel) -> PinocchioDelta:
-    """Build the closed chain of `model`'s URDF with its six point closures and motors."""
-    pm = pin.buildModelFromUrdf(str(model.urdf))
+def pinocchio_delta(urdf: Path, base_frame: str = "base") -> PinocchioDelta:
+    """Build the closed chain of a Delta URDF with its six point closures and motors."""
+    pm = pin.buildModelFromUrdf(str(urdf))
     chain = closed_chain(pm, CLOSED_LOOP, MOTORS)
     joint = pm.joints[pm.getJointId("platform_joint")]
-    base = pm.frames[pm.getFrameId(model.base_frame)].placement
+    base = pm.frames[pm.getFrameId(base_frame)].placement
     g_base = base.rotation.T @ np.asarray(pm.gravity.linear)
     return PinocchioDelta(chain, joint.idx_q, joint.idx_v, g_base)
 
