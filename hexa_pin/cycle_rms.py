@@ -8,7 +8,7 @@ every motor's RMS to the limit follows by bisection.
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import Protocol
 
 import numpy as np
 from numpy.typing import NDArray
@@ -16,10 +16,19 @@ from numpy.typing import NDArray
 from hexa_pin.errors import HexaPinError
 from hexa_pin.task import Task
 
-if TYPE_CHECKING:
-    from hexa_pin.cycle import PathDynamics
-
 Array = NDArray[np.float64]
+
+
+class PathDynamics(Protocol):
+    """What this module reads of `hexa_pin.cycle.PathDynamics` (τ = A s̈ + B ṡ² + C, each
+    (M, 6)); a protocol so that the two modules do not import each other."""
+
+    @property
+    def A(self) -> Array: ...
+    @property
+    def B(self) -> Array: ...
+    @property
+    def C(self) -> Array: ...
 
 #: Bisection steps on the RMS time scale: 2⁻⁶⁰ of its bracket, rounding.
 RMS_BISECTIONS = 60

@@ -68,7 +68,9 @@ def test_every_figure_is_shown():
 
 
 def test_every_tool_has_a_section():
-    headings = set(re.findall(r"^## (.+)$", _text(TOOLS_README), flags=re.MULTILINE))
+    # a section may cover several tools: "## a.py, b.py"
+    headings = {name for heading in re.findall(r"^## (.+)$", _text(TOOLS_README), flags=re.M)
+                for name in heading.split(", ")}
     tools = sorted(p.name for p in (ROOT / "tools").glob("*.py"))
     assert tools and not [t for t in tools if t not in headings], (
         f"tools without a '## <tool>' section in tools/README.md: "

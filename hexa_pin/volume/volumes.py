@@ -219,16 +219,7 @@ def workspace_volume(
             `MAX_LATTICE_POINTS` grid points and `MAX_POSES` poses in hexa_pin.volume.measure).
     """
     settings = settings or settings_for(design)
-    if settings.orientations > MAX_ORIENTATIONS:
-        raise InvalidInputError(
-            f"tilt steps {settings.tilt_steps} give {settings.orientations} orientations per "
-            f"position, over the cap of {MAX_ORIENTATIONS} (at most "
-            f"{math.isqrt(MAX_ORIENTATIONS)} tilt steps per axis)")
-    sides = _check_aspect(aspect, cylinder_aspect)
-    _check_resolution(resolution, steps)
-    unknown = set(inscribed) - set(INSCRIBED)
-    if unknown:
-        raise InvalidInputError(f"inscribed={sorted(unknown)}: only {INSCRIBED} are found")
+    sides = _check_request(settings, resolution, steps, aspect, cylinder_aspect, inscribed)
     from hexa_pin.volume.surface import REFINE_STEPS
 
     geom = Geometry.of(design)
@@ -260,6 +251,23 @@ def workspace_volume(
         evaluations=used.evaluations + (0 if reach is None else reach.evaluations),
         surface=used.surface,
     )
+
+
+def _check_request(settings: IndexSettings, resolution: float | None, steps: int,
+                   aspect: ArrayLike, cylinder_aspect: float, inscribed: tuple[str, ...]
+                   ) -> tuple[float, float, float]:
+    """`workspace_volume`'s arguments checked (its Raises); the box's side ratios."""
+    if settings.orientations > MAX_ORIENTATIONS:
+        raise InvalidInputError(
+            f"tilt steps {settings.tilt_steps} give {settings.orientations} orientations per "
+            f"position, over the cap of {MAX_ORIENTATIONS} (at most "
+            f"{math.isqrt(MAX_ORIENTATIONS)} tilt steps per axis)")
+    sides = _check_aspect(aspect, cylinder_aspect)
+    _check_resolution(resolution, steps)
+    unknown = set(inscribed) - set(INSCRIBED)
+    if unknown:
+        raise InvalidInputError(f"inscribed={sorted(unknown)}: only {INSCRIBED} are found")
+    return sides
 
 
 def _inscribed(used: Measured, aspect: tuple[float, float, float], cylinder_aspect: float,
