@@ -16,6 +16,9 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike, NDArray
 
+# the generic part lives in closedchain.loading; in_base_axes stays importable from here
+from hexa_pin.closedchain.loading import chain_from_urdf_text
+from hexa_pin.closedchain.loading import in_base_axes as in_base_axes
 from hexa_pin.design import Design
 from hexa_pin.errors import ModelFileError
 from hexa_pin.kinematics import (
@@ -37,44 +40,11 @@ PLATFORM_JOINT = "platform_joint"
 BASE_FRAME = "base"
 
 
-def _load_urdf(urdf: str) -> pin.Model:
-    try:
-        return pin.buildModelFromXML(urdf)
-    except (RuntimeError, ValueError) as exc:
-        raise ModelFileError(f"Pinocchio cannot read the URDF: {exc}") from None
-
-
-def in_base_axes(model: pin.Model, base: str = BASE_FRAME) -> pin.Model:
-    """Re-express `model` (in place) in the axes of its frame `base`, when that frame is
-    fixed to the universe: the joints and frames on the universe move by base⁻¹, and the
-    world's gravity (Pinocchio's default, -9.81 along world z) turns into base axes.
-
-    The URDF mounts the robot in a `world` link (ceiling or floor), and every pose of
-    hexa-pin is in base axes: so positions and twists read from the model stay in base axes
-    whatever the mount, and the mount survives as the gravity it gives. Returns `model`.
-    """
-    if not model.existFrame(base) or model.frames[model.getFrameId(base)].parentJoint != 0:
-        return model
-    to_base = model.frames[model.getFrameId(base)].placement.inverse()
-    for j in range(1, model.njoints):
-        if model.parents[j] == 0:
-            model.jointPlacements[j] = to_base * model.jointPlacements[j]
-    for k in range(len(model.frames)):
-        frame = model.frames[k]
-        if frame.parentJoint == 0:
-            frame.placement = to_base * frame.placement
-            model.frames[k] = frame
-    model.inertias[0] = to_base.act(model.inertias[0])
-    model.gravity = pin.Motion(to_base.rotation @ model.gravity.linear, np.zeros(3))
-    return model
-
-
 def chain_from_urdf(urdf: str, spec: ClosureSpec) -> cc.ClosedChain:
     """A closed chain from URDF text and a closures spec (any mechanism, not only Hexa),
     in the axes of its `base` frame where it has one (`in_base_axes`)."""
-    model = in_base_axes(_load_urdf(urdf))
     pairs = [(c.frame_a, c.frame_b) for c in spec.closures]
-    return cc.closed_chain(model, pairs, spec.actuated_joints)
+    return chain_from_urdf_text(urdf, pairs, spec.actuated_joints, BASE_FRAME)
 
 
 def chain_from_files(urdf_path: Path) -> cc.ClosedChain:

@@ -1,0 +1,195 @@
+"""The verification battery: a user's analytic closed-chain model against Pinocchio (and
+MuJoCo) built from the model's own URDF and closures, and against finite differences.
+
+`verify_model(model)` samples poses (the model's `sample_poses`, else forward kinematics
+from random actuated angles near the reference configuration), assembles each on Pinocchio
+with the model's IK angles, and compares (errors as in `hexa_pin.closedchain.report`):
+
+- `closure`: IK, then FK by projection from the reference configuration, gives the pose
+  back (same branch), and the assembly closes every loop [m, rad, absolute];
+- `jacobian`: the model's J against (twist map of the closures' null space S)⁻¹;
+- `jacobian_fd`: central differences of the model's IK against its J (Pinocchio's if the
+  model gives none);
+- `mass`: M against Sᵀ M_tree S; `energy`: ½ θ̇ᵀ M θ̇ against Pinocchio's bodies;
+- `inverse_dynamics`: τ against Sᵀ rnea(q, q̇, q̈) at a random closure-consistent motion;
+- `forward_dynamics`: `constraintDynamics` of the model's τ gives θ̈ back;
+- `power_balance`: τ·θ̇ against d(T + V)/dt of Pinocchio's bodies along a short motion;
+- `mujoco_mass`, `mujoco_inverse_dynamics`: the same from MuJoCo on an MJCF written from
+  the URDF and closures (`hexa_pin.closedchain.mujoco_route`), when MuJoCo is installed.
+
+A method the model lacks gives "not given". Each row keeps its worst pose and its errors
+per bin of the dependent block's conditioning.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from hexa_pin.closedchain import assembly as asm
+from hexa_pin.closedchain import pinocchio_route as pr
+from hexa_pin.closedchain.loading import load_closed_chain
+from hexa_pin.closedchain.protocol import ClosedChainModel
+from hexa_pin.closedchain.report import NOT_GIVEN, NOT_RUN, BatteryReport, Row, make_row
+from hexa_pin.errors import HexaPinError, InvalidInputError
+
+Array = NDArray[np.float64]
+
+#: The named tolerances, and why. Every reference is exact to rounding.
+TOLERANCES: dict[str, float] = {
+    # projections stop at 1e-13 m gaps; the pose found is that times the dependent
+    # block's condition (up to ~1e3 at sampled poses)
+    "closure": 1e-9,
+    # two exact routes; J from Pinocchio passes through one inverse (condition < 1e4)
+    "jacobian": 1e-9,
+    # central differences, step FD_STEP: truncation h² |θ'''| / 6 and rounding eps/h ~ 1e-9
+    "jacobian_fd": 1e-6,
+    "mass": 1e-9,
+    "energy": 1e-9,
+    "inverse_dynamics": 1e-9,
+    # constraintDynamics solves a KKT system as accurate as the dependent block's condition
+    "forward_dynamics": 1e-8,
+    # five-point differences of T + V at step POWER_STEP: ~1e-10, and a margin of 1000
+    "power_balance": 1e-7,
+    # MuJoCo's own Jacobians and mass matrix; the Hexa's hand-written MJCF meets 1e-8
+    "mujoco_mass": 1e-8,
+    "mujoco_inverse_dynamics": 1e-8,
+}
+#: Central-difference step of the IK [m, rad].
+FD_STEP = 1e-7
+#: Poses the battery checks at most: each costs a few ms of Pinocchio.
+MAX_POSES = 20_000
+#: Spread of the random actuated angles about the reference configuration's [rad].
+SAMPLE_SPREAD = 0.1
+#: Samples whose dependent block is this badly conditioned are drawn again (FK is
+#: ill-posed there); the bins still show the conditioning of those kept.
+SAMPLE_MIN_RCOND = 1e-6
+
+
+@dataclass(frozen=True)
+class Poses:
+    """Platform poses: x (N, 3) [m], R (N, 3, 3) or None (dof 3), base axes."""
+
+    x: Array
+    R: Array | None
+
+
+def _has(model: object, name: str) -> bool:
+    return callable(getattr(model, name, None))
+
+
+def _check_model(model: object) -> None:
+    missing = [a for a in ("urdf", "closures", "base_frame", "platform_frame", "dof")
+               if not hasattr(model, a)]
+    if missing or not _has(model, "inverse_kinematics"):
+        raise InvalidInputError(
+            f"{type(model).__name__} is not a ClosedChainModel: it lacks "
+            f"{missing or ['inverse_kinematics']}")
+
+
+def _poses(model: Any, mech: asm.Mechanism, q_ref: Array, n: int,
+           rng: np.random.Generator, seed: int) -> Poses:
+    if _has(model, "sample_poses"):
+        x, R = model.sample_poses(n, seed)
+        return _checked_poses(x, R, mech.dof)
+    xs, Rs = [], []
+    theta_ref = q_ref[mech.actuated_q]
+    for _ in range(20 * n):
+        theta = theta_ref + rng.uniform(-SAMPLE_SPREAD, SAMPLE_SPREAD, mech.n)
+        try:
+            q = asm.forward_kinematics(mech, q_ref, theta)
+            if pr.rcond_at(mech, q) < SAMPLE_MIN_RCOND:
+                continue
+        except HexaPinError:
+            continue
+        x, R = asm.platform_pose(mech, q)
+        xs.append(x)
+        Rs.append(R)
+        if len(xs) == n:
+            break
+    if not xs:
+        raise InvalidInputError("no pose could be sampled near the reference configuration")
+    return Poses(np.array(xs), None if mech.dof == 3 else np.array(Rs))
+
+
+def _checked_poses(x: Any, R: Any, dof: int) -> Poses:
+    xa = np.asarray(x, dtype=float)
+    if xa.ndim != 2 or xa.shape[1] != 3 or not np.all(np.isfinite(xa)):
+        raise InvalidInputError(f"poses: x must be finite with shape (N, 3), got {xa.shape}")
+    if len(xa) > MAX_POSES:
+        raise InvalidInputError(f"poses: {len(xa)} poses; at most {MAX_POSES}")
+    if dof == 3:
+        return Poses(xa, None)
+    Ra = np.asarray(R, dtype=float)
+    if Ra.shape != (len(xa), 3, 3) or not np.all(np.isfinite(Ra)):
+        raise InvalidInputError(f"poses: R must be finite with shape (N, 3, 3), got {Ra.shape}")
+    return Poses(xa, Ra)
+
+
+def _reference(model: Any, mech: asm.Mechanism) -> Array:
+    given = getattr(model, "reference_configuration", None)
+    if given is None:
+        return asm.reference_configuration(mech)
+    q = np.array(given() if callable(given) else given, dtype=float)
+    if q.shape != (mech.chain.model.nq,):
+        raise InvalidInputError(
+            f"reference_configuration has shape {q.shape}; the URDF has nq={mech.chain.model.nq}")
+    return q
+
+
+def verify_model(model: ClosedChainModel, poses: tuple[Any, Any] | None = None,
+                 n_poses: int = 20, seed: int = 0,
+                 progress: Callable[[int], object] | None = None) -> BatteryReport:
+    """Run the battery (this module's doc) on `model`.
+
+    Args:
+        model: a `ClosedChainModel`; an optional attribute `reference_configuration` (a
+            configuration q of the URDF's Pinocchio model, or a function giving one) sets
+            the assembled configuration FK starts from and whose branch IK must keep;
+            without it the URDF's zero configuration projected onto the closures.
+        poses: (x (N, 3), R (N, 3, 3) or None) to check; None: `n_poses` sampled.
+        n_poses: poses sampled when `poses` is None (at most `MAX_POSES`).
+        seed: seeds the sampling and the random motions.
+        progress: called with 1 after each pose (a progress bar's update).
+
+    Returns:
+        A frozen `BatteryReport`; `.passed` is False when a row fails.
+
+    Raises:
+        InvalidInputError: not a model, bad poses or counts; ModelFileError: its files;
+        ConvergenceError: no reference configuration.
+    """
+    _check_model(model)
+    if not 1 <= n_poses <= MAX_POSES:
+        raise InvalidInputError(f"n_poses={n_poses}; must be in [1, {MAX_POSES}]")
+    chain = load_closed_chain(Path(model.urdf), Path(model.closures), model.base_frame)
+    mech = asm.mechanism(chain, model.platform_frame, int(model.dof))
+    rng = np.random.default_rng(seed)
+    q_ref = _reference(model, mech)
+    p = _checked_poses(*poses, mech.dof) if poses is not None else _poses(
+        model, mech, q_ref, n_poses, rng, seed)
+    refs = pr.references(model, mech, q_ref, p.x, p.R, rng, progress)
+    return BatteryReport(_rows(model, mech, refs, p), len(p.x), seed, mech.dof)
+
+
+def _rows(model: Any, mech: asm.Mechanism, refs: pr.References, p: Poses) -> tuple[Row, ...]:
+    rows = []
+    errors = pr.model_errors(model, mech, refs, p.x, p.R, FD_STEP)
+    for name, (err, note) in errors.items():
+        rows.append(make_row(name, TOLERANCES[name], err, p.x, p.R, refs.rcond, note))
+    try:
+        from hexa_pin.closedchain import mujoco_route
+
+        mj = mujoco_route.errors(model, mech, refs, p.x, p.R)
+    except ImportError as exc:
+        mj = {n: (None, f"MuJoCo not installed ({exc})") for n in
+              ("mujoco_mass", "mujoco_inverse_dynamics")}
+    for name, (err, note) in mj.items():
+        status = NOT_RUN if note.startswith("MuJoCo") else NOT_GIVEN
+        rows.append(make_row(name, TOLERANCES[name], err, p.x, p.R, refs.rcond, note, status))
+    return tuple(rows)

@@ -1,0 +1,263 @@
+"""The battery's Pinocchio route: per pose, the assembly, J, M, the energy, τ and θ̈ of a
+random motion, and d(T + V)/dt; then the model's errors against them (`battery`'s doc).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import pinocchio as pin
+from numpy.typing import NDArray
+from scipy.spatial.transform import Rotation
+
+from hexa_pin.closedchain import assembly as asm
+from hexa_pin.closedchain.report import rel_err
+from hexa_pin.errors import HexaPinError
+from hexa_pin.model import constrained as cc
+
+Array = NDArray[np.float64]
+
+#: The random motion at each pose: speed [m/s], angular speed [rad/s], acceleration
+#: [m/s²] and angular acceleration [rad/s²] (about the angular velocity's axis, so that
+#: the short motion of the power balance is a rotation about a fixed axis).
+SPEED, SPIN, ACCEL, SPIN_ACCEL = 0.3, 1.0, 3.0, 5.0
+#: Time step of the power balance's five-point difference of T + V [s]: truncation
+#: h⁴ |E⁽⁵⁾| / 30 and rounding 1.5 eps |E| / h both ~1e-10 of the power at these speeds.
+POWER_STEP = 1e-3
+_STENCIL = ((-2.0, 1.0), (-1.0, -8.0), (1.0, 8.0), (2.0, -1.0))  # (t / h, weight · 12)
+
+
+@dataclass(frozen=True)
+class References:
+    """Pinocchio's side at N poses (rows of a pose whose assembly failed are NaN).
+
+    Attributes:
+        theta: (N, n) the model's IK angles; q: (N, nq) the assemblies.
+        assembled: (N,) True where the assembly at the model's angles succeeded.
+        closure: (N,) FK's pose error from the reference configuration and the loop gap.
+        rcond: (N,) the dependent block's reciprocal condition number (0 unassembled).
+        J: (N, n, dof); M: (N, n, n); v, omega, a, alpha: (N, 3) the random motion
+            (omega, alpha None for dof 3); dtheta, ddtheta: (N, n); energy: (N,) [J];
+            tau: (N, n) Sᵀ rnea; power: (N,) d(T + V)/dt [W]; gravity: (3,) base axes.
+    """
+
+    theta: Array
+    q: Array
+    assembled: NDArray[np.bool_]
+    closure: Array
+    rcond: Array
+    J: Array
+    M: Array
+    v: Array
+    omega: Array | None
+    a: Array
+    alpha: Array | None
+    dtheta: Array
+    ddtheta: Array
+    energy: Array
+    tau: Array
+    power: Array
+    gravity: Array
+
+
+def rcond_at(mech: asm.Mechanism, q: Array) -> float:
+    """The dependent block's reciprocal condition number at q."""
+    return asm.dependent_rcond(cc.constraint_jacobian(mech.chain, q), mech.chain.actuated_v)
+
+
+def _ik(model: Any, x: Array, R: Array | None) -> tuple[Array, NDArray[np.bool_]]:
+    try:
+        return np.asarray(model.inverse_kinematics(x, R), dtype=float), np.ones(len(x), bool)
+    except HexaPinError:
+        pass
+    out, ok = [], []
+    for k in range(len(x)):
+        try:
+            out.append(np.asarray(model.inverse_kinematics(
+                x[k:k + 1], None if R is None else R[k:k + 1]), dtype=float)[0])
+            ok.append(True)
+        except HexaPinError:
+            out.append(None)
+            ok.append(False)
+    n = next((len(t) for t in out if t is not None), 1)
+    return np.array([np.full(n, np.nan) if t is None else t for t in out]), np.array(ok)
+
+
+def _unit(rng: np.random.Generator, n: int) -> Array:
+    u = rng.normal(size=(n, 3))
+    return np.asarray(u / np.linalg.norm(u, axis=1, keepdims=True))
+
+
+def _energy(mech: asm.Mechanism, q: Array, dq: Array) -> float:
+    kinetic = cc.kinetic_energy(mech.chain, q, dq)
+    return kinetic + float(pin.computePotentialEnergy(mech.chain.model, mech.chain.data, q))
+
+
+def _pose_at(x: Array, R: Array | None, v: Array, a: Array, w: Array | None, s: float,
+             t: float) -> tuple[Array, Array | None, Array]:
+    """The short motion at time t: pose and twist."""
+    xt = x + v * t + 0.5 * a * t * t
+    if R is None or w is None:
+        return xt, None, v + a * t
+    spin = float(np.linalg.norm(w))
+    axis = w / spin
+    Rt = Rotation.from_rotvec(axis * (spin * t + 0.5 * s * t * t)).as_matrix() @ R
+    return xt, Rt, np.concatenate([v + a * t, axis * (spin + s * t)])
+
+
+def _power(mech: asm.Mechanism, q: Array, x: Array, R: Array | None, v: Array, a: Array,
+           w: Array | None, s: float) -> float:
+    """d(T + V)/dt at t = 0 by the five-point difference along the short motion."""
+    total = 0.0
+    for step, weight in _STENCIL:
+        xt, Rt, twist = _pose_at(x, R, v, a, w, s, step * POWER_STEP)
+        qt = asm.assemble(mech, q[mech.actuated_q], xt, Rt, q, free_actuated=True)
+        jm = asm.joint_motion(mech, qt, twist, np.zeros(mech.dof))
+        total += weight * _energy(mech, qt, jm.dq)
+    return total / (12.0 * POWER_STEP)
+
+
+def references(model: Any, mech: asm.Mechanism, q_ref: Array, x: Array, R: Array | None,
+               rng: np.random.Generator,
+               progress: Callable[[int], object] | None = None) -> References:
+    """Pinocchio's side of every row at the poses (x, R) (`References`)."""
+    N, n, dof, nq = len(x), mech.n, mech.dof, mech.chain.model.nq
+    theta, ok = _ik(model, x, R)
+    v, a = SPEED * _unit(rng, N), ACCEL * _unit(rng, N)
+    omega = None if dof == 3 else SPIN * _unit(rng, N)
+    s = SPIN_ACCEL * rng.uniform(-1.0, 1.0, N)
+    alpha = None if omega is None else (s / SPIN)[:, None] * omega
+    nan = np.full
+    out = {"q": nan((N, nq), np.nan), "closure": nan(N, np.inf), "rcond": np.zeros(N),
+           "J": nan((N, n, dof), np.nan), "M": nan((N, n, n), np.nan),
+           "dtheta": nan((N, n), np.nan), "ddtheta": nan((N, n), np.nan),
+           "energy": nan(N, np.nan), "tau": nan((N, n), np.nan), "power": nan(N, np.nan)}
+    assembled = np.zeros(N, bool)
+    for k in range(N):
+        if ok[k]:
+            Rk = None if R is None else R[k]
+            wk = None if omega is None else omega[k]
+            assembled[k] = _pose(mech, q_ref, theta[k], x[k], Rk, v[k], a[k], wk,
+                                 None if alpha is None else alpha[k], float(s[k]), out, k)
+        if progress is not None:
+            progress(1)
+    return References(theta=theta, assembled=assembled, v=v, omega=omega, a=a, alpha=alpha,
+                      gravity=np.array(mech.chain.model.gravity.linear), **out)
+
+
+def _pose(mech: asm.Mechanism, q_ref: Array, theta: Array, x: Array, R: Array | None,
+          v: Array, a: Array, w: Array | None, alpha: Array | None, s: float,
+          out: dict[str, Array], k: int) -> bool:
+    chain = mech.chain
+    try:
+        q_fk = asm.forward_kinematics(mech, q_ref, theta)
+        x_fk, R_fk = asm.platform_pose(mech, q_fk)
+        err = float(np.max(np.abs(x_fk - x)))
+        if R is not None:
+            err = max(err, float(np.max(np.abs(R_fk - R))))
+    except HexaPinError:
+        err = np.inf
+    try:
+        q = asm.assemble(mech, theta, x, R, q_ref)
+    except HexaPinError:
+        out["closure"][k] = np.inf
+        return False
+    out["closure"][k] = max(err, float(np.max(np.abs(cc.closure_residual(chain, q)))))
+    twist = v if w is None else np.concatenate([v, w])
+    accel = a if alpha is None else np.concatenate([a, alpha])
+    try:
+        jm = asm.joint_motion(mech, q, twist, accel)
+    except HexaPinError:
+        return False
+    out["q"][k], out["rcond"][k] = q, jm.rcond
+    out["J"][k] = np.linalg.inv(jm.twist_map)
+    out["M"][k] = cc.reduced_mass(chain, q, jm.S)
+    out["dtheta"][k], out["ddtheta"][k] = jm.dtheta, jm.ddtheta
+    out["energy"][k] = cc.kinetic_energy(chain, q, jm.dq)
+    out["tau"][k] = jm.S.T @ np.asarray(pin.rnea(chain.model, chain.data, q, jm.dq, jm.ddq))
+    try:
+        out["power"][k] = _power(mech, q, x, R, v, a, w, s)
+    except HexaPinError:
+        pass
+    return True
+
+
+def _fd_jacobian(model: Any, x: Array, R: Array | None, dof: int, h: float) -> Array:
+    cols = []
+    for j in range(dof):
+        if j < 3:
+            dx = np.zeros(3)
+            dx[j] = h
+            plus, minus = (model.inverse_kinematics(x + sg * dx, R) for sg in (1.0, -1.0))
+        else:
+            assert R is not None
+            turn = [Rotation.from_rotvec(sg * h * np.eye(3)[j - 3]).as_matrix()
+                    for sg in (1.0, -1.0)]
+            plus, minus = (model.inverse_kinematics(x, t @ R) for t in turn)
+        cols.append((np.asarray(plus) - np.asarray(minus)) / (2.0 * h))
+    return np.stack(cols, axis=-1)
+
+
+def model_errors(model: Any, mech: asm.Mechanism, refs: References, x: Array,
+                 R: Array | None, fd_step: float) -> dict[str, tuple[Array | None, str]]:
+    """Per row: the model's error per pose (N,) (NaN where the pose did not assemble) or
+    None when the model lacks the method, and what was compared."""
+    ok = refs.assembled
+    xs, Rs = x[ok], None if R is None else R[ok]
+
+    def spread(err: Array) -> Array:
+        full = np.full(len(x), np.nan)
+        full[ok] = err
+        return full
+
+    out: dict[str, tuple[Array | None, str]] = {
+        "closure": (refs.closure, "IK, then FK from the reference configuration [m, rad]")}
+    J = np.asarray(model.jacobian(xs, Rs)) if callable(getattr(model, "jacobian", None)) else None
+    out["jacobian"] = (None if J is None else spread(rel_err(J, refs.J[ok])),
+                       "J vs (platform twist map of S)^-1")
+    fd = _fd_jacobian(model, xs, Rs, mech.dof, fd_step)
+    out["jacobian_fd"] = (spread(rel_err(fd, refs.J[ok] if J is None else J)),
+                          f"central differences of the IK (step {fd_step:g}) vs "
+                          + ("Pinocchio's J" if J is None else "the model's J"))
+    has_m = callable(getattr(model, "mass_matrix", None))
+    M = np.asarray(model.mass_matrix(xs, Rs)) if has_m else None
+    out["mass"] = (None if M is None else spread(rel_err(M, refs.M[ok])), "M vs S^T M S")
+    dth = refs.dtheta[ok]
+    energy = None if M is None else 0.5 * np.einsum("ni,nij,nj->n", dth, M, dth)
+    out["energy"] = (None if energy is None else spread(rel_err(energy, refs.energy[ok])),
+                     "1/2 theta_dot^T M theta_dot vs Pinocchio's bodies")
+    out.update(_dynamics_errors(model, mech, refs, xs, Rs, spread))
+    return out
+
+
+def _dynamics_errors(model: Any, mech: asm.Mechanism, refs: References, xs: Array,
+                     Rs: Array | None, spread: Callable[[Array], Array],
+                     ) -> dict[str, tuple[Array | None, str]]:
+    ok = refs.assembled
+    if not callable(getattr(model, "inverse_dynamics", None)):
+        return {"inverse_dynamics": (None, "tau vs S^T rnea"),
+                "forward_dynamics": (None, "constraintDynamics(tau) vs theta_ddot"),
+                "power_balance": (None, "tau.theta_dot vs d(T+V)/dt")}
+
+    def pick(a: Array | None) -> Array | None:
+        return None if a is None else a[ok]
+
+    tau = np.asarray(model.inverse_dynamics(xs, Rs, refs.v[ok], pick(refs.omega), refs.a[ok],
+                                            pick(refs.alpha), refs.gravity))
+    chain = mech.chain
+    ddtheta = np.empty_like(tau)
+    for i, q in enumerate(refs.q[ok]):
+        dq = cc.null_space_map(chain, q) @ refs.dtheta[ok][i]
+        ddq = cc.constrained_accelerations(chain, q, dq, cc.actuated_torque_vector(chain, tau[i]))
+        ddtheta[i] = ddq[chain.actuated_v]
+    p_model = np.einsum("ni,ni->n", tau, refs.dtheta[ok])
+    scale = np.einsum("ni,ni->n", np.abs(tau), np.abs(refs.dtheta[ok]))
+    power = np.abs(p_model - refs.power[ok]) / np.where(scale > 0, scale, 1.0)
+    return {"inverse_dynamics": (spread(rel_err(tau, refs.tau[ok])), "tau vs S^T rnea"),
+            "forward_dynamics": (spread(rel_err(ddtheta, refs.ddtheta[ok])),
+                                 "constraintDynamics(tau) vs theta_ddot"),
+            "power_balance": (spread(power), "tau.theta_dot vs d(T+V)/dt, / sum|tau_i "
+                              "theta_dot_i|")}
