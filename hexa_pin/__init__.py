@@ -1,5 +1,6 @@
 """hexa-pin: verify, optimise and export designs of the 6-DOF Hexa parallel robot."""
 
+from hexa_pin.closedchain import ClosedChainModel, verify_model
 from hexa_pin.constraints import ConstraintLimits
 from hexa_pin.cycle import CycleResult, cycle_time
 from hexa_pin.design import Design
@@ -19,6 +20,7 @@ __version__ = "0.1.0"
 
 __all__ = [
     "PAPER_DESIGN_60",
+    "ClosedChainModel",
     "ConstraintLimits",
     "CycleResult",
     "Design",
@@ -40,5 +42,6 @@ __all__ = [
     "load_task",
     "mass_matrix",
     "motor_motion",
+    "verify_model",
     "workspace_volume",
 ]

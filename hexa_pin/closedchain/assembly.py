@@ -131,6 +131,11 @@ def assemble(mech: Mechanism, theta: Array, x: Array, R: Array | None, q0: Array
         f"gap {np.max(np.abs(r)):.3g} > {ASSEMBLY_TOL:g})")
 
 
+def neutral(mech: Mechanism) -> Array:
+    """The URDF's zero configuration (Pinocchio's neutral: identity free joints)."""
+    return np.array(pin.neutral(mech.chain.model))
+
+
 def reference_configuration(mech: Mechanism) -> Array:
     """The URDF's zero configuration projected onto the closures, every joint free: the
     assembled configuration whose branch the battery's own samples keep."""

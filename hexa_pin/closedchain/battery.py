@@ -92,11 +92,8 @@ def _check_model(model: object) -> None:
             f"{missing or ['inverse_kinematics']}")
 
 
-def _poses(model: Any, mech: asm.Mechanism, q_ref: Array, n: int,
-           rng: np.random.Generator, seed: int) -> Poses:
-    if _has(model, "sample_poses"):
-        x, R = model.sample_poses(n, seed)
-        return _checked_poses(x, R, mech.dof)
+def _sampled_poses(mech: asm.Mechanism, q_ref: Array, n: int,
+                   rng: np.random.Generator) -> Poses:
     xs, Rs = [], []
     theta_ref = q_ref[mech.actuated_q]
     for _ in range(20 * n):
@@ -131,15 +128,33 @@ def _checked_poses(x: Any, R: Any, dof: int) -> Poses:
     return Poses(xa, Ra)
 
 
-def _reference(model: Any, mech: asm.Mechanism) -> Array:
+def _given_reference(model: Any, mech: asm.Mechanism) -> Array | None:
     given = getattr(model, "reference_configuration", None)
     if given is None:
-        return asm.reference_configuration(mech)
+        return None
     q = np.array(given() if callable(given) else given, dtype=float)
     if q.shape != (mech.chain.model.nq,):
         raise InvalidInputError(
             f"reference_configuration has shape {q.shape}; the URDF has nq={mech.chain.model.nq}")
     return q
+
+
+def _poses_and_reference(model: Any, mech: asm.Mechanism, poses: tuple[Any, Any] | None,
+                         n: int, seed: int, rng: np.random.Generator) -> tuple[Poses, Array]:
+    q_ref = _given_reference(model, mech)
+    if poses is not None:
+        p = _checked_poses(*poses, mech.dof)
+    elif _has(model, "sample_poses"):
+        p = _checked_poses(*model.sample_poses(n, seed), mech.dof)
+    else:
+        if q_ref is None:
+            q_ref = asm.reference_configuration(mech)
+        return _sampled_poses(mech, q_ref, n, rng), q_ref
+    if q_ref is None:  # the first pose's assembly, from the URDF's zero configuration
+        R0 = None if p.R is None else p.R[0]
+        theta = np.asarray(model.inverse_kinematics(p.x[:1], None if R0 is None else R0[None]))
+        q_ref = asm.assemble(mech, theta[0], p.x[0], R0, asm.neutral(mech))
+    return p, q_ref
 
 
 def verify_model(model: ClosedChainModel, poses: tuple[Any, Any] | None = None,
@@ -150,8 +165,10 @@ def verify_model(model: ClosedChainModel, poses: tuple[Any, Any] | None = None,
     Args:
         model: a `ClosedChainModel`; an optional attribute `reference_configuration` (a
             configuration q of the URDF's Pinocchio model, or a function giving one) sets
-            the assembled configuration FK starts from and whose branch IK must keep;
-            without it the URDF's zero configuration projected onto the closures.
+            the assembled configuration FK starts from and whose branch IK must keep.
+            Without it: the assembly at the first pose checked, or, when the battery
+            samples the poses itself, the URDF's zero configuration projected onto the
+            closures.
         poses: (x (N, 3), R (N, 3, 3) or None) to check; None: `n_poses` sampled.
         n_poses: poses sampled when `poses` is None (at most `MAX_POSES`).
         seed: seeds the sampling and the random motions.
@@ -170,9 +187,7 @@ def verify_model(model: ClosedChainModel, poses: tuple[Any, Any] | None = None,
     chain = load_closed_chain(Path(model.urdf), Path(model.closures), model.base_frame)
     mech = asm.mechanism(chain, model.platform_frame, int(model.dof))
     rng = np.random.default_rng(seed)
-    q_ref = _reference(model, mech)
-    p = _checked_poses(*poses, mech.dof) if poses is not None else _poses(
-        model, mech, q_ref, n_poses, rng, seed)
+    p, q_ref = _poses_and_reference(model, mech, poses, n_poses, seed, rng)
     refs = pr.references(model, mech, q_ref, p.x, p.R, rng, progress)
     return BatteryReport(_rows(model, mech, refs, p), len(p.x), seed, mech.dof)
 

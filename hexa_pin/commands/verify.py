@@ -61,6 +61,9 @@ def register(sub: Any) -> None:
     p.add_argument("--radius-sweep", type=_float_list, default=[], metavar="R1,R2,...",
                    help="also report mass_paper_max_rel_err at these link radii [m]")
     p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--model", metavar="FILE.py:NAME",
+                   help="instead, run the closed-chain battery on the ClosedChainModel NAME "
+                   "(or a function returning one) in the Python file FILE.py")
     p.set_defaults(func=run)
 
 
@@ -131,6 +134,10 @@ def _table(report: VerifyReport) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.model is not None:
+        from hexa_pin.commands.verify_model import run_model
+
+        return run_model(args)
     rng = np.random.default_rng(args.seed)
     designs = _designs(args, rng)
     bar = None

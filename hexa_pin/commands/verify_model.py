@@ -1,0 +1,83 @@
+"""`hexa-pin verify --model FILE.py:NAME`: the battery on a user's closed-chain model.
+
+NAME in the Python file FILE.py is a `ClosedChainModel`, or a callable of no arguments that
+returns one. The file is the one the user names on the command line, run as Python by
+`importlib.util.spec_from_file_location`; nothing named in a data file is ever imported.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib.util
+import sys
+from pathlib import Path
+from typing import Any
+
+from hexa_pin.commands._common import print_json
+from hexa_pin.errors import HexaPinError, InvalidInputError
+
+#: The user's module is loaded under this name (and its file's stem), never as a package.
+MODULE_PREFIX = "hexa_pin_user_model_"
+
+
+def parse_model_option(text: str) -> tuple[Path, str]:
+    """FILE.py:NAME -> (path, NAME). Raises `InvalidInputError` naming the fault."""
+    path_text, sep, name = text.rpartition(":")
+    if not sep or not name.isidentifier():
+        raise InvalidInputError(f"--model={text!r}: expected FILE.py:NAME, NAME a Python name")
+    path = Path(path_text)
+    if path.suffix != ".py" or not path.is_file():
+        raise InvalidInputError(f"--model={text!r}: {path_text!r} is not a Python file (.py)")
+    return path, name
+
+
+def load_model(text: str) -> Any:
+    """The object NAME of FILE.py (called if it is a class or a model factory)."""
+    path, name = parse_model_option(text)
+    spec = importlib.util.spec_from_file_location(MODULE_PREFIX + path.stem, path)
+    if spec is None or spec.loader is None:
+        raise InvalidInputError(f"--model={text!r}: cannot load {str(path)!r} as Python")
+    module = importlib.util.module_from_spec(spec)
+    try:
+        spec.loader.exec_module(module)
+    except HexaPinError:
+        raise
+    except Exception as exc:  # the user's code: one line, exit 2, not a traceback
+        raise InvalidInputError(
+            f"--model={text!r}: running {path.name} raised {type(exc).__name__}: {exc}"
+        ) from None
+    if not hasattr(module, name):
+        raise InvalidInputError(f"--model={text!r}: {path.name} defines no {name!r}")
+    obj = getattr(module, name)
+    if isinstance(obj, type) or (callable(obj) and not hasattr(obj, "inverse_kinematics")):
+        try:
+            obj = obj()
+        except HexaPinError:
+            raise
+        except Exception as exc:
+            raise InvalidInputError(
+                f"--model={text!r}: {name}() raised {type(exc).__name__}: {exc}") from None
+    return obj
+
+
+def run_model(args: argparse.Namespace) -> int:
+    """Run the battery on `--model` with `--poses` and `--seed`; exit 1 when a row fails."""
+    from hexa_pin.closedchain.battery import verify_model
+
+    model = load_model(args.model)
+    bar = None
+    if sys.stderr.isatty():
+        from tqdm import tqdm
+
+        bar = tqdm(total=args.poses, file=sys.stderr, desc="verify", unit="pose", leave=False)
+    try:
+        report = verify_model(model, n_poses=args.poses, seed=args.seed,
+                              progress=bar.update if bar is not None else None)
+    finally:
+        if bar is not None:
+            bar.close()
+    if args.json:
+        print_json(report.to_dict())
+    else:
+        print(report.table())
+    return 0 if report.passed else 1
