@@ -143,9 +143,10 @@ def _poses_and_reference(model: Any, mech: asm.Mechanism, poses: tuple[Any, Any]
                          n: int, seed: int, rng: np.random.Generator) -> tuple[Poses, Array]:
     q_ref = _given_reference(model, mech)
     if poses is not None:
-        p = _checked_poses(*poses, mech.dof)
+        p = _checked_poses(poses[0], poses[1], mech.dof)
     elif _has(model, "sample_poses"):
-        p = _checked_poses(*model.sample_poses(n, seed), mech.dof)
+        x, R = model.sample_poses(n, seed)
+        p = _checked_poses(x, R, mech.dof)
     else:
         if q_ref is None:
             q_ref = asm.reference_configuration(mech)
