@@ -151,11 +151,21 @@ def _poses_and_reference(model: Any, mech: asm.Mechanism, poses: tuple[Any, Any]
         if q_ref is None:
             q_ref = asm.reference_configuration(mech)
         return _sampled_poses(mech, q_ref, n, rng), q_ref
-    if q_ref is None:  # the first pose's assembly, from the URDF's zero configuration
-        R0 = None if p.R is None else p.R[0]
-        theta = np.asarray(model.inverse_kinematics(p.x[:1], None if R0 is None else R0[None]))
-        q_ref = asm.assemble(mech, theta[0], p.x[0], R0, asm.neutral(mech))
+    if q_ref is None:
+        q_ref = _first_assembly(model, mech, p)
     return p, q_ref
+
+
+def _first_assembly(model: Any, mech: asm.Mechanism, p: Poses) -> Array:
+    """The first pose's assembly at the model's angles, from the URDF's zero configuration;
+    where it has none (a wrong IK), that zero configuration: FK from it then misses every
+    pose, and the `closure` row says so."""
+    R0 = None if p.R is None else p.R[0]
+    try:
+        theta = np.asarray(model.inverse_kinematics(p.x[:1], None if R0 is None else R0[None]))
+        return asm.assemble(mech, theta[0], p.x[0], R0, asm.neutral(mech))
+    except HexaPinError:
+        return asm.neutral(mech)
 
 
 def verify_model(model: ClosedChainModel, poses: tuple[Any, Any] | None = None,

@@ -150,12 +150,16 @@ class BatteryReport:
                 x = ", ".join(f"{v:.4g}" for v in r.worst_pose["x"])
                 where = f"#{r.worst_pose['index']} x=({x}) rcond {r.worst_pose['rcond']:.2g}"
             lines.append(f"{r.name:26} {worst:>10} {r.tolerance:10.0e}  {r.status:9} {where}")
-        lines.append("worst error per conditioning bin (poses):")
+        lines.append("per conditioning bin: poses, and the row nearest (or most over) its "
+                     "tolerance")
         for i, label in enumerate(bin_labels()):
-            cells = [f"{r.name} {r.bins[i].worst:.1e}" for r in self.rows
-                     if r.bins and r.bins[i].worst is not None]
+            cells = [(w / r.tolerance, w, r.name) for r in self.rows if r.bins
+                     for w in (r.bins[i].worst,) if w is not None]
             count = next((r.bins[i].poses for r in self.rows if r.bins), 0)
-            lines.append(f"  {label:24} {count:5d}  " + ("; ".join(cells[:3]) +
-                                                         (" ..." if len(cells) > 3 else "")))
+            top = ""
+            if cells:
+                ratio, w_top, name = max(cells)
+                top = f"{name} {w_top:.3e} ({ratio:.2g} x tolerance)"
+            lines.append(f"  {label:24} {count:5d}  {top}")
         lines.append("PASSED" if self.passed else "FAILED: " + ", ".join(self.failures))
         return "\n".join(lines)

@@ -1,0 +1,53 @@
+"""`hexa-pin verify --model FILE.py:NAME`: the battery from the command line."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from hexa_pin.cli import main
+
+EXAMPLE = Path(__file__).resolve().parent.parent / "examples" / "hexa_model.py"
+
+
+def test_the_readmes_example_passes_with_json(capsys):
+    code = main(["verify", "--model", f"{EXAMPLE}:Design60", "--poses", "3", "--json"])
+    out = json.loads(capsys.readouterr().out)
+    assert code == 0 and out["passed"] is True
+    names = [r["name"] for r in out["rows"]]
+    assert names[:3] == ["closure", "jacobian", "jacobian_fd"]
+    for row in out["rows"]:
+        assert {"name", "worst", "tolerance", "passed", "worst_pose"} <= row.keys()
+
+
+def test_a_failing_row_exits_1(tmp_path, capsys):
+    wrong = tmp_path / "wrong.py"
+    wrong.write_text(
+        f"import importlib.util\n"
+        f"spec = importlib.util.spec_from_file_location('ex', {str(EXAMPLE)!r})\n"
+        "ex = importlib.util.module_from_spec(spec); spec.loader.exec_module(ex)\n"
+        "class Wrong(ex.Design60):\n"
+        "    def inverse_kinematics(self, x, R):\n"
+        "        return super().inverse_kinematics(x, R)[..., [1, 0, 2, 3, 4, 5]]\n")
+    code = main(["verify", "--model", f"{wrong}:Wrong", "--poses", "2"])
+    out = capsys.readouterr().out
+    assert code == 1 and "FAILED: closure" in out
+
+
+@pytest.mark.parametrize("spec, word", [
+    ("nofile.py:X", "not a Python file"),
+    ("{example}", "FILE.py:NAME"),
+    ("{example}:NotThere", "defines no"),
+    ("{yaml}:X", "not a Python file"),
+    ("{raises}:X", "raised RuntimeError"),
+])
+def test_bad_model_options_are_one_line_exit_2(tmp_path, capsys, spec, word):
+    (tmp_path / "robot.yaml").write_text("closed_loop: []\n")
+    (tmp_path / "raises.py").write_text("raise RuntimeError('boom')\n")
+    text = spec.format(example=EXAMPLE, yaml=tmp_path / "robot.yaml",
+                       raises=tmp_path / "raises.py")
+    code = main(["verify", "--model", text])
+    err = capsys.readouterr().err
+    assert code == 2 and word in err and len(err.strip().splitlines()) == 1
