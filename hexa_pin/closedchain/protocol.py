@@ -41,6 +41,13 @@ class ClosedChainModel(Protocol):
 
     A pose is the platform frame's origin x (N, 3) [m] and rotation R (N, 3, 3) in the base
     frame's axes. Optional methods: `OPTIONAL_METHODS`.
+
+    Beyond the protocol the battery reads one optional attribute, `reference_configuration`:
+    a configuration q (nq,) of the URDF's Pinocchio model that closes the loops on the IK's
+    branch (or a function of no arguments returning one). Forward kinematics starts there,
+    so that IK on another branch fails `closure`; without it the battery starts from the
+    assembly at the first pose checked (or, sampling poses itself, from the URDF's zero
+    configuration projected onto the closures).
     """
 
     urdf: Path
