@@ -141,3 +141,36 @@ def test_given_poses_are_checked_and_the_report_is_frozen(hexa):
     out = report.to_dict()
     assert out["passed"] is True
     assert {"name", "worst", "tolerance", "passed", "worst_pose"} <= out["rows"][0].keys()
+
+
+def test_without_mujoco_its_rows_are_not_run(hexa, monkeypatch):
+    import hexa_pin.closedchain
+
+    # as if `import mujoco` had failed: the route's module cannot be imported
+    monkeypatch.delattr(hexa_pin.closedchain, "mujoco_route", raising=False)
+    monkeypatch.setitem(__import__("sys").modules, "hexa_pin.closedchain.mujoco_route", None)
+    report = hp.verify_model(hexa, n_poses=2)
+    for name in ("mujoco_mass", "mujoco_inverse_dynamics"):
+        assert report.row(name).status == "not run" and report.row(name).passed is None
+    assert report.passed and report.row("mass").passed
+
+
+@dataclasses.dataclass(frozen=True)
+class JacobianTransposed(HexaBatteryModel):
+    def jacobian(self, x, R):
+        return super().jacobian(x, R)[:, :5]
+
+
+@pytest.mark.parametrize("poses, word", [
+    ((np.zeros((2, 2)), None), "shape"),
+    ((np.full((1, 3), np.nan), np.eye(3)[None]), "finite"),
+    ((np.zeros((1, 3)), np.eye(3)), "R must be"),
+])
+def test_bad_poses_and_shapes_are_refused_by_name(hexa, poses, word):
+    with pytest.raises(hp.HexaPinError, match=word):
+        hp.verify_model(hexa, poses=poses)
+
+
+def test_a_method_of_the_wrong_shape_is_named(hexa):
+    with pytest.raises(hp.HexaPinError, match=r"JacobianTransposed.jacobian returned shape"):
+        hp.verify_model(_wrong(JacobianTransposed, hexa), n_poses=2)

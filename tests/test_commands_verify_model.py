@@ -42,12 +42,20 @@ def test_a_failing_row_exits_1(tmp_path, capsys):
     ("{example}:NotThere", "defines no"),
     ("{yaml}:X", "not a Python file"),
     ("{raises}:X", "raised RuntimeError"),
+    ("{broken}:Broken", "ZeroDivisionError"),
 ])
 def test_bad_model_options_are_one_line_exit_2(tmp_path, capsys, spec, word):
     (tmp_path / "robot.yaml").write_text("closed_loop: []\n")
     (tmp_path / "raises.py").write_text("raise RuntimeError('boom')\n")
+    (tmp_path / "broken.py").write_text(
+        f"import importlib.util\n"
+        f"spec = importlib.util.spec_from_file_location('ex', {str(EXAMPLE)!r})\n"
+        "ex = importlib.util.module_from_spec(spec); spec.loader.exec_module(ex)\n"
+        "class Broken(ex.Design60):\n"
+        "    def mass_matrix(self, x, R):\n"
+        "        return 1 / 0\n")
     text = spec.format(example=EXAMPLE, yaml=tmp_path / "robot.yaml",
-                       raises=tmp_path / "raises.py")
+                       raises=tmp_path / "raises.py", broken=tmp_path / "broken.py")
     code = main(["verify", "--model", text])
     err = capsys.readouterr().err
     assert code == 2 and word in err and len(err.strip().splitlines()) == 1

@@ -25,6 +25,7 @@ from numpy.typing import NDArray
 
 from hexa_pin.closedchain import assembly as asm
 from hexa_pin.closedchain.loading import MAX_URDF_BYTES, load_robot_yaml, read_bounded
+from hexa_pin.closedchain.pinocchio_route import call
 from hexa_pin.closedchain.report import rel_err
 from hexa_pin.errors import ModelFileError
 from hexa_pin.model import constrained as cc
@@ -175,15 +176,15 @@ def errors(model: Any, mech: asm.Mechanism, refs: Any, x: Array, R: Array | None
     xs, Rs = x[ok], None if R is None else R[ok]
     full = np.full(N, np.nan)
     if callable(getattr(model, "mass_matrix", None)):
-        full[ok] = rel_err(np.asarray(model.mass_matrix(xs, Rs)), M_mj[ok])
+        full[ok] = rel_err(call(model, "mass_matrix", (len(xs), n, n), xs, Rs), M_mj[ok])
         out["mujoco_mass"] = (full.copy(), "M vs S^T mj_fullM S")
     else:
         out["mujoco_mass"] = (None, "M vs S^T mj_fullM S")
     if callable(getattr(model, "inverse_dynamics", None)):
         pick = (None, None) if refs.omega is None else (refs.omega[ok], refs.alpha[ok])
-        tau = model.inverse_dynamics(xs, Rs, refs.v[ok], pick[0], refs.a[ok], pick[1],
-                                     refs.gravity)
-        full[ok] = rel_err(np.asarray(tau), tau_mj[ok])
+        tau = call(model, "inverse_dynamics", (len(xs), n), xs, Rs, refs.v[ok], pick[0],
+                   refs.a[ok], pick[1], refs.gravity)
+        full[ok] = rel_err(tau, tau_mj[ok])
         out["mujoco_inverse_dynamics"] = (full, "tau vs S^T mj_inverse")
     else:
         out["mujoco_inverse_dynamics"] = (None, "tau vs S^T mj_inverse")

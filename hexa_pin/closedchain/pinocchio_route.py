@@ -15,7 +15,7 @@ from scipy.spatial.transform import Rotation
 
 from hexa_pin.closedchain import assembly as asm
 from hexa_pin.closedchain.report import rel_err
-from hexa_pin.errors import HexaPinError
+from hexa_pin.errors import HexaPinError, InvalidInputError
 from hexa_pin.model import constrained as cc
 
 Array = NDArray[np.float64]
@@ -68,22 +68,23 @@ def rcond_at(mech: asm.Mechanism, q: Array) -> float:
     return asm.dependent_rcond(cc.constraint_jacobian(mech.chain, q), mech.chain.actuated_v)
 
 
-def _ik(model: Any, x: Array, R: Array | None) -> tuple[Array, NDArray[np.bool_]]:
+def _ik(model: Any, x: Array, R: Array | None, n: int) -> tuple[Array, NDArray[np.bool_]]:
+    """The model's angles (N, n) and where it gave them; a pose its IK refuses (a
+    `HexaPinError`) gets NaN angles, found by asking pose by pose."""
     try:
-        return np.asarray(model.inverse_kinematics(x, R), dtype=float), np.ones(len(x), bool)
+        theta = np.asarray(model.inverse_kinematics(x, R), dtype=float)
     except HexaPinError:
-        pass
-    out, ok = [], []
-    for k in range(len(x)):
-        try:
-            out.append(np.asarray(model.inverse_kinematics(
-                x[k:k + 1], None if R is None else R[k:k + 1]), dtype=float)[0])
-            ok.append(True)
-        except HexaPinError:
-            out.append(None)
-            ok.append(False)
-    n = next((len(t) for t in out if t is not None), 1)
-    return np.array([np.full(n, np.nan) if t is None else t for t in out]), np.array(ok)
+        theta = np.full((len(x), n), np.nan)
+        for k in range(len(x)):
+            try:
+                theta[k] = np.asarray(model.inverse_kinematics(
+                    x[k:k + 1], None if R is None else R[k:k + 1]), dtype=float).reshape(n)
+            except HexaPinError:
+                pass
+    if theta.shape != (len(x), n):
+        raise InvalidInputError(f"{type(model).__name__}.inverse_kinematics returned shape "
+                                f"{theta.shape}; expected {(len(x), n)}")
+    return theta, np.all(np.isfinite(theta), axis=1)
 
 
 def _unit(rng: np.random.Generator, n: int) -> Array:
@@ -125,7 +126,7 @@ def references(model: Any, mech: asm.Mechanism, q_ref: Array, x: Array, R: Array
                progress: Callable[[int], object] | None = None) -> References:
     """Pinocchio's side of every row at the poses (x, R) (`References`)."""
     N, n, dof, nq = len(x), mech.n, mech.dof, mech.chain.model.nq
-    theta, ok = _ik(model, x, R)
+    theta, ok = _ik(model, x, R, n)
     v, a = SPEED * _unit(rng, N), ACCEL * _unit(rng, N)
     omega = None if dof == 3 else SPIN * _unit(rng, N)
     s = SPIN_ACCEL * rng.uniform(-1.0, 1.0, N)
@@ -185,18 +186,31 @@ def _pose(mech: asm.Mechanism, q_ref: Array, theta: Array, x: Array, R: Array | 
     return True
 
 
-def _fd_jacobian(model: Any, x: Array, R: Array | None, dof: int, h: float) -> Array:
-    cols = []
+def call(model: Any, method: str, shape: tuple[int, ...], *args: Any) -> Array:
+    """`model.method(*args)` as a float array of `shape`; raises `InvalidInputError` naming
+    the method when it returns another shape or a non-finite value."""
+    out = np.asarray(getattr(model, method)(*args), dtype=float)
+    if out.shape != shape:
+        raise InvalidInputError(f"{type(model).__name__}.{method} returned shape {out.shape}; "
+                                f"expected {shape}")
+    if not np.all(np.isfinite(out)):
+        raise InvalidInputError(f"{type(model).__name__}.{method} returned a non-finite value")
+    return out
+
+
+def _fd_jacobian(model: Any, x: Array, R: Array | None, dof: int, n: int, h: float) -> Array:
+    cols, shape = [], (len(x), n)
     for j in range(dof):
         if j < 3:
             dx = np.zeros(3)
             dx[j] = h
-            plus, minus = (model.inverse_kinematics(x + sg * dx, R) for sg in (1.0, -1.0))
+            plus, minus = (call(model, "inverse_kinematics", shape, x + sg * dx, R)
+                           for sg in (1.0, -1.0))
         else:
             assert R is not None
             turn = [Rotation.from_rotvec(sg * h * np.eye(3)[j - 3]).as_matrix()
                     for sg in (1.0, -1.0)]
-            plus, minus = (model.inverse_kinematics(x, t @ R) for t in turn)
+            plus, minus = (call(model, "inverse_kinematics", shape, x, t @ R) for t in turn)
         cols.append((np.asarray(plus) - np.asarray(minus)) / (2.0 * h))
     return np.stack(cols, axis=-1)
 
@@ -215,15 +229,17 @@ def model_errors(model: Any, mech: asm.Mechanism, refs: References, x: Array,
 
     out: dict[str, tuple[Array | None, str]] = {
         "closure": (refs.closure, "IK, then FK from the reference configuration [m, rad]")}
-    J = np.asarray(model.jacobian(xs, Rs)) if callable(getattr(model, "jacobian", None)) else None
+    N, n = len(xs), mech.n
+    J = (call(model, "jacobian", (N, n, mech.dof), xs, Rs)
+         if callable(getattr(model, "jacobian", None)) else None)
     out["jacobian"] = (None if J is None else spread(rel_err(J, refs.J[ok])),
                        "J vs (platform twist map of S)^-1")
-    fd = _fd_jacobian(model, xs, Rs, mech.dof, fd_step)
+    fd = _fd_jacobian(model, xs, Rs, mech.dof, mech.n, fd_step)
     out["jacobian_fd"] = (spread(rel_err(fd, refs.J[ok] if J is None else J)),
                           f"central differences of the IK (step {fd_step:g}) vs "
                           + ("Pinocchio's J" if J is None else "the model's J"))
     has_m = callable(getattr(model, "mass_matrix", None))
-    M = np.asarray(model.mass_matrix(xs, Rs)) if has_m else None
+    M = call(model, "mass_matrix", (N, n, n), xs, Rs) if has_m else None
     out["mass"] = (None if M is None else spread(rel_err(M, refs.M[ok])), "M vs S^T M S")
     dth = refs.dtheta[ok]
     energy = None if M is None else 0.5 * np.einsum("ni,nij,nj->n", dth, M, dth)
@@ -245,8 +261,8 @@ def _dynamics_errors(model: Any, mech: asm.Mechanism, refs: References, xs: Arra
     def pick(a: Array | None) -> Array | None:
         return None if a is None else a[ok]
 
-    tau = np.asarray(model.inverse_dynamics(xs, Rs, refs.v[ok], pick(refs.omega), refs.a[ok],
-                                            pick(refs.alpha), refs.gravity))
+    tau = call(model, "inverse_dynamics", (len(xs), mech.n), xs, Rs, refs.v[ok],
+               pick(refs.omega), refs.a[ok], pick(refs.alpha), refs.gravity)
     chain = mech.chain
     ddtheta = np.empty_like(tau)
     for i, q in enumerate(refs.q[ok]):

@@ -10,6 +10,7 @@ from __future__ import annotations
 import argparse
 import importlib.util
 import sys
+import traceback
 from pathlib import Path
 from typing import Any
 
@@ -62,9 +63,15 @@ def load_model(text: str) -> Any:
 
 def run_model(args: argparse.Namespace) -> int:
     """Run the battery on `--model` with `--poses` and `--seed`; exit 1 when a row fails."""
+    return run_battery(load_model(args.model), args, f"--model={args.model!r}")
+
+
+def run_battery(model: Any, args: argparse.Namespace, where: str = "the model") -> int:
+    """The battery on `model` (a family's, or the user's) with `--poses`, `--seed` and
+    `--json`: the table or JSON on stdout, exit 1 when a row fails. An exception the model's
+    own code raises (not a `HexaPinError`) is one line naming it, exit 2."""
     from hexa_pin.closedchain.battery import verify_model
 
-    model = load_model(args.model)
     bar = None
     if sys.stderr.isatty():
         from tqdm import tqdm
@@ -73,6 +80,13 @@ def run_model(args: argparse.Namespace) -> int:
     try:
         report = verify_model(model, n_poses=args.poses, seed=args.seed,
                               progress=bar.update if bar is not None else None)
+    except HexaPinError:
+        raise
+    except Exception as exc:  # the model's code: a one-line error, not a traceback
+        frame = traceback.extract_tb(exc.__traceback__)[-1]
+        raise InvalidInputError(
+            f"{where}: {type(exc).__name__}: {exc} (at {Path(frame.filename).name}:"
+            f"{frame.lineno})") from None
     finally:
         if bar is not None:
             bar.close()
