@@ -59,3 +59,9 @@ def test_bad_model_options_are_one_line_exit_2(tmp_path, capsys, spec, word):
     code = main(["verify", "--model", text])
     err = capsys.readouterr().err
     assert code == 2 and word in err and len(err.strip().splitlines()) == 1
+
+
+def test_hexa_design_options_are_refused_with_model(capsys):
+    code = main(["verify", "--model", f"{EXAMPLE}:Design60", "--gamma", "0.2,0.15,120,0.25,0.4"])
+    err = capsys.readouterr().err
+    assert code == 2 and "--gamma" in err and len(err.strip().splitlines()) == 1

@@ -14,7 +14,7 @@ import traceback
 from pathlib import Path
 from typing import Any
 
-from hexa_pin.commands._common import print_json
+from hexa_pin.commands._common import given_design_options, print_json
 from hexa_pin.errors import HexaPinError, InvalidInputError
 
 #: The user's module is loaded under this name (and its file's stem), never as a package.
@@ -62,7 +62,16 @@ def load_model(text: str) -> Any:
 
 
 def run_model(args: argparse.Namespace) -> int:
-    """Run the battery on `--model` with `--poses` and `--seed`; exit 1 when a row fails."""
+    """Run the battery on `--model` with `--poses` and `--seed`; exit 1 when a row fails.
+
+    Raises `InvalidInputError` when a Hexa design option is given too (it would be ignored).
+    """
+    given = sorted(given_design_options(args))
+    if args.gamma is not None or args.radius_sweep or given:
+        names = ["gamma"] * (args.gamma is not None) + ["radius-sweep"] * bool(
+            args.radius_sweep) + [g.replace("_", "-") for g in given]
+        raise InvalidInputError(
+            f"--model takes no Hexa design option; drop {', '.join('--' + n for n in names)}")
     return run_battery(load_model(args.model), args, f"--model={args.model!r}")
 
 
