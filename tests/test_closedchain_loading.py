@@ -86,3 +86,13 @@ def test_the_examples_files_are_design_60s(tmp_path):
             f"{shipped} is stale: rewrite it with hexa_pin.model.hexa_battery."
             "write_battery_files(Design.from_gamma(PAPER_DESIGN_60), 'examples/hexa60', "
             "force=True)")
+
+
+def test_the_mjcf_written_from_urdf_and_closures_reloads_with_its_loops():
+    mujoco = pytest.importorskip("mujoco")
+    from hexa_pin.closedchain.mujoco_route import mjcf_spec
+
+    xml = mjcf_spec(EXAMPLE / "hexa.urdf", EXAMPLE / "robot.yaml").to_xml()
+    model = mujoco.MjModel.from_xml_string(xml)
+    assert model.neq == 6 and xml.count("<connect") == 6
+    assert model.nv == load_closed_chain(EXAMPLE / "hexa.urdf", EXAMPLE / "robot.yaml").model.nv
