@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 import sys
+import tempfile
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -17,6 +19,7 @@ from hexa_pin.commands._common import (
     print_json,
     seed_int,
 )
+from hexa_pin.commands._delta import add_family_arg
 from hexa_pin.design import LAYOUTS, Design, parse_gamma, random_designs
 from hexa_pin.errors import InvalidInputError
 from hexa_pin.kinematics import inverse_kinematics
@@ -64,7 +67,24 @@ def register(sub: Any) -> None:
     p.add_argument("--model", metavar="FILE.py:NAME",
                    help="instead, run the closed-chain battery on the ClosedChainModel NAME "
                    "(or a function returning one) in the Python file FILE.py")
+    add_family_arg(p)
+    p.add_argument("--lumped", action="store_true",
+                   help="--family delta: check Codourey's lumped model (each rod's mass split "
+                   "between its ends) instead of the exact one; it fails the mass and "
+                   "dynamics rows by design, which sizes its departure")
     p.set_defaults(func=run)
+
+
+def _delta(args: argparse.Namespace) -> int:
+    """The battery on the Delta's analytic model (its files in a temporary folder)."""
+    from hexa_pin.commands._delta import delta_design
+    from hexa_pin.commands.verify_model import run_battery
+    from hexa_pin.families.delta.model import DeltaModel
+
+    design = delta_design(args)
+    with tempfile.TemporaryDirectory(prefix="hexa-pin-delta-") as folder:
+        model = DeltaModel.build(design, folder=Path(folder), lumped=args.lumped)
+        return run_battery(model, args, "--family delta")
 
 
 def _designs(args: argparse.Namespace, rng: np.random.Generator) -> list[Design]:
@@ -138,6 +158,10 @@ def run(args: argparse.Namespace) -> int:
         from hexa_pin.commands.verify_model import run_model
 
         return run_model(args)
+    if args.family == "delta":
+        return _delta(args)
+    if args.lumped:
+        raise InvalidInputError("--lumped is the Delta's (--family delta)")
     rng = np.random.default_rng(args.seed)
     designs = _designs(args, rng)
     bar = None
