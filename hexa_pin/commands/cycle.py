@@ -91,8 +91,8 @@ def run(args: argparse.Namespace) -> int:
         from hexa_pin.files import check_output_path
         from hexa_pin.viz.cycle_plot import PLOT_FORMATS
 
-        check_suffix(args.plot, "--plot", tuple(f".{f}" for f in PLOT_FORMATS))
         check_output_path(args.plot, args.force, "--plot")
+        check_suffix(args.plot, "--plot", tuple(f".{f}" for f in PLOT_FORMATS))
     result = cycle_time(design, task, grid=args.grid)
     if not result.feasible:
         where = args.task.name if args.task is not None else f"the task of {args.run}"

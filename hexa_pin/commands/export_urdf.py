@@ -9,6 +9,8 @@ from typing import Any
 import numpy as np
 
 from hexa_pin.commands._common import add_design_args, path_arg
+from hexa_pin.commands._delta import add_family_arg
+from hexa_pin.commands._delta import export as delta_export
 from hexa_pin.commands._run_design import (
     add_run_args,
     design_from_run_or_args,
@@ -16,7 +18,8 @@ from hexa_pin.commands._run_design import (
 )
 from hexa_pin.design import Design
 from hexa_pin.errors import InvalidInputError
-from hexa_pin.files import Output, check_output_path
+from hexa_pin.files import Output, check_output_path, check_together, hold_output_locks
+from hexa_pin.loads import DEFAULT_MOUNT, MOUNTS
 
 
 def register(sub: Any) -> None:
@@ -35,11 +38,16 @@ def register(sub: Any) -> None:
     out.add_argument("--package", type=path_arg, metavar="DIR",
                      help="write a description package instead (example-robot-data layout: "
                      "urdf/, mjcf/, package.xml, README.md, robot.yaml); --force replaces "
-                     "only a package hexa-pin wrote")
+                     "only the files hexa-pin's manifest of it lists and deletes nothing")
     p.add_argument("--mjcf", type=path_arg, metavar="FILE",
                    help="also write an MJCF (MuJoCo) model with the loops closed by "
                    "<connect> constraints, e.g. hexa.xml")
+    p.add_argument("--mount", choices=MOUNTS, default=DEFAULT_MOUNT,
+                   help="how the base hangs in the files' world (z up, gravity -9.81 along "
+                   "it, REP 103): ceiling (default: base z points down, hexa-pin's gravity "
+                   "+9.81 along base z) or floor")
     p.add_argument("--force", action="store_true", help="overwrite existing files")
+    add_family_arg(p)  # --family delta: -o writes robot.yaml beside OUT
     p.set_defaults(func=run)
 
 
@@ -50,21 +58,30 @@ def design_for(args: argparse.Namespace) -> Design:
 
 def run(args: argparse.Namespace) -> int:
     from hexa_pin.model.mjcf import mjcf_string
-    from hexa_pin.model.urdf import write_model
+    from hexa_pin.model.urdf import closures_path_for, write_model
 
+    if args.family == "delta":
+        return delta_export(args)
     design = design_for(args)
     if args.package is not None:
         return _package(args, design)
     # what is refused whatever is there; an existing file is write_model's to judge, as a
     # crashed export's own files may be replaced without --force
     check_output_path(args.output, True, "-o")
-    extra = []
     if args.mjcf is not None:
         check_output_path(args.mjcf, True, "--mjcf")
-        # an MJCF needs an assembled reference pose: find out it has one before writing
-        mjcf_text = mjcf_string(design, model_name=args.mjcf.stem or "hexa")
-        extra.append(Output(args.mjcf, mjcf_text.encode("utf-8"), "--mjcf"))
-    urdf_path, yaml_path = write_model(design, args.output, force=args.force, extra=extra)
+    outputs = [(args.output, "-o"), (closures_path_for(args.output), "closures"),
+               *([(args.mjcf, "--mjcf")] if args.mjcf is not None else [])]
+    with hold_output_locks(outputs):  # one owner from the first check to the last write
+        check_together(outputs, args.force)
+        extra = []
+        if args.mjcf is not None:
+            # an MJCF needs an assembled reference pose: find out it has one before writing
+            mjcf_text = mjcf_string(design, model_name=args.mjcf.stem or "hexa",
+                                    mount=args.mount)
+            extra.append(Output(args.mjcf, mjcf_text.encode("utf-8"), "--mjcf"))
+        urdf_path, yaml_path = write_model(design, args.output, force=args.force,
+                                           extra=extra, mount=args.mount, lock=False)
     print(f"wrote {urdf_path} and {yaml_path}")
     if args.mjcf is not None:
         print(f"wrote {args.mjcf}")
@@ -86,14 +103,16 @@ def _warn_unreachable(args: argparse.Namespace, design: Design) -> None:
 
 def _package(args: argparse.Namespace, design: Design) -> int:
     from hexa_pin.indices import global_indices
-    from hexa_pin.model.package import check_package_folder, write_package
+    from hexa_pin.model.package import check_package_folder, package_lock, write_package
 
     if args.mjcf is not None:
         raise InvalidInputError("--package writes its own mjcf/hexa.xml; drop --mjcf")
-    check_package_folder(args.package, args.force)  # before the scoring
-    settings = settings_of_run_or_design(args, design)
-    source = f"{args.run}, rank {args.rank}" if args.run is not None else "a design vector"
-    folder = write_package(design, args.package, global_indices(design, settings=settings),
-                           settings, source=source, force=args.force)
+    with package_lock(args.package):  # one owner from the first check to the last write
+        check_package_folder(args.package, args.force)  # before the scoring
+        settings = settings_of_run_or_design(args, design)
+        source = f"{args.run}, rank {args.rank}" if args.run is not None else "a design vector"
+        folder = write_package(design, args.package, global_indices(design, settings=settings),
+                               settings, source=source, force=args.force, mount=args.mount,
+                               lock=False)
     print(f"wrote the description package {folder}")
     return 0

@@ -1,8 +1,8 @@
 """`hexa-pin view`: the robot in meshcat at one pose or sweeping the workspace.
 
-Starts meshcat's server, prints its URL and keeps it until Ctrl-C (or `--duration S`);
-`--html FILE` writes a self-contained static scene instead. Either way the server this
-command started is stopped before it returns.
+Starts meshcat's server, prints its URL and keeps it until Ctrl-C (exit 130; SIGTERM 143) or
+`--duration S` (exit 0); `--html FILE` writes a self-contained static scene instead. Either
+way the server this command started is stopped before it returns.
 """
 
 from __future__ import annotations
@@ -25,6 +25,8 @@ from hexa_pin.commands._common import (
     path_arg,
     positive_int,
 )
+from hexa_pin.commands._delta import add_family_arg
+from hexa_pin.commands._delta import view as delta_view
 from hexa_pin.commands._run_design import (
     add_run_args,
     design_from_run_or_args,
@@ -32,7 +34,7 @@ from hexa_pin.commands._run_design import (
 )
 from hexa_pin.design import Design
 from hexa_pin.errors import InvalidInputError
-from hexa_pin.files import check_output_path, write_output
+from hexa_pin.files import check_output_path, hold_output_locks, write_output
 from hexa_pin.geometry import Geometry
 from hexa_pin.indices import IndexSettings, local_indices, position_indices
 from hexa_pin.kinematics import leg_state, require_regular, rotation_from_rpy_deg
@@ -44,6 +46,7 @@ if TYPE_CHECKING:  # meshcat is imported only when viewing
 Array = NDArray[np.float64]
 
 COLOUR_CHOICES = ("none", "inv_kJ", "inv_kM")
+DEFAULT_POSE = "0,0,0.30"  # the Hexa's platform centre [m] when --pose is not given
 #: Key frames per edge of the sweep's path; at 30 fps one edge takes half a second.
 SWEEP_STEPS = 15
 #: Grid points per axis of the dexterity point cloud drawn with `--color` (343 points: a
@@ -55,7 +58,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("view", help="show a design in meshcat (or write a static HTML scene)")
     add_design_args(p)
     add_run_args(p)
-    p.add_argument("--pose", default="0,0,0.30", metavar="x,y,z", help="platform centre [m]")
+    p.add_argument("--pose", metavar="x,y,z",
+                   help="platform centre [m] (default 0,0,0.30; the Delta's home)")
     p.add_argument("--rpy", default="0,0,0", metavar="r,p,y", help="platform roll,pitch,yaw [deg]")
     p.add_argument("--sweep", choices=("workspace",),
                    help="animate a path through the workspace: the run's box, or the paper's cube")
@@ -73,6 +77,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--force", action="store_true", help="overwrite an existing --html FILE")
     p.add_argument("--duration", type=float, metavar="S",
                    help="keep the server S seconds instead of until Ctrl-C (not with --html)")
+    add_family_arg(p)
     p.set_defaults(func=run)
 
 
@@ -95,13 +100,22 @@ def local_index(design: Design, settings: IndexSettings, positions: Array,
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.html is None:
+        return _view(args)
+    with hold_output_locks([(Path(args.html), "--html")]):  # one owner, check to write
+        return _view(args)
+
+
+def _view(args: argparse.Namespace) -> int:
+    if args.family == "delta":
+        return delta_view(args, sweep_path, _block)
     design = design_from_run_or_args(args)
-    position = parse_position(args.pose, "--pose")
+    position = parse_position(args.pose or DEFAULT_POSE, "--pose")
     rotation = rotation_from_rpy_deg(parse_rpy(args.rpy, "--rpy"))
     html = Path(args.html) if args.html is not None else None
-    check_suffix(html, "--html", HTML_SUFFIXES)
     if html is not None:
         check_output_path(html, args.force, "--html")
+    check_suffix(html, "--html", HTML_SUFFIXES)
     if args.duration is not None and not args.duration >= 0.0:
         raise InvalidInputError(f"--duration={args.duration} must be >= 0 s")
     if args.duration is not None and html is not None:
@@ -143,14 +157,16 @@ def run(args: argparse.Namespace) -> int:
         else:
             scene.show(poses[0])
         if html is not None:
-            print(f"wrote {write_output(html, server.vis.static_html(), args.force, '--html')}")
+            text = server.vis.static_html()
+            print(f"wrote {write_output(html, text, args.force, '--html', lock=False)}")
             return 0
         until = "Ctrl-C to stop" if args.duration is None else f"for {args.duration:g} s"
         print(f"meshcat: {server.url}  ({until})", flush=True)
         try:
             _block(args.duration)
-        except KeyboardInterrupt:
+        except KeyboardInterrupt:  # exit 130 (Ctrl-C) or 143 (SIGTERM), the server stopped
             print("stopping meshcat", flush=True)
+            raise
     return 0
 
 

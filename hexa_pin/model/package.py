@@ -5,24 +5,24 @@
       README.md                     γ, layout, the scores, how to load it
       urdf/hexa.urdf                the tree URDF (`hexa_pin.model.urdf`)
       urdf/hexa.closures.yaml       its six 3D loop closures and motors (`hexa_pin.model.closures`)
+      urdf/hexa_legs.urdf,          the same robot in two bodies, for pybullet (which fixes a
+      urdf/hexa_platform.urdf       floating joint): the tree without the platform, the platform
       urdf/robot.yaml               the same closures in the form Gepetto's example-parallel-robots
                                     and toolbox-parallel-robots read: `closed_loop` (frame pairs),
                                     `type` ('3d' point contacts), `name_mot` (actuated joints)
       mjcf/hexa.xml                 the MJCF model, loops closed by <connect> (`model.mjcf`)
 
-The files are written into a temporary folder beside DIR and renamed into place together. An
-existing DIR is replaced only with `force`, and only when it is a package this module wrote
-(its files and nothing else); anything else is refused.
+The files are written as one set, under the package's lock, with hexa-pin's manifest of
+them (`hexa_pin.model.package_files`). `force` replaces the files the manifest lists and
+deletes nothing; a file of anyone else's at a path the package writes is refused.
 """
 
 from __future__ import annotations
 
 import math
-import os
 import re
-import shutil
-import tempfile
 from collections.abc import Mapping
+from contextlib import nullcontext
 from pathlib import Path
 from typing import Any
 
@@ -30,18 +30,23 @@ import yaml
 
 from hexa_pin.design import Design
 from hexa_pin.errors import InvalidInputError
-from hexa_pin.files import _umask, atomic_write_text
+from hexa_pin.files import Output
 from hexa_pin.indices import GlobalIndices
 from hexa_pin.indices.binding import binding_constraint
 from hexa_pin.indices.settings import IndexSettings
+from hexa_pin.loads import DEFAULT_MOUNT
 from hexa_pin.model.closures import hexa_closures
+from hexa_pin.model.package_files import check_package_files, package_lock, write_package_files
 
 URDF = "urdf/hexa.urdf"
 CLOSURES = "urdf/hexa.closures.yaml"
 ROBOT_YAML = "urdf/robot.yaml"
 MJCF = "mjcf/hexa.xml"
+LEGS_URDF = "urdf/hexa_legs.urdf"
+PLATFORM_URDF = "urdf/hexa_platform.urdf"
 PACKAGE_FILES: tuple[str, ...] = (
     "package.xml", "CMakeLists.txt", "README.md", URDF, CLOSURES, ROBOT_YAML, MJCF,
+    LEGS_URDF, PLATFORM_URDF,
 )
 #: The mark package.xml carries: what tells a package of ours from any other folder.
 MARK = "<!-- written by hexa-pin (export-urdf with a package folder) -->"  # no "--" in XML comments
@@ -109,9 +114,105 @@ def _margin_rows(margins: Mapping[str, float], failing: Mapping[str, int]) -> li
     return rows
 
 
+_MOUNTED = {
+    "ceiling": "turned by pi about x, so base z points down (the base above, the platform "
+    "hanging below it) and gravity is +9.81 m/s^2 along base z.",
+    "floor": "not turned, so base z points up (the base below, the platform above it) and "
+    "gravity is -9.81 m/s^2 along base z.",
+}
+
+
+def _loading(mount: str) -> list[str]:
+    """The README's lines on the mount and on each loader: tested how, and what each needs."""
+    return [
+        "## Mounting and gravity",
+        "",
+        f"Mounted `{mount}`. As REP 103 has it, the world's z points up and every loader's "
+        "default gravity (-9.81 m/s^2 along world z) is the right one: leave it. The URDF's "
+        "root link `world` holds `base` by the fixed joint `world_joint`, the MJCF places its "
+        "`base` body the same way: " + _MOUNTED[mount] + " The base frame has z from the "
+        "base toward the platform; hexa-pin's poses are in it.",
+        "",
+        "## Load it",
+        "",
+        "Each loader below was run on this package by hexa-pin's tests, on its own defaults: "
+        "the torques that hold the platform at rest agree with hexa-pin's inverse dynamics "
+        "for this mount.",
+        "",
+        "Pinocchio (tested: `buildModelFromUrdf`, the closures of `robot.yaml` as 3D "
+        "contacts, the static torques Sᵀ g(q) with S the contacts' null space in the motor "
+        "rates; agree to 1e-9):",
+        "",
+        "```python",
+        "import pinocchio as pin, yaml",
+        f'model = pin.buildModelFromUrdf("{URDF}")',
+        f'spec = yaml.safe_load(open("{ROBOT_YAML}"))',
+        "loops = [pin.RigidConstraintModel(pin.ContactType.CONTACT_3D, model,",
+        "                                  model.frames[model.getFrameId(a)].parentJoint,",
+        "                                  model.frames[model.getFrameId(a)].placement,",
+        "                                  model.frames[model.getFrameId(b)].parentJoint,",
+        "                                  model.frames[model.getFrameId(b)].placement,",
+        "                                  pin.ReferenceFrame.LOCAL)",
+        '         for a, b in spec["closed_loop"]]',
+        "```",
+        "",
+        "hexa-pin: `hexa_pin.model.pinocchio_model.chain_from_files(\"urdf/hexa.urdf\")` reads "
+        "the URDF and `hexa.closures.yaml` beside it, in base axes (gravity turned with them).",
+        "",
+        'MuJoCo (tested: `mujoco.MjModel.from_xml_path("mjcf/hexa.xml")`, `mj_inverse` at '
+        "rest reduced by the null space of the six `connect` rows; agree to 1e-9). The file "
+        "is written at the workspace centre; `qpos` of the motors is the motor angle.",
+        "",
+        "pybullet (tested: agree to 1e-3 with its default solver, to 1e-9 with "
+        "`constraintSolverType=p.CONSTRAINT_SOLVER_LCP_DANTZIG`). pybullet turns a "
+        "`floating` joint into a fixed one, so `hexa.urdf` would weld the platform to the "
+        "base: load the two-body files instead, with the platform where the legs hold it, "
+        "and close the loops yourself:",
+        "",
+        "```python",
+        "import pybullet as p",
+        "p.connect(p.DIRECT); p.setGravity(0, 0, -9.81)",
+        "p.setPhysicsEngineParameter(fixedTimeStep=1e-3, numSolverIterations=100,",
+        "                            solverResidualThreshold=0)",
+        "flags = p.URDF_USE_INERTIA_FROM_FILE",
+        f'legs = p.loadURDF("{LEGS_URDF}", useFixedBase=True, flags=flags)',
+        f'platform = p.loadURDF("{PLATFORM_URDF}", basePosition=..., baseOrientation=..., '
+        "flags=flags)",
+        "link = {p.getJointInfo(b, j)[12].decode(): (b, j)",
+        "        for b in (legs, platform) for j in range(p.getNumJoints(b))}",
+        "for i in range(1, 7):  # the six spherical joints",
+        '    (b1, l1), (b2, l2) = link[f"rod_tip_{i}"], link[f"platform_anchor_{i}"]',
+        "    p.createConstraint(b1, l1, b2, l2, p.JOINT_POINT2POINT, [0, 0, 0], [0, 0, 0], "
+        "[0, 0, 0])",
+        "for a in range(-1, p.getNumJoints(legs)):  # the rods' ends overlap the disc",
+        "    for b in range(-1, p.getNumJoints(platform)):",
+        "        p.setCollisionFilterPair(legs, platform, a, b, 0)",
+        "```",
+        "",
+        "Set the legs' joints to an assembled pose (`resetJointState`) before the first step, "
+        "and free the universal joints of pybullet's default velocity motors "
+        "(`VELOCITY_CONTROL` with `forces=0`). What pybullet cannot do: hold a free joint "
+        "inside a tree (hence two bodies), and, with its default solver, close a loop "
+        "exactly: its point-to-point constraints are solved by iterations and corrected by "
+        "ERP, and its default residual threshold stops them early (the torques were then off "
+        "by up to 5e-3; with the threshold 0 as above, by up to 2.2e-4).",
+        "",
+        "yourdfpy reads and validates `hexa.urdf` (hexa-pin reads every URDF it writes back "
+        "with it); urdfdom's `check_urdf` accepts all three URDFs (tested where installed).",
+        "",
+        "Gepetto's example-parallel-robots: `robot.yaml` follows the keys of their parser "
+        "(`closed_loop`, `type`, `name_mot`), and their loader would be called as "
+        '`completeRobotLoader("urdf", name_urdf="hexa.urdf", name_yaml="robot.yaml")`. '
+        "That loader is not tested here: their toolbox needs `pinocchio.casadi`, which the "
+        "`pin` wheels on PyPI do not build, so it does not run with PyPI's packages.",
+        "",
+    ]
+
+
 def readme(name: str, design: Design, scores: GlobalIndices, settings: IndexSettings,
-           source: str) -> str:
-    """The package's README: γ, layout, the scores and the binding constraint, how to load."""
+           source: str, mount: str = DEFAULT_MOUNT) -> str:
+    """The package's README: γ, layout, the scores and the binding constraint, the mount,
+    which loaders were tested and how to load it in each."""
     r_B, r_P, theta_P, l1, l2 = design.gamma
     ws = scores.workspace
     binding = binding_constraint(scores.margins, settings)
@@ -151,34 +252,12 @@ def readme(name: str, design: Design, scores: GlobalIndices, settings: IndexSett
         "closures `rod_tip_i` = `platform_anchor_i`, and the actuated joints;",
         f"- `{ROBOT_YAML}`: the same closures for Gepetto's example-parallel-robots and "
         "toolbox-parallel-robots (`closed_loop`, `type`, `name_mot`);",
+        f"- `{LEGS_URDF}`, `{PLATFORM_URDF}`: the same robot as two bodies, the tree "
+        "without the platform and the platform alone with its anchor frames (for pybullet);",
         f"- `{MJCF}`: the MuJoCo model, each loop closed by a `<connect>` equality;",
         "- `package.xml`, `CMakeLists.txt`: a ROS 2 package installing `urdf/` and `mjcf/`.",
         "",
-        "## Load it",
-        "",
-        "Pinocchio, closures from `robot.yaml` (3D contacts between the frame pairs):",
-        "",
-        "```python",
-        "import pinocchio as pin, yaml",
-        f'model = pin.buildModelFromUrdf("{URDF}")',
-        f'spec = yaml.safe_load(open("{ROBOT_YAML}"))',
-        "loops = [pin.RigidConstraintModel(pin.ContactType.CONTACT_3D, model,",
-        "                                  model.frames[model.getFrameId(a)].parentJoint,",
-        "                                  model.frames[model.getFrameId(a)].placement,",
-        "                                  model.frames[model.getFrameId(b)].parentJoint,",
-        "                                  model.frames[model.getFrameId(b)].placement,",
-        "                                  pin.ReferenceFrame.LOCAL)",
-        '         for a, b in spec["closed_loop"]]',
-        "```",
-        "",
-        "hexa-pin: `hexa_pin.model.pinocchio_model.chain_from_files(\"urdf/hexa.urdf\")` reads "
-        "the URDF and `hexa.closures.yaml` beside it.",
-        "",
-        "Gepetto's example-parallel-robots: "
-        '`completeRobotLoader("urdf", name_urdf="hexa.urdf", name_yaml="robot.yaml")`.',
-        "",
-        'MuJoCo: `mujoco.MjModel.from_xml_path("mjcf/hexa.xml")`.',
-        "",
+        *_loading(mount),
         f"ROS 2: put this folder in a workspace's `src/`, `colcon build`, then "
         f"`package://{name}/urdf/hexa.urdf`.",
         "",
@@ -186,21 +265,10 @@ def readme(name: str, design: Design, scores: GlobalIndices, settings: IndexSett
     return "\n".join(lines)
 
 
-def _is_ours(folder: Path) -> bool:
-    files = {p.relative_to(folder).as_posix() for p in folder.rglob("*") if not p.is_dir()}
-    if not files <= set(PACKAGE_FILES) or any(
-        p.is_symlink() or not (p.is_file() or p.is_dir()) for p in folder.rglob("*")
-    ):
-        return False
-    try:
-        return MARK in (folder / "package.xml").read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError):
-        return False
-
-
 def check_package_folder(folder: Path, force: bool, option: str = "--package") -> None:
-    """Refuse a package folder we may not write: missing parent, a file, an existing folder
-    without `force`, or an existing folder that is not a package of ours."""
+    """Refuse a package folder we may not write: missing parent, a file, or one where a file
+    the package writes exists and is not one of ours (its manifest's), or is ours without
+    `force` (`package_files.check_package_files`)."""
     folder = Path(folder)
     if not folder.name or folder.name in (".", ".."):
         raise InvalidInputError(f"{option} {str(folder)!r} has no folder name; give one")
@@ -209,19 +277,12 @@ def check_package_folder(folder: Path, force: bool, option: str = "--package") -
             f"{option} {str(folder)!r}: folder {str(folder.parent)!r} does not exist")
     if folder.is_symlink() or (folder.exists() and not folder.is_dir()):
         raise InvalidInputError(f"{option} {str(folder)!r} exists and is not a folder")
-    if folder.exists():
-        if not force:
-            raise InvalidInputError(
-                f"{option} {str(folder)!r} exists; pass --force to replace it")
-        if not _is_ours(folder):
-            raise InvalidInputError(
-                f"{option} {str(folder)!r} is not a description package hexa-pin wrote; "
-                "--force replaces only those: choose another folder")
+    check_package_files(folder, PACKAGE_FILES, force, option)
 
 
 def write_package(design: Design, folder: Path, scores: GlobalIndices,
                   settings: IndexSettings, source: str = "a design vector",
-                  force: bool = False) -> Path:
+                  force: bool = False, mount: str = DEFAULT_MOUNT, lock: bool = True) -> Path:
     """Write `design` as a description package in `folder` (layout: the module's doc).
 
     Args:
@@ -229,18 +290,22 @@ def write_package(design: Design, folder: Path, scores: GlobalIndices,
         folder: the package folder; its parent must exist.
         scores: the design's `global_indices` (for the README), with `settings`.
         source: where the design comes from, for the README (e.g. "runs/x, rank 3").
-        force: replace an existing package of ours.
+        force: replace the files of an existing package of ours (those its manifest lists).
+        mount: "ceiling" or "floor", how the URDF's and the MJCF's base sits in the world.
+        lock: hold the package's lock while writing (`package_files.package_lock`); False
+            when the caller holds it already.
 
     Returns:
         The folder written.
 
     Raises:
         InvalidInputError: the folder is refused (`check_package_folder`) or cannot be written.
+        OutputInUseError: another process writes the package.
         UnreachablePoseError, SingularPoseError: the MJCF's reference pose cannot be assembled
             (raised before anything is written).
     """
     from hexa_pin.model.mjcf import mjcf_string
-    from hexa_pin.model.urdf import write_model
+    from hexa_pin.model.urdf import model_outputs, render_urdf
 
     folder = Path(folder)
     check_package_folder(folder, force)
@@ -248,31 +313,20 @@ def write_package(design: Design, folder: Path, scores: GlobalIndices,
     texts = {
         "package.xml": _package_xml(name, design),
         "CMakeLists.txt": _cmake(name),
-        "README.md": readme(name, design, scores, settings, source),
+        "README.md": readme(name, design, scores, settings, source, mount),
         ROBOT_YAML: yaml.safe_dump(robot_yaml(), sort_keys=False,
                                    default_flow_style=None),
-        MJCF: mjcf_string(design, model_name="hexa"),
+        MJCF: mjcf_string(design, model_name="hexa", mount=mount),
+        LEGS_URDF: render_urdf(design, mount, "legs"),
+        PLATFORM_URDF: render_urdf(design, mount, "platform"),
     }
-    try:
-        tmp = Path(tempfile.mkdtemp(dir=folder.parent, prefix=f".{folder.name}.", suffix=".tmp"))
-    except OSError as exc:
-        raise InvalidInputError(
-            f"--package {str(folder)!r}: cannot write ({exc.strerror})") from None
-    old = folder.parent / f"{tmp.name[:-4]}.old"
-    try:
-        for sub in ("urdf", "mjcf"):
-            (tmp / sub).mkdir()
-        write_model(design, tmp / URDF)
-        for rel, text in texts.items():
-            atomic_write_text(tmp / rel, text)
-        os.chmod(tmp, 0o777 & ~_umask())  # mkdtemp's 0700 is for its name, not the result
-        if folder.exists():  # ours (checked): moved aside, the new one in, then dropped
-            os.replace(folder, old)
-        os.replace(tmp, folder)
-    except OSError as exc:
-        raise InvalidInputError(
-            f"--package {str(folder)!r}: cannot write ({exc.strerror})") from None
-    finally:
-        shutil.rmtree(tmp, ignore_errors=True)
-        shutil.rmtree(old, ignore_errors=True)
+    outputs = [*model_outputs(design, folder / URDF, mount),
+               *(Output(folder / rel, text.encode("utf-8"), "--package")
+                 for rel, text in texts.items())]
+    with package_lock(folder) if lock else nullcontext():
+        try:
+            write_package_files(folder, outputs, force)
+        except OSError as exc:
+            raise InvalidInputError(
+                f"--package {str(folder)!r}: cannot write ({exc.strerror})") from None
     return folder

@@ -16,6 +16,9 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike, NDArray
 
+# the generic part lives in closedchain.loading; in_base_axes stays importable from here
+from hexa_pin.closedchain.loading import chain_from_urdf_text
+from hexa_pin.closedchain.loading import in_base_axes as in_base_axes
 from hexa_pin.design import Design
 from hexa_pin.errors import ModelFileError
 from hexa_pin.inputs import MAX_TEXT_BYTES, MAX_YAML_BYTES, read_text
@@ -27,7 +30,7 @@ from hexa_pin.kinematics import (
     leg_state,
     require_regular,
 )
-from hexa_pin.loads import DEFAULT_GRAVITY
+from hexa_pin.loads import DEFAULT_MOUNT
 from hexa_pin.model import constrained as cc
 from hexa_pin.model.closures import LEG_NUMBERS, ClosureSpec, hexa_closures, parse_closures
 from hexa_pin.model.urdf import closures_path_for, render_urdf
@@ -35,20 +38,14 @@ from hexa_pin.model.urdf import closures_path_for, render_urdf
 Array = NDArray[np.float64]
 PLATFORM_FRAME = "platform"
 PLATFORM_JOINT = "platform_joint"
-
-
-def _load_urdf(urdf: str) -> pin.Model:
-    try:
-        return pin.buildModelFromXML(urdf)
-    except (RuntimeError, ValueError) as exc:
-        raise ModelFileError(f"Pinocchio cannot read the URDF: {exc}") from None
+BASE_FRAME = "base"
 
 
 def chain_from_urdf(urdf: str, spec: ClosureSpec) -> cc.ClosedChain:
-    """A closed chain from URDF text and a closures spec (any mechanism, not only Hexa)."""
-    model = _load_urdf(urdf)
+    """A closed chain from URDF text and a closures spec (any mechanism, not only Hexa),
+    in the axes of its `base` frame where it has one (`in_base_axes`)."""
     pairs = [(c.frame_a, c.frame_b) for c in spec.closures]
-    return cc.closed_chain(model, pairs, spec.actuated_joints)
+    return chain_from_urdf_text(urdf, pairs, spec.actuated_joints, BASE_FRAME)
 
 
 def chain_from_files(urdf_path: Path) -> cc.ClosedChain:
@@ -85,12 +82,12 @@ class HexaModel:
         return np.array(pin.neutral(self.model))
 
 
-def build_hexa(design: Design) -> HexaModel:
-    """Render the URDF of `design` and build the closed-chain Pinocchio model, with the
-    package's gravity (`hexa_pin.loads.DEFAULT_GRAVITY`: ceiling-mounted, +z)."""
-    chain = chain_from_urdf(render_urdf(design), hexa_closures(design))
+def build_hexa(design: Design, mount: str = DEFAULT_MOUNT) -> HexaModel:
+    """Render the URDF of `design` mounted as `mount` and build the closed-chain Pinocchio
+    model in base axes (`in_base_axes`); its gravity is the one the file's mount gives under
+    Pinocchio's default (`hexa_pin.loads.MOUNT_GRAVITY`; ceiling: +9.81 along base z)."""
+    chain = chain_from_urdf(render_urdf(design, mount), hexa_closures(design))
     m = chain.model
-    m.gravity = pin.Motion(np.array(DEFAULT_GRAVITY), np.zeros(3))
 
     def q_index(name: str) -> int:
         return int(m.joints[m.getJointId(name)].idx_q)
