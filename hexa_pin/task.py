@@ -2,8 +2,9 @@
 
 Read from YAML (`load_task`, `parse_task`) with `yaml.safe_load` only: a task file is data,
 never code. Every field carries its unit in its name; every fault is one `ModelFileError`
-line naming the key, the value and what is allowed. The format (`tools/tasks/` ships the
-standard cycle and a version scaled into the paper's cube):
+line naming the key, the value and what is allowed. Two tasks ship with the package, loaded
+by name anywhere (`load_task("standard")`, `--task paper_cube`): `standard`, the standard
+cycle, and `paper_cube`, the same scaled into the paper's cube. The format:
 
     name: standard cycle                 # optional text
     path:
@@ -29,6 +30,7 @@ standard cycle and a version scaled into the paper's cube):
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -291,11 +293,43 @@ def parse_task(text: str, source: str = "task") -> Task:
     return task_from_dict(doc, source)
 
 
+#: The task files that ship with the package (`NAME.yaml`), loaded by name.
+SHIPPED_TASKS_DIR = Path(__file__).resolve().parent / "data" / "tasks"
+
+
+def shipped_tasks() -> tuple[str, ...]:
+    """The names of the shipped tasks (`standard`, `paper_cube`), sorted."""
+    return tuple(sorted(p.stem for p in SHIPPED_TASKS_DIR.glob("*.yaml")))
+
+
+def task_file(task: str | Path) -> Path:
+    """The file of a task given by a shipped task's name or by a path.
+
+    Args:
+        task: a bare name of `shipped_tasks()` (no folder, no suffix; it means the shipped
+            task in any folder), or a path.
+
+    Returns:
+        the shipped file for a shipped name; otherwise `task` as a path.
+
+    Raises:
+        ModelFileError: nothing is at the path (the message lists the shipped names).
+    """
+    p = Path(task)
+    if p.parent == Path() and not p.suffix and p.name in shipped_tasks():
+        return SHIPPED_TASKS_DIR / f"{p.name}.yaml"
+    if not os.path.lexists(p):  # os.path: False, not an error, for an unreachable path
+        raise ModelFileError(f"cannot read task file {str(p)!r} (no such file); the shipped "
+                             f"tasks, by name: {', '.join(shipped_tasks())}")
+    return p
+
+
 def load_task(path: str | Path) -> Task:
     """Read and validate a task file (YAML; the format is in `hexa_pin.task`'s doc).
 
     Args:
-        path: the file, e.g. `tools/tasks/standard.yaml`.
+        path: a shipped task's name (`standard`, `paper_cube`: `shipped_tasks()`) or a
+            file, e.g. `my_task.yaml`.
 
     Returns:
         the `Task`, every value in the units its field names.
@@ -304,7 +338,7 @@ def load_task(path: str | Path) -> Task:
         ModelFileError: the file is missing or unreadable, not YAML, has a missing or
         unknown key or a value outside its range (one line naming it).
     """
-    p = Path(path)
+    p = task_file(path)
     try:
         text = p.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:

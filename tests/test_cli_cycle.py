@@ -8,8 +8,8 @@ from pathlib import Path
 import pytest
 
 from hexa_pin.cli import main
+from hexa_pin.task import SHIPPED_TASKS_DIR as TASKS
 
-TASKS = Path(__file__).resolve().parents[1] / "tools" / "tasks"
 CUBE = str(TASKS / "paper_cube.yaml")
 GAMMA = "--gamma=0.1912,0.1498,119.9891,0.25,0.4162"
 
@@ -85,3 +85,16 @@ def test_design_that_cannot_do_the_cycle(tmp_path, capsys):
     assert "must be >= 2" in _error(capsys)
     assert main(["cycle", "--task", CUBE, "--grid", "10000000"]) == 2
     assert "is outside [2, 20000]" in _error(capsys)
+
+
+def test_shipped_tasks_by_name_and_listed_in_help(capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)  # by name from any folder
+    assert main(["cycle", GAMMA, "--task", "paper_cube", "--grid", "30", "--json"]) == 0
+    by_name = json.loads(capsys.readouterr().out)
+    assert main(["cycle", GAMMA, "--task", CUBE, "--grid", "30", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["cycle_time"] == by_name["cycle_time"]
+    for command in ("cycle", "optimize"):
+        assert main([command, "--help"]) == 0
+        assert "(paper_cube, standard" in " ".join(capsys.readouterr().out.split())
+    assert main(["cycle"]) == 2
+    assert "give --task NAME or FILE (shipped: paper_cube, standard)" in _error(capsys)

@@ -11,9 +11,18 @@ import yaml
 
 from hexa_pin.errors import ModelFileError
 from hexa_pin.paper import PAPER_BOX
-from hexa_pin.task import Task, load_task, parse_task, task_from_dict
+from hexa_pin.task import (
+    SHIPPED_TASKS_DIR,
+    Task,
+    load_task,
+    parse_task,
+    shipped_tasks,
+    task_file,
+    task_from_dict,
+)
 
-TASKS = Path(__file__).resolve().parents[1] / "tools" / "tasks"
+ROOT = Path(__file__).resolve().parents[1]
+TASKS = SHIPPED_TASKS_DIR
 STANDARD = TASKS / "standard.yaml"
 CUBE = TASKS / "paper_cube.yaml"
 #: The cube task is the standard one scaled by this (its header says so).
@@ -121,3 +130,28 @@ def test_unreadable_file(tmp_path):
     top.write_text("- 1\n- 2\n")
     with pytest.raises(ModelFileError, match="top level must be a mapping"):
         load_task(top)
+
+
+def test_shipped_tasks_load_by_name_and_by_path():
+    assert shipped_tasks() == ("paper_cube", "standard")
+    for name in shipped_tasks():
+        assert load_task(name) == load_task(TASKS / f"{name}.yaml")
+        # the clone's old place, tools/tasks/, is the same files (a link, not a copy)
+        assert (ROOT / "tools" / "tasks" / f"{name}.yaml").resolve() == task_file(name)
+
+
+def test_a_path_is_a_path(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    mine = tmp_path / "mine"  # a bare word that names a file here, not a shipped task
+    mine.write_text(STANDARD.read_text(encoding="utf-8").replace("name: standard", "name: mine"))
+    assert load_task("mine").name.startswith("mine")
+    (tmp_path / "standard").write_text("not a task")  # a shipped name means the same anywhere
+    assert load_task("standard") == load_task(STANDARD)
+
+
+@pytest.mark.parametrize("given", ["standrad", "tools/tasks/standard.yaml", "none.yaml"])
+def test_a_missing_task_names_the_shipped_ones(tmp_path, monkeypatch, given):
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(ModelFileError, match="cannot read task file") as err:
+        load_task(given)
+    assert f"{given!r}" in str(err.value) and "paper_cube, standard" in str(err.value)

@@ -12,6 +12,7 @@ from hexa_pin.commands._run_design import add_run_args, design_from_run_or_args
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg,unused-ignore]
     from hexa_pin.cycle import DEFAULT_GRID
+    from hexa_pin.task import shipped_tasks
 
     p = sub.add_parser(
         "cycle",
@@ -26,10 +27,11 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg,
     )
     add_design_args(p)
     add_run_args(p)
-    p.add_argument("--task", type=Path, default=None, metavar="TASK.yaml",
-                   help="the task file (tools/tasks/standard.yaml: the standard cycle; "
-                   "tools/tasks/paper_cube.yaml: scaled into the paper's cube); default with "
-                   "--from: the task the run optimised the cycle time on")
+    p.add_argument("--task", type=Path, default=None, metavar="NAME|FILE",
+                   help=f"a shipped task by name ({', '.join(shipped_tasks())}; standard: the "
+                   "standard cycle, paper_cube: the same scaled into the paper's cube) or a "
+                   "task file (YAML); default with --from: the task the run optimised the "
+                   "cycle time on")
     p.add_argument("--grid", type=int_at_least(2), default=DEFAULT_GRID, metavar="N",
                    help=f"solver grid intervals along the path (default {DEFAULT_GRID})")
     p.add_argument("--json", action="store_true", help="print one JSON object")
@@ -76,8 +78,10 @@ def _run_task(args: argparse.Namespace) -> Any:
         stored = load_config(args.run).task
         if stored is not None:
             return checked_task(stored, f"the task of {args.run}")
-        raise InvalidInputError(f"--from {args.run}: the run has no task; give --task FILE")
-    raise InvalidInputError("give --task FILE (tools/tasks/ ships the standard cycle)")
+        raise InvalidInputError(f"--from {args.run}: the run has no task; give --task NAME or FILE")
+    from hexa_pin.task import shipped_tasks
+
+    raise InvalidInputError(f"give --task NAME or FILE (shipped: {', '.join(shipped_tasks())})")
 
 
 def run(args: argparse.Namespace) -> int:

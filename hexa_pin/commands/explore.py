@@ -47,8 +47,9 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg,
                    help="address to listen on (default 127.0.0.1: this machine only)")
     p.add_argument("--port", type=int, default=0, metavar="N",
                    help="port to listen on (default: a free one)")
-    p.add_argument("--task", type=Path, metavar="FILE",
-                   help="a task file (as `hexa-pin cycle` reads): show each design's cycle time")
+    p.add_argument("--task", type=Path, metavar="NAME|FILE",
+                   help="a shipped task by name or a task file (as `hexa-pin cycle` reads): "
+                   "show each design's cycle time")
     p.add_argument("--limit", type=positive_int, metavar="K",
                    help="with --html, the first K designs of the front only (default: all)")
     p.set_defaults(func=run)

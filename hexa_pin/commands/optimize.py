@@ -29,6 +29,7 @@ from hexa_pin.optim.folder import CHECKPOINT_FILE, PARETO_FILE, RunState
 from hexa_pin.optim.objectives import OBJECTIVES, Bound, parse_objectives
 from hexa_pin.optim.run import RunSummary, resume_run, start_run
 from hexa_pin.paper import PAPER_LOWER, PAPER_UPPER
+from hexa_pin.task import shipped_tasks
 
 from ._common import add_index_args, apply_index_options, index_options, path_arg, positive_int
 
@@ -58,9 +59,9 @@ def register(subparsers: Any) -> None:
                       help=f"two or more of {', '.join(OBJECTIVES)} (default eta_J,eta_M); "
                       "volume [m^3], box_side and cylinder_radius [m] at the coarse workspace "
                       "setting, cycle_time [s] with --task")
-    goal.add_argument("--task", type=path_arg, default=None, metavar="FILE",
-                      help="task file (YAML) for cycle_time (tools/tasks/ ships the standard "
-                      "cycle)")
+    goal.add_argument("--task", type=path_arg, default=None, metavar="NAME|FILE",
+                      help="the task of cycle_time: a shipped task by name "
+                      f"({', '.join(shipped_tasks())}) or a task file (YAML)")
     goal.add_argument("--constraint", action="append", default=None, metavar="NAME<=V",
                       help="bound an objective, e.g. cycle_time<=0.5 or volume>=0.01 "
                       "(units as above); repeatable")

@@ -225,8 +225,10 @@ def check_objectives(objectives: Sequence[str], bounds: Sequence[Bound], task: A
     parse_objectives(objectives)
     sources = {objective(n).source for n in (*objectives, *(b.name for b in bounds))}
     if "cycle" in sources and task is None:
-        raise InvalidInputError("cycle_time needs a task: give --task FILE (tools/tasks/ "
-                                "holds the standard cycle)")
+        from hexa_pin.task import shipped_tasks
+
+        raise InvalidInputError("cycle_time needs a task: give --task NAME or FILE (shipped: "
+                                f"{', '.join(shipped_tasks())})")
     if "cycle" not in sources and task is not None:
         raise InvalidInputError("a task is used by cycle_time only: name it in --objectives "
                                 "or --constraint, or leave out --task")
