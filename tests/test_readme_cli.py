@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import re
 from pathlib import Path
 
 import pytest
@@ -91,3 +92,21 @@ def test_check_fails_when_the_parser_changes_without_regenerating(tool, tmp_path
     assert readme_cli.main([str(copy)]) == 0  # regenerating fixes it
     assert readme_cli.main(["--check", str(copy)]) == 0
     assert CHANGED_ROW_TEXT[kind] in copy.read_text(encoding="utf-8")
+
+
+def _example_gamma(command: str) -> list[float]:
+    found = re.findall(rf"^hexa-pin {command} --gamma ([\d.,]+)", README.read_text("utf-8"),
+                       flags=re.MULTILINE)
+    assert len(found) == 1, f"README: {len(found)} `hexa-pin {command} --gamma` examples"
+    return [float(v) for v in found[0].split(",")]
+
+
+def test_workspace_and_cycle_examples_use_a_design_that_works_under_the_defaults():
+    import hexa_pin as hp
+
+    gamma = _example_gamma("workspace")
+    assert _example_gamma("cycle") == gamma
+    design = hp.Design.from_gamma(gamma)
+    room = hp.workspace_volume(design, steps=16, scan=False, reachable=False, inscribed=())
+    assert room.usable_volume > 0
+    assert hp.cycle_time(design, hp.load_task("standard"), grid=20).feasible
