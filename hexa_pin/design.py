@@ -116,7 +116,8 @@ class Design:
         layout: "radial" or "tangential" motor axes (the paper's two layouts).
         mode: "minus" or "plus", the working mode (sign of the IK's square root, eq. 13).
         link_radius, plate_thickness [m], density [kg/m³]: the solid links and plates the
-            mass model is built from (the paper gives none; MODEL.md says why these).
+            mass model is built from (the paper gives few; docs/conventions.md, "Bodies and mass
+            data", says why these).
         theta_B: derived, the base pair's angle [rad] from the equal chords
             2 r_B sin(θ_B/2) = 2 r_P sin(θ_P/2) (eq. 2).
 

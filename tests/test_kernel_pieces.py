@@ -3,11 +3,11 @@
 `pose_kernel` runs each block of poses through one inlined helper per stage (legs, regularity,
 J_d, the platform's and the rods' mass, M J, the two SVDs, the clearances, the outputs).
 tests/test_indices.py holds the kernel to the reference on the scores, the worst over a
-workspace, and tests/test_fast_lanes.py checks the SVD and the segment distance alone and
-that a pose scores as if alone in its block. Here every pose's outputs are compared, each
-the product of a chain of stages, over settings that switch each stage's branches: both
-layouts and IK branches, the exact and the paper mass model, with and without a dynamic
-length, the arm check on and off, tilted workspaces, poses out of reach.
+workspace, tests/test_kernel.py checks the SVD and the segment distance alone and
+tests/test_indices_fast.py that a pose scores as if alone in its block. Here every pose's
+outputs are compared, each the product of a chain of stages, over settings that switch each
+stage's branches: both layouts and IK branches, the exact and the paper mass model, with and
+without a dynamic length, the arm check on and off, tilted workspaces, poses out of reach.
 """
 
 import numpy as np

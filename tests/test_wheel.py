@@ -88,7 +88,8 @@ def test_wheel_installed_elsewhere_runs_every_command(tmp_path):
     assert "usable" in room and "usable     0 m^3" not in room, room
     _run(["hexa-pin", "export-urdf", GAMMA, "--package", "pkg"], empty, env)
     assert (empty / "pkg" / "urdf" / "hexa.urdf").is_file()
-    _run(["hexa-pin", "optimize", "--evaluations", "200", "--grid", "2", "--quiet", "--out",
+    _run(["hexa-pin", "optimize", "--objectives", "eta_J,cycle_time", "--task", "paper_cube",
+          "--evaluations", "300", "--grid", "2", "--interference", "paper", "--quiet", "--out",
           "run"], empty, env)
     _run(["hexa-pin", "explore", "run", "--html", "front.html"], empty, env)
     assert (empty / "front.html").stat().st_size > 0

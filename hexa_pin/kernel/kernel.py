@@ -1,11 +1,12 @@
 """The compiled inner loop: indices and constraints of many designs × many poses.
 
 This is `hexa_pin.indices.local_indices` written for numba, because the numpy version spends
-most of its time in temporaries and per-matrix LAPACK calls (README, "Performance"). It
-computes the same quantities by the same formulas — IK (eq. 13), J_X and J_q, K = J⁻¹, the
-`exact` or `paper` mass matrix, the two inverse condition numbers (by a one-sided Jacobi
-SVD, accurate to rounding) and the margins — and the test suite checks it against the numpy
-reference and the Pinocchio route to 1e-10. The numpy modules remain the specification.
+most of its time in temporaries and per-matrix LAPACK calls (tools/README.md,
+"bench_indices.py"). It computes the same quantities by the same formulas — IK (eq. 13), J_X
+and J_q, K = J⁻¹, the `exact` or `paper` mass matrix, the two inverse condition numbers (by
+a one-sided Jacobi SVD, accurate to rounding) and the margins — and the test suite checks it
+against the numpy reference and the Pinocchio route to 1e-10. The numpy modules remain the
+specification.
 
 Poses go through in blocks of `LANES`: every quantity is a lane array (last axis = the
 block's poses) and every loop runs over the lanes innermost, branch-free, so that LLVM packs

@@ -1,10 +1,11 @@
 """hexa-pin's numbers for the paper's designs, next to the paper's, under named variants.
 
 Each variant changes one thing the paper leaves open or states differently from the
-project's defaults (MODEL.md): the mass model (the rod's spin term), which link pairs are
-checked for interference, the workspace grid, the homogenising length of J and whether M J
-is homogenised too. Every variant is evaluated for every layout and working mode, and the
-report says what each gives; none is chosen by how well it matches.
+project's defaults (docs/derivations.md, "Where the paper leaves room"): the mass model (the
+rod's spin term), which link pairs are checked for interference, the workspace grid, the
+homogenising length of J and whether M J is homogenised too. Every variant is evaluated for
+every layout and working mode, and the report says what each gives; none is chosen by how
+well it matches.
 
 Agreement: a value agrees with the paper's when they differ by at most `AGREEMENT_REL_TOL`
 of the paper's value.
@@ -62,7 +63,7 @@ class Variant:
 
     name: str
     label: str
-    candidate: str  # which of MODEL.md's candidate causes it tests
+    candidate: str  # which candidate cause it tests (docs/derivations.md)
     overrides: Callable[[tuple[float, ...]], dict[str, Any]] = field(repr=False)
 
 
