@@ -144,3 +144,44 @@ def test_command_modules_load_without_pinocchio():
         "import hexa_pin.commands.verify, hexa_pin.commands.export_urdf\n"
     )
     subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def test_mujoco_rows_when_installed(capsys):
+    pytest.importorskip("mujoco")
+    from hexa_pin.checks.mjcf_agreement import MJCF_REL_TOL
+    from hexa_pin.checks.mujoco_dynamics import MUJOCO_DYNAMICS_TOL
+
+    assert main(["verify", "--gamma", GAMMA, "--poses", "6", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert 0 < out["mujoco_mass_max_rel_err"] <= MJCF_REL_TOL
+    assert 0 < out["mujoco_inverse_dynamics_max_rel_err"] <= MUJOCO_DYNAMICS_TOL
+    assert main(["verify", "--gamma", GAMMA, "--poses", "6"]) == 0
+    text = capsys.readouterr().out
+    assert "M exact vs MuJoCo (MJCF)" in text and "inverse dynamics (MuJoCo)" in text
+    assert "pip install" not in text
+
+
+def test_mujoco_rows_count_as_checks():
+    pytest.importorskip("mujoco")
+    from hexa_pin.checks.verify import verify
+
+    design = Design.from_gamma(PAPER_DESIGN_60)
+    strict = Tolerances(mujoco_mass=1e-30, mujoco_inverse_dynamics=1e-30)
+    report = verify([design], 4, np.random.default_rng(0), tolerances=strict)
+    assert not report.passed
+    assert {f.split("=")[0] for f in report.failures} == {
+        "mujoco_mass_max_rel_err", "mujoco_inverse_dynamics_max_rel_err"}
+
+
+def test_without_mujoco_one_line_says_how_to_get_the_rows(monkeypatch, capsys):
+    import hexa_pin.checks.verify as checks_verify
+    from hexa_pin.checks.verify_mujoco import MUJOCO_HINT
+
+    monkeypatch.setattr(checks_verify, "mujoco_available", lambda: False)
+    assert main(["verify", "--gamma", GAMMA, "--poses", "6"]) == 0
+    text = capsys.readouterr().out
+    assert "MuJoCo (MJCF)" not in text and text.count(MUJOCO_HINT) == 1
+    assert 'pip install "hexa-pin[mujoco]"' in MUJOCO_HINT
+    assert main(["verify", "--gamma", GAMMA, "--poses", "6", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["mujoco_mass_max_rel_err"] is None and out["passed"] is True

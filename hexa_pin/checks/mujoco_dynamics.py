@@ -33,7 +33,6 @@ from hexa_pin.checks.mjcf_agreement import set_mujoco_pose
 from hexa_pin.design import Design
 from hexa_pin.errors import VerificationError, require
 from hexa_pin.loads import DEFAULT_GRAVITY, NO_PAYLOAD, Payload, check_gravity
-from hexa_pin.model.constrained import null_space_from_jacobian
 from hexa_pin.model.mjcf import DEFAULT_REFERENCE, assembled_pose, mjcf_string
 from hexa_pin.motion import motor_motion, platform_motion
 from hexa_pin.torques import inverse_dynamics
@@ -108,6 +107,8 @@ def mujoco_torques(
     payload: Payload | None = None,
 ) -> MujocoTorques:
     """The module doc's reduced `mj_inverse` at N samples (arguments as `inverse_dynamics`)."""
+    from hexa_pin.model.constrained import null_space_from_jacobian  # Pinocchio: lazily
+
     mujoco: Any = require("mujoco", "mujoco", "the MuJoCo check")
     load = NO_PAYLOAD if payload is None else payload
     g = check_gravity(gravity)

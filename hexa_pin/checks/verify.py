@@ -6,7 +6,8 @@ and vs central differences of the IK), M (`exact` and `paper` vs Sᵀ M S), forw
 kinetic energy (½ θ̇ᵀ M θ̇ vs the sum over Pinocchio's bodies at a random θ̇), and the
 constraint margins (reach from the model's elbow circles, also out of reach, joint angles
 from its frames, link clearances from coal on the links' capsules; `hexa_pin.checks.margins`),
-which are compared in absolute terms (reach relative to max(1, |margin|)).
+which are compared in absolute terms (reach relative to max(1, |margin|)). With the `mujoco`
+extra, the exported MJCF's M and inverse dynamics in MuJoCo too (`hexa_pin.checks.verify_mujoco`).
 
 Relative error of a pose = max|A - B| / max|B| over the matrix (or vector) entries, B the
 reference (Pinocchio, or the analytic J for finite differences); each key reports the worst
@@ -26,13 +27,18 @@ from numpy.typing import NDArray
 
 from hexa_pin.checks.design_check import PoseErrors, check_design
 from hexa_pin.checks.dynamics import INVERSE_DYNAMICS_TOL
+from hexa_pin.checks.mjcf_agreement import MJCF_REL_TOL
 from hexa_pin.checks.motion import check_move, move_summary, worst_move
+from hexa_pin.checks.mujoco_dynamics import MUJOCO_DYNAMICS_TOL
 from hexa_pin.checks.poses import FD_STEP, sample_poses
 from hexa_pin.checks.power import POWER_BALANCE_TOL
+from hexa_pin.checks.verify_mujoco import mujoco_available, mujoco_rows
 from hexa_pin.design import Design
 from hexa_pin.errors import InvalidInputError, UnreachablePoseError
 
 Array = NDArray[np.float64]
+#: Each checked design with its poses: positions (N, 3) [m], rotations (N, 3, 3).
+Posed = list[tuple[Design, Array, Array]]
 
 #: Analytic J vs Pinocchio: both are exact, so only rounding separates them (observed
 #: ~1e-14); 1e-9 leaves room for ill-conditioned poses of random designs.
@@ -87,6 +93,8 @@ class Tolerances:
     clearances: float = CLEARANCES_TOL
     inverse_dynamics: float = INVERSE_DYNAMICS_TOL
     power_balance: float = POWER_BALANCE_TOL
+    mujoco_mass: float = MJCF_REL_TOL
+    mujoco_inverse_dynamics: float = MUJOCO_DYNAMICS_TOL
 
 
 @dataclass(frozen=True)
@@ -118,6 +126,9 @@ class VerifyReport:
     tolerances: Tolerances
     failures: tuple[str, ...]
     radius_sweep: tuple[dict[str, float], ...] = field(default=())
+    #: None without MuJoCo (`hexa_pin.checks.verify_mujoco`)
+    mujoco_mass_max_rel_err: float | None = None
+    mujoco_inverse_dynamics_max_rel_err: float | None = None
 
     @property
     def passed(self) -> bool:
@@ -152,16 +163,20 @@ def verify(
     for bad arguments and UnreachablePoseError when no design reaches a regular pose.
     """
     _check_arguments(designs, poses, orientation_deg, motion)
-    results, used, sweep_rows = _check_designs(designs, poses, rng, orientation_deg,
-                                               radius_sweep, progress)
+    results, used, sweep_rows, posed = _check_designs(designs, poses, rng, orientation_deg,
+                                                      radius_sweep, progress)
     checked = designs[: len(results)]
     worst_motion, movers = worst_move(checked, motion)
     tol = tolerances or Tolerances()
-    report_fields = _worst_fields(results)
+    report_fields: dict[str, Any] = _worst_fields(results)
+    if mujoco_available():
+        rows = mujoco_rows(posed)
+        report_fields["mujoco_mass_max_rel_err"] = rows.mass_max_rel_err
+        report_fields["mujoco_inverse_dynamics_max_rel_err"] = rows.inverse_dynamics_max_rel_err
     failures = tuple(
         f"{key}={report_fields[key]:.3g} > {limit:g}"
         for key, limit in _limits(tol).items()
-        if not report_fields[key] <= limit
+        if key in report_fields and not report_fields[key] <= limit
     )
     groups = results[0].departures_paper.keys()
     return VerifyReport(
@@ -207,9 +222,11 @@ def _check_arguments(designs: Sequence[Design], poses: int, orientation_deg: flo
 def _check_designs(
     designs: Sequence[Design], poses: int, rng: np.random.Generator, orientation_deg: float,
     radius_sweep: Sequence[float], progress: Callable[[int], None] | None,
-) -> tuple[list[PoseErrors], int, dict[float, list[Array]]]:
-    """Each design's errors at its share of the poses, the poses used, the radius sweep."""
+) -> tuple[list[PoseErrors], int, dict[float, list[Array]], Posed]:
+    """Each design's errors at its share of the poses, the poses used, the radius sweep,
+    and each checked design with its poses."""
     results: list[PoseErrors] = []
+    posed: Posed = []
     sweep_rows: dict[float, list[Array]] = {r: [] for r in radius_sweep}
     used = 0
     for k, design in enumerate(designs):
@@ -219,6 +236,7 @@ def _check_designs(
         if len(x) == 0:
             continue
         results.append(check_design(design, x, R, rng, progress))
+        posed.append((design, x, R))
         for radius in radius_sweep:
             # own generator: the sweep must not shift the main run's random stream
             swept = check_design(design.replace(link_radius=radius), x, R, np.random.default_rng(0))
@@ -234,7 +252,7 @@ def _check_designs(
             f"{which} regular pose of the workspace cube (z = 0.25-0.35 m, away from "
             "singularities): no pose to verify"
         )
-    return results, used, sweep_rows
+    return results, used, sweep_rows, posed
 
 
 def _worst_fields(results: Sequence[PoseErrors]) -> dict[str, float]:
@@ -267,4 +285,6 @@ def _limits(tol: Tolerances) -> dict[str, float]:
         "clearances_max_abs_err": tol.clearances,
         "inverse_dynamics_max_rel_err": tol.inverse_dynamics,
         "power_balance_max_rel_err": tol.power_balance,
+        "mujoco_mass_max_rel_err": tol.mujoco_mass,
+        "mujoco_inverse_dynamics_max_rel_err": tol.mujoco_inverse_dynamics,
     }

@@ -10,6 +10,7 @@ import numpy as np
 
 from hexa_pin.checks.motion import DEFAULT_ACCEL, DEFAULT_SPEED
 from hexa_pin.checks.verify import FD_STEP, VerifyReport, verify
+from hexa_pin.checks.verify_mujoco import MUJOCO_HINT
 from hexa_pin.commands._common import (
     add_design_args,
     given_design_options,
@@ -43,8 +44,8 @@ def register(sub: Any) -> None:
         help="check the analytic J and M against Pinocchio and finite differences",
         description="Sample reachable poses of one design (--gamma) or of random designs in "
         "the paper's ranges, and report the worst relative differences (max|A-B|/max|B| per "
-        "pose, worst pose) between the analytic model and Pinocchio's closed chain. Exit 1 "
-        "when a tolerance is exceeded.",
+        "pose, worst pose) between the analytic model and Pinocchio's closed chain, and, with "
+        "the [mujoco] extra, MuJoCo on the exported MJCF. Exit 1 when a tolerance is exceeded.",
     )
     add_design_args(p, layouts=(*LAYOUTS, BOTH),
                     layout_default=f"{BOTH} for random designs, radial with --gamma")
@@ -103,6 +104,11 @@ def _table(report: VerifyReport) -> str:
         ("joint-angle margins [rad]", report.joint_angles_max_abs_err, tol.joint_angles),
         ("link clearances (coal) [m]", report.clearances_max_abs_err, tol.clearances),
     ]
+    if report.mujoco_mass_max_rel_err is not None:
+        rows.append(("M exact vs MuJoCo (MJCF)", report.mujoco_mass_max_rel_err, tol.mujoco_mass))
+    if report.mujoco_inverse_dynamics_max_rel_err is not None:
+        rows.append(("inverse dynamics (MuJoCo)",
+                     report.mujoco_inverse_dynamics_max_rel_err, tol.mujoco_inverse_dynamics))
     lines = [
         f"{report.poses} poses, {report.designs} design(s), layouts {','.join(report.layouts)}, "
         f"tilts up to {report.orientation_deg:g} deg",
@@ -112,6 +118,8 @@ def _table(report: VerifyReport) -> str:
         ok = "-" if limit is None else ("yes" if value <= limit else "NO")
         lim = "reported" if limit is None else f"{limit:.0e}"
         lines.append(f"{name:34} {value:10.3e} {lim:>10}  {ok}")
+    if report.mujoco_mass_max_rel_err is None:
+        lines.append(MUJOCO_HINT)
     lines.append("paper's departures by body group (max|dM| / max|M|):")
     for group, value in report.departures_paper.items():
         lines.append(f"  {group:32} {value:10.3e}   exact: {report.departures_exact[group]:.3e}")
