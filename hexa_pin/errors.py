@@ -8,8 +8,15 @@ from __future__ import annotations
 
 
 class HexaPinError(Exception):
-    """Base class of every error hexa-pin raises on purpose; its message is one line that
-    names the offending value and the allowed range."""
+    """Base class of every error hexa-pin raises on purpose: catch it to handle anything
+    hexa-pin refuses. The subclasses say what kind: InvalidDesignError and InvalidInputError
+    (both also ValueError), UnreachablePoseError, SingularPoseError, ConvergenceError,
+    ModelFileError, VerificationError, OutputInUseError, MissingDependencyError.
+
+    Args:
+        message: one line naming the offending value and what is allowed (and, where it
+            helps, the fix); the CLI prints it as it is, with exit status 2.
+    """
 
 
 class InvalidDesignError(HexaPinError, ValueError):

@@ -108,7 +108,22 @@ class MotorLimits:
 
 @dataclass(frozen=True)
 class Task:
-    """A validated task (see the module doc for the file format and units)."""
+    """A pick-and-place task, as `load_task`, `parse_task` and `task_from_dict` validate it
+    (the module doc gives the file format and units).
+
+    Fields:
+        path: the cycle's geometry (`TaskPath`: waypoints [m], orientations [deg], blend [m],
+            there and back or not, rests [s]).
+        motor: the motor limits on all six axes, at the arm (`MotorLimits`).
+        payload: the body fixed to the platform (`TaskPayload`; default none).
+        gravity_m_s2: gravity in base axes [m/s²]; the default (0, 0, 9.81) is the ceiling
+            mount (`hexa_pin.loads`).
+        name: free text, printed with the results.
+
+    Raises:
+        nothing itself: the constructor trusts its fields; build a task from data with
+        `task_from_dict`, which raises ModelFileError naming the first fault.
+    """
 
     path: TaskPath
     motor: MotorLimits
