@@ -130,7 +130,8 @@ def test_one_layout_mode_and_interference(one_layout, tmp_path):
     argv = ["reproduce", "--quick", "--quiet", "--layout", "radial", "--mode", "minus",
             "--interference", "all", "--workers", "1", "--out", str(out), "--force"]
     assert main(argv) == 0
-    assert sorted(p.name for p in (out / "runs").iterdir()) == ["radial-minus-all-pairs"]
+    assert sorted(p.name for p in (out / "runs").iterdir()) == [
+        "radial-minus-all-pairs", "radial-minus-all-pairs-default-algorithm"]
     assert sorted(p.name for p in (out / "figures").iterdir()) == ["radial-minus-all-pairs"]
 
 
@@ -139,7 +140,7 @@ def _stable(doc):
     doc = json.loads(json.dumps(doc))
     doc.pop("wall_time_s"), doc.pop("created_utc")
     for run in doc["runs"].values():
-        run.pop("wall_time_s")
+        run.pop("wall_time_s"), run["default_algorithm"].pop("wall_time_s")
     return doc
 
 
@@ -156,16 +157,17 @@ def test_an_interrupted_report_continues_to_the_same_result(quick, tmp_path):
 
     _, _, whole = quick
     out = tmp_path / "report"
-    # three of the quick report's eight runs, each made as there (a run's configuration is
-    # its layout, mode, pairs, seed and preset alone): one finished, one cut, one not begun
+    # three of the quick report's eight runs (each with its default-algorithm twin), each made
+    # as there (a run's configuration is its layout, mode, pairs, seed and preset alone): one
+    # finished, one cut, one not begun
     layout_modes = (("tangential", "plus"), ("tangential", "minus"), ("radial", "minus"))
     opts = ReproduceOptions(preset=QUICK, workers=1, layout_modes=layout_modes,
                             interferences=("paper",))
     names = [f"{lay}-{mode}-paper-pairs" for lay, mode in layout_modes]
 
     def ctrl_c_midway(stage: str, done: int, total: int) -> None:
-        # Raised after an iteration's checkpoint, half-way through the second run.
-        if stage == "optimise" and done > 1.5 * QUICK.evaluations:
+        # Raised after the second run's first iteration and its checkpoint.
+        if stage == "optimise" and (out / "runs" / names[1] / "history.csv").exists():
             raise KeyboardInterrupt
 
     with pytest.raises(KeyboardInterrupt):
@@ -181,6 +183,8 @@ def test_an_interrupted_report_continues_to_the_same_result(quick, tmp_path):
     for name, run in doc["runs"].items():
         for key in ("evaluations", "archive_size", "hypervolume", "front"):
             assert run[key] == whole["runs"][name][key], (name, key)
+            twin = whole["runs"][name]["default_algorithm"]
+            assert run["default_algorithm"][key] == twin[key], (name, key)
 
 
 def test_reproduce_interrupted_says_how_to_continue(monkeypatch, tmp_path, capsys):
@@ -190,3 +194,22 @@ def test_reproduce_interrupted_says_how_to_continue(monkeypatch, tmp_path, capsy
     monkeypatch.setattr("hexa_pin.report.reproduce.reproduce", interrupted)
     assert main(["reproduce", "--quick", "--quiet", "--out", str(tmp_path / "r")]) == 130
     assert "the same command again continues it" in capsys.readouterr().err
+
+
+def test_each_table1_run_has_the_default_algorithm_beside_it(quick):
+    from hexa_pin.optim.config import default_algorithm
+
+    _, out, doc = quick
+    report = (out / "REPORT.md").read_text()
+    assert "`hexa-pin optimize`'s default algorithm" in report
+    for name, run in doc["runs"].items():
+        twin, mine = run["default_algorithm"], run["config"]
+        assert (mine["algorithm"], mine["algorithm_params"]) == ("bees", QUICK.algorithm_params)
+        assert (twin["config"]["algorithm"], twin["config"]["algorithm_params"]) == \
+            default_algorithm(QUICK.evaluations)
+        for key in ("evaluations", "seed", "settings", "lower", "upper"):
+            assert twin["config"][key] == mine[key], (name, key)
+        assert _rows(out / twin["run_dir"] / "pareto.csv") == twin["archive_size"]
+        (row,) = [line for line in report.splitlines()
+                  if line.startswith(f"| {name} | {run['evaluations']} |")]
+        assert row.endswith(f"| {twin['archive_size']} | {twin['hypervolume']:.5f} |"), row

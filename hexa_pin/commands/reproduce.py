@@ -23,8 +23,9 @@ def register(sub: Any) -> None:
         description="Check the analytic model against Pinocchio, score the paper's Table 2 "
         "designs and design 60's workspace under each layout, working mode and model variant, "
         "run the paper's optimisation (Bees Algorithm, Table 1) for each layout and mode, "
-        "checking all link pairs and only the paper's, and "
-        "write REPORT.md, report.json, the runs and the figures into --out. Default budget: "
+        "checking all link pairs and only the paper's, each beside `optimize`'s default "
+        "algorithm at the same budget and seed, and write REPORT.md, report.json, the runs "
+        "and the figures into --out. Default budget: "
         f"{DEFAULT.evaluations} evaluations per run (minutes); --full "
         f"{FULL.evaluations} (about six minutes on two cores).",
     )

@@ -270,7 +270,8 @@ def _runs(doc: Doc, combos: Sequence[str]) -> list[str]:
         f = r["front"]
         rows.append((name, r["evaluations"], r["archive_size"], f"{r['hypervolume']:.5f}",
                      f"{r['wall_time_s']:.1f} s",
-                     _f4(f["eta_J"]) if f else "-", _f4(f["eta_M"]) if f else "-"))
+                     _f4(f["eta_J"]) if f else "-", _f4(f["eta_M"]) if f else "-",
+                     *_twin_cells(r.get("default_algorithm"))))
         for pname, p in (f["parameters"].items() if f else ()):
             prow.append((name, pname, _f4(p["range"]), "yes" if p["near_upper_bound"] else "no",
                          "" if p["spearman_eta_J"] is None else f"{p['spearman_eta_J']:+.2f}",
@@ -278,8 +279,10 @@ def _runs(doc: Doc, combos: Sequence[str]) -> list[str]:
     rng = paper.table2_ranges()
     out += [f"Paper: {paper.FRONT_SIZE} designs, η_J {_f4(rng['eta_J'])}, "
             f"η_M {_f4(rng['eta_M'])}.", ""]
+    out += [_TWIN_NOTE, ""]
     out += _table(["run", "evaluations", "front size", "hypervolume", "time",
-                   "η_J range", "η_M range"], rows)
+                   "η_J range", "η_M range", "default algorithm", "its front size",
+                   "its hypervolume"], rows)
     out += _selected(doc)
     if prow:
         out += ["Design parameters along our fronts (Spearman rank correlation with each index):",
@@ -287,6 +290,21 @@ def _runs(doc: Doc, combos: Sequence[str]) -> list[str]:
         out += _table(["run", "parameter", "range", "near upper bound", "ρ(η_J)", "ρ(η_M)"],
                       prow)
     return out
+
+
+_TWIN_NOTE = (
+    "Beside each run, `hexa-pin optimize`'s default algorithm (the best front measured for "
+    "the budget) with the same budget, seed and settings: the part of the gap to the paper's "
+    "front size that it closes is the Table 1 algorithm's convergence, not the model.")
+
+
+def _twin_cells(twin: Mapping[str, Any] | None) -> tuple[str, str, str]:
+    """The default-algorithm run's name, front size and hypervolume (or dashes)."""
+    if twin is None:
+        return ("-", "-", "-")
+    return (str(twin["config"]["algorithm"]) + (" (tuned)" if twin["config"]["algorithm"]
+                                                  == "bees" else ""),
+            str(twin["archive_size"]), f"{twin['hypervolume']:.5f}")
 
 
 def _selected(doc: Doc) -> list[str]:

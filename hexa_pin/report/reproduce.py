@@ -4,13 +4,15 @@ Stages: (1) the analytic model against Pinocchio for the paper's design 60 in ea
 and working mode;
 (2) the paper's Table 2 designs and design 60's workspace maps scored under every layout,
 working mode and variant (`compare.VARIANTS`); (3) the paper's optimisation (Bees Algorithm,
-Table 1) once per layout, working mode and set of interference pairs; (4) figures;
-(5) `report.json` and `REPORT.md`.
+Table 1) once per layout, working mode and set of interference pairs, each beside `optimize`'s
+default algorithm at the same budget and seed (how much of the gap to the paper's front is the
+algorithm's convergence); (4) figures; (5) `report.json` and `REPORT.md`.
 Every number in the report comes from this run, except the paper's (`hexa_pin.paper`).
 """
 
 from __future__ import annotations
 
+import itertools
 import json
 import time
 from collections.abc import Callable, Mapping
@@ -29,6 +31,7 @@ from hexa_pin.files import atomic_write_bytes, foreign_entries, jsonable, output
 from hexa_pin.indices import IndexSettings
 from hexa_pin.locks import FOLDER_LOCK, hold_lock
 from hexa_pin.optim.config import RunConfig, settings_dict
+from hexa_pin.optim.config import default_algorithm as default_algorithm_for
 from hexa_pin.optim.folder import RUN_FILE, load_config
 from hexa_pin.optim.run import resume_run, start_run
 from hexa_pin.report import claims, compare
@@ -42,6 +45,8 @@ REPORT_ENTRIES = (REPORT_FILE, JSON_FILE, RUNS_DIR, FIGURES_DIR)
 
 #: Bees Algorithm evaluations of one Table 1 iteration (70 sites x 30 recruits + 80 scouts).
 BEES_ITERATION = 2180
+#: The suffix of a Table 1 run's twin folder: `optimize`'s default algorithm, same budget.
+DEFAULT_ALGORITHM_RUN = "default-algorithm"
 
 
 @dataclass(frozen=True)
@@ -57,8 +62,9 @@ class Preset:
 
 
 #: The default: six Table 1 iterations after the first scouts per run. The eight runs
-#: (2 layouts x 2 modes x 2 sets of interference pairs) cost about two `hexa-pin optimize`
-#: runs at its default budget: about 65 s for the whole report on two cores (measured).
+#: (2 layouts x 2 modes x 2 sets of interference pairs) and their default-algorithm twins:
+#: 324 s for the whole report on two cores shared with other work, 284 s of it optimising
+#: (measured; 65 s in all on a quiet machine before the twins).
 DEFAULT = Preset("default", 150 + 6 * BEES_ITERATION, 9, compare.MAP_GRID, 40)
 #: Paper scale: the paper does not state its iteration count; 50 Table 1 iterations per run,
 #: 8x the default's evaluations (measured: 6 min for the whole report on two cores).
@@ -100,13 +106,13 @@ def check_out_dir(out: Path, opts: ReproduceOptions) -> None:
         raise ModelFileError(
             f"--out {out} holds another report ({', '.join(present)}); use --force to replace it"
         )
-    for layout, mode, interference in run_list(opts):
-        run_dir = out / RUNS_DIR / run_name(layout, mode, interference)
+    for layout, mode, interference, twin in all_runs(opts):
+        run_dir = out / RUNS_DIR / run_name(layout, mode, interference, twin)
         if not (run_dir / RUN_FILE).exists():  # not started: started afresh
             continue
         try:
             same = load_config(run_dir).digest() == run_config(opts, layout, mode,
-                                                                 interference).digest()
+                                                                 interference, twin).digest()
         except ModelFileError:
             same = False
         if not same:
@@ -117,25 +123,35 @@ def check_out_dir(out: Path, opts: ReproduceOptions) -> None:
             )
 
 
-def run_config(opts: ReproduceOptions, layout: str, mode: str, interference: str) -> RunConfig:
-    """The optimisation run of one layout, working mode and set of interference pairs."""
+def run_config(opts: ReproduceOptions, layout: str, mode: str, interference: str,
+               default_algorithm: bool = False) -> RunConfig:
+    """The optimisation run of one layout, working mode and set of interference pairs: the
+    paper's Table 1 Bees (the preset's), or `optimize`'s default algorithm for the budget."""
     settings = IndexSettings(layout=layout, mode=mode, grid=opts.preset.grid,
                              limits=ConstraintLimits(interference=interference))
-    return RunConfig(seed=opts.seed, evaluations=opts.preset.evaluations,
-                     settings=settings_dict(settings),
-                     algorithm_params=dict(opts.preset.algorithm_params))
+    algorithm, params = "bees", dict(opts.preset.algorithm_params)
+    if default_algorithm:
+        algorithm, params = default_algorithm_for(opts.preset.evaluations)
+    return RunConfig(algorithm=algorithm, seed=opts.seed, evaluations=opts.preset.evaluations,
+                     settings=settings_dict(settings), algorithm_params=params)
 
 
 def combo_name(layout: str, mode: str) -> str:
     return f"{layout}-{mode}"
 
 
-def run_name(layout: str, mode: str, interference: str) -> str:
-    return f"{layout}-{mode}-{interference}-pairs"
+def run_name(layout: str, mode: str, interference: str, default_algorithm: bool = False) -> str:
+    name = f"{layout}-{mode}-{interference}-pairs"
+    return f"{name}-{DEFAULT_ALGORITHM_RUN}" if default_algorithm else name
 
 
 def run_list(opts: ReproduceOptions) -> list[tuple[str, str, str]]:
     return [(lay, mode, i) for lay, mode in opts.layout_modes for i in opts.interferences]
+
+
+def all_runs(opts: ReproduceOptions) -> list[tuple[str, str, str, bool]]:
+    """Every run: each Table 1 run, then its default-algorithm twin."""
+    return [(*run, twin) for run in run_list(opts) for twin in (False, True)]
 
 
 def clear_previous(out: Path) -> None:
@@ -143,17 +159,15 @@ def clear_previous(out: Path) -> None:
     gives them), so a replaced report holds nothing stale."""
     import shutil
 
-    for lay in LAYOUTS:
-        for mode in MODES:
-            for interference in INTERFERENCE_MODES:
-                for sub in (RUNS_DIR, FIGURES_DIR):
-                    path = out / sub / run_name(lay, mode, interference)
-                    if path.is_symlink():  # not a folder of ours: leave it, and say so
-                        raise InvalidInputError(
-                            f"--out {out}: {path} is a symbolic link, not a folder hexa-pin "
-                            "wrote; move it away to replace the report")
-                    if path.is_dir():
-                        shutil.rmtree(path)
+    for lay, mode, interference, twin, sub in itertools.product(
+            LAYOUTS, MODES, INTERFERENCE_MODES, (False, True), (RUNS_DIR, FIGURES_DIR)):
+        path = out / sub / run_name(lay, mode, interference, twin)
+        if path.is_symlink():  # not a folder of ours: leave it, and say so
+            raise InvalidInputError(
+                f"--out {out}: {path} is a symbolic link, not a folder hexa-pin "
+                "wrote; move it away to replace the report")
+        if path.is_dir():
+            shutil.rmtree(path)
 
 
 def _write_text(path: Path, text: str) -> None:
@@ -205,23 +219,24 @@ def run_comparisons(opts: ReproduceOptions, progress: Progress | None) -> dict[s
 
 def run_optimisations(out: Path, opts: ReproduceOptions,
                       progress: Progress | None) -> dict[str, Any]:
+    """Each Table 1 run's entry, with its default-algorithm twin's under `default_algorithm`."""
     import contextlib
 
     from hexa_pin.optim.results import load_pareto
 
     results: dict[str, Any] = {}
-    todo = run_list(opts)
+    todo = all_runs(opts)
     total = opts.preset.evaluations * len(todo)
-    offset = 0
+    offset = 0  # evaluations the runs before spent (a run may pass its budget)
     runner_ctx: Any = contextlib.nullcontext(None)
     if opts.workers > 1:
         from hexa_pin.optim.parallel import process_runner
 
         runner_ctx = process_runner(opts.workers)
     with runner_ctx as runner:
-        for layout, mode, interference in todo:
-            config = run_config(opts, layout, mode, interference)
-            name = run_name(layout, mode, interference)
+        for layout, mode, interference, twin in todo:
+            config = run_config(opts, layout, mode, interference, twin)
+            name = run_name(layout, mode, interference, twin)
             run_dir = out / RUNS_DIR / name
             base = offset
 
@@ -234,7 +249,7 @@ def run_optimisations(out: Path, opts: ReproduceOptions,
             else:
                 summary = start_run(config, run_dir, force=True, runner=runner, progress=tick)
             assert summary is not None
-            offset += opts.preset.evaluations
+            offset += summary.evaluations
             entry: dict[str, Any] = {
                 "layout": layout, "mode": mode, "interference": interference,
                 "run_dir": str(Path(RUNS_DIR) / name),
@@ -245,8 +260,13 @@ def run_optimisations(out: Path, opts: ReproduceOptions,
             if summary.archive_size:
                 front = load_pareto(run_dir)
                 entry["front"] = compare.front_trends(front.gammas, front.eta_J, front.eta_M)
-                entry["selected"] = compare.selected_rows(front.gammas, front.eta_J, front.eta_M)
-            results[name] = entry
+                if not twin:
+                    entry["selected"] = compare.selected_rows(front.gammas, front.eta_J,
+                                                              front.eta_M)
+            if twin:
+                results[run_name(layout, mode, interference)]["default_algorithm"] = entry
+            else:
+                results[name] = entry
     return results
 
 
