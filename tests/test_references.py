@@ -7,11 +7,14 @@ A cited file is a path into one of the repository's folders (`docs/derivations.m
 hexa-pin writes (`robot.yaml`, `ws.png`) are outputs, not citations. A cited section is a
 heading's text after its file (`README, "Conventions"`, `tools/README.md "bench_cycle.py"`)
 or a heading's GitHub anchor (`docs/conventions.md#frames`, a Markdown file's own `#layout`).
+A cited name of the package (`hexa_pin.checks.verify_mujoco.mujoco_rows`) imports and has
+the attributes it names.
 """
 
 from __future__ import annotations
 
 import ast
+import importlib
 import io
 import re
 import tokenize
@@ -30,6 +33,7 @@ SUFFIXES = "md|py|yaml|xacro|toml|html|js|png"
 FILE = re.compile(rf"(?<![\w/.-])((?:\.{{0,2}}/)?(?:[\w.-]+/)*[\w-][\w.-]*\.(?:{SUFFIXES}))"
                   r"(?![\w/-])")
 SECTION = re.compile(r"\b((?:[\w.-]+/)*[\w.-]+\.md|README)\)?,?\s+\"([^\"]+)\"")
+DOTTED = re.compile(r"(?<![\w.])hexa_pin(?:\.\w+)+")
 ANCHOR = re.compile(r"\b((?:[\w.-]+/)*[\w.-]+\.md)#([\w-]+)|\]\(#([\w-]+)\)")
 
 
@@ -102,6 +106,22 @@ def resolve(name: str, origin: Path) -> Path | None:
     return None
 
 
+def dotted_resolves(name: str) -> bool:
+    """The longest importable module of `name`, then its attributes, one by one."""
+    parts = name.split(".")
+    for k in range(len(parts), 0, -1):
+        try:
+            obj: object = importlib.import_module(".".join(parts[:k]))
+        except ImportError:
+            continue
+        for attr in parts[k:]:
+            if not hasattr(obj, attr):
+                return False
+            obj = getattr(obj, attr)
+        return True
+    return False
+
+
 def broken(text: str, origin: Path) -> list[str]:
     """The references in `text` (read in `origin`) that do not resolve, as short notes."""
     text = re.sub(r"\s+", " ", text)
@@ -110,6 +130,7 @@ def broken(text: str, origin: Path) -> list[str]:
         if is_citation(name) and name.rsplit("/", 1)[-1] not in OUTPUT_NAMES \
                 and not exists(name):
             faults.append(f"file {name}")
+    faults += [f"name {name}" for name in DOTTED.findall(text) if not dotted_resolves(name)]
     for name, section in SECTION.findall(text):
         target = resolve(name, origin)
         if target is None or section.strip() not in headings(target):
@@ -139,6 +160,8 @@ def test_the_check_sees_what_it_should():
     'tools/README.md "no such tool.py"',
     "[frames](docs/conventions.md#no-such-anchor)",
     "[up](#no-heading-here)",
+    "computed by `hexa_pin.kinematics.no_such_function`",
+    "see hexa_pin.no_such_module",
 ])
 def test_a_made_up_reference_fails(text):
     assert broken(text, ROOT / "README.md"), text
@@ -149,6 +172,7 @@ def test_a_made_up_reference_fails(text):
     'conventions (README, "Conventions"); tools/README.md, "bench_indices.py"',
     "[gravity](docs/conventions.md#gravity-and-mounting) [layout](#layout)",
     "writes REPORT.md",
+    "`hexa_pin.checks.verify_mujoco.mujoco_rows` and hexa_pin.kinematics",
 ])
 def test_a_real_reference_passes(text):
     assert not broken(text, ROOT / "README.md"), text
