@@ -14,6 +14,7 @@ import shutil
 import site
 import subprocess
 import sys
+import time
 import zipfile
 from pathlib import Path
 
@@ -24,10 +25,15 @@ ROOT = Path(__file__).resolve().parents[1]
 GAMMA = "--gamma=0.2999,0.1499,112.34,0.1526,0.3832"
 
 pytestmark = pytest.mark.slow
+#: Each step's wall time [s], printed at the end (`pytest -s` shows where the time goes).
+TIMES: dict[str, float] = {}
 
 
 def _run(args: list[str], cwd: Path, env: dict[str, str]) -> str:
+    t0 = time.perf_counter()
     done = subprocess.run(args, cwd=cwd, env=env, capture_output=True, text=True, timeout=900)
+    key = " ".join(Path(args[0]).name if i == 0 else a for i, a in enumerate(args[:3]))
+    TIMES[key] = TIMES.get(key, 0.0) + time.perf_counter() - t0
     assert done.returncode == 0, f"{args}: {done.stderr[-2000:]}"
     return done.stdout
 
@@ -95,3 +101,5 @@ def test_wheel_installed_elsewhere_runs_every_command(tmp_path):
     assert (empty / "front.html").stat().st_size > 0
     _run(["hexa-pin", "reproduce", "--quick", "--quiet", "--out", "report"], empty, env)
     assert (empty / "report" / "REPORT.md").is_file()
+    print("wheel test, wall time per step [s]:",
+          ", ".join(f"{k}: {v:.1f}" for k, v in TIMES.items()))

@@ -23,6 +23,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from hexa_pin.checks.mujoco_tolerances import MJCF_REL_TOL as MJCF_REL_TOL
 from hexa_pin.design import Design
 from hexa_pin.dynamics import mass_matrix
 from hexa_pin.errors import VerificationError, require
@@ -30,13 +31,6 @@ from hexa_pin.kinematics import rotation_from_rpy_deg
 from hexa_pin.model.mjcf import DEFAULT_REFERENCE, AssembledPose, assembled_pose, mjcf_string
 
 Array = NDArray[np.float64]
-
-#: Relative (Frobenius) agreement required between the reduced M of MuJoCo or Pinocchio and
-#: the analytic M. The three are exact computations of one quantity; only double rounding,
-#: amplified by G_d⁻¹ near singularities, separates them (~1e-15 observed at workspace poses).
-#: 1e-8 leaves margin for ill-conditioned poses while still catching any missing inertia term
-#: (the smallest, the rod spin the paper's model leaves out, is ~2e-6 of M).
-MJCF_REL_TOL = 1e-8
 
 #: The closures evaluated at the assembled joint values must vanish to rounding [m]; a wrong
 #: anchor or joint convention shows up here as millimetres.

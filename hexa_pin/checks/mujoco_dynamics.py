@@ -30,21 +30,16 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hexa_pin.checks.mjcf_agreement import set_mujoco_pose
+from hexa_pin.checks.mujoco_tolerances import MUJOCO_DYNAMICS_TOL as MUJOCO_DYNAMICS_TOL
 from hexa_pin.design import Design
 from hexa_pin.errors import VerificationError, require
 from hexa_pin.loads import DEFAULT_GRAVITY, NO_PAYLOAD, Payload, check_gravity
+from hexa_pin.model.constrained import null_space_from_jacobian
 from hexa_pin.model.mjcf import DEFAULT_REFERENCE, assembled_pose, mjcf_string
 from hexa_pin.motion import motor_motion, platform_motion
 from hexa_pin.torques import inverse_dynamics
 
 Array = NDArray[np.float64]
-
-#: Analytic τ vs MuJoCo's reduced inverse dynamics, relative, at poses away from the
-#: singularities (`hexa_pin.checks.poses.sample_poses`, verify's: parallel measure >= 1e-3):
-#: both exact, the null space through G_d⁻¹ adds the rounding of its conditioning; observed
-#: up to 1.9e-11. Nearer a parallel singularity it grows as 1/measure (2.5e-9 at 1.4e-8,
-#: where the analytic τ and Pinocchio's still agree to 3e-13).
-MUJOCO_DYNAMICS_TOL = 1e-9
 
 
 def mujoco_model(
@@ -107,8 +102,6 @@ def mujoco_torques(
     payload: Payload | None = None,
 ) -> MujocoTorques:
     """The module doc's reduced `mj_inverse` at N samples (arguments as `inverse_dynamics`)."""
-    from hexa_pin.model.constrained import null_space_from_jacobian  # Pinocchio: lazily
-
     mujoco: Any = require("mujoco", "mujoco", "the MuJoCo check")
     load = NO_PAYLOAD if payload is None else payload
     g = check_gravity(gravity)

@@ -27,9 +27,8 @@ from numpy.typing import NDArray
 
 from hexa_pin.checks.design_check import PoseErrors, check_design
 from hexa_pin.checks.dynamics import INVERSE_DYNAMICS_TOL
-from hexa_pin.checks.mjcf_agreement import MJCF_REL_TOL
 from hexa_pin.checks.motion import check_move, move_summary, worst_move
-from hexa_pin.checks.mujoco_dynamics import MUJOCO_DYNAMICS_TOL
+from hexa_pin.checks.mujoco_tolerances import MJCF_REL_TOL, MUJOCO_DYNAMICS_TOL
 from hexa_pin.checks.poses import FD_STEP, sample_poses
 from hexa_pin.checks.power import POWER_BALANCE_TOL
 from hexa_pin.checks.verify_mujoco import mujoco_available, mujoco_rows
