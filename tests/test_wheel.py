@@ -3,8 +3,10 @@ from an empty folder with the shipped tasks by name, the xacro model and the exp
 
 The wheel is installed into a fresh venv (no system site-packages) with `--no-deps`, its
 dependencies taken from the test's own environment through a .pth file rather than
-installed again: a full install took 2 min 34 s here, from the pip cache. What is tested is
-the wheel's own files; the repository is on no path the commands see.
+installed again: a full install took 2 min 34 s here, from the pip cache, where this whole
+test takes about a minute (most of it numba compiling the kernel for the fresh install, in
+the first command that scores). What is tested is the wheel's own files; the repository is
+on no path the commands see.
 """
 
 from __future__ import annotations
@@ -32,7 +34,7 @@ TIMES: dict[str, float] = {}
 def _run(args: list[str], cwd: Path, env: dict[str, str]) -> str:
     t0 = time.perf_counter()
     done = subprocess.run(args, cwd=cwd, env=env, capture_output=True, text=True, timeout=900)
-    key = " ".join(Path(args[0]).name if i == 0 else a for i, a in enumerate(args[:3]))
+    key = " ".join([Path(args[0]).name, *(a for a in args[1:2] if not a.startswith("-"))])
     TIMES[key] = TIMES.get(key, 0.0) + time.perf_counter() - t0
     assert done.returncode == 0, f"{args}: {done.stderr[-2000:]}"
     return done.stdout
@@ -99,7 +101,9 @@ def test_wheel_installed_elsewhere_runs_every_command(tmp_path):
           "run"], empty, env)
     _run(["hexa-pin", "explore", "run", "--html", "front.html"], empty, env)
     assert (empty / "front.html").stat().st_size > 0
-    _run(["hexa-pin", "reproduce", "--quick", "--quiet", "--out", "report"], empty, env)
+    # one layout-mode and set of pairs (the model is still verified in all four)
+    _run(["hexa-pin", "reproduce", "--quick", "--quiet", "--layout", "tangential", "--mode",
+          "minus", "--interference", "paper", "--out", "report"], empty, env)
     assert (empty / "report" / "REPORT.md").is_file()
     print("wheel test, wall time per step [s]:",
           ", ".join(f"{k}: {v:.1f}" for k, v in TIMES.items()))
