@@ -4,11 +4,11 @@ Markdown file cites exists in the repository.
 A cited file is a path into one of the repository's folders (`docs/derivations.md`,
 `checks/motion.py`) or a bare name of a document or source (`hexa.urdf.xacro`,
 `conftest.py`); it resolves when some repository file's path ends with it. Names of what
-hexa-pin writes (`robot.yaml`, `ws.png`) are outputs, not citations. A cited section is a
-heading's text after its file (`README, "Conventions"`, `tools/README.md "bench_cycle.py"`)
-or a heading's GitHub anchor (`docs/conventions.md#frames`, a Markdown file's own `#layout`).
-A cited name of the package (`hexa_pin.checks.verify_mujoco.mujoco_rows`) imports and has
-the attributes it names.
+hexa-pin writes (`robot.yaml`, `ws.png`) are outputs, and placeholders (`FILE.py`) name no
+file: neither is a citation. A cited section is a heading's text after its file (`README,
+"Conventions"`, `tools/README.md "bench_cycle.py"`) or a heading's GitHub anchor
+(`docs/conventions.md#frames`, a Markdown file's own `#layout`). A cited name of the package
+(`hexa_pin.checks.verify_mujoco.mujoco_rows`) imports and has the attributes it names.
 """
 
 from __future__ import annotations
@@ -60,7 +60,12 @@ def repo_folders() -> frozenset[str]:
 
 
 def is_citation(name: str) -> bool:
-    """A path into a repository folder, or a bare name of a document or source."""
+    """A path into a repository folder, or a bare name of a document or source; not a
+    placeholder (a source's stem in capitals, `FILE.py`, or any stem of one letter, `a.py`;
+    documents are named in capitals, `README.md`)."""
+    stem, _, suffix = name.rsplit("/", 1)[-1].partition(".")
+    if re.fullmatch(r"[a-z]", stem) or (re.fullmatch(r"[A-Z_]+", stem) and suffix != "md"):
+        return False
     first, _, rest = name.lstrip("./").partition("/")
     if rest:
         return first in repo_folders()
@@ -172,6 +177,7 @@ def test_a_made_up_reference_fails(text):
     'conventions (README, "Conventions"); tools/README.md, "bench_indices.py"',
     "[gravity](docs/conventions.md#gravity-and-mounting) [layout](#layout)",
     "writes REPORT.md",
+    "`verify --model FILE.py:NAME`; a section may cover several tools: \"## a.py, b.py\"",
     "`hexa_pin.checks.verify_mujoco.mujoco_rows` and hexa_pin.kinematics",
 ])
 def test_a_real_reference_passes(text):
