@@ -81,9 +81,9 @@ def test_wheel_installed_elsewhere_runs_every_command(tmp_path):
     for data in ("hexa_pin/data/tasks/standard.yaml", "hexa_pin/data/tasks/paper_cube.yaml",
                  "hexa_pin/data/hexa.urdf.xacro", "hexa_pin/data/explorer.html"):
         assert data in names, data
-    # the model is in the wheel as a file, not as the link the source tree holds
-    xacro = zipfile.ZipFile(wheel).read("hexa_pin/data/hexa.urdf.xacro")
-    assert xacro == (ROOT / "models" / "hexa.urdf.xacro").read_bytes()
+    # the models are in the wheel as files, not as the links the source tree holds
+    for model in sorted((ROOT / "models").glob("*.urdf.xacro")):
+        assert zipfile.ZipFile(wheel).read(f"hexa_pin/data/{model.name}") == model.read_bytes()
     env = _venv_with(wheel, tmp_path)
     empty = tmp_path / "empty"
     empty.mkdir()
