@@ -3,8 +3,9 @@
 Read from YAML (`load_task`, `parse_task`) with `hexa_pin.inputs`' bounded safe loader only:
 a task file is data, never code, and its size, nesting and aliases are capped. Every field
 carries its unit in its name; every fault is one `ModelFileError` line naming the key, the
-value and what is allowed. The format (`tools/tasks/` ships the
-standard cycle and a version scaled into the paper's cube):
+value and what is allowed. Two tasks ship with the package, loaded by name anywhere
+(`load_task("standard")`, `--task paper_cube`): `standard`, the standard cycle, and
+`paper_cube`, the same scaled into the paper's cube. The format:
 
     name: standard cycle                 # optional text
     path:
@@ -31,6 +32,7 @@ standard cycle and a version scaled into the paper's cube):
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -109,7 +111,22 @@ class MotorLimits:
 
 @dataclass(frozen=True)
 class Task:
-    """A validated task (see the module doc for the file format and units)."""
+    """A pick-and-place task, as `load_task`, `parse_task` and `task_from_dict` validate it
+    (the module doc gives the file format and units).
+
+    Fields:
+        path: the cycle's geometry (`TaskPath`: waypoints [m], orientations [deg], blend [m],
+            there and back or not, rests [s]).
+        motor: the motor limits on all six axes, at the arm (`MotorLimits`).
+        payload: the body fixed to the platform (`TaskPayload`; default none).
+        gravity_m_s2: gravity in base axes [m/s²]; the default (0, 0, 9.81) is the ceiling
+            mount (`hexa_pin.loads`).
+        name: free text, printed with the results.
+
+    Raises:
+        nothing itself: the constructor trusts its fields; build a task from data with
+        `task_from_dict`, which raises ModelFileError naming the first fault.
+    """
 
     path: TaskPath
     motor: MotorLimits
@@ -294,11 +311,43 @@ def parse_task(text: str, source: str = "task") -> Task:
     return task_from_dict(load_yaml(text, source), source)
 
 
+#: The task files that ship with the package (`NAME.yaml`), loaded by name.
+SHIPPED_TASKS_DIR = Path(__file__).resolve().parent / "data" / "tasks"
+
+
+def shipped_tasks() -> tuple[str, ...]:
+    """The names of the shipped tasks (`standard`, `paper_cube`), sorted."""
+    return tuple(sorted(p.stem for p in SHIPPED_TASKS_DIR.glob("*.yaml")))
+
+
+def task_file(task: str | Path) -> Path:
+    """The file of a task given by a shipped task's name or by a path.
+
+    Args:
+        task: a bare name of `shipped_tasks()` (no folder, no suffix; it means the shipped
+            task in any folder), or a path.
+
+    Returns:
+        the shipped file for a shipped name; otherwise `task` as a path.
+
+    Raises:
+        ModelFileError: nothing is at the path (the message lists the shipped names).
+    """
+    p = Path(task)
+    if p.parent == Path() and not p.suffix and p.name in shipped_tasks():
+        return SHIPPED_TASKS_DIR / f"{p.name}.yaml"
+    if not os.path.lexists(p):  # os.path: False, not an error, for an unreachable path
+        raise ModelFileError(f"cannot read task file {str(p)!r} (no such file); the shipped "
+                             f"tasks, by name: {', '.join(shipped_tasks())}")
+    return p
+
+
 def load_task(path: str | Path) -> Task:
     """Read and validate a task file (YAML; the format is in `hexa_pin.task`'s doc).
 
     Args:
-        path: the file, e.g. `tools/tasks/standard.yaml`.
+        path: a shipped task's name (`standard`, `paper_cube`: `shipped_tasks()`) or a
+            file, e.g. `my_task.yaml`.
 
     Returns:
         the `Task`, every value in the units its field names.
@@ -311,7 +360,7 @@ def load_task(path: str | Path) -> Task:
     """
     if not isinstance(path, str | Path) or not str(path).strip():
         raise InvalidInputError(f"task path={short(path)} must be a file name (str or Path)")
-    p = Path(path)
+    p = task_file(path)
     try:
         text = read_text(p, "task file", MAX_YAML_BYTES, "YAML")
     except OSError as exc:

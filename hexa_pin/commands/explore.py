@@ -52,8 +52,9 @@ def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg,
     p.add_argument("--export-dir", type=path_arg, metavar="DIR",
                    help="the folder the page's export writes packages under (default: the "
                    "one explore is started in); it writes nowhere else")
-    p.add_argument("--task", type=Path, metavar="FILE",
-                   help="a task file (as `hexa-pin cycle` reads): show each design's cycle time")
+    p.add_argument("--task", type=Path, metavar="NAME|FILE",
+                   help="a shipped task by name or a task file (as `hexa-pin cycle` reads): "
+                   "show each design's cycle time")
     p.add_argument("--limit", type=positive_int, metavar="K",
                    help="with --html, the first K designs of the front only (default: all)")
     p.set_defaults(func=run)
