@@ -80,6 +80,7 @@ def _open(driver, path: Path) -> None:
     time.sleep(RENDER_WAIT)
 
 
+@pytest.mark.slow
 def test_static_scene_shows_the_robot(browser, tmp_path: Path) -> None:
     scene = tmp_path / "hexa.html"
     assert main(["view", "--pose", "0.02,-0.01,0.30", "--html", str(scene)]) == 0
@@ -89,6 +90,7 @@ def test_static_scene_shows_the_robot(browser, tmp_path: Path) -> None:
     assert rod_pixels(png) >= MIN_ROD_PIXELS, f"robot not drawn; screenshot in {tmp_path}"
 
 
+@pytest.mark.slow
 def test_a_scene_without_the_robot_fails_the_pixel_check(browser, tmp_path: Path) -> None:
     # the same viewer page with the robot's objects removed: the check must see the difference
     scene = tmp_path / "hexa.html"
@@ -103,6 +105,7 @@ def test_a_scene_without_the_robot_fails_the_pixel_check(browser, tmp_path: Path
     assert rod_pixels(browser.get_screenshot_as_png()) < MIN_ROD_PIXELS / 10
 
 
+@pytest.mark.slow
 def test_sweep_animation_plays_in_the_static_scene(browser, tmp_path: Path) -> None:
     scene = tmp_path / "sweep.html"
     assert main(["view", "--sweep", "workspace", "--html", str(scene)]) == 0

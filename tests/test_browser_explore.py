@@ -154,6 +154,7 @@ def press(driver, name: str, key: str, times: int = 1) -> None:
              f"the {name} slider's update")
 
 
+@pytest.mark.slow
 def test_live_page_click_slide_export(browser, server, run_dir: Path, exports: Path,
                                       capsys) -> None:
     from selenium.webdriver.common.keys import Keys
@@ -204,6 +205,7 @@ def test_live_page_click_slide_export(browser, server, run_dir: Path, exports: P
     assert f"{gamma[4]:.10g}" in (folder / "README.md").read_text()
 
 
+@pytest.mark.slow
 def test_static_page_offline(browser, run_dir: Path, tmp_path: Path, capsys) -> None:
     page = tmp_path / "front.html"
     assert main(["explore", str(run_dir), "--html", str(page)]) == 0
@@ -229,6 +231,7 @@ def test_static_page_offline(browser, run_dir: Path, tmp_path: Path, capsys) -> 
         browser.delete_network_conditions()
 
 
+@pytest.mark.slow
 def test_static_page_of_a_cycle_time_front_marks_the_chosen_design_on_its_axes(
         browser, tmp_path: Path) -> None:
     from helpers import TOOLS

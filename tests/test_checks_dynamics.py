@@ -45,6 +45,7 @@ def _designs(layout: str, count: int = 2) -> list[Design]:
     return out
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("layout", ["radial", "tangential"])
 @pytest.mark.parametrize("payload", [None, PAYLOAD], ids=["bare", "payload"])
 @pytest.mark.parametrize("gravity", [CEILING_GRAVITY, FLOOR_GRAVITY], ids=["ceiling", "floor"])

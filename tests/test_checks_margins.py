@@ -42,6 +42,7 @@ def _least_angle_between_links(design: Design, x, R) -> float:
     return worst
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("interference", ["all", "paper"])
 def test_margins_on_the_model_equal_the_analytic_ones(designs, interference):
     rng = np.random.default_rng(7)

@@ -34,6 +34,7 @@ def test_an_unknown_option_names_its_subcommand(capsys, command):
                    f"(see hexa-pin {command} --help)")
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "command",
     [

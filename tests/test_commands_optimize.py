@@ -155,6 +155,7 @@ def test_a_box_and_tilts_reach_the_run_its_resume_check_and_its_maps(
     assert "worst over 4 orientations (tilts up to 4 deg)" in title
 
 
+@pytest.mark.slow
 def test_kill_between_iterations_then_resume(shared_run: Path, tmp_path: Path) -> None:
     cut = tmp_path / "cut"
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
@@ -181,6 +182,7 @@ def test_kill_between_iterations_then_resume(shared_run: Path, tmp_path: Path) -
         assert (cut / name).read_bytes() == (shared_run / name).read_bytes()
 
 
+@pytest.mark.slow
 def test_workers_and_dask_match_one_process(shared_run: Path, tmp_path: Path) -> None:
     from dask.distributed import LocalCluster
 

@@ -11,6 +11,7 @@ from hexa_pin.cli import main
 from hexa_pin.viz.figures import FORMATS
 
 
+@pytest.mark.slow
 def test_plot_writes_figures_for_a_run(quick, tmp_path, capsys):
     _, out, doc = quick
     name = next(n for n, r in doc["runs"].items() if r["archive_size"] > 0)

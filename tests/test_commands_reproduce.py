@@ -115,6 +115,7 @@ def one_layout(tmp_path_factory):
     return out, json.loads((out / "report.json").read_text())
 
 
+@pytest.mark.slow
 def test_one_layout_mode_and_interference(one_layout, tmp_path):
     made, doc = one_layout
     assert list(doc["checks"]) == ["tangential-plus"]
@@ -144,6 +145,7 @@ def _stable(doc):
     return doc
 
 
+@pytest.mark.slow
 def test_same_seed_same_report(one_layout, tmp_path):
     _, first = one_layout
     out = tmp_path / "again"
@@ -151,6 +153,7 @@ def test_same_seed_same_report(one_layout, tmp_path):
     assert _stable(json.loads((out / "report.json").read_text())) == _stable(first)
 
 
+@pytest.mark.slow
 def test_an_interrupted_report_continues_to_the_same_result(quick, tmp_path):
     from hexa_pin.errors import ModelFileError
     from hexa_pin.report.reproduce import reproduce

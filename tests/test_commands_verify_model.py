@@ -36,6 +36,7 @@ def test_a_failing_row_exits_1(tmp_path, capsys):
     assert code == 1 and "FAILED: closure" in out
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("spec, word", [
     ("nofile.py:X", "not a Python file"),
     ("{example}", "FILE.py:NAME"),

@@ -184,6 +184,7 @@ def _children(pid: int) -> list[int]:
     return out
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(not Path("/proc/self/status").exists(), reason="needs Linux /proc")
 @pytest.mark.parametrize(("sig", "status", "word"), [
     ("SIGTERM", 143, "terminated"), ("SIGINT", 130, "interrupted")])

@@ -80,6 +80,7 @@ def test_a_small_blend_is_turned_slowly(design, blend_m):
     assert over.at_grid <= GRID_TOL and over.between <= BETWEEN_TOL
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("blend_m", [1e-4, 1e-5, 0.0])
 def test_topp_matches_the_fine_reference_at_small_blends(design, blend_m):
     task = _blended(load_task(TASKS / "paper_cube.yaml"), blend_m)

@@ -125,6 +125,7 @@ def _page_data(html: str) -> dict:
     return json.loads(html[start: html.index("</script>", start)].replace("<\\/", "</"))
 
 
+@pytest.mark.slow
 def test_static_page_holds_every_design_and_no_network(run_dir: Path, tmp_path: Path,
                                                        capsys) -> None:
     out = tmp_path / "front.html"
@@ -190,6 +191,7 @@ def start_server(run_dir: Path, *extra: str) -> tuple[subprocess.Popen[str], str
     return proc, line.split()[1]
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(not Path("/proc/self/task").is_dir(), reason="needs Linux /proc")
 def test_ctrl_c_stops_the_server_and_leaves_nothing(run_dir: Path) -> None:
     proc, url = start_server(run_dir)

@@ -236,6 +236,7 @@ def test_run_json_objectives_that_disagree_with_its_config_are_refused(cycle_run
     assert err.count("\n") == 0 and "differ from its configuration's" in err
 
 
+@pytest.mark.slow
 def test_workers_do_not_change_a_costly_run(tmp_path) -> None:
     base = ["optimize", "--objectives", "eta_J,volume", "--evaluations", "200", *SMALL]
     assert main([*base, "--out", str(tmp_path / "one")]) == 0
@@ -253,6 +254,7 @@ def _slices_hypervolume(F: np.ndarray, ref: np.ndarray) -> float:
                      for k in range(len(z) - 1)))
 
 
+@pytest.mark.slow
 def test_three_objectives_run_resume_exactly_with_an_nd_hypervolume(tmp_path) -> None:
     config = RunConfig(algorithm="nsga3", evaluations=400, seed=4,
                        settings={"grid": GRID, "limits": {"interference": "paper"}},

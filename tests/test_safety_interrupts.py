@@ -24,6 +24,7 @@ def _running(out: Path) -> subprocess.Popen:
     return proc
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("sig", "status", "word"),
                          [(signal.SIGINT, 130, "interrupted"), (signal.SIGTERM, 143, "terminated")])
 def test_an_interrupt_ends_a_run_with_workers_in_one_line(sig, status, word, tmp_path) -> None:
@@ -48,6 +49,7 @@ def test_an_interrupt_ends_a_run_with_workers_in_one_line(sig, status, word, tmp
     load_checkpoint(out / CHECKPOINT_FILE, load_config(out).digest())  # intact
 
 
+@pytest.mark.slow
 def test_the_workers_of_a_killed_parent_end(tmp_path) -> None:
     out = tmp_path / "run"
     proc = _running(out)

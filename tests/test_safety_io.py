@@ -35,6 +35,7 @@ def _run_cli(argv: list[str], tmp: Path, stdout: str) -> subprocess.CompletedPro
                           text=True, preexec_fn=lambda: os.close(1))  # started with no stdout
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("stdout", ["full", "closed"])
 @pytest.mark.parametrize("command", list(COMMANDS))
 def test_a_full_or_closed_standard_output_is_one_line_exit_2(command, stdout, tmp_path) -> None:
@@ -68,6 +69,7 @@ def test_a_full_disk_during_optimize_is_one_line(tmp_path, monkeypatch, capsys) 
     assert sorted(p.name for p in out.iterdir()) == []  # nothing half-written
 
 
+@pytest.mark.slow
 def test_a_full_disk_during_plot_writes_no_figure(tmp_path, monkeypatch, capsys) -> None:
     run = tiny_run(tmp_path / "run")
     _disk_full(monkeypatch)

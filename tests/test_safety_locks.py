@@ -48,6 +48,7 @@ def test_a_stale_lock_file_does_not_block(tmp_path: Path) -> None:
     assert leftovers(out) == []
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("command", ["resume", "plot", "export-urdf", "export-package",
                                      "explore-html", "view-html", "reproduce"])
 def test_every_writer_refuses_an_output_another_process_holds(

@@ -17,6 +17,7 @@ def run_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
     return tiny_run(tmp_path_factory.mktemp("overwrite") / "run")
 
 
+@pytest.mark.slow
 def test_plot_refuses_to_replace_a_file_of_the_same_name(run_dir, tmp_path, capsys) -> None:
     dest = tmp_path / "figs"
     dest.mkdir()
@@ -33,6 +34,7 @@ def test_plot_refuses_to_replace_a_file_of_the_same_name(run_dir, tmp_path, caps
     assert mine.read_bytes().startswith(b"<?xml")
 
 
+@pytest.mark.slow
 def test_plot_twice_into_its_default_folder_needs_force(run_dir, capsys) -> None:
     argv = ["plot", str(run_dir), "--map-grid", "3"]
     assert main(argv) == 0

@@ -37,6 +37,7 @@ def _killed(function: str, at: int, argv: list[str]) -> int:
     return run.returncode
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("function", "at"),
                          [("fsync", 1), ("fsync", 3), ("replace", 1), ("replace", 2),
                           ("replace", 3)])

@@ -34,6 +34,7 @@ def _warning_free_refusal(args: list[str]) -> str:
     return err
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("value, words", [
     ("1e308", "resolution 1e+308 m is outside"),
     ("10", "resolution 10 m is outside"),

@@ -67,6 +67,7 @@ def test_mirrored_poses_score_alike(layout):
     assert np.abs(ws.positions[:, 1] - mirrored.positions[:, 1]).max() > MIRROR_MOVES_M
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "settings",
     [

@@ -29,6 +29,7 @@ def test_every_route_timed_and_in_agreement(tool, capsys: pytest.CaptureFixture[
     assert "target" in capsys.readouterr().out
 
 
+@pytest.mark.slow
 def test_neglected_terms_tool_agrees_with_pinocchio(tool, capsys) -> None:
     """tools/neglected_terms.py: the analytic figures are Pinocchio's to rounding."""
     neglected = tool("neglected_terms")

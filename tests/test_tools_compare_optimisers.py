@@ -53,6 +53,7 @@ def test_runs_are_cut_at_the_budget(compare) -> None:  # type: ignore[no-untyped
     assert sys.modules["compare_optimisers"] is compare
 
 
+@pytest.mark.slow
 def test_three_objectives_compare_on_three_axes(tmp_path: Path, compare, capsys) -> None:  # type: ignore[no-untyped-def]
     args = ["--evaluations", "300", "--seeds", "1", "--grid", "2", "--jobs", "1",
             "--objectives", "eta_J,eta_M,volume", "--interference", "paper",

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import pytest
+
 from hexa_pin.cli import main
 
 #: Radial arms, every pair checked: a design with a usable set of about 2.4e-3 m^3.
@@ -16,6 +18,7 @@ def _html(tmp_path: Path, *extra: str) -> str:
     return out.read_text(encoding="utf-8")
 
 
+@pytest.mark.slow
 def test_the_surface_is_in_the_scene_only_when_asked(tmp_path: Path, capsys):
     with_surface = _html(tmp_path, "--workspace")
     out = capsys.readouterr().out

@@ -46,6 +46,7 @@ def test_parameter_figure_two_panels_of_the_front():
                                   v * 3)
 
 
+@pytest.mark.slow
 def test_map_figure_shows_the_maps_values(maps, tmp_path):
     fig = figures.map_figure(maps, "inv_kJ")
     meshes = [c for ax in fig.axes for c in ax.collections if c.get_gid() == "map"]

@@ -171,6 +171,7 @@ def test_wilson_interval_holds_the_share_and_narrows():
     assert wilson_interval(0, 50)[0] == pytest.approx(0.0, abs=1e-15)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("mode", ["minus", "plus"])
 def test_inscribed_box_and_cylinder_are_usable_and_grown_they_are_not(mode):
     d, s = _paper_pairs("tangential", mode)

@@ -125,6 +125,7 @@ def test_a_field_without_margins_is_located_on_f():
     assert located.t == pytest.approx([0.5, 1.0 / 3.0], abs=1e-12)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["issue-radial-front", "table2-60-tangential-minus",
                                   "front-tangential-37", "random-radial-minus-0"])
 def test_default_volume_within_half_a_percent_and_its_bound_holds(name):
@@ -166,6 +167,7 @@ def test_workspace_command_reports_the_bound(capsys):
     assert "usable" in table and "+-" in table
 
 
+@pytest.mark.slow
 def test_largest_box_and_cylinder_of_the_issue_design_are_usable_and_tight():
     """On the design whose volume read 6 % low: the shapes inside the usable set (every
     sampled point usable, on the numpy reference), and grown by a grid step they are not."""
