@@ -1,20 +1,20 @@
 """hexa-pin: verify, optimise and export designs of the 6-DOF Hexa parallel robot."""
 
 from hexa_pin.closedchain import ClosedChainModel, verify_model
-from hexa_pin.constraints import ConstraintLimits
-from hexa_pin.cycle import CycleResult, cycle_time
-from hexa_pin.design import Design
-from hexa_pin.dynamics import mass_matrix
+from hexa_pin.cycle.task import Task, load_task
+from hexa_pin.cycle.timing import CycleResult, cycle_time
 from hexa_pin.errors import HexaPinError
+from hexa_pin.families.hexa.constraints import ConstraintLimits
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.inverse_dynamics import inverse_dynamics
+from hexa_pin.families.hexa.kinematics import forward_kinematics, inverse_kinematics, jacobian
+from hexa_pin.families.hexa.loads import Payload
+from hexa_pin.families.hexa.mass_matrix import mass_matrix
+from hexa_pin.families.hexa.motion import motor_motion
+from hexa_pin.families.hexa.paper import PAPER_DESIGN_60
+from hexa_pin.families.hexa.workspace import Workspace
 from hexa_pin.indices import GlobalIndices, IndexSettings, evaluate_gammas, global_indices
-from hexa_pin.kinematics import forward_kinematics, inverse_kinematics, jacobian
-from hexa_pin.loads import Payload
-from hexa_pin.motion import motor_motion
-from hexa_pin.paper import PAPER_DESIGN_60
-from hexa_pin.task import Task, load_task
-from hexa_pin.torques import inverse_dynamics
 from hexa_pin.volume import WorkspaceVolume, workspace_volume
-from hexa_pin.workspace import Workspace
 
 __version__ = "0.1.0"
 

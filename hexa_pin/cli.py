@@ -9,7 +9,7 @@ way: outputs consistent, the last checkpoint written, worker processes ended.
 
 Every OSError that reaches the command line, a full disk or a standard output that is full
 (`> /dev/full`) or closed included, is one line naming the path and the reason, exit 2; the
-writers leave nothing half-written (`hexa_pin.files`). Messages are kept to one line: a
+writers leave nothing half-written (`hexa_pin.io.files`). Messages are kept to one line: a
 line break inside a value (a path, say) is shown as `\\n`.
 """
 

@@ -13,7 +13,7 @@ import pytest
 # they live in helpers.py, and this line goes once it imports them from there.
 from helpers import TOOLS, assert_close, sample_poses  # noqa: F401
 
-from hexa_pin.design import Design, random_designs
+from hexa_pin.families.hexa.design import Design, random_designs
 
 
 @pytest.fixture()
@@ -31,7 +31,7 @@ def layout(request) -> str:
 @pytest.fixture
 def designs(layout) -> list[Design]:
     """Four random designs in the paper's ranges that reach the centre of the workspace."""
-    from hexa_pin.kinematics import inverse_kinematics
+    from hexa_pin.families.hexa.kinematics import inverse_kinematics
 
     rng = np.random.default_rng(12345)
     out: list[Design] = []

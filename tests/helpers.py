@@ -13,8 +13,8 @@ from pathlib import Path
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from hexa_pin.design import Design
-from hexa_pin.paper import PAPER_LOWER, PAPER_UPPER
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.paper import PAPER_LOWER, PAPER_UPPER
 
 #: The scripts of tools/, which some tests import or run.
 TOOLS = Path(__file__).resolve().parents[1] / "tools"
@@ -33,9 +33,9 @@ def assert_close(actual, expected, rel: float, what: str = "") -> None:
 
 def sample_poses(design: Design, rng: np.random.Generator, count: int, tilt_deg: float = 0.0):
     """Reachable, regular poses in the paper's cube, optionally tilted up to `tilt_deg`."""
-    from hexa_pin.geometry import Geometry
+    from hexa_pin.families.hexa.geometry import Geometry
+    from hexa_pin.families.hexa.kinematics import leg_state
     from hexa_pin.indices import regular_mask
-    from hexa_pin.kinematics import leg_state
 
     pos = rng.uniform([-0.05, -0.05, 0.25], [0.05, 0.05, 0.35], size=(4 * count, 3))
     if tilt_deg > 0:

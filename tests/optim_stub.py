@@ -12,8 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hexa_pin.families.hexa.paper import PAPER_LOWER, PAPER_UPPER
 from hexa_pin.optim.config import register_evaluator
-from hexa_pin.paper import PAPER_LOWER, PAPER_UPPER
 
 NAMES = ("inv_kJ", "universal_joint")
 U0_CAP = 0.9

@@ -16,13 +16,13 @@ MAX_FUNCTION_LINES = 100
 LONG_MODULE_EXCEPTION = "hexa_pin.kernel.kernel"
 
 MATH_MODULES = (
-    "hexa_pin.paper",
-    "hexa_pin.design",
-    "hexa_pin.geometry",
-    "hexa_pin.kinematics",
-    "hexa_pin.dynamics",
-    "hexa_pin.constraints",
-    "hexa_pin.workspace",
+    "hexa_pin.families.hexa.paper",
+    "hexa_pin.families.hexa.design",
+    "hexa_pin.families.hexa.geometry",
+    "hexa_pin.families.hexa.kinematics",
+    "hexa_pin.families.hexa.mass_matrix",
+    "hexa_pin.families.hexa.constraints",
+    "hexa_pin.families.hexa.workspace",
     "hexa_pin.indices",
     "hexa_pin.kernel.kernel",
 )

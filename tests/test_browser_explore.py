@@ -18,11 +18,11 @@ from test_explore import STOP_TIMEOUT_S, make_run, start_server
 
 from hexa_pin.cli import main
 from hexa_pin.commands.view import sweep_path
-from hexa_pin.geometry import Geometry
+from hexa_pin.families.hexa.geometry import Geometry
+from hexa_pin.families.hexa.kinematics import leg_state
+from hexa_pin.families.hexa.model.package import PACKAGE_FILES
 from hexa_pin.indices import evaluate_gammas, local_indices
-from hexa_pin.kinematics import leg_state
-from hexa_pin.model.package import PACKAGE_FILES
-from hexa_pin.model.package_files import MANIFEST
+from hexa_pin.io.package_files import MANIFEST
 from hexa_pin.viz.explorer import open_run
 
 pytestmark = pytest.mark.browser

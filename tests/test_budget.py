@@ -1,4 +1,4 @@
-"""One memory budget (hexa_pin.budget), checked before anything is allocated: each request of
+"""One memory budget (hexa_pin.io.budget), checked before anything is allocated: each request of
 issue 31 that grew to gigabytes is run in a real process under a memory ulimit and must be
 refused in one line (exit 2) naming the budget and what to change."""
 
@@ -12,9 +12,9 @@ import numpy as np
 import pytest
 from safety_util import memory_capped
 
-from hexa_pin.budget import MEMORY_BUDGET_BYTES, check_memory
 from hexa_pin.errors import InvalidInputError
-from hexa_pin.paper import PAPER_DESIGN_60
+from hexa_pin.families.hexa.paper import PAPER_DESIGN_60
+from hexa_pin.io.budget import MEMORY_BUDGET_BYTES, check_memory
 
 #: Address space a refused command may use [bytes]: the interpreter with numpy, scipy, numba
 #: and the compiled kernel maps ~1.5 GiB (virtual, most never touched); a refusal allocates
@@ -69,7 +69,7 @@ def test_workspace_resolution_is_checked_against_the_budget():
 
 def test_workspace_volume_api_refuses_before_allocating():
     """`hp.workspace_volume(d, steps=10**6)` was a bare MemoryError."""
-    from hexa_pin.design import Design
+    from hexa_pin.families.hexa.design import Design
     from hexa_pin.volume import workspace_volume
 
     d = Design.from_gamma(PAPER_DESIGN_60)
@@ -81,7 +81,7 @@ def test_workspace_volume_api_refuses_before_allocating():
 
 def test_a_path_of_250k_waypoints_is_refused_before_it_is_built(tmp_path):
     """250 000 waypoints asked for a 466 GiB allocation when the path was built."""
-    from hexa_pin.path import BlendedPath
+    from hexa_pin.cycle.path import BlendedPath
 
     points = np.column_stack([np.linspace(0, 0.3, 250_000), np.zeros(250_000),
                               np.full(250_000, 0.3)])
@@ -90,9 +90,9 @@ def test_a_path_of_250k_waypoints_is_refused_before_it_is_built(tmp_path):
 
 
 def test_cycle_grid_is_an_integer_within_its_cap():
-    from hexa_pin.cycle import MAX_GRID, cycle_time
-    from hexa_pin.design import Design
-    from hexa_pin.task import load_task
+    from hexa_pin.cycle.task import load_task
+    from hexa_pin.cycle.timing import MAX_GRID, cycle_time
+    from hexa_pin.families.hexa.design import Design
 
     task = load_task("tools/tasks/paper_cube.yaml")
     d = Design.from_gamma(PAPER_DESIGN_60)
@@ -109,7 +109,7 @@ def test_indices_grid_and_tilt_steps_are_refused_under_the_ulimit(args):
     proc = limited(["indices", *args])
     err = proc.stderr.strip()
     assert proc.returncode == 2 and err.count("\n") == 0, err[-2000:]
-    assert "over the cap of 268435" in err and "half of hexa_pin.budget's" in err, err
+    assert "over the cap of 268435" in err and "half of hexa_pin.io.budget's" in err, err
 
 
 def test_a_task_file_of_millions_of_waypoints_is_refused_fast(tmp_path):

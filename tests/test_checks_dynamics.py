@@ -17,13 +17,13 @@ from hexa_pin.checks.mujoco_dynamics import MUJOCO_DYNAMICS_TOL, mujoco_torques
 from hexa_pin.checks.poses import sample_poses as verify_poses
 from hexa_pin.checks.power import POWER_BALANCE_TOL
 from hexa_pin.checks.verify import verify
-from hexa_pin.design import Design, random_designs
-from hexa_pin.kinematics import inverse_kinematics
-from hexa_pin.loads import CEILING_GRAVITY, FLOOR_GRAVITY, Payload
-from hexa_pin.model.pinocchio_model import build_hexa
-from hexa_pin.motion import motor_motion
-from hexa_pin.paper import PAPER_DESIGN_60
-from hexa_pin.torques import torque_terms
+from hexa_pin.families.hexa.design import Design, random_designs
+from hexa_pin.families.hexa.inverse_dynamics import torque_terms
+from hexa_pin.families.hexa.kinematics import inverse_kinematics
+from hexa_pin.families.hexa.loads import CEILING_GRAVITY, FLOOR_GRAVITY, Payload
+from hexa_pin.families.hexa.model.pinocchio_model import build_hexa
+from hexa_pin.families.hexa.motion import motor_motion
+from hexa_pin.families.hexa.paper import PAPER_DESIGN_60
 
 #: Seed of every random draw here.
 SEED = 5556

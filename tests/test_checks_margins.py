@@ -9,12 +9,12 @@ from scipy.spatial.transform import Rotation
 
 from hexa_pin.checks.margins import link_collisions, pinocchio_margins, pinocchio_reach
 from hexa_pin.checks.verify import CLEARANCES_TOL, JOINT_ANGLES_TOL, REACH_TOL
-from hexa_pin.constraints import ConstraintLimits, pose_margins
-from hexa_pin.design import Design
-from hexa_pin.geometry import Geometry
-from hexa_pin.kinematics import leg_state
-from hexa_pin.model.pinocchio_model import assemble, build_hexa, place_platform
-from hexa_pin.paper import PAPER_DESIGN_60
+from hexa_pin.families.hexa.constraints import ConstraintLimits, pose_margins
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.geometry import Geometry
+from hexa_pin.families.hexa.kinematics import leg_state
+from hexa_pin.families.hexa.model.pinocchio_model import assemble, build_hexa, place_platform
+from hexa_pin.families.hexa.paper import PAPER_DESIGN_60
 
 TILT_DEG = 10.0
 POSES = 12

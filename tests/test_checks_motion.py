@@ -8,13 +8,13 @@ import pytest
 from helpers import assert_close
 
 from hexa_pin.checks.motion import CORNER_END, CORNER_START, straight_move_torques, trapezoid
-from hexa_pin.design import Design
-from hexa_pin.dynamics import mass_matrix
+from hexa_pin.closedchain import constrained as cc
 from hexa_pin.errors import InvalidInputError, UnreachablePoseError
-from hexa_pin.kinematics import inverse_kinematics, jacobian
-from hexa_pin.model import constrained as cc
-from hexa_pin.model.pinocchio_model import assemble, build_hexa
-from hexa_pin.paper import PAPER_DESIGN_60
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.kinematics import inverse_kinematics, jacobian
+from hexa_pin.families.hexa.mass_matrix import mass_matrix
+from hexa_pin.families.hexa.model.pinocchio_model import assemble, build_hexa
+from hexa_pin.families.hexa.paper import PAPER_DESIGN_60
 
 #: Central differences in time with step H: truncation ~H² |d³/dt³| ~ 1e-8 of the scale.
 H = 1e-5

@@ -4,9 +4,9 @@ import numpy as np
 
 from hexa_pin.checks.poses import fd_jacobian, rel_err, sample_poses
 from hexa_pin.checks.verify import FD_TOL
-from hexa_pin.design import Design
-from hexa_pin.kinematics import jacobian
-from hexa_pin.paper import PAPER_DESIGN_60
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.kinematics import jacobian
+from hexa_pin.families.hexa.paper import PAPER_DESIGN_60
 
 
 def test_rel_err_is_max_over_max():

@@ -3,8 +3,8 @@
 import numpy as np
 
 from hexa_pin.checks.verify import Tolerances, verify
-from hexa_pin.design import Design
-from hexa_pin.paper import PAPER_DESIGN_60
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.paper import PAPER_DESIGN_60
 
 
 def test_same_seed_same_report():

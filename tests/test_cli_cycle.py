@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from hexa_pin.cli import main
-from hexa_pin.task import SHIPPED_TASKS_DIR as TASKS
+from hexa_pin.cycle.task import SHIPPED_TASKS_DIR as TASKS
 
 CUBE = str(TASKS / "paper_cube.yaml")
 GAMMA = "--gamma=0.1912,0.1498,119.9891,0.25,0.4162"
@@ -36,10 +36,10 @@ def test_table_and_plot(tmp_path, capsys):
 
 
 def test_the_figure_draws_limits_and_binding(tmp_path):
-    from hexa_pin.cycle import cycle_time
-    from hexa_pin.design import Design
-    from hexa_pin.paper import PAPER_DESIGN_60
-    from hexa_pin.task import load_task
+    from hexa_pin.cycle.task import load_task
+    from hexa_pin.cycle.timing import cycle_time
+    from hexa_pin.families.hexa.design import Design
+    from hexa_pin.families.hexa.paper import PAPER_DESIGN_60
     from hexa_pin.viz.cycle_plot import cycle_figure, plotted
 
     task = load_task(CUBE)

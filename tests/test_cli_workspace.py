@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from hexa_pin.cli import main
-from hexa_pin.paper import PAPER_DESIGN_60
+from hexa_pin.families.hexa.paper import PAPER_DESIGN_60
 
 GAMMA = ",".join(str(v) for v in PAPER_DESIGN_60)
 #: The paper's pairs, tangential arms: design 60 has a usable set there (coarse steps).

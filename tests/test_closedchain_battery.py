@@ -11,7 +11,7 @@ import pytest
 
 import hexa_pin as hp
 from hexa_pin.closedchain.battery import TOLERANCES
-from hexa_pin.model.hexa_battery import HexaBatteryModel, hexa_battery_model
+from hexa_pin.families.hexa.battery_model import HexaBatteryModel, hexa_battery_model
 
 POSES = 8
 DESIGN = hp.Design.from_gamma(hp.PAPER_DESIGN_60)

@@ -14,14 +14,14 @@ import hexa_pin as hp
 from hexa_pin.closedchain import loading
 from hexa_pin.closedchain.loading import load_closed_chain, parse_robot_yaml
 from hexa_pin.errors import ModelFileError
-from hexa_pin.model.pinocchio_model import assemble, build_hexa, in_base_axes
+from hexa_pin.families.hexa.model.pinocchio_model import assemble, build_hexa, in_base_axes
 
 ROOT = Path(__file__).resolve().parent.parent
 EXAMPLE = ROOT / "examples" / "hexa60"
 #: What the generic folder may import from hexa_pin: itself, the errors, the generic
 #: closed-chain algorithms, the bounded file readers and their memory budget.
-ALLOWED = ("hexa_pin.closedchain", "hexa_pin.errors", "hexa_pin.model.constrained",
-           "hexa_pin.inputs", "hexa_pin.budget")
+ALLOWED = ("hexa_pin.closedchain", "hexa_pin.errors", "hexa_pin.closedchain.constrained",
+           "hexa_pin.io.inputs", "hexa_pin.io.budget")
 
 
 def test_closedchain_imports_no_family():
@@ -68,7 +68,7 @@ def test_oversized_files_are_refused_before_reading(tmp_path, monkeypatch):
 
 def test_a_device_is_refused_unopened():
     """A size check from stat alone passed /dev/zero (size 0), which was then read until
-    memory ran out (the reader is `hexa_pin.inputs.read_bytes`; its FIFO case, which would
+    memory ran out (the reader is `hexa_pin.io.inputs.read_bytes`; its FIFO case, which would
     block an in-process test if it regressed, is tests/test_inputs.py's, in a subprocess)."""
     with memory_capped(), pytest.raises(ModelFileError,
                                         match="character device, not a regular file"):
@@ -82,19 +82,19 @@ def test_the_loaded_chain_is_the_hexas_own_in_base_axes():
     assert np.array_equal(chain.model.gravity.linear, hexa.model.gravity.linear)
     assert in_base_axes is loading.in_base_axes  # the old name still works
     q = assemble(hexa, [0.01, 0.0, 0.3])
-    from hexa_pin.model import constrained as cc
+    from hexa_pin.closedchain import constrained as cc
 
     assert np.max(np.abs(cc.closure_residual(chain, q))) < 1e-12
 
 
 def test_the_examples_files_are_design_60s(tmp_path):
-    from hexa_pin.model.hexa_battery import write_battery_files
+    from hexa_pin.families.hexa.battery_model import write_battery_files
 
     urdf, closures = write_battery_files(hp.Design.from_gamma(hp.PAPER_DESIGN_60), tmp_path)
     for fresh in (urdf, closures):
         shipped = EXAMPLE / fresh.name
         assert shipped.read_text() == fresh.read_text(), (
-            f"{shipped} is stale: rewrite it with hexa_pin.model.hexa_battery."
+            f"{shipped} is stale: rewrite it with hexa_pin.families.hexa.battery_model."
             "write_battery_files(Design.from_gamma(PAPER_DESIGN_60), 'examples/hexa60', "
             "force=True)")
 

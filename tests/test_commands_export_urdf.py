@@ -13,20 +13,20 @@ from helpers import write_front
 from hexa_pin.checks.mjcf_agreement import MJCF_REL_TOL, mujoco_reduced, pinocchio_reduced
 from hexa_pin.checks.verify import JACOBIAN_TOL, MASS_EXACT_TOL
 from hexa_pin.cli import main
-from hexa_pin.design import Design, random_designs
-from hexa_pin.dynamics import mass_matrix
-from hexa_pin.kinematics import jacobian
-from hexa_pin.model import constrained as cc
-from hexa_pin.model.closures import parse_closures
-from hexa_pin.model.mjcf import assembled_pose
-from hexa_pin.model.pinocchio_model import (
+from hexa_pin.closedchain import constrained as cc
+from hexa_pin.families.hexa.design import Design, random_designs
+from hexa_pin.families.hexa.kinematics import jacobian
+from hexa_pin.families.hexa.mass_matrix import mass_matrix
+from hexa_pin.families.hexa.model.closures import parse_closures
+from hexa_pin.families.hexa.model.mjcf import assembled_pose
+from hexa_pin.families.hexa.model.pinocchio_model import (
     assemble,
     build_hexa,
     chain_from_files,
     pinocchio_jacobian_and_mass,
     platform_twist_map,
 )
-from hexa_pin.paper import PAPER_DESIGN_60
+from hexa_pin.families.hexa.paper import PAPER_DESIGN_60
 
 GAMMA = ",".join(str(v) for v in PAPER_DESIGN_60)
 POSES = np.array([[0.0, 0.0, 0.30], [0.03, -0.02, 0.27], [-0.04, 0.04, 0.34]])

@@ -5,7 +5,7 @@ import pytest
 from tolerances import FAST_TOL, FOUR_DECIMALS_TOL
 
 from hexa_pin.cli import main
-from hexa_pin.design import Design
+from hexa_pin.families.hexa.design import Design
 from hexa_pin.indices import IndexSettings, evaluate_gammas, global_indices, settings_for
 
 GAMMA = "0.1912,0.1498,119.9891,0.25,0.4162"

@@ -18,7 +18,7 @@ import pytest
 from helpers import hypervolume_2d
 
 from hexa_pin.cli import main
-from hexa_pin.design import Design
+from hexa_pin.families.hexa.design import Design
 from hexa_pin.indices import IndexSettings, evaluate_gammas, global_indices
 from hexa_pin.optim import load_pareto
 from hexa_pin.optim.archive import RUN_HV_REFERENCE, nondominated

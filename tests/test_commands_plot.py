@@ -29,7 +29,7 @@ def test_plot_writes_figures_for_a_run(quick, tmp_path, capsys):
         (["plot", "{run}", "--rank", "100000"], "--rank 100000"),
         (["plot", "{run}", "--gamma", "1,2"], "--gamma"),
         (["plot", "{run}", "--map-grid", "100000"],
-         "over the cap of 268435 (half of hexa_pin.budget's, as a workspace); use at most 299"),
+         "over the cap of 268435 (half of hexa_pin.io.budget's, as a workspace); use at most 299"),
         (["plot", "{run}", "--out", "{file}"], "cannot make the folder"),
         (["plot", "{binary}"], "is not a UTF-8 CSV file"),
     ],

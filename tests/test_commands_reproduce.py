@@ -10,8 +10,8 @@ from dataclasses import replace
 import pytest
 from helpers import svg_counts
 
-from hexa_pin import paper
 from hexa_pin.cli import main
+from hexa_pin.families.hexa import paper
 from hexa_pin.report import compare
 from hexa_pin.report.reproduce import QUICK, ReproduceOptions, check_out_dir
 

@@ -12,11 +12,11 @@ import hexa_pin.commands.verify as verify_command
 from hexa_pin.checks.poses import fd_jacobian, rel_err, sample_poses
 from hexa_pin.checks.verify import JACOBIAN_TOL, MASS_EXACT_TOL, Tolerances
 from hexa_pin.cli import main
-from hexa_pin.design import Design
-from hexa_pin.dynamics import mass_matrix
 from hexa_pin.errors import InvalidInputError
-from hexa_pin.kinematics import jacobian
-from hexa_pin.paper import PAPER_DESIGN_60
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.kinematics import jacobian
+from hexa_pin.families.hexa.mass_matrix import mass_matrix
+from hexa_pin.families.hexa.paper import PAPER_DESIGN_60
 
 GAMMA = ",".join(str(v) for v in PAPER_DESIGN_60)
 #: The paper's M misses the rod spin, ~4e-6 of M on design 60 at these poses: a reported
@@ -140,7 +140,7 @@ def test_command_modules_load_without_pinocchio():
 
     code = (
         "import sys; sys.modules['pinocchio'] = None\n"
-        "import hexa_pin.checks.verify, hexa_pin.checks.motion, hexa_pin.model.urdf\n"
+        "import hexa_pin.checks.verify, hexa_pin.checks.motion, hexa_pin.families.hexa.model.urdf\n"
         "import hexa_pin.commands.verify, hexa_pin.commands.export_urdf\n"
     )
     subprocess.run([sys.executable, "-c", code], check=True)

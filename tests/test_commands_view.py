@@ -16,8 +16,8 @@ from helpers import write_front
 import hexa_pin.viz.meshcat_scene as ms
 from hexa_pin.cli import main
 from hexa_pin.commands.view import sweep_path
-from hexa_pin.design import Design
-from hexa_pin.paper import PAPER_DESIGN_60
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.paper import PAPER_DESIGN_60
 
 #: Homogenising J with the run's length 0.3 m instead of r_P moves design 60's min 1/k_J over
 #: the test's box by ~0.07: a change above 0.01 shows the run's length was used.
@@ -139,8 +139,8 @@ def test_design_from_a_run(tmp_path: Path, servers: list) -> None:
 
 
 def test_a_run_over_a_box_is_viewed_over_its_box(tmp_path: Path, servers: list, capsys) -> None:
+    from hexa_pin.families.hexa.workspace import Workspace
     from hexa_pin.indices import IndexSettings, global_indices, settings_for
-    from hexa_pin.workspace import Workspace
 
     box = ((-0.02, -0.03, 0.27), (0.03, 0.02, 0.32))
     run_dir = write_front(tmp_path / "run", [PAPER_DESIGN_60], "radial",
@@ -223,8 +223,8 @@ def test_a_signal_stops_the_server_with_its_exit_status(sig: str, status: int,
 def test_a_tilted_run_colours_each_point_by_its_worst_orientation(
     tmp_path: Path, servers: list, capsys
 ) -> None:
+    from hexa_pin.families.hexa.workspace import Workspace
     from hexa_pin.indices import position_indices, settings_for
-    from hexa_pin.workspace import Workspace
 
     run_dir = write_front(tmp_path / "run", [PAPER_DESIGN_60], "radial",
                           {"settings": {"max_tilt_deg": 6.0, "tilt_steps": 3}})

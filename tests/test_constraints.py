@@ -1,4 +1,5 @@
-"""`hexa_pin.constraints`: the segment distance of the link clearances, the checked pairs."""
+"""`hexa_pin.families.hexa.constraints`: the segment distance of the link clearances, the checked
+pairs."""
 
 import math
 
@@ -7,8 +8,8 @@ import pytest
 from scipy.optimize import minimize
 
 from hexa_pin import PAPER_DESIGN_60, Design
-from hexa_pin.constraints import ConstraintLimits, segment_distance
 from hexa_pin.errors import InvalidInputError
+from hexa_pin.families.hexa.constraints import ConstraintLimits, segment_distance
 from hexa_pin.indices import global_indices, settings_for
 
 #: The closed-form segment distance against rational arithmetic on coordinates of up to

@@ -11,17 +11,17 @@ import numpy as np
 import pytest
 
 from hexa_pin.checks import cycle as checks
-from hexa_pin.cycle import (
+from hexa_pin.cycle.task import load_task
+from hexa_pin.cycle.timing import (
     cycle_time,
     path_dynamics,
     task_path,
     task_payload,
 )
-from hexa_pin.design import Design
-from hexa_pin.motion import motor_motion
-from hexa_pin.paper import PAPER_DESIGN_60
-from hexa_pin.task import load_task
-from hexa_pin.torques import inverse_dynamics
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.inverse_dynamics import inverse_dynamics
+from hexa_pin.families.hexa.motion import motor_motion
+from hexa_pin.families.hexa.paper import PAPER_DESIGN_60
 
 TASKS = Path(__file__).resolve().parents[1] / "tools" / "tasks"
 #: A, B, C come from the same inverse dynamics, linear in acceleration and quadratic in

@@ -10,14 +10,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import hexa_pin.path as path_module
+import hexa_pin.cycle.path as path_module
 from hexa_pin.checks import cycle as checks
 from hexa_pin.cli import main
-from hexa_pin.cycle import cycle_time, task_path
-from hexa_pin.design import Design
+from hexa_pin.cycle.task import load_task
+from hexa_pin.cycle.timing import cycle_time, task_path
 from hexa_pin.errors import InvalidInputError
-from hexa_pin.paper import PAPER_DESIGN_60
-from hexa_pin.task import load_task
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.paper import PAPER_DESIGN_60
 
 TASKS = Path(__file__).resolve().parents[1] / "tools" / "tasks"
 #: Blends [m] from the standard task's down to none; each task takes those it fits.
@@ -105,7 +105,7 @@ def test_a_blend_below_the_smallest_is_refused(tmp_path, capsys):
 def test_the_reference_catches_a_grid_that_skips_a_blend(design, monkeypatch):
     """A uniform grid of 100 steps 1.07 mm apart never lands in a 20 µm blend: TOPP-RA
     turns the corner at speed, and the fine reference, which samples every blend, says so."""
-    from hexa_pin.path import BlendedPath
+    from hexa_pin.cycle.path import BlendedPath
 
     task = _blended(load_task(TASKS / "paper_cube.yaml"), 1e-5)
     reference = checks.reference_time(design, task, grid=4000)

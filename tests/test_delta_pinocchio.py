@@ -129,8 +129,8 @@ def test_lumped_model_departs_and_is_measured(model: DeltaModel, case: Case) -> 
 
 
 def test_reference_configuration_is_closed_at_home(model: DeltaModel) -> None:
+    from hexa_pin.closedchain.constrained import closure_residual
     from hexa_pin.families.delta.reference import ASSEMBLY_TOL
-    from hexa_pin.model.constrained import closure_residual
 
     ref = pinocchio_delta(model.urdf)
     q = model.reference_configuration()

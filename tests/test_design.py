@@ -6,9 +6,9 @@ import pytest
 from tolerances import FOUR_DECIMALS_TOL
 
 from hexa_pin import PAPER_DESIGN_60, Design
-from hexa_pin.design import parse_gamma
 from hexa_pin.errors import InvalidDesignError, InvalidInputError
-from hexa_pin.paper import PAPER_LOWER, PAPER_UPPER
+from hexa_pin.families.hexa.design import parse_gamma
+from hexa_pin.families.hexa.paper import PAPER_LOWER, PAPER_UPPER
 
 #: Eq. 2 makes the chords equal through θ_B = 2 asin(r_P sin(θ_P/2) / r_B); norms of point
 #: differences on the two rings then agree to a few ulps of ~0.26 m (to the bit, as seen).

@@ -1,6 +1,7 @@
 """The analytic mass matrix against kinetic energy from finite differences of FK motions.
 
-The finite-difference route shares nothing with `hexa_pin.dynamics` but the design data: it
+The finite-difference route shares nothing with `hexa_pin.families.hexa.mass_matrix` but the design
+data: it
 moves the motors along θ(t) = θ0 + t θ̇, solves the forward kinematics at t = ±h, and
 differentiates every body's position and orientation. Pinocchio's check is in
 test_model_pinocchio_model.py.
@@ -12,9 +13,9 @@ from helpers import assert_close, sample_poses
 from scipy.spatial.transform import Rotation
 
 from hexa_pin import forward_kinematics, inverse_kinematics
-from hexa_pin.dynamics import mass_matrix
 from hexa_pin.errors import InvalidInputError, UnreachablePoseError
-from hexa_pin.kinematics import leg_state
+from hexa_pin.families.hexa.kinematics import leg_state
+from hexa_pin.families.hexa.mass_matrix import mass_matrix
 
 #: Energies from central differences at steps h and 2h, Richardson-extrapolated: truncation
 #: ~h⁴ ≈ 1e-14 relative, FK rounding ~1e-13 m / h ≈ 1e-9. The tolerance sits above that and

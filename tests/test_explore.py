@@ -20,10 +20,10 @@ import pytest
 
 from hexa_pin.cli import main
 from hexa_pin.commands.view import sweep_path
-from hexa_pin.geometry import Geometry
+from hexa_pin.families.hexa.geometry import Geometry
+from hexa_pin.families.hexa.kinematics import leg_state, rotation_from_rpy_deg
 from hexa_pin.indices import evaluate_gammas, local_indices
 from hexa_pin.indices.maps import plane_maps
-from hexa_pin.kinematics import leg_state, rotation_from_rpy_deg
 from hexa_pin.viz.explorer import design_panel, live_maps, live_score, open_run
 
 #: The compiled kernel against the numpy reference (1/k, maps): the bar the kernel is held to.
@@ -217,8 +217,8 @@ def test_ctrl_c_stops_the_server_and_leaves_nothing(run_dir: Path) -> None:
 
 
 def test_static_page_with_a_task_shows_the_cycle_time(run_dir: Path, tmp_path: Path) -> None:
-    from hexa_pin.cycle import cycle_time
-    from hexa_pin.task import load_task
+    from hexa_pin.cycle.task import load_task
+    from hexa_pin.cycle.timing import cycle_time
 
     task_file = Path(__file__).resolve().parents[1] / "tools" / "tasks" / "paper_cube.yaml"
     out = tmp_path / "cycle.html"

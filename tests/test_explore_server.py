@@ -19,8 +19,8 @@ import pytest
 from helpers import write_front
 from safety_util import held_lock
 
-from hexa_pin.locks import file_lock_path
-from hexa_pin.paper import PAPER_DESIGN_60
+from hexa_pin.families.hexa.paper import PAPER_DESIGN_60
+from hexa_pin.io.locks import file_lock_path
 from hexa_pin.viz.explorer_requests import MAX_BODY_BYTES, NAME_MAX_BYTES
 
 #: Seconds for the server to print its URL: imports (meshcat, plotly) and, on a fresh

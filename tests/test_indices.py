@@ -4,17 +4,17 @@ from helpers import paper_box_gammas
 from tolerances import FAST_TOL
 
 from hexa_pin import PAPER_DESIGN_60, Design
-from hexa_pin.constraints import ConstraintLimits
-from hexa_pin.dynamics import mass_matrix
 from hexa_pin.errors import InvalidInputError, UnreachablePoseError
+from hexa_pin.families.hexa.constraints import ConstraintLimits
+from hexa_pin.families.hexa.kinematics import jacobian
+from hexa_pin.families.hexa.mass_matrix import mass_matrix
+from hexa_pin.families.hexa.workspace import Workspace
 from hexa_pin.indices import (
     IndexSettings,
     evaluate_gammas,
     global_indices,
     settings_for,
 )
-from hexa_pin.kinematics import jacobian
-from hexa_pin.workspace import Workspace
 
 
 @pytest.mark.parametrize(
@@ -135,8 +135,8 @@ def test_a_box_workspace_scores_alike_on_every_path():
 
 
 def test_position_indices_take_the_worst_orientation_pose_by_pose():
+    from hexa_pin.families.hexa.workspace import tilt_set
     from hexa_pin.indices import position_indices
-    from hexa_pin.workspace import tilt_set
 
     design = Design.from_gamma(PAPER_DESIGN_60)
     pos = np.array([[0.0, 0.0, 0.3], [0.04, -0.02, 0.26], [-0.05, 0.05, 0.35]])

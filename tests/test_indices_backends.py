@@ -7,12 +7,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from hexa_pin.constraints import ConstraintLimits
-from hexa_pin.design import Design
 from hexa_pin.errors import InvalidInputError
+from hexa_pin.families.hexa.constraints import ConstraintLimits
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.paper import PAPER_DESIGN_60
+from hexa_pin.families.hexa.workspace import Workspace
 from hexa_pin.indices import IndexSettings, global_indices, settings_for
-from hexa_pin.paper import PAPER_DESIGN_60
-from hexa_pin.workspace import Workspace
 
 #: The kernel against the reference, per pose: 1e-10 is the kernel's own bar (its SVDs and
 #: the reference's LAPACK agree to ~1e-13 on the Hexa's matrices).

@@ -5,14 +5,14 @@ import numpy as np
 from helpers import paper_box_gammas, sample_poses
 from tolerances import FAST_TOL, PIN_TOL
 
-from hexa_pin.constraints import CONSTRAINT_NAMES, ConstraintLimits
-from hexa_pin.geometry import Geometry
+from hexa_pin.families.hexa.constraints import CONSTRAINT_NAMES, ConstraintLimits
+from hexa_pin.families.hexa.geometry import Geometry
+from hexa_pin.families.hexa.kinematics import leg_state
+from hexa_pin.families.hexa.model.pinocchio_model import pinocchio_jacobian_and_mass
+from hexa_pin.families.hexa.workspace import Workspace
 from hexa_pin.indices import IndexSettings, inverse_condition, local_indices, settings_for
 from hexa_pin.indices.fast import fast_local
 from hexa_pin.kernel.lanes import LANES
-from hexa_pin.kinematics import leg_state
-from hexa_pin.model.pinocchio_model import pinocchio_jacobian_and_mass
-from hexa_pin.workspace import Workspace
 
 #: The same pose in another lane may meet differently contracted or reassociated
 #: instructions (the kernel's fastmath flags allow both), so it can differ in the last bits;

@@ -3,12 +3,12 @@
 import numpy as np
 from tolerances import FAST_TOL
 
-from hexa_pin import paper
-from hexa_pin.design import Design
+from hexa_pin.families.hexa import paper
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.paper import PAPER_DESIGN_60
+from hexa_pin.families.hexa.workspace import Workspace
 from hexa_pin.indices import global_indices, settings_for
 from hexa_pin.indices.maps import PlaneMaps, plane_maps
-from hexa_pin.paper import PAPER_DESIGN_60
-from hexa_pin.workspace import Workspace
 
 
 def test_plane_map_centre_equals_a_one_pose_evaluation():

@@ -5,8 +5,8 @@ from dataclasses import asdict
 
 import pytest
 
-from hexa_pin.constraints import ConstraintLimits
 from hexa_pin.errors import InvalidDesignError, InvalidInputError
+from hexa_pin.families.hexa.constraints import ConstraintLimits
 from hexa_pin.indices import IndexSettings
 
 #: A box off-centre in y, as optimiser runs over a box store it.

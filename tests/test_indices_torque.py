@@ -9,14 +9,14 @@ import pytest
 
 import hexa_pin as hp
 from hexa_pin.cli import main
-from hexa_pin.design import Design, random_designs
 from hexa_pin.errors import InvalidInputError
+from hexa_pin.families.hexa.design import Design, random_designs
+from hexa_pin.families.hexa.kinematics import inverse_kinematics
+from hexa_pin.families.hexa.loads import FLOOR_GRAVITY, Payload
+from hexa_pin.families.hexa.paper import PAPER_DESIGN_60
+from hexa_pin.families.hexa.workspace import Workspace
 from hexa_pin.indices import IndexSettings
 from hexa_pin.indices.torque import MotionSpec, peak_torque, torque_basis, worst_case
-from hexa_pin.kinematics import inverse_kinematics
-from hexa_pin.loads import FLOOR_GRAVITY, Payload
-from hexa_pin.paper import PAPER_DESIGN_60
-from hexa_pin.workspace import Workspace
 
 #: Seed of every random draw here.
 SEED = 60

@@ -20,7 +20,7 @@ from safety_util import memory_capped, one_line_error, tiny_run
 
 from hexa_pin.cli import main
 from hexa_pin.errors import ModelFileError
-from hexa_pin.inputs import (
+from hexa_pin.io.inputs import (
     MAX_DEPTH,
     MAX_YAML_BYTES,
     load_json,
@@ -232,7 +232,7 @@ def test_ctrl_c_stops_a_long_parse(tmp_path):
     big = tmp_path / "big.yaml"
     big.write_text(f"# {'x' * 60}\n" * 10 + f"path:\n  blend_m: 0\n  waypoints_m:\n{rows}")
     assert big.stat().st_size < MAX_YAML_BYTES
-    code = ("import sys, hexa_pin.inputs as i; sys.stdout.write('go\\n'); sys.stdout.flush();"
+    code = ("import sys, hexa_pin.io.inputs as i; sys.stdout.write('go\\n'); sys.stdout.flush();"
             f"\nwhile True: i.load_yaml(open({str(big)!r}).read(), 'big')")
     proc = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE)

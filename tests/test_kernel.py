@@ -6,8 +6,8 @@ import math
 import numpy as np
 import pytest
 
-from hexa_pin.constraints import segment_distance
 from hexa_pin.errors import InvalidInputError
+from hexa_pin.families.hexa.constraints import segment_distance
 from hexa_pin.indices import inverse_condition
 from hexa_pin.kernel.kernel import _segments_min_sq, inverse_condition_blocks
 from hexa_pin.kernel.lanes import LANES

@@ -1,4 +1,4 @@
-"""The compiled inverse dynamics (`hexa_pin.kernel.dynamics`) against the numpy reference."""
+"""The compiled inverse dynamics (`hexa_pin.kernel.torque_kernel`) against the numpy reference."""
 
 from __future__ import annotations
 
@@ -7,14 +7,14 @@ import pytest
 from scipy.spatial.transform import Rotation
 
 from hexa_pin.errors import InvalidInputError
-from hexa_pin.geometry import Geometry
+from hexa_pin.families.hexa.geometry import Geometry
+from hexa_pin.families.hexa.inverse_dynamics import UJOINT_SINGULAR_TOL, inverse_dynamics
+from hexa_pin.families.hexa.kinematics import leg_state
+from hexa_pin.families.hexa.loads import CEILING_GRAVITY, FLOOR_GRAVITY, Payload
+from hexa_pin.families.hexa.paper import PAPER_LOWER, PAPER_UPPER
 from hexa_pin.indices.fast_torque import fast_torques
 from hexa_pin.indices.reference import regular_mask
 from hexa_pin.kernel.lanes import LANES
-from hexa_pin.kinematics import leg_state
-from hexa_pin.loads import CEILING_GRAVITY, FLOOR_GRAVITY, Payload
-from hexa_pin.paper import PAPER_LOWER, PAPER_UPPER
-from hexa_pin.torques import UJOINT_SINGULAR_TOL, inverse_dynamics
 
 #: Seed of every random draw here.
 SEED = 2022

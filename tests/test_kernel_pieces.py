@@ -14,11 +14,11 @@ import numpy as np
 import pytest
 from test_indices import FAST_TOL
 
-from hexa_pin.constraints import CONSTRAINT_NAMES, ConstraintLimits
+from hexa_pin.families.hexa.constraints import CONSTRAINT_NAMES, ConstraintLimits
+from hexa_pin.families.hexa.kinematics import leg_state
+from hexa_pin.families.hexa.paper import PAPER_LOWER, PAPER_UPPER
 from hexa_pin.indices import IndexSettings, local_indices
 from hexa_pin.indices.fast import fast_local
-from hexa_pin.kinematics import leg_state
-from hexa_pin.paper import PAPER_LOWER, PAPER_UPPER
 
 #: A box reaching past the paper cube, where some legs no longer reach (reach < 0).
 _WIDE_BOX = ((-0.12, -0.12, 0.12), (0.12, 0.12, 0.5))

@@ -12,8 +12,8 @@ from hexa_pin.errors import (
     SingularPoseError,
     UnreachablePoseError,
 )
-from hexa_pin.geometry import Geometry
-from hexa_pin.kinematics import leg_state, require_regular
+from hexa_pin.families.hexa.geometry import Geometry
+from hexa_pin.families.hexa.kinematics import leg_state, require_regular
 
 #: Central differences with step FD_STEP have truncation error ~ h² |θ'''| and rounding error
 #: ~ eps/h; at h = 1e-6 both are ~1e-10 relative to J, so 1e-7 leaves margin without hiding

@@ -16,11 +16,11 @@ from hexa_pin.checks.mjcf_agreement import (
     pinocchio_reduced,
     rotation_from_rpy_deg,
 )
-from hexa_pin.design import Design, random_designs
-from hexa_pin.dynamics import mass_matrix
 from hexa_pin.errors import UnreachablePoseError
-from hexa_pin.model.mjcf import assembled_pose, mjcf_string
-from hexa_pin.paper import PAPER_DESIGN_60
+from hexa_pin.families.hexa.design import Design, random_designs
+from hexa_pin.families.hexa.mass_matrix import mass_matrix
+from hexa_pin.families.hexa.model.mjcf import assembled_pose, mjcf_string
+from hexa_pin.families.hexa.paper import PAPER_DESIGN_60
 
 #: The file writes every number with repr (round-trip digits) and MuJoCo parses them into
 #: doubles, so masses and motor refs come back to the bit (as seen); 1e-15 is a few ulps.

@@ -1,13 +1,14 @@
-"""`hexa_pin.model.closures`: the closures file beside a URDF, written and read back."""
+"""`hexa_pin.families.hexa.model.closures`: the closures file beside a URDF, written and read
+back."""
 
 from __future__ import annotations
 
 import pytest
 
-from hexa_pin.design import Design
 from hexa_pin.errors import ModelFileError
-from hexa_pin.model.closures import dump_closures, hexa_closures, parse_closures
-from hexa_pin.paper import PAPER_DESIGN_60
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.model.closures import dump_closures, hexa_closures, parse_closures
+from hexa_pin.families.hexa.paper import PAPER_DESIGN_60
 
 
 def test_closures_round_trip():

@@ -15,8 +15,8 @@ import pinocchio as pin
 import pytest
 from helpers import assert_close
 
+from hexa_pin.closedchain import constrained as cc
 from hexa_pin.errors import ConvergenceError, ModelFileError, SingularPoseError
-from hexa_pin.model import constrained as cc
 
 #: Two exact methods on a well-conditioned 6-DOF arm: rounding only (4e-16 seen; 1e-12
 #: leaves room for another BLAS's summation order, not for a wrong term).

@@ -9,13 +9,13 @@ import numpy as np
 import pytest
 from conftest import sample_poses
 
-from hexa_pin import paper
 from hexa_pin.checks import loaders
-from hexa_pin.design import Design
+from hexa_pin.families.hexa import paper
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.inverse_dynamics import inverse_dynamics
+from hexa_pin.families.hexa.loads import MOUNT_GRAVITY, MOUNTS
+from hexa_pin.families.hexa.model.package import write_package
 from hexa_pin.indices import global_indices, settings_for
-from hexa_pin.loads import MOUNT_GRAVITY, MOUNTS
-from hexa_pin.model.package import write_package
-from hexa_pin.torques import inverse_dynamics
 
 #: Plain Pinocchio and MuJoCo against the analytic torques: all exact, what is left is the
 #: rounding through the closures' null space (1.1e-15 seen, both mounts).
@@ -127,7 +127,7 @@ MOUNT_ROUNDING = 1e-14  # [m/s^2]
 
 @pytest.mark.parametrize("mount", MOUNTS)
 def test_hexa_pins_model_takes_its_gravity_from_the_file(mount: str) -> None:
-    from hexa_pin.model.pinocchio_model import build_hexa
+    from hexa_pin.families.hexa.model.pinocchio_model import build_hexa
 
     hexa = build_hexa(Design.from_gamma(paper.map_design().gamma), mount)
     np.testing.assert_allclose(hexa.model.gravity.linear, MOUNT_GRAVITY[mount], rtol=0,
@@ -164,7 +164,7 @@ def test_zero_inertials_and_the_floor_mount_change_no_number_in_pinocchio() -> N
 
     import pinocchio as pin
 
-    from hexa_pin.model.urdf import render_urdf
+    from hexa_pin.families.hexa.model.urdf import render_urdf
 
     text = render_urdf(Design.from_gamma(paper.map_design().gamma), "floor")
     root = ET.fromstring(text)

@@ -11,15 +11,15 @@ import pytest
 import yaml
 from conftest import assert_close, sample_poses
 
-from hexa_pin import paper
 from hexa_pin.cli import main
-from hexa_pin.design import Design
-from hexa_pin.dynamics import mass_matrix
+from hexa_pin.closedchain import constrained as cc
+from hexa_pin.families.hexa import paper
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.mass_matrix import mass_matrix
+from hexa_pin.families.hexa.model.package import PACKAGE_FILES, ROBOT_YAML, URDF, write_package
+from hexa_pin.families.hexa.model.pinocchio_model import assemble, build_hexa
 from hexa_pin.indices import global_indices, settings_for
-from hexa_pin.model import constrained as cc
-from hexa_pin.model.package import PACKAGE_FILES, ROBOT_YAML, URDF, write_package
-from hexa_pin.model.package_files import MANIFEST
-from hexa_pin.model.pinocchio_model import assemble, build_hexa
+from hexa_pin.io.package_files import MANIFEST
 
 #: The package's URDF against the analytic exact mass matrix: the same bar as the model's own
 #: Pinocchio check (both are exact; what is left is rounding through the null space, ~1e-13).

@@ -14,13 +14,13 @@ from hexa_pin.checks.verify import (
     JACOBIAN_TOL,
     MASS_EXACT_TOL,
 )
-from hexa_pin.design import Design
-from hexa_pin.dynamics import mass_matrix
+from hexa_pin.closedchain import constrained as cc
 from hexa_pin.errors import UnreachablePoseError
-from hexa_pin.kinematics import forward_kinematics as analytic_fk
-from hexa_pin.kinematics import jacobian
-from hexa_pin.model import constrained as cc
-from hexa_pin.model.pinocchio_model import (
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.kinematics import forward_kinematics as analytic_fk
+from hexa_pin.families.hexa.kinematics import jacobian
+from hexa_pin.families.hexa.mass_matrix import mass_matrix
+from hexa_pin.families.hexa.model.pinocchio_model import (
     assemble,
     build_hexa,
     forward_kinematics,
@@ -29,7 +29,7 @@ from hexa_pin.model.pinocchio_model import (
     platform_pose,
     platform_twist_map,
 )
-from hexa_pin.paper import PAPER_DESIGN_60
+from hexa_pin.families.hexa.paper import PAPER_DESIGN_60
 
 TILT_DEG = 5.0
 POSES = 6
@@ -175,9 +175,9 @@ def test_unreachable_pose_raises():
 def test_rod_velocities_term_by_term(layout):
     """The analytic rod velocity maps (eq. 39's ω⊥, the spin, the centre velocity) against
     each rod body's velocity in Pinocchio: the spin is the part eq. 39 leaves out."""
-    from hexa_pin.dynamics import body_velocity_maps
-    from hexa_pin.geometry import Geometry
-    from hexa_pin.kinematics import leg_state
+    from hexa_pin.families.hexa.geometry import Geometry
+    from hexa_pin.families.hexa.kinematics import leg_state
+    from hexa_pin.families.hexa.mass_matrix import body_velocity_maps
 
     design = Design.from_gamma(PAPER_DESIGN_60, layout=layout)
     hexa = build_hexa(design)

@@ -8,17 +8,17 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from hexa_pin.design import Design, random_designs
 from hexa_pin.errors import ModelFileError
-from hexa_pin.model.pinocchio_model import chain_from_files, in_base_axes
-from hexa_pin.model.urdf import (
+from hexa_pin.families.hexa.design import Design, random_designs
+from hexa_pin.families.hexa.model.pinocchio_model import chain_from_files, in_base_axes
+from hexa_pin.families.hexa.model.urdf import (
     closures_path_for,
     render_urdf,
     render_xacro,
     write_model,
     xacro_path,
 )
-from hexa_pin.paper import PAPER_DESIGN_60
+from hexa_pin.families.hexa.paper import PAPER_DESIGN_60
 
 #: Links that carry no mass on purpose: the universal-joint crosses (massless joints, as in
 #: the paper) and the frame links that only name the closure points.

@@ -9,10 +9,10 @@ from pathlib import Path
 
 import pytest
 
-from hexa_pin.design import Design
 from hexa_pin.errors import InvalidDesignError
-from hexa_pin.model.urdf import xacro_path
-from hexa_pin.paper import PAPER_DESIGN_60
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.model.urdf import xacro_path
+from hexa_pin.families.hexa.paper import PAPER_DESIGN_60
 
 _BESIDE = Path(sys.executable).parent / "xacro"  # the console script of this environment
 XACRO = str(_BESIDE) if _BESIDE.is_file() else shutil.which("xacro")
@@ -81,7 +81,7 @@ def test_xacro_accepts_the_edges_design_accepts() -> None:
 
 def test_hexa_pins_own_render_refuses_an_unknown_argument_too() -> None:
     from hexa_pin.errors import ModelFileError
-    from hexa_pin.model.urdf import render_xacro
+    from hexa_pin.families.hexa.model.urdf import render_xacro
 
     with pytest.raises(ModelFileError, match="unknown argument"):
         render_xacro(xacro_path(), {"gamma": "0.2"})
@@ -91,7 +91,7 @@ def test_the_xacros_bounds_are_designs() -> None:
     """The xacro's ranges are typed out (xacro cannot import them): held equal here."""
     import re
 
-    from hexa_pin import design as d
+    from hexa_pin.families.hexa import design as d
 
     text = xacro_path().read_text(encoding="utf-8")
     ranges = {m[0]: (float(m[1]), float(m[2])) for m in re.findall(

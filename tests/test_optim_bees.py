@@ -11,9 +11,9 @@ from pymoo.indicators.hv import HV
 from pymoo.optimize import minimize
 
 from hexa_pin.errors import InvalidInputError
+from hexa_pin.families.hexa.paper import PAPER_LOWER, PAPER_UPPER
 from hexa_pin.optim import BeesAlgorithm, HexaProblem
 from hexa_pin.optim.archive import nondominated
-from hexa_pin.paper import PAPER_LOWER, PAPER_UPPER
 
 SMALL = {"n_scouts": 30, "n_sites": 10, "n_recruits": 8}  # 110 evaluations per iteration
 BUDGET = 2000

@@ -16,6 +16,7 @@ from helpers import TOOLS, hypervolume_2d
 import hexa_pin as hp
 from hexa_pin.cli import main
 from hexa_pin.errors import InvalidInputError
+from hexa_pin.families.hexa import paper
 from hexa_pin.indices import IndexSettings, evaluate_gammas
 from hexa_pin.optim import load_pareto
 from hexa_pin.optim.config import RunConfig, make_algorithm, nsga3_partitions
@@ -101,8 +102,8 @@ def _designs() -> np.ndarray:
     rng = np.random.default_rng(3)
     return np.vstack([[0.2491, 0.1402, 118.3026, 0.2207, 0.412],
                       [0.2147, 0.1047, 117.4949, 0.2204, 0.4392],
-                      [0.2504, 0.1047, 118.5942, 0.1763, 0.4094], hp.paper.PAPER_DESIGN_60,
-                      rng.uniform(hp.paper.PAPER_LOWER, hp.paper.PAPER_UPPER, size=(1, 5))])
+                      [0.2504, 0.1047, 118.5942, 0.1763, 0.4094], paper.PAPER_DESIGN_60,
+                      rng.uniform(paper.PAPER_LOWER, paper.PAPER_UPPER, size=(1, 5))])
 
 
 def test_objective_values_are_what_the_single_design_engines_give() -> None:

@@ -8,9 +8,9 @@ from helpers import stub_problem
 from optim_stub import evaluate
 
 from hexa_pin.errors import InvalidInputError
+from hexa_pin.families.hexa.paper import PAPER_LOWER, PAPER_UPPER
 from hexa_pin.optim import HexaProblem
 from hexa_pin.optim.problem import CHUNK_ROWS
-from hexa_pin.paper import PAPER_LOWER, PAPER_UPPER
 
 #: G is the same division -margin / scale the test does (scales 0.2 and 30° in radians):
 #: equal to the bit as seen; 1e-15 allows a few ulps of difference in the scale.

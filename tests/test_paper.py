@@ -1,7 +1,8 @@
-"""`hexa_pin.paper`: the paper's numbers, each copy of them agreeing with the others."""
+"""`hexa_pin.families.hexa.paper`: the paper's numbers, each copy of them agreeing with the
+others."""
 
-from hexa_pin import paper
-from hexa_pin.paper import PAPER_DESIGN_60
+from hexa_pin.families.hexa import paper
+from hexa_pin.families.hexa.paper import PAPER_DESIGN_60
 
 
 def test_paper_data_is_self_consistent():

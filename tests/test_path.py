@@ -6,8 +6,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from hexa_pin.cycle.path import BlendedPath
 from hexa_pin.errors import InvalidInputError
-from hexa_pin.path import BlendedPath
 
 CYCLE = [[-0.1525, 0, 0.35], [-0.1525, 0, 0.325], [0.1525, 0, 0.325], [0.1525, 0, 0.35]]
 BLEND = 0.0125

@@ -165,7 +165,7 @@ def test_the_check_sees_what_it_should():
     'tools/README.md "no such tool.py"',
     "[frames](docs/conventions.md#no-such-anchor)",
     "[up](#no-heading-here)",
-    "computed by `hexa_pin.kinematics.no_such_function`",
+    "computed by `hexa_pin.families.hexa.kinematics.no_such_function`",
     "see hexa_pin.no_such_module",
 ])
 def test_a_made_up_reference_fails(text):
@@ -178,7 +178,7 @@ def test_a_made_up_reference_fails(text):
     "[gravity](docs/conventions.md#gravity-and-mounting) [layout](#layout)",
     "writes REPORT.md",
     "`verify --model FILE.py:NAME`; a section may cover several tools: \"## a.py, b.py\"",
-    "`hexa_pin.checks.verify_mujoco.mujoco_rows` and hexa_pin.kinematics",
+    "`hexa_pin.checks.verify_mujoco.mujoco_rows` and hexa_pin.families.hexa.kinematics",
 ])
 def test_a_real_reference_passes(text):
     assert not broken(text, ROOT / "README.md"), text

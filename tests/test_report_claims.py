@@ -2,7 +2,7 @@
 
 import pytest
 
-from hexa_pin import paper
+from hexa_pin.families.hexa import paper
 from hexa_pin.report import claims, compare
 
 

@@ -6,12 +6,12 @@ import numpy as np
 import pytest
 from tolerances import FAST_TOL
 
-from hexa_pin import paper
-from hexa_pin.design import Design
+from hexa_pin.families.hexa import paper
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.paper import PAPER_DESIGN_60
+from hexa_pin.families.hexa.workspace import Workspace
 from hexa_pin.indices import IndexSettings, evaluate_gammas
-from hexa_pin.paper import PAPER_DESIGN_60
 from hexa_pin.report import compare
-from hexa_pin.workspace import Workspace
 
 
 def test_paper_trend_statements_hold_on_table2():

@@ -14,8 +14,8 @@ from pathlib import Path
 import pytest
 from safety_util import END_TIMEOUT_S, START_TIMEOUT_S, cli, leftovers
 
-from hexa_pin.locks import file_lock_path
-from hexa_pin.model.package_files import MANIFEST
+from hexa_pin.io.locks import file_lock_path
+from hexa_pin.io.package_files import MANIFEST
 
 #: Times the race is tried before the test gives up: the first export may end between the
 #: moment its lock is seen and the moment it is paused (then it is tried again).

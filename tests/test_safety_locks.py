@@ -11,7 +11,7 @@ import pytest
 from safety_util import TINY, cli, held_lock, leftovers, one_line_error, tiny_run, wait_for
 
 from hexa_pin.cli import main
-from hexa_pin.locks import FOLDER_LOCK, file_lock_path
+from hexa_pin.io.locks import FOLDER_LOCK, file_lock_path
 
 
 @pytest.fixture(scope="module")

@@ -12,10 +12,10 @@ from helpers import TOOLS, write_front
 from safety_util import one_line_error
 
 from hexa_pin.cli import main
-from hexa_pin.files import OWN_FILES
-from hexa_pin.model.package import MARK, PACKAGE_FILES
-from hexa_pin.model.package_files import MANIFEST
-from hexa_pin.paper import PAPER_DESIGN_60
+from hexa_pin.families.hexa.model.package import MARK, PACKAGE_FILES
+from hexa_pin.families.hexa.paper import PAPER_DESIGN_60
+from hexa_pin.io.files import OWN_FILES
+from hexa_pin.io.package_files import MANIFEST
 
 GAMMA = ",".join(repr(float(v)) for v in PAPER_DESIGN_60)
 TASK = str(TOOLS / "tasks" / "paper_cube.yaml")

@@ -15,7 +15,7 @@ from scipy.spatial.transform import Rotation
 from hexa_pin import Design, IndexSettings, evaluate_gammas, mass_matrix
 from hexa_pin.cli import main
 from hexa_pin.errors import InvalidDesignError, InvalidInputError
-from hexa_pin.kinematics import ROTATION_TOL
+from hexa_pin.families.hexa.kinematics import ROTATION_TOL
 
 DESIGN = [0.2, 0.13, 100.0, 0.22, 0.38]
 

@@ -14,9 +14,9 @@ import pytest
 from safety_util import memory_capped, one_line_error
 
 from hexa_pin.cli import main
-from hexa_pin.design import Design
 from hexa_pin.errors import InvalidInputError, ModelFileError
-from hexa_pin.paper import PAPER_DESIGN_60
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.paper import PAPER_DESIGN_60
 
 TASK = Path("tools/tasks/paper_cube.yaml")
 #: Seconds a refused command may take in a fresh process.
@@ -70,7 +70,7 @@ def _no_work(monkeypatch: pytest.MonkeyPatch, module: str, name: str) -> None:
 
 
 def test_cycle_plot_suffix_is_refused_before_the_work(tmp_path, capsys, monkeypatch):
-    _no_work(monkeypatch, "hexa_pin.cycle", "cycle_time")
+    _no_work(monkeypatch, "hexa_pin.cycle.timing", "cycle_time")
     assert main(["cycle", "--task", str(TASK), "--plot", str(tmp_path / "c.txt")]) == 2
     assert ".png" in one_line_error(capsys, "cycle")
 
@@ -100,14 +100,14 @@ def test_workers_above_the_cores_are_refused(tmp_path, capsys, monkeypatch):
 @pytest.mark.parametrize("kw", [{"mass": "0.5"}, {"mass": True}, {"mass": np.bool_(True)},
                                 {"inertia": 1e308 * np.eye(3)}, {"com": (True, 0, 0)}])
 def test_payload_refuses_text_booleans_and_unphysical_inertia(kw):
-    from hexa_pin.loads import Payload
+    from hexa_pin.families.hexa.loads import Payload
 
     with pytest.raises(InvalidInputError):
         Payload(**kw)
 
 
 def test_inverse_dynamics_refuses_an_overflowing_velocity():
-    from hexa_pin.torques import inverse_dynamics
+    from hexa_pin.families.hexa.inverse_dynamics import inverse_dynamics
 
     d = Design.from_gamma(PAPER_DESIGN_60)
     x = np.array([[0.0, 0.0, 0.3]])
@@ -128,7 +128,7 @@ def test_workspace_volume_steps_must_be_an_integer(steps):
 
 
 def test_load_task_refuses_what_is_not_a_path():
-    from hexa_pin.task import load_task
+    from hexa_pin.cycle.task import load_task
 
     for bad in (None, 3, ""):
         with pytest.raises(InvalidInputError, match="task path"):
@@ -136,7 +136,7 @@ def test_load_task_refuses_what_is_not_a_path():
 
 
 def test_yaml_floats_in_exponent_form_are_floats():
-    from hexa_pin.task import parse_task
+    from hexa_pin.cycle.task import parse_task
 
     text = TASK.read_text().replace("blend_m: 0.00375", "blend_m: 3e-3")
     assert "3e-3" in text
@@ -144,7 +144,7 @@ def test_yaml_floats_in_exponent_form_are_floats():
 
 
 def test_duplicate_yaml_keys_are_refused_naming_the_key():
-    from hexa_pin.task import parse_task
+    from hexa_pin.cycle.task import parse_task
 
     text = TASK.read_text() + "gravity_m_s2: [0, 0, 9.81]\ngravity_m_s2: [0, 0, -9.81]\n"
     with pytest.raises(ModelFileError, match="duplicate key 'gravity_m_s2'"):

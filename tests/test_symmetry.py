@@ -3,11 +3,11 @@ import pytest
 from helpers import paper_box_gammas
 
 from hexa_pin import Design
-from hexa_pin.constraints import ALL_PAIRS, PAPER_ROD_PAIRS, ConstraintLimits
-from hexa_pin.geometry import Geometry
+from hexa_pin.families.hexa.constraints import ALL_PAIRS, PAPER_ROD_PAIRS, ConstraintLimits
+from hexa_pin.families.hexa.geometry import Geometry
+from hexa_pin.families.hexa.workspace import Workspace
 from hexa_pin.indices import IndexSettings, evaluate_gammas, global_indices, settings_for
 from hexa_pin.indices.symmetry import MIRROR, is_mirror_symmetric, mirror_classes
-from hexa_pin.workspace import Workspace
 
 #: A pose and its mirror image are computed by different roundings of the same formulas:
 #: their 1/k and margins agree to ~1e-13 (1/k_M of near-singular poses, where M J's

@@ -9,9 +9,7 @@ import numpy as np
 import pytest
 import yaml
 
-from hexa_pin.errors import ModelFileError
-from hexa_pin.paper import PAPER_BOX
-from hexa_pin.task import (
+from hexa_pin.cycle.task import (
     SHIPPED_TASKS_DIR,
     Task,
     load_task,
@@ -20,6 +18,8 @@ from hexa_pin.task import (
     task_file,
     task_from_dict,
 )
+from hexa_pin.errors import ModelFileError
+from hexa_pin.families.hexa.paper import PAPER_BOX
 
 ROOT = Path(__file__).resolve().parents[1]
 TASKS = SHIPPED_TASKS_DIR

@@ -12,15 +12,15 @@ from helpers import assert_close, sample_poses
 import hexa_pin as hp
 from hexa_pin.checks.dynamics import random_motions
 from hexa_pin.checks.power import POWER_BALANCE_TOL, power_balance, smooth_motion
-from hexa_pin.design import Design, random_designs
-from hexa_pin.dynamics import mass_matrix
-from hexa_pin.energy import mechanical_energy
 from hexa_pin.errors import InvalidInputError, SingularPoseError, UnreachablePoseError
-from hexa_pin.geometry import Geometry
-from hexa_pin.kinematics import inverse_kinematics, jacobian
-from hexa_pin.loads import CEILING_GRAVITY, FLOOR_GRAVITY, Payload
-from hexa_pin.paper import PAPER_DESIGN_60
-from hexa_pin.torques import torque_terms
+from hexa_pin.families.hexa.design import Design, random_designs
+from hexa_pin.families.hexa.energy import mechanical_energy
+from hexa_pin.families.hexa.geometry import Geometry
+from hexa_pin.families.hexa.inverse_dynamics import torque_terms
+from hexa_pin.families.hexa.kinematics import inverse_kinematics, jacobian
+from hexa_pin.families.hexa.loads import CEILING_GRAVITY, FLOOR_GRAVITY, Payload
+from hexa_pin.families.hexa.mass_matrix import mass_matrix
+from hexa_pin.families.hexa.paper import PAPER_DESIGN_60
 
 #: Seed of every random draw in this module.
 SEED = 22
@@ -215,8 +215,9 @@ def test_the_dynamics_is_math_with_the_engines_blocked():
     import sys
 
     blocked = ("pinocchio", "meshcat", "mujoco", "matplotlib", "yourdfpy", "xacro")
-    modules = ("hexa_pin.loads", "hexa_pin.motion", "hexa_pin.torques", "hexa_pin.energy",
-               "hexa_pin.kernel.dynamics", "hexa_pin.indices.torque",
+    modules = ("hexa_pin.families.hexa.loads", "hexa_pin.families.hexa.motion",
+               "hexa_pin.families.hexa.inverse_dynamics", "hexa_pin.families.hexa.energy",
+               "hexa_pin.kernel.torque_kernel", "hexa_pin.indices.torque",
                "hexa_pin.indices.fast_torque", "hexa_pin.checks.power")
     code = (
         "import sys\n"

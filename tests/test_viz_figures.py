@@ -6,11 +6,11 @@ import numpy as np
 import pytest
 from helpers import svg_counts
 
-from hexa_pin.design import Design
 from hexa_pin.errors import InvalidInputError
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.paper import PAPER_DESIGN_60
 from hexa_pin.indices import settings_for
 from hexa_pin.indices.maps import plane_maps
-from hexa_pin.paper import PAPER_DESIGN_60
 from hexa_pin.viz import figures
 
 

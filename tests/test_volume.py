@@ -18,17 +18,17 @@ from hexa_pin.checks.volume import (
     one_leg_volume,
     wilson_interval,
 )
-from hexa_pin.constraints import ConstraintLimits
-from hexa_pin.design import Design
 from hexa_pin.errors import InvalidInputError
-from hexa_pin.geometry import Geometry
+from hexa_pin.families.hexa.constraints import ConstraintLimits
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.geometry import Geometry
+from hexa_pin.families.hexa.kinematics import leg_state
+from hexa_pin.families.hexa.paper import PAPER_DESIGN_60
+from hexa_pin.families.hexa.workspace import tilt_set
 from hexa_pin.indices import settings_for
-from hexa_pin.kinematics import leg_state
-from hexa_pin.paper import PAPER_DESIGN_60
 from hexa_pin.volume import design_bounds, workspace_volume
 from hexa_pin.volume.field import FieldValues, ReachField, UsableField, reach_margins
 from hexa_pin.volume.measure import Plan, measure
-from hexa_pin.workspace import tilt_set
 
 #: Steps across the set in these tests: coarse, so each measurement takes well under a second.
 STEPS = 24

@@ -16,8 +16,8 @@ import numpy as np
 import pytest
 
 from hexa_pin.cli import main
-from hexa_pin.design import Design
-from hexa_pin.geometry import Geometry
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.geometry import Geometry
 from hexa_pin.indices import settings_for
 from hexa_pin.volume import design_bounds, workspace_volume
 from hexa_pin.volume.field import FieldValues, UsableField
@@ -54,7 +54,7 @@ def _spread(name: str) -> dict[str, Any]:
 
 
 def _design(entry: dict[str, Any]) -> tuple[Design, Any]:
-    from hexa_pin.constraints import ConstraintLimits
+    from hexa_pin.families.hexa.constraints import ConstraintLimits
 
     design = Design.from_gamma(entry["gamma"], entry["layout"], entry["mode"])
     return design, settings_for(design, limits=ConstraintLimits(interference=entry["interference"]))

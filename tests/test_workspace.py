@@ -1,11 +1,11 @@
-"""`hexa_pin.workspace`: the paper's cube, its grid and cap, its tilts."""
+"""`hexa_pin.families.hexa.workspace`: the paper's cube, its grid and cap, its tilts."""
 
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
 from hexa_pin.errors import InvalidInputError
-from hexa_pin.workspace import MAX_POSES, Workspace
+from hexa_pin.families.hexa.workspace import MAX_POSES, Workspace
 
 #: The workspace's Ry(b) Rx(a) and scipy's Euler rotation from the same angles in degrees:
 #: a few ulps of entries of at most 1; a tilt by the wrong angle differs by ~1e-2.

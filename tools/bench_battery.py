@@ -2,7 +2,8 @@
 
     python tools/bench_battery.py [--poses 200] [--seed 0] [--json]
 
-The model is the Hexa's analytic one of the paper's design 60 (`hexa_pin.model.hexa_battery`)
+The model is the Hexa's analytic one of the paper's design 60
+(`hexa_pin.families.hexa.battery_model`)
 on its URDF and robot.yaml written to a temporary folder; the time covers loading both files
 into Pinocchio, the reference configuration, every row at every pose and the MuJoCo rows
 (when MuJoCo is installed). The table the battery prints follows.
@@ -17,7 +18,7 @@ import tempfile
 import time
 
 import hexa_pin as hp
-from hexa_pin.model.hexa_battery import hexa_battery_model
+from hexa_pin.families.hexa.battery_model import hexa_battery_model
 
 
 def main(argv: list[str] | None = None) -> int:

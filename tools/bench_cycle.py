@@ -19,13 +19,14 @@ from pathlib import Path
 
 import numpy as np
 
-from hexa_pin import cycle, topp
 from hexa_pin.cli import pipe_safe
 from hexa_pin.commands._common import int_at_least, positive_int, seed_int
-from hexa_pin.cycle import DEFAULT_GRID
-from hexa_pin.design import Design, random_designs
-from hexa_pin.paper import PAPER_DESIGN_60
-from hexa_pin.task import load_task
+from hexa_pin.cycle import timing as cycle
+from hexa_pin.cycle import topp
+from hexa_pin.cycle.task import load_task
+from hexa_pin.cycle.timing import DEFAULT_GRID
+from hexa_pin.families.hexa.design import Design, random_designs
+from hexa_pin.families.hexa.paper import PAPER_DESIGN_60
 
 TASK = Path(__file__).resolve().parent / "tasks" / "paper_cube.yaml"
 

@@ -5,7 +5,7 @@
 Routes, all single-threaded (BLAS pinned to one thread before numpy loads), at the poses of
 the workspace grid, each pose with its own random motion (|v| <= 1 m/s, |ω| <= 2 rad/s,
 |a| <= 10 m/s², |α| <= 20 rad/s²), a payload off the platform's centre, gravity +z:
-- the compiled inverse dynamics (`hexa_pin.kernel.dynamics`): τ at every pose of --designs
+- the compiled inverse dynamics (`hexa_pin.kernel.torque_kernel`): τ at every pose of --designs
   random designs;
 - today's pose kernel (`hexa_pin.kernel.kernel` through `fast_local`): IK, J, M, both
   indices and every constraint, on the same designs and poses: the cost τ is measured against;
@@ -36,16 +36,16 @@ from bench_indices import _best_of  # noqa: E402
 from hexa_pin.checks.dynamics import VERIFY_PAYLOAD, pinocchio_torques, random_motions  # noqa: E402
 from hexa_pin.cli import pipe_safe  # noqa: E402
 from hexa_pin.commands._common import positive_int, seed_int  # noqa: E402
-from hexa_pin.design import Design  # noqa: E402
-from hexa_pin.geometry import Geometry  # noqa: E402
+from hexa_pin.families.hexa.design import Design  # noqa: E402
+from hexa_pin.families.hexa.geometry import Geometry  # noqa: E402
+from hexa_pin.families.hexa.inverse_dynamics import inverse_dynamics  # noqa: E402
+from hexa_pin.families.hexa.loads import CEILING_GRAVITY  # noqa: E402
+from hexa_pin.families.hexa.model.pinocchio_model import build_hexa  # noqa: E402
+from hexa_pin.families.hexa.motion import platform_motion  # noqa: E402
+from hexa_pin.families.hexa.paper import PAPER_DESIGN_60, PAPER_LOWER, PAPER_UPPER  # noqa: E402
 from hexa_pin.indices import IndexSettings  # noqa: E402
 from hexa_pin.indices.fast import fast_local  # noqa: E402
 from hexa_pin.indices.fast_torque import fast_torques  # noqa: E402
-from hexa_pin.loads import CEILING_GRAVITY  # noqa: E402
-from hexa_pin.model.pinocchio_model import build_hexa  # noqa: E402
-from hexa_pin.motion import platform_motion  # noqa: E402
-from hexa_pin.paper import PAPER_DESIGN_60, PAPER_LOWER, PAPER_UPPER  # noqa: E402
-from hexa_pin.torques import inverse_dynamics  # noqa: E402
 
 #: What the issue asks: τ at most this many times today's kernel per pose ...
 KERNEL_TARGET = 1.5

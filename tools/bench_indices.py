@@ -42,8 +42,17 @@ import numpy as np  # noqa: E402
 from hexa_pin.checks.margins import LinkCollisions, link_collisions, pinocchio_margins  # noqa: E402
 from hexa_pin.cli import pipe_safe  # noqa: E402
 from hexa_pin.commands._common import positive_int, seed_int  # noqa: E402
-from hexa_pin.design import Design  # noqa: E402
-from hexa_pin.geometry import Geometry  # noqa: E402
+from hexa_pin.families.hexa.design import Design  # noqa: E402
+from hexa_pin.families.hexa.geometry import Geometry  # noqa: E402
+from hexa_pin.families.hexa.kinematics import homogenise, leg_state  # noqa: E402
+from hexa_pin.families.hexa.model.pinocchio_model import (  # noqa: E402
+    HexaModel,
+    assemble,
+    build_hexa,
+    jacobian_and_mass_at,
+    pinocchio_jacobian_and_mass,
+)
+from hexa_pin.families.hexa.paper import PAPER_DESIGN_60, PAPER_LOWER, PAPER_UPPER  # noqa: E402
 from hexa_pin.indices import (  # noqa: E402
     IndexSettings,
     evaluate_gammas,
@@ -53,15 +62,6 @@ from hexa_pin.indices import (  # noqa: E402
 from hexa_pin.indices.fast import fast_local  # noqa: E402
 from hexa_pin.kernel.kernel import inverse_condition_blocks  # noqa: E402
 from hexa_pin.kernel.lanes import LANES  # noqa: E402
-from hexa_pin.kinematics import homogenise, leg_state  # noqa: E402
-from hexa_pin.model.pinocchio_model import (  # noqa: E402
-    HexaModel,
-    assemble,
-    build_hexa,
-    jacobian_and_mass_at,
-    pinocchio_jacobian_and_mass,
-)
-from hexa_pin.paper import PAPER_DESIGN_60, PAPER_LOWER, PAPER_UPPER  # noqa: E402
 
 
 def _best_of(fns, repeats: int) -> list[float]:

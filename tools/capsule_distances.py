@@ -24,7 +24,7 @@ import numpy as np
 
 from hexa_pin.cli import pipe_safe
 from hexa_pin.commands._common import positive_int, seed_int
-from hexa_pin.constraints import segment_distance
+from hexa_pin.families.hexa.constraints import segment_distance
 
 RADIUS = 0.01  # [m] the paper's link radius
 LENGTHS = (0.05, 0.8)  # [m] link lengths, about the paper's ranges of l1 and l2

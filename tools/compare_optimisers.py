@@ -35,7 +35,7 @@ import numpy as np
 
 from hexa_pin.cli import pipe_safe
 from hexa_pin.commands._common import positive_int, seed_int
-from hexa_pin.files import atomic_write_bytes
+from hexa_pin.io.files import atomic_write_bytes
 from hexa_pin.optim.archive import nondominated
 from hexa_pin.optim.bees import TUNED_PARAMS
 

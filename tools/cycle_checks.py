@@ -21,13 +21,13 @@ from pathlib import Path
 
 import numpy as np
 
-from hexa_pin import cycle
 from hexa_pin.checks import cycle as checks
 from hexa_pin.cli import pipe_safe
 from hexa_pin.commands._common import int_at_least
-from hexa_pin.design import LAYOUTS, Design
-from hexa_pin.paper import PAPER_DESIGN_60
-from hexa_pin.task import load_task
+from hexa_pin.cycle import timing as cycle
+from hexa_pin.cycle.task import load_task
+from hexa_pin.families.hexa.design import LAYOUTS, Design
+from hexa_pin.families.hexa.paper import PAPER_DESIGN_60
 
 TASK = Path(__file__).resolve().parent / "tasks" / "paper_cube.yaml"
 GRIDS = (25, 50, 100, 200, 400, 800)

@@ -22,12 +22,12 @@ from scipy.stats import spearmanr
 
 from hexa_pin.cli import pipe_safe
 from hexa_pin.commands._common import int_at_least, positive_int, seed_int
-from hexa_pin.cycle import DEFAULT_GRID, cycle_time
-from hexa_pin.design import LAYOUTS, Design
+from hexa_pin.cycle.task import load_task
+from hexa_pin.cycle.timing import DEFAULT_GRID, cycle_time
 from hexa_pin.errors import ModelFileError
+from hexa_pin.families.hexa.design import LAYOUTS, Design
+from hexa_pin.families.hexa.paper import PAPER_DESIGN_60, PAPER_LOWER, PAPER_UPPER, table2_gammas
 from hexa_pin.indices import IndexSettings, evaluate_gammas
-from hexa_pin.paper import PAPER_DESIGN_60, PAPER_LOWER, PAPER_UPPER, table2_gammas
-from hexa_pin.task import load_task
 
 TASKS = Path(__file__).resolve().parent / "tasks"
 #: Random draws per wanted design meeting the paper's constraints (about 1 in 40 radial

@@ -15,7 +15,7 @@ import numpy as np
 
 from hexa_pin.cli import pipe_safe
 from hexa_pin.commands._common import int_at_least
-from hexa_pin.design import LAYOUTS, MODES
+from hexa_pin.families.hexa.design import LAYOUTS, MODES
 from hexa_pin.indices import IndexSettings, evaluate_gammas
 
 #: Table 2 designs 1, 60 and 120 of the paper (γ with θ_P in degrees).

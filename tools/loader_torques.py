@@ -27,13 +27,13 @@ import numpy as np
 from hexa_pin.checks import loaders
 from hexa_pin.checks.poses import sample_poses
 from hexa_pin.commands._common import positive_int, seed_int
-from hexa_pin.design import LAYOUTS, Design, parse_gamma
 from hexa_pin.errors import HexaPinError
+from hexa_pin.families.hexa.design import LAYOUTS, Design, parse_gamma
+from hexa_pin.families.hexa.inverse_dynamics import inverse_dynamics
+from hexa_pin.families.hexa.loads import MOUNT_GRAVITY
+from hexa_pin.families.hexa.model.package import write_package
+from hexa_pin.families.hexa.paper import PAPER_DESIGN_60
 from hexa_pin.indices import global_indices, settings_for
-from hexa_pin.loads import MOUNT_GRAVITY
-from hexa_pin.model.package import write_package
-from hexa_pin.paper import PAPER_DESIGN_60
-from hexa_pin.torques import inverse_dynamics
 
 LOADERS = {
     "pinocchio": loaders.pinocchio_static_torques,

@@ -16,10 +16,10 @@ import numpy as np
 from hexa_pin.checks.mjcf_agreement import MjcfAgreement, check_mjcf, rotation_from_rpy_deg
 from hexa_pin.cli import pipe_safe
 from hexa_pin.commands._common import int_at_least, positive_int, seed_int
-from hexa_pin.design import Design, random_designs
 from hexa_pin.errors import SingularPoseError, UnreachablePoseError
-from hexa_pin.kinematics import jacobian
-from hexa_pin.paper import PAPER_CENTER, PAPER_DESIGN_60, PAPER_SIDE
+from hexa_pin.families.hexa.design import Design, random_designs
+from hexa_pin.families.hexa.kinematics import jacobian
+from hexa_pin.families.hexa.paper import PAPER_CENTER, PAPER_DESIGN_60, PAPER_SIDE
 
 #: Draws per wanted pose before a design counts as not reaching the cube and is dropped.
 MAX_DRAWS_PER_POSE = 50

@@ -4,7 +4,8 @@
 
 For a design (default the paper's design 60) and each motion of `MOTIONS` (cruise speed,
 ramp acceleration of a rest-to-rest trapezoidal move between opposite corners of the paper's
-cube, constant orientation), the analytic torques (`hexa_pin.torques.torque_terms`) give
+cube, constant orientation), the analytic torques
+(`hexa_pin.families.hexa.inverse_dynamics.torque_terms`) give
 
 - "vs M θ̈": peak over the samples of max_i |τ_i - (M θ̈)_i| / peak of max_i |(M θ̈)_i|, with
   θ̈ the true motor accelerations (the velocity and gravity terms of τ = M θ̈ + τ_v + τ_g);
@@ -28,14 +29,14 @@ import numpy as np
 from hexa_pin.checks.motion import CORNER_END, CORNER_START, straight_move_torques, trapezoid
 from hexa_pin.cli import pipe_safe
 from hexa_pin.commands._common import positive_int
-from hexa_pin.design import LAYOUTS, Design, parse_gamma
-from hexa_pin.dynamics import mass_matrix
 from hexa_pin.errors import HexaPinError
-from hexa_pin.kinematics import jacobian
-from hexa_pin.loads import CEILING_GRAVITY, FLOOR_GRAVITY
-from hexa_pin.model.pinocchio_model import build_hexa
-from hexa_pin.paper import PAPER_DESIGN_60
-from hexa_pin.torques import torque_terms
+from hexa_pin.families.hexa.design import LAYOUTS, Design, parse_gamma
+from hexa_pin.families.hexa.inverse_dynamics import torque_terms
+from hexa_pin.families.hexa.kinematics import jacobian
+from hexa_pin.families.hexa.loads import CEILING_GRAVITY, FLOOR_GRAVITY
+from hexa_pin.families.hexa.mass_matrix import mass_matrix
+from hexa_pin.families.hexa.model.pinocchio_model import build_hexa
+from hexa_pin.families.hexa.paper import PAPER_DESIGN_60
 
 #: (cruise speed [m/s], ramp acceleration [m/s²]) of the moves: slow to fast pick-and-place.
 MOTIONS = ((0.5, 5.0), (1.0, 10.0), (1.0, 30.0), (2.0, 100.0))

@@ -33,12 +33,12 @@ import numpy as np
 
 from hexa_pin.cli import pipe_safe
 from hexa_pin.commands._common import positive_int, seed_int
-from hexa_pin.constraints import ConstraintLimits
-from hexa_pin.design import LAYOUTS, MODES, Design
-from hexa_pin.geometry import Geometry
+from hexa_pin.families.hexa.constraints import ConstraintLimits
+from hexa_pin.families.hexa.design import LAYOUTS, MODES, Design
+from hexa_pin.families.hexa.geometry import Geometry
+from hexa_pin.families.hexa.paper import PAPER_LOWER, PAPER_UPPER, TABLE2
 from hexa_pin.indices import IndexSettings, settings_for
 from hexa_pin.indices.batch import evaluate_gammas
-from hexa_pin.paper import PAPER_LOWER, PAPER_UPPER, TABLE2
 from hexa_pin.volume import DEFAULT_STEPS, design_bounds, workspace_volume
 from hexa_pin.volume.field import ReachField, UsableField
 from hexa_pin.volume.volumes import COARSE_REFINE_STEPS, COARSE_STEPS

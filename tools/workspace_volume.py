@@ -28,11 +28,11 @@ import numpy as np
 
 from hexa_pin.cli import pipe_safe
 from hexa_pin.commands._common import positive_int, seed_int
-from hexa_pin.constraints import ConstraintLimits
-from hexa_pin.design import LAYOUTS, MODES, Design
+from hexa_pin.families.hexa.constraints import ConstraintLimits
+from hexa_pin.families.hexa.design import LAYOUTS, MODES, Design
+from hexa_pin.families.hexa.paper import PAPER_DESIGN_60, TABLE2
 from hexa_pin.indices import settings_for
 from hexa_pin.indices.batch import evaluate_gammas
-from hexa_pin.paper import PAPER_DESIGN_60, TABLE2
 from hexa_pin.volume import COARSE_STEPS, DEFAULT_STEPS, design_bounds, workspace_volume
 from hexa_pin.volume.volumes import COARSE_REFINE_STEPS
 
@@ -113,8 +113,8 @@ def _caps_lifted() -> Iterator[None]:
 
 
 def _kernel_us_per_pose(design: Design) -> float:
+    from hexa_pin.families.hexa.workspace import Workspace
     from hexa_pin.indices.fast import fast_local
-    from hexa_pin.workspace import Workspace
 
     settings = settings_for(design, limits=PAPER_PAIRS)
     geom = settings.geometry(np.array([design.gamma]))

@@ -25,10 +25,10 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from hexa_pin.cycle import CycleResult, PathDynamics, path_dynamics, speed_bound, task_path
-from hexa_pin.design import Design
-from hexa_pin.path import MIN_BLEND_M, STRAIGHT_TOL
-from hexa_pin.task import Task
+from hexa_pin.cycle.path import MIN_BLEND_M, STRAIGHT_TOL
+from hexa_pin.cycle.task import Task
+from hexa_pin.cycle.timing import CycleResult, PathDynamics, path_dynamics, speed_bound, task_path
+from hexa_pin.families.hexa.design import Design
 
 Array = NDArray[np.float64]
 

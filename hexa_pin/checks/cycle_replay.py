@@ -17,14 +17,19 @@ import pinocchio as pin
 from numpy.typing import NDArray
 
 from hexa_pin.checks.cycle import REPLAY_SUBSTEPS
-from hexa_pin.cycle import CycleResult, task_path, task_payload
-from hexa_pin.design import Design
-from hexa_pin.model import constrained as cc
-from hexa_pin.model.pinocchio_model import HexaModel, assemble, build_hexa, platform_pose
-from hexa_pin.motion import motor_motion
-from hexa_pin.path import BlendedPath, Side
-from hexa_pin.task import Task
-from hexa_pin.torques import inverse_dynamics
+from hexa_pin.closedchain import constrained as cc
+from hexa_pin.cycle.path import BlendedPath, Side
+from hexa_pin.cycle.task import Task
+from hexa_pin.cycle.timing import CycleResult, task_path, task_payload
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.inverse_dynamics import inverse_dynamics
+from hexa_pin.families.hexa.model.pinocchio_model import (
+    HexaModel,
+    assemble,
+    build_hexa,
+    platform_pose,
+)
+from hexa_pin.families.hexa.motion import motor_motion
 
 Array = NDArray[np.float64]
 

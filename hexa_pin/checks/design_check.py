@@ -12,11 +12,11 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hexa_pin.checks.poses import fd_jacobian, rel_err
-from hexa_pin.constraints import ConstraintLimits, pose_margins
-from hexa_pin.design import Design
-from hexa_pin.dynamics import mass_matrix_from_state
-from hexa_pin.geometry import Geometry
-from hexa_pin.kinematics import leg_state
+from hexa_pin.families.hexa.constraints import ConstraintLimits, pose_margins
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.geometry import Geometry
+from hexa_pin.families.hexa.kinematics import leg_state
+from hexa_pin.families.hexa.mass_matrix import mass_matrix_from_state
 
 Array = NDArray[np.float64]
 
@@ -70,8 +70,8 @@ def check_design(
     """All per-pose checks of one design at poses (x, R)."""
     from hexa_pin.checks.dynamics import verify_dynamics
     from hexa_pin.checks.margins import pinocchio_margins, pinocchio_reach
-    from hexa_pin.model import constrained as cc
-    from hexa_pin.model.pinocchio_model import (
+    from hexa_pin.closedchain import constrained as cc
+    from hexa_pin.families.hexa.model.pinocchio_model import (
         assemble,
         build_hexa,
         null_space_and_twist_map,

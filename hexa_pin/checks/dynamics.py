@@ -4,8 +4,8 @@ At a platform motion (pose, twist, acceleration; any ω, α; payload; gravity ei
 
 - **rnea**: the closed chain's joint motion consistent with the platform's, q̇ = S_x ν and
   q̈ = S_x ν̇ + drift (the platform's free-flyer rates ν independent), gives the motor torques
-  τ = Sᵀ rnea(q, q̇, q̈) (S the motors' null-space map; `hexa_pin.model.constrained`), which
-  must equal `hexa_pin.torques.inverse_dynamics`;
+  τ = Sᵀ rnea(q, q̇, q̈) (S the motors' null-space map; `hexa_pin.closedchain.constrained`), which
+  must equal `hexa_pin.families.hexa.inverse_dynamics.inverse_dynamics`;
 - **constraintDynamics**: driven by the analytic τ on the motors alone, Pinocchio's
   constrained forward dynamics must give back the commanded platform acceleration, linear
   and angular.
@@ -25,13 +25,13 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hexa_pin.design import Design
-from hexa_pin.loads import DEFAULT_GRAVITY, NO_PAYLOAD, Payload, check_gravity
-from hexa_pin.motion import PlatformMotion, platform_motion
-from hexa_pin.torques import inverse_dynamics
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.inverse_dynamics import inverse_dynamics
+from hexa_pin.families.hexa.loads import DEFAULT_GRAVITY, NO_PAYLOAD, Payload, check_gravity
+from hexa_pin.families.hexa.motion import PlatformMotion, platform_motion
 
 if TYPE_CHECKING:
-    from hexa_pin.model.pinocchio_model import HexaModel
+    from hexa_pin.families.hexa.model.pinocchio_model import HexaModel
 
 Array = NDArray[np.float64]
 
@@ -49,7 +49,7 @@ def loaded(hexa: HexaModel, payload: Payload, gravity: Array) -> Iterator[None]:
     """The model with the payload fixed to its platform body and the given gravity."""
     import pinocchio as pin  # lazy, as all of Pinocchio here: verify reads this module's tolerance
 
-    from hexa_pin.model.pinocchio_model import PLATFORM_JOINT
+    from hexa_pin.families.hexa.model.pinocchio_model import PLATFORM_JOINT
 
     model = hexa.model
     jid = model.getJointId(PLATFORM_JOINT)
@@ -77,7 +77,7 @@ def free_flyer_rates(
 
 def joint_motion(hexa: HexaModel, q: Array, nu: Array, dnu: Array) -> tuple[Array, Array]:
     """q̇, q̈ (nv,) of the closed chain moving with the platform's free-flyer rates ν, ν̇."""
-    from hexa_pin.model import constrained as cc
+    from hexa_pin.closedchain import constrained as cc
 
     chain = hexa.chain
     ff = np.arange(hexa.platform_v, hexa.platform_v + 6)
@@ -106,8 +106,8 @@ def pinocchio_torques(
 ) -> tuple[Array, list[tuple[Array, Array]]]:
     """The Pinocchio route: τ (N, 6) = Sᵀ rnea(q, q̇, q̈) at the motion's N samples (the
     module doc), and each sample's (q, q̇) for what else is asked of the model there."""
-    from hexa_pin.model import constrained as cc
-    from hexa_pin.model.pinocchio_model import assemble
+    from hexa_pin.closedchain import constrained as cc
+    from hexa_pin.families.hexa.model.pinocchio_model import assemble
 
     m = motion
     tau = np.empty((len(m.position), 6))
@@ -135,8 +135,8 @@ def compare_inverse_dynamics(
     payload: Payload | None = None,
 ) -> InverseDynamicsErrors:
     """Both checks of the module doc at N samples (arguments as `inverse_dynamics`, (N, 3))."""
-    from hexa_pin.model import constrained as cc
-    from hexa_pin.model.pinocchio_model import build_hexa
+    from hexa_pin.closedchain import constrained as cc
+    from hexa_pin.families.hexa.model.pinocchio_model import build_hexa
 
     hexa = build_hexa(design) if isinstance(design, Design) else design
     load = NO_PAYLOAD if payload is None else payload
@@ -199,7 +199,7 @@ def verify_dynamics(
     regular poses; empty if even 0.05 mm does)."""
     from hexa_pin.checks.power import power_balance, smooth_motion
     from hexa_pin.errors import HexaPinError
-    from hexa_pin.loads import CEILING_GRAVITY, FLOOR_GRAVITY
+    from hexa_pin.families.hexa.loads import CEILING_GRAVITY, FLOOR_GRAVITY
 
     n = len(x)
     v, w, a, al = random_motions(rng, n, *VERIFY_MOTION.values())

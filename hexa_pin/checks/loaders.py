@@ -1,9 +1,10 @@
 """An exported description package, loaded as each loader's users load it, against the analytic
-static motor torques (`hexa_pin.torques.inverse_dynamics` at rest).
+static motor torques (`hexa_pin.families.hexa.inverse_dynamics.inverse_dynamics` at rest).
 
 Every loader runs on its own defaults, gravity included (-9.81 along world z): the package's
 mount (the URDF's `world_joint`, the MJCF's base body) is what must make its torques hexa-pin's
-for that mount (`hexa_pin.loads.MOUNT_GRAVITY`). Only the assembled configuration comes from
+for that mount (`hexa_pin.families.hexa.loads.MOUNT_GRAVITY`). Only the assembled configuration
+comes from
 hexa-pin (its IK), mapped onto each loader's joints by name.
 
 - Pinocchio: `buildModelFromUrdf(urdf/hexa.urdf)` as is, the closures of `urdf/robot.yaml` as
@@ -28,10 +29,10 @@ import numpy as np
 import yaml
 from numpy.typing import ArrayLike, NDArray
 
-from hexa_pin.design import Design
+from hexa_pin.closedchain.constrained import null_space_from_jacobian
 from hexa_pin.errors import InvalidInputError, require
-from hexa_pin.model.constrained import null_space_from_jacobian
-from hexa_pin.model.package import LEGS_URDF, MJCF, PLATFORM_URDF, ROBOT_YAML, URDF
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.model.package import LEGS_URDF, MJCF, PLATFORM_URDF, ROBOT_YAML, URDF
 
 Array = NDArray[np.float64]
 
@@ -49,7 +50,7 @@ PYBULLET_SOLVERS = ("si", "dantzig")
 
 
 def _configurations(design: Design, x: Array, R: Array) -> tuple[Any, Array]:
-    from hexa_pin.model.pinocchio_model import assemble, build_hexa
+    from hexa_pin.families.hexa.model.pinocchio_model import assemble, build_hexa
 
     hexa = build_hexa(design)
     return hexa.model, assemble(hexa, x, R)
@@ -90,7 +91,7 @@ def pinocchio_static_torques(package: Path, design: Design, x: ArrayLike,
 def mujoco_static_torques(package: Path, design: Design, x: ArrayLike, R: ArrayLike) -> Array:
     """Motor torques (N, 6) [N m] holding the poses from the package's MJCF in MuJoCo."""
     from hexa_pin.checks.mjcf_agreement import set_mujoco_pose
-    from hexa_pin.model.mjcf import assembled_pose
+    from hexa_pin.families.hexa.model.mjcf import assembled_pose
 
     mujoco: Any = require("mujoco", "mujoco", "the MuJoCo loader check")
     model = mujoco.MjModel.from_xml_path(str(Path(package) / MJCF))

@@ -1,4 +1,5 @@
-"""The design constraints measured on the Pinocchio model: a check of `hexa_pin.constraints`.
+"""The design constraints measured on the Pinocchio model: a check of
+`hexa_pin.families.hexa.constraints`.
 
 The analytic margins come from the IK's points (base joint, elbow, platform joint). Here
 the same margins come from the model a user gets: joint angles from the frames of the
@@ -23,11 +24,11 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike, NDArray
 
-from hexa_pin.constraints import ALL_PAIRS, ConstraintLimits, joint_angle_margins
 from hexa_pin.errors import ModelFileError
-from hexa_pin.model.closures import LEG_NUMBERS
-from hexa_pin.model.pinocchio_model import PLATFORM_JOINT, HexaModel
-from hexa_pin.model.urdf import render_urdf
+from hexa_pin.families.hexa.constraints import ALL_PAIRS, ConstraintLimits, joint_angle_margins
+from hexa_pin.families.hexa.model.closures import LEG_NUMBERS
+from hexa_pin.families.hexa.model.pinocchio_model import PLATFORM_JOINT, HexaModel
+from hexa_pin.families.hexa.model.urdf import render_urdf
 
 Array = NDArray[np.float64]
 

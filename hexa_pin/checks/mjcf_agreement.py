@@ -1,6 +1,7 @@
 """Cross-check of the MJCF export: MuJoCo and Pinocchio-from-MJCF against the analytic M.
 
-Both libraries read the same MJCF (`hexa_pin.model.mjcf`). Each gives the mass matrix M of
+Both libraries read the same MJCF (`hexa_pin.families.hexa.model.mjcf`). Each gives the mass matrix
+M of
 its open tree (nv = 24: six motors, twelve universal-joint hinges, the platform's six) and
 the Jacobian G (18 × nv) of the six `connect` closures. With the motor rates as coordinates
 (a) and the other rates dependent (d), G_a θ̇ + G_d q̇_d = 0 gives the null-space map
@@ -24,11 +25,16 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hexa_pin.checks.mujoco_tolerances import MJCF_REL_TOL as MJCF_REL_TOL
-from hexa_pin.design import Design
-from hexa_pin.dynamics import mass_matrix
 from hexa_pin.errors import VerificationError, require
-from hexa_pin.kinematics import rotation_from_rpy_deg
-from hexa_pin.model.mjcf import DEFAULT_REFERENCE, AssembledPose, assembled_pose, mjcf_string
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.kinematics import rotation_from_rpy_deg
+from hexa_pin.families.hexa.mass_matrix import mass_matrix
+from hexa_pin.families.hexa.model.mjcf import (
+    DEFAULT_REFERENCE,
+    AssembledPose,
+    assembled_pose,
+    mjcf_string,
+)
 
 Array = NDArray[np.float64]
 
@@ -47,7 +53,7 @@ DEFAULT_POSES: tuple[tuple[tuple[float, float, float], tuple[float, float, float
 
 def reduced_mass_matrix(M: Array, G: Array, motor_dofs: Sequence[int]) -> Array:
     """Sᵀ M S with S the closure null-space map in motor-rate coordinates."""
-    from hexa_pin.model.constrained import null_space_from_jacobian, project_mass
+    from hexa_pin.closedchain.constrained import null_space_from_jacobian, project_mass
 
     return project_mass(M, null_space_from_jacobian(G, motor_dofs))
 

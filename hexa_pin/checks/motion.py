@@ -11,7 +11,8 @@ with Pinocchio's closed-chain model:
 - a second route: `constraintDynamics` driven by τ must give back θ̈.
 
 Ratios are peak over the motion of max_i |term_i| divided by the peak of max_i |(M θ̈)_i|.
-The analytic route to the same torques is `hexa_pin.torques.torque_terms` (tested equal).
+The analytic route to the same torques is `hexa_pin.families.hexa.inverse_dynamics.torque_terms`
+(tested equal).
 """
 
 from __future__ import annotations
@@ -24,14 +25,14 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hexa_pin.design import Design
 from hexa_pin.errors import HexaPinError, InvalidInputError
-from hexa_pin.kinematics import check_rotations
-from hexa_pin.loads import DEFAULT_GRAVITY as LOADS_DEFAULT_GRAVITY
-from hexa_pin.paper import PAPER_BOX
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.kinematics import check_rotations
+from hexa_pin.families.hexa.loads import DEFAULT_GRAVITY as LOADS_DEFAULT_GRAVITY
+from hexa_pin.families.hexa.paper import PAPER_BOX
 
 if TYPE_CHECKING:
-    from hexa_pin.model.pinocchio_model import HexaModel
+    from hexa_pin.families.hexa.model.pinocchio_model import HexaModel
 
 Array = NDArray[np.float64]
 
@@ -41,7 +42,7 @@ CORNER_START, CORNER_END = PAPER_BOX
 DEFAULT_SPEED = 1.0
 DEFAULT_ACCEL = 10.0
 DEFAULT_SAMPLES = 41
-#: The package's mounting convention (`hexa_pin.loads`): ceiling-mounted, gravity +z.
+#: The package's mounting convention (`hexa_pin.families.hexa.loads`): ceiling-mounted, gravity +z.
 DEFAULT_GRAVITY = LOADS_DEFAULT_GRAVITY
 
 
@@ -127,8 +128,8 @@ def straight_move_torques(
     """Torques along a straight platform move at constant orientation (see module doc)."""
     import pinocchio as pin  # lazy: the CLI reads this module's defaults at start-up
 
-    from hexa_pin.model import constrained as cc
-    from hexa_pin.model.pinocchio_model import assemble, build_hexa
+    from hexa_pin.closedchain import constrained as cc
+    from hexa_pin.families.hexa.model.pinocchio_model import assemble, build_hexa
 
     hexa = build_hexa(design) if isinstance(design, Design) else design
     chain = hexa.chain

@@ -8,13 +8,14 @@ platform's dofs (tens of N m and N at 1 m/s, 10 m/s²; `MujocoTorques.passive`) 
 the motor torques. What it does give exactly is the tree's inverse dynamics, and the
 closures reduce it: with G the 18×24 Jacobian of the six anchor points (rod's minus
 platform's) and S its null space in the motor rates (G S = 0,
-`hexa_pin.model.constrained.null_space_from_jacobian`),
+`hexa_pin.closedchain.constrained.null_space_from_jacobian`),
 
     q̇ = S θ̇,   q̈_motors = θ̈,   q̈_dependent from G q̈ + Ġ q̇ = 0 (Ġ q̇ by `mj_jacDot`),
     τ = Sᵀ qfrc_inverse,
 
 which removes every force in the range of Gᵀ (the closures', whatever MuJoCo made of them)
-and leaves the motor torques. θ̇ and θ̈ are the analytic ones (`hexa_pin.motion`), so MuJoCo
+and leaves the motor torques. θ̇ and θ̈ are the analytic ones (`hexa_pin.families.hexa.motion`), so
+MuJoCo
 checks the Newton-Euler sums, the bodies' data as exported and gravity; the motion's
 consistency is MuJoCo's own (the platform's twist from q̇ is compared too).
 
@@ -31,13 +32,13 @@ from numpy.typing import ArrayLike, NDArray
 
 from hexa_pin.checks.mjcf_agreement import set_mujoco_pose
 from hexa_pin.checks.mujoco_tolerances import MUJOCO_DYNAMICS_TOL as MUJOCO_DYNAMICS_TOL
-from hexa_pin.design import Design
+from hexa_pin.closedchain.constrained import null_space_from_jacobian
 from hexa_pin.errors import VerificationError, require
-from hexa_pin.loads import DEFAULT_GRAVITY, NO_PAYLOAD, Payload, check_gravity
-from hexa_pin.model.constrained import null_space_from_jacobian
-from hexa_pin.model.mjcf import DEFAULT_REFERENCE, assembled_pose, mjcf_string
-from hexa_pin.motion import motor_motion, platform_motion
-from hexa_pin.torques import inverse_dynamics
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.inverse_dynamics import inverse_dynamics
+from hexa_pin.families.hexa.loads import DEFAULT_GRAVITY, NO_PAYLOAD, Payload, check_gravity
+from hexa_pin.families.hexa.model.mjcf import DEFAULT_REFERENCE, assembled_pose, mjcf_string
+from hexa_pin.families.hexa.motion import motor_motion, platform_motion
 
 Array = NDArray[np.float64]
 

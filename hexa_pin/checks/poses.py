@@ -7,10 +7,10 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
-from hexa_pin.design import Design
-from hexa_pin.geometry import Geometry
-from hexa_pin.kinematics import inverse_kinematics, leg_state
-from hexa_pin.paper import PAPER_BOX
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.geometry import Geometry
+from hexa_pin.families.hexa.kinematics import inverse_kinematics, leg_state
+from hexa_pin.families.hexa.paper import PAPER_BOX
 
 Array = NDArray[np.float64]
 

@@ -1,6 +1,7 @@
 """The power balance of the inverse dynamics: τ·θ̇ = d(T + V)/dt along a smooth motion.
 
-T and V come from the bodies' own velocities and heights (`hexa_pin.energy`), never from τ
+T and V come from the bodies' own velocities and heights (`hexa_pin.families.hexa.energy`), never
+from τ
 or M; their rate is taken by the five-point central difference
 E'(t) ≈ (E(t-2h) - 8E(t-h) + 8E(t+h) - E(t+2h)) / (12h), whose truncation error is
 h⁴ |E⁽⁵⁾| / 30 and rounding error about 1.5 ε |E| / h.
@@ -17,10 +18,10 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hexa_pin.design import Design
-from hexa_pin.energy import mechanical_energy
-from hexa_pin.loads import DEFAULT_GRAVITY, Payload
-from hexa_pin.torques import inverse_dynamics
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.energy import mechanical_energy
+from hexa_pin.families.hexa.inverse_dynamics import inverse_dynamics
+from hexa_pin.families.hexa.loads import DEFAULT_GRAVITY, Payload
 
 Array = NDArray[np.float64]
 
@@ -105,7 +106,7 @@ def power_balance(
     step: float = POWER_STEP,
 ) -> Array:
     """|τ·θ̇ - d(T + V)/dt| / Σ|τ_i θ̇_i| at each of the times (N,) [s] of the motion."""
-    from hexa_pin.motion import motor_motion
+    from hexa_pin.families.hexa.motion import motor_motion
 
     t = np.asarray(times, dtype=float)
     x, R, v, w, a, al = motion.at(t)

@@ -32,8 +32,8 @@ from hexa_pin.checks.mujoco_tolerances import MJCF_REL_TOL, MUJOCO_DYNAMICS_TOL
 from hexa_pin.checks.poses import FD_STEP, sample_poses
 from hexa_pin.checks.power import POWER_BALANCE_TOL
 from hexa_pin.checks.verify_mujoco import mujoco_available, mujoco_rows
-from hexa_pin.design import Design
 from hexa_pin.errors import InvalidInputError, UnreachablePoseError
+from hexa_pin.families.hexa.design import Design
 
 Array = NDArray[np.float64]
 #: Each checked design with its poses: positions (N, 3) [m], rotations (N, 3, 3).

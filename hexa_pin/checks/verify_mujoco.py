@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from hexa_pin.design import Design
+from hexa_pin.families.hexa.design import Design
 
 Array = NDArray[np.float64]
 
@@ -60,9 +60,9 @@ def mujoco_rows(checked: Sequence[tuple[Design, Array, Array]]) -> MujocoRows:
     from hexa_pin.checks.dynamics import VERIFY_MOTION, VERIFY_PAYLOAD, random_motions
     from hexa_pin.checks.mjcf_agreement import mujoco_reduced
     from hexa_pin.checks.mujoco_dynamics import mujoco_torques
-    from hexa_pin.dynamics import mass_matrix
-    from hexa_pin.loads import CEILING_GRAVITY
-    from hexa_pin.model.mjcf import assembled_pose, mjcf_string
+    from hexa_pin.families.hexa.loads import CEILING_GRAVITY
+    from hexa_pin.families.hexa.mass_matrix import mass_matrix
+    from hexa_pin.families.hexa.model.mjcf import assembled_pose, mjcf_string
 
     rng = np.random.default_rng(0)  # its own stream: the rows leave verify's poses as they are
     mass, torque = [0.0], [0.0]

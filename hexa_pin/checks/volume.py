@@ -22,8 +22,8 @@ from dataclasses import dataclass, fields
 import numpy as np
 from numpy.typing import NDArray
 
-from hexa_pin.design import Design
-from hexa_pin.geometry import Geometry
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.geometry import Geometry
 from hexa_pin.indices.settings import IndexSettings
 from hexa_pin.volume.field import ReachField, UsableField
 from hexa_pin.volume.measure import Measured, Plan, measure

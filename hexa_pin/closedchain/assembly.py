@@ -1,7 +1,7 @@
 """Poses of a closed chain: assembly at a platform pose, forward kinematics by projection,
 and the joint motion of a platform motion, all on Pinocchio alone.
 
-A `Mechanism` is a `ClosedChain` (`hexa_pin.model.constrained`, in base axes) with its
+A `Mechanism` is a `ClosedChain` (`hexa_pin.closedchain.constrained`, in base axes) with its
 platform frame and the platform's degrees of freedom: 3 (position only) or 6 (position and
 rotation). Nothing here knows a robot family.
 """
@@ -16,8 +16,8 @@ import pinocchio as pin
 from numpy.typing import NDArray
 from scipy.linalg import lapack
 
+from hexa_pin.closedchain import constrained as cc
 from hexa_pin.errors import ConvergenceError, InvalidInputError, ModelFileError
-from hexa_pin.model import constrained as cc
 
 Array = NDArray[np.float64]
 

@@ -12,7 +12,7 @@ Format (`FORMAT`):
 
 `type: 3D` is a point closure: the origins of the two frames coincide (a spherical joint).
 The `design` block records what the URDF was rendered from; it is informative only. Any
-robot's; the Hexa's own closures are `hexa_pin.model.closures.hexa_closures`.
+robot's; the Hexa's own closures are `hexa_pin.families.hexa.model.closures.hexa_closures`.
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ from typing import Any
 import yaml
 
 from hexa_pin.errors import ModelFileError
-from hexa_pin.inputs import load_yaml, short
+from hexa_pin.io.inputs import load_yaml, short
 
 FORMAT = "hexa-pin closures 1"
 CLOSURE_TYPES: tuple[str, ...] = ("3D",)

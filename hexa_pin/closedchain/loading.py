@@ -7,7 +7,7 @@
     name_mot: [joint, ...]                   # the actuated joints, in the order of θ
 
 Other keys are ignored. Both files are read with a size cap and parsed as data only
-(`hexa_pin.inputs`: regular files only, YAML of bounded nesting and aliases; Pinocchio's
+(`hexa_pin.io.inputs`: regular files only, YAML of bounded nesting and aliases; Pinocchio's
 URDF parser): nothing in them is executed or imported.
 """
 
@@ -20,9 +20,9 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
+from hexa_pin.closedchain import constrained as cc
 from hexa_pin.errors import ModelFileError
-from hexa_pin.inputs import load_yaml, read_text
-from hexa_pin.model import constrained as cc
+from hexa_pin.io.inputs import load_yaml, read_text
 
 #: A URDF larger than this is refused before it is read [bytes]: the Hexa's is ~40 kB, a
 #: humanoid's with inline meshes a few MB.
@@ -145,7 +145,7 @@ def in_base_axes(model: pin.Model, base: str = "base") -> pin.Model:
 
 def chain_from_urdf_text(urdf: str, pairs: Sequence[tuple[str, str]],
                          actuated: Sequence[str], base: str = "base") -> cc.ClosedChain:
-    """A `ClosedChain` (`hexa_pin.model.constrained`) from URDF text, closure frame pairs and
+    """A `ClosedChain` (`hexa_pin.closedchain.constrained`) from URDF text, closure frame pairs and
     actuated joints, in the axes of its frame `base` where it has one (`in_base_axes`)."""
     model = in_base_axes(model_from_urdf_text(urdf), base)
     return cc.closed_chain(model, list(pairs), list(actuated))

@@ -24,11 +24,11 @@ import pinocchio as pin
 from numpy.typing import NDArray
 
 from hexa_pin.closedchain import assembly as asm
+from hexa_pin.closedchain import constrained as cc
 from hexa_pin.closedchain.loading import MAX_URDF_BYTES, load_robot_yaml, read_bounded
 from hexa_pin.closedchain.pinocchio_route import call
 from hexa_pin.closedchain.report import rel_err
 from hexa_pin.errors import ModelFileError
-from hexa_pin.model import constrained as cc
 
 Array = NDArray[np.float64]
 

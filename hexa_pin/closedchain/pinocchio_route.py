@@ -14,9 +14,9 @@ from numpy.typing import NDArray
 from scipy.spatial.transform import Rotation
 
 from hexa_pin.closedchain import assembly as asm
+from hexa_pin.closedchain import constrained as cc
 from hexa_pin.closedchain.report import rel_err
 from hexa_pin.errors import HexaPinError, InvalidInputError
-from hexa_pin.model import constrained as cc
 
 Array = NDArray[np.float64]
 

@@ -12,14 +12,14 @@ from typing import Any
 
 import numpy as np
 
-from hexa_pin.constraints import INTERFERENCE_MODES, ConstraintLimits
-from hexa_pin.design import LAYOUTS, MODES, Design, parse_gamma
-from hexa_pin.dynamics import MASS_MODELS
 from hexa_pin.errors import InvalidInputError
-from hexa_pin.files import jsonable
+from hexa_pin.families.hexa.constraints import INTERFERENCE_MODES, ConstraintLimits
+from hexa_pin.families.hexa.design import LAYOUTS, MODES, Design, parse_gamma
+from hexa_pin.families.hexa.mass_matrix import MASS_MODELS
+from hexa_pin.families.hexa.paper import PAPER_BOX, PAPER_DESIGN_60
+from hexa_pin.families.hexa.workspace import DEFAULT_GRID, check_box
 from hexa_pin.indices import IndexSettings
-from hexa_pin.paper import PAPER_BOX, PAPER_DESIGN_60
-from hexa_pin.workspace import DEFAULT_GRID, check_box
+from hexa_pin.io.files import jsonable
 
 DEFAULT_GAMMA = ",".join(repr(v) for v in PAPER_DESIGN_60)
 #: Tilt values per axis when --tilt is given without --tilt-steps.
@@ -147,7 +147,7 @@ def parse_rpy(text: str, option: str = "--rpy") -> np.ndarray:
 
 
 #: Coordinates a --pose may give [m]: far beyond any Hexa (a design's lengths are at most
-#: `hexa_pin.design.MAX_LENGTH`); beyond, the kinematics' squares would overflow.
+#: `hexa_pin.families.hexa.design.MAX_LENGTH`); beyond, the kinematics' squares would overflow.
 MAX_POSE_M = 100.0
 
 

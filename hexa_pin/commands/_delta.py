@@ -52,7 +52,7 @@ def delta_design(args: argparse.Namespace) -> Any:
 def export(args: argparse.Namespace) -> int:
     """`export-urdf --family delta`: -o OUT (URDF, and robot.yaml beside it) or --package."""
     from hexa_pin.families.delta.model import ROBOT_YAML_NAME, model_outputs
-    from hexa_pin.files import Output, check_output_path, write_together
+    from hexa_pin.io.files import Output, check_output_path, write_together
 
     design = delta_design(args)
     if args.mjcf is not None:
@@ -85,7 +85,7 @@ def view(args: argparse.Namespace, sweep_path: Callable[[Any, Any], Any],
 
     from hexa_pin.commands._common import parse_vector
     from hexa_pin.families.delta import kinematics
-    from hexa_pin.files import check_output_path, write_output
+    from hexa_pin.io.files import check_output_path, write_output
 
     design = delta_design(args)
     if args.color != "none" or args.workspace:

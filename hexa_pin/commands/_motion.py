@@ -9,8 +9,8 @@ import numpy as np
 
 from hexa_pin.commands._common import parse_vector
 from hexa_pin.errors import InvalidInputError
+from hexa_pin.families.hexa.loads import DEFAULT_GRAVITY, Payload
 from hexa_pin.indices.torque import MotionSpec, PeakTorque
-from hexa_pin.loads import DEFAULT_GRAVITY, Payload
 
 _PAYLOAD_OPTIONS = ("payload", "payload_com", "payload_inertia", "gravity")
 

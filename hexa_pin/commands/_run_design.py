@@ -11,8 +11,8 @@ from hexa_pin.commands._common import (
     path_arg,
     positive_int,
 )
-from hexa_pin.design import Design
 from hexa_pin.errors import InvalidInputError
+from hexa_pin.families.hexa.design import Design
 from hexa_pin.indices import IndexSettings, settings_for
 
 #: Design fields a run's settings may fix; otherwise the command-line values apply.

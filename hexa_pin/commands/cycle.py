@@ -11,8 +11,8 @@ from hexa_pin.commands._run_design import add_run_args, design_from_run_or_args
 
 
 def register(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg,unused-ignore]
-    from hexa_pin.cycle import DEFAULT_GRID
-    from hexa_pin.task import shipped_tasks
+    from hexa_pin.cycle.task import shipped_tasks
+    from hexa_pin.cycle.timing import DEFAULT_GRID
 
     p = sub.add_parser(
         "cycle",
@@ -72,27 +72,27 @@ def _run_task(args: argparse.Namespace) -> Any:
     from hexa_pin.errors import InvalidInputError
 
     if args.run is not None:
-        from hexa_pin.cycle import checked_task
+        from hexa_pin.cycle.timing import checked_task
         from hexa_pin.optim.folder import load_config
 
         stored = load_config(args.run).task
         if stored is not None:
             return checked_task(stored, f"the task of {args.run}")
         raise InvalidInputError(f"--from {args.run}: the run has no task; give --task NAME or FILE")
-    from hexa_pin.task import shipped_tasks
+    from hexa_pin.cycle.task import shipped_tasks
 
     raise InvalidInputError(f"give --task NAME or FILE (shipped: {', '.join(shipped_tasks())})")
 
 
 def run(args: argparse.Namespace) -> int:
-    from hexa_pin.cycle import cycle_time
+    from hexa_pin.cycle.task import load_task
+    from hexa_pin.cycle.timing import cycle_time
     from hexa_pin.errors import HexaPinError
-    from hexa_pin.task import load_task
 
     task = load_task(args.task) if args.task is not None else _run_task(args)
     design = design_from_run_or_args(args)
     if args.plot is not None:  # refuse a bad output before the work
-        from hexa_pin.files import check_output_path
+        from hexa_pin.io.files import check_output_path
         from hexa_pin.viz.cycle_plot import PLOT_FORMATS
 
         check_output_path(args.plot, args.force, "--plot")

@@ -19,7 +19,7 @@ import numpy as np
 
 from hexa_pin.commands._common import HTML_SUFFIXES, check_suffix, path_arg, positive_int
 from hexa_pin.errors import InvalidInputError
-from hexa_pin.files import check_output_path, hold_output_locks, write_output
+from hexa_pin.io.files import check_output_path, hold_output_locks, write_output
 
 if TYPE_CHECKING:
     from hexa_pin.viz.explorer import ExplorerRun
@@ -85,8 +85,8 @@ def _explore(args: argparse.Namespace) -> int:
         raise InvalidInputError(f"RUN {str(args.run_dir)!r} is not a folder")
     task, motion = None, lambda lo, hi: sweep_path(lo, hi, SWEEP_STEPS)
     if args.task is not None:
-        from hexa_pin.cycle import task_path
-        from hexa_pin.task import load_task
+        from hexa_pin.cycle.task import load_task
+        from hexa_pin.cycle.timing import task_path
 
         task = load_task(args.task)
         path = task_path(task)

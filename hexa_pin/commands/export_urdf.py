@@ -16,10 +16,10 @@ from hexa_pin.commands._run_design import (
     design_from_run_or_args,
     settings_of_run_or_design,
 )
-from hexa_pin.design import Design
 from hexa_pin.errors import InvalidInputError
-from hexa_pin.files import Output, check_output_path, check_together, hold_output_locks
-from hexa_pin.loads import DEFAULT_MOUNT, MOUNTS
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.loads import DEFAULT_MOUNT, MOUNTS
+from hexa_pin.io.files import Output, check_output_path, check_together, hold_output_locks
 
 
 def register(sub: Any) -> None:
@@ -57,8 +57,8 @@ def design_for(args: argparse.Namespace) -> Design:
 
 
 def run(args: argparse.Namespace) -> int:
-    from hexa_pin.model.mjcf import mjcf_string
-    from hexa_pin.model.urdf import closures_path_for, write_model
+    from hexa_pin.families.hexa.model.mjcf import mjcf_string
+    from hexa_pin.families.hexa.model.urdf import closures_path_for, write_model
 
     if args.family == "delta":
         return delta_export(args)
@@ -92,7 +92,7 @@ def run(args: argparse.Namespace) -> int:
 def _warn_unreachable(args: argparse.Namespace, design: Design) -> None:
     """A warning on stderr when the design cannot reach all of its workspace (the model is
     still written: it is valid, only not a design the optimiser would give)."""
-    from hexa_pin.kinematics import inverse_kinematics
+    from hexa_pin.families.hexa.kinematics import inverse_kinematics
 
     ws = settings_of_run_or_design(args, design).workspace()
     reached = int(np.count_nonzero(inverse_kinematics(design, ws.positions, ws.rotations)[1]))
@@ -102,8 +102,12 @@ def _warn_unreachable(args: argparse.Namespace, design: Design) -> None:
 
 
 def _package(args: argparse.Namespace, design: Design) -> int:
+    from hexa_pin.families.hexa.model.package import (
+        check_package_folder,
+        package_lock,
+        write_package,
+    )
     from hexa_pin.indices import global_indices
-    from hexa_pin.model.package import check_package_folder, package_lock, write_package
 
     if args.mjcf is not None:
         raise InvalidInputError("--package writes its own mjcf/hexa.xml; drop --mjcf")

@@ -15,8 +15,10 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
-from hexa_pin.design import GAMMA_NAMES, LAYOUTS, MODES
+from hexa_pin.cycle.task import shipped_tasks
 from hexa_pin.errors import InvalidInputError, interruption
+from hexa_pin.families.hexa.design import GAMMA_NAMES, LAYOUTS, MODES
+from hexa_pin.families.hexa.paper import PAPER_LOWER, PAPER_UPPER
 from hexa_pin.optim.config import (
     ALGORITHMS,
     DEFAULT_EVALUATIONS,
@@ -28,8 +30,6 @@ from hexa_pin.optim.config import (
 from hexa_pin.optim.folder import CHECKPOINT_FILE, PARETO_FILE, RunState
 from hexa_pin.optim.objectives import OBJECTIVES, Bound, parse_objectives
 from hexa_pin.optim.run import RunSummary, resume_run, start_run
-from hexa_pin.paper import PAPER_LOWER, PAPER_UPPER
-from hexa_pin.task import shipped_tasks
 
 from ._common import (
     add_index_args,
@@ -157,8 +157,8 @@ def _goals(args: argparse.Namespace) -> dict[str, Any]:
     if args.constraint:
         out["constraints"] = tuple(Bound.parse(c).text for c in args.constraint)
     if args.task is not None:
-        from hexa_pin.cycle import task_path
-        from hexa_pin.task import load_task
+        from hexa_pin.cycle.task import load_task
+        from hexa_pin.cycle.timing import task_path
 
         task = load_task(args.task)
         try:

@@ -6,8 +6,8 @@ import argparse
 from pathlib import Path
 from typing import Any
 
-from hexa_pin import paper
 from hexa_pin.commands._common import parse_vector, path_arg, positive_int
+from hexa_pin.families.hexa import paper
 
 
 def register(sub: Any) -> None:

@@ -8,9 +8,9 @@ from pathlib import Path
 from typing import Any
 
 from hexa_pin.commands._common import path_arg, seed_int, workers_int
-from hexa_pin.constraints import INTERFERENCE_MODES
-from hexa_pin.design import LAYOUTS, MODES
 from hexa_pin.errors import interruption
+from hexa_pin.families.hexa.constraints import INTERFERENCE_MODES
+from hexa_pin.families.hexa.design import LAYOUTS, MODES
 from hexa_pin.report.reproduce import DEFAULT, FULL, QUICK, REPORT_FILE, ReproduceOptions
 
 BOTH = "both"

@@ -21,10 +21,10 @@ from hexa_pin.commands._common import (
     seed_int,
 )
 from hexa_pin.commands._delta import add_family_arg
-from hexa_pin.design import LAYOUTS, Design, parse_gamma, random_designs
 from hexa_pin.errors import InvalidInputError
-from hexa_pin.kinematics import inverse_kinematics
-from hexa_pin.paper import PAPER_CENTER
+from hexa_pin.families.hexa.design import LAYOUTS, Design, parse_gamma, random_designs
+from hexa_pin.families.hexa.kinematics import inverse_kinematics
+from hexa_pin.families.hexa.paper import PAPER_CENTER
 
 BOTH = "both"
 #: Random designs are drawn until this many per wanted design reach the workspace centre.

@@ -32,13 +32,13 @@ from hexa_pin.commands._run_design import (
     design_from_run_or_args,
     settings_of_run_or_design,
 )
-from hexa_pin.design import Design
 from hexa_pin.errors import InvalidInputError
-from hexa_pin.files import check_output_path, hold_output_locks, write_output
-from hexa_pin.geometry import Geometry
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.geometry import Geometry
+from hexa_pin.families.hexa.kinematics import leg_state, require_regular, rotation_from_rpy_deg
+from hexa_pin.families.hexa.workspace import Workspace, worst_over_note
 from hexa_pin.indices import IndexSettings, local_indices, position_indices
-from hexa_pin.kinematics import leg_state, require_regular, rotation_from_rpy_deg
-from hexa_pin.workspace import Workspace, worst_over_note
+from hexa_pin.io.files import check_output_path, hold_output_locks, write_output
 
 if TYPE_CHECKING:  # meshcat is imported only when viewing
     from hexa_pin.viz.meshcat_scene import HexaScene

@@ -22,9 +22,9 @@ from hexa_pin.commands._run_design import (
     design_from_run_or_args,
     settings_of_run_or_design,
 )
-from hexa_pin.constraints import INTERFERENCE_MODES
-from hexa_pin.dynamics import MASS_MODELS
-from hexa_pin.files import Output, check_output_path, write_together
+from hexa_pin.families.hexa.constraints import INTERFERENCE_MODES
+from hexa_pin.families.hexa.mass_matrix import MASS_MODELS
+from hexa_pin.io.files import Output, check_output_path, write_together
 from hexa_pin.volume import DEFAULT_STEPS, WorkspaceVolume
 
 #: Planes drawn by --plot.

@@ -12,13 +12,13 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from hexa_pin.constraints import CONSTRAINT_NAMES
-from hexa_pin.design import Design
-from hexa_pin.geometry import Geometry
+from hexa_pin.families.hexa.constraints import CONSTRAINT_NAMES
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.geometry import Geometry
+from hexa_pin.families.hexa.workspace import Workspace
 from hexa_pin.indices.settings import IndexSettings
 from hexa_pin.kernel.kernel import pose_kernel
 from hexa_pin.kernel.lanes import slp_vectorizer
-from hexa_pin.workspace import Workspace
 
 Array = NDArray[np.float64]
 

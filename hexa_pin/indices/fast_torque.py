@@ -1,8 +1,9 @@
-"""The compiled inverse dynamics (`hexa_pin.kernel.dynamics`) behind Python arrays.
+"""The compiled inverse dynamics (`hexa_pin.kernel.torque_kernel`) behind Python arrays.
 
 The kernel takes flat arrays only; this module unpacks a Geometry, a Payload and gravity into
 them, as `hexa_pin.indices.fast` does for the pose kernel. Same torques as
-`hexa_pin.torques.inverse_dynamics`, to 1e-10 (tested), for many designs at once.
+`hexa_pin.families.hexa.inverse_dynamics.inverse_dynamics`, to 1e-10 (tested), for many designs at
+once.
 """
 
 from __future__ import annotations
@@ -11,12 +12,12 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hexa_pin.errors import InvalidInputError
-from hexa_pin.geometry import Geometry
-from hexa_pin.kernel.dynamics import LOAD_SIZE, torque_kernel
+from hexa_pin.families.hexa.geometry import Geometry
+from hexa_pin.families.hexa.inverse_dynamics import UJOINT_SINGULAR_TOL
+from hexa_pin.families.hexa.kinematics import SINGULAR_TOL
+from hexa_pin.families.hexa.loads import DEFAULT_GRAVITY, NO_PAYLOAD, Payload, check_gravity
 from hexa_pin.kernel.lanes import slp_vectorizer
-from hexa_pin.kinematics import SINGULAR_TOL
-from hexa_pin.loads import DEFAULT_GRAVITY, NO_PAYLOAD, Payload, check_gravity
-from hexa_pin.torques import UJOINT_SINGULAR_TOL
+from hexa_pin.kernel.torque_kernel import LOAD_SIZE, torque_kernel
 
 Array = NDArray[np.float64]
 
@@ -31,7 +32,7 @@ def load_vector(gravity: ArrayLike, payload: Payload) -> Array:
 
 
 def kernel_scalars(geom: Geometry) -> Array:
-    """(D, 10) per design in the order of `hexa_pin.kernel.dynamics.SCALARS`."""
+    """(D, 10) per design in the order of `hexa_pin.kernel.torque_kernel.SCALARS`."""
     return np.stack(
         [
             geom.l1,
@@ -63,7 +64,7 @@ def fast_torques(
     (identity); motions (N, 12): v [m/s], ω [rad/s], a [m/s²], α [rad/s²] in base axes;
     gravity, payload as for `hexa_pin.inverse_dynamics`. A sample that is unreachable or
     singular (pose or universal joint) is False in the mask, with torques 0; the inputs are
-    the caller's to check (`hexa_pin.motion.platform_motion`).
+    the caller's to check (`hexa_pin.families.hexa.motion.platform_motion`).
     """
     if geom.l1.ndim != 1:
         raise InvalidInputError(f"geometry must have one batch axis (D,), got {geom.shape}")

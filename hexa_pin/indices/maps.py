@@ -9,13 +9,13 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from hexa_pin import paper
-from hexa_pin.design import Design
 from hexa_pin.errors import InvalidInputError
+from hexa_pin.families.hexa import paper
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.paper import PAPER_BOX
+from hexa_pin.families.hexa.workspace import MAX_POSES, worst_over_note
 from hexa_pin.indices.reference import position_indices
 from hexa_pin.indices.settings import IndexSettings
-from hexa_pin.paper import PAPER_BOX
-from hexa_pin.workspace import MAX_POSES, worst_over_note
 
 Array = NDArray[np.float64]
 
@@ -85,7 +85,7 @@ def plane_maps(design: Design, settings: IndexSettings, n: int = MAP_GRID,
         raise InvalidInputError(
             f"map grid {n}: 3 planes of {n}x{n} points with {settings.orientations} "
             f"orientation(s) is {count} poses, over the cap of {MAX_POSES} (half of "
-            f"hexa_pin.budget's, as a workspace); use at most {most}"
+            f"hexa_pin.io.budget's, as a workspace); use at most {most}"
         )
     if planes is None:
         planes = paper.MAP_PLANES_Z if settings.box is None else (

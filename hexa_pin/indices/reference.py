@@ -15,13 +15,13 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from hexa_pin.constraints import pose_margins
-from hexa_pin.design import Design
-from hexa_pin.dynamics import mass_matrix_from_state
-from hexa_pin.geometry import Geometry
+from hexa_pin.families.hexa.constraints import pose_margins
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.geometry import Geometry
+from hexa_pin.families.hexa.kinematics import SINGULAR_TOL, LegState, homogenise, leg_state
+from hexa_pin.families.hexa.mass_matrix import mass_matrix_from_state
+from hexa_pin.families.hexa.workspace import Workspace
 from hexa_pin.indices.settings import IndexSettings, settings_for
-from hexa_pin.kinematics import SINGULAR_TOL, LegState, homogenise, leg_state
-from hexa_pin.workspace import Workspace
 
 Array = NDArray[np.float64]
 

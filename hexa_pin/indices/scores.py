@@ -12,15 +12,15 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from hexa_pin.constraints import CONSTRAINT_NAMES
-from hexa_pin.design import Design
 from hexa_pin.errors import InvalidInputError
-from hexa_pin.geometry import Geometry
+from hexa_pin.families.hexa.constraints import CONSTRAINT_NAMES
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.geometry import Geometry
+from hexa_pin.families.hexa.kinematics import leg_state
+from hexa_pin.families.hexa.workspace import Workspace
 from hexa_pin.indices.batch import BACKENDS
 from hexa_pin.indices.reference import local_indices
 from hexa_pin.indices.settings import IndexSettings, settings_for
-from hexa_pin.kinematics import leg_state
-from hexa_pin.workspace import Workspace
 
 Array = NDArray[np.float64]
 

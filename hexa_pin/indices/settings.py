@@ -9,12 +9,18 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
-from hexa_pin.constraints import CONSTRAINT_NAMES, ConstraintLimits
-from hexa_pin.design import LAYOUTS, MAX_LENGTH, MODES, Design, check_physical
-from hexa_pin.dynamics import MASS_MODELS
 from hexa_pin.errors import InvalidInputError
-from hexa_pin.geometry import Geometry
-from hexa_pin.workspace import DEFAULT_GRID, Workspace, check_box, check_tilts, orientation_count
+from hexa_pin.families.hexa.constraints import CONSTRAINT_NAMES, ConstraintLimits
+from hexa_pin.families.hexa.design import LAYOUTS, MAX_LENGTH, MODES, Design, check_physical
+from hexa_pin.families.hexa.geometry import Geometry
+from hexa_pin.families.hexa.mass_matrix import MASS_MODELS
+from hexa_pin.families.hexa.workspace import (
+    DEFAULT_GRID,
+    Workspace,
+    check_box,
+    check_tilts,
+    orientation_count,
+)
 
 Array = NDArray[np.float64]
 

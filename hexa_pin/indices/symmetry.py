@@ -9,7 +9,8 @@ moves a singular value, and it maps joint angles and link distances onto themsel
 for pair. (Computed, the two differ by rounding: see `tests/test_symmetry.py`.)
 
 The paper's cube, like any box centred on y = 0 with the tilt grid of
-`hexa_pin.workspace`, is closed under that mirror, and at n points per axis only ⌈n/2⌉ of
+`hexa_pin.families.hexa.workspace`, is closed under that mirror, and at n points per axis only
+⌈n/2⌉ of
 the n planes y = const need scoring: 405 of the 729 poses of the default grid.
 `evaluate_gammas` scores those with the weights below. Nothing is assumed: the workspace's
 pairs are found by search, the designs and the link pairs checked are tested for the
@@ -24,8 +25,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from hexa_pin.geometry import Geometry
-from hexa_pin.workspace import Workspace
+from hexa_pin.families.hexa.geometry import Geometry
+from hexa_pin.families.hexa.workspace import Workspace
 
 Array = NDArray[np.float64]
 

@@ -2,7 +2,8 @@
 
 A motion spec bounds the platform's speed |v| <= V and acceleration |a| <= A (translation at
 the workspace's orientations: ω = α = 0, as a pick-and-place Hexa moves), with a payload and
-gravity. At a pose, motor i's torque is (`hexa_pin.torques`, in platform coordinates)
+gravity. At a pose, motor i's torque is (`hexa_pin.families.hexa.inverse_dynamics`, in platform
+coordinates)
 
     τ_i(v, a) = g_iᵀ a + vᵀ Q_i v + G_i
 
@@ -33,15 +34,15 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from hexa_pin.design import Design
 from hexa_pin.errors import InvalidInputError, UnreachablePoseError
-from hexa_pin.geometry import Geometry
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.geometry import Geometry
+from hexa_pin.families.hexa.inverse_dynamics import UJOINT_SINGULAR_TOL, torques_at
+from hexa_pin.families.hexa.kinematics import leg_state
+from hexa_pin.families.hexa.loads import DEFAULT_GRAVITY, NO_PAYLOAD, Payload, check_gravity
+from hexa_pin.families.hexa.motion import PlatformMotion
+from hexa_pin.families.hexa.workspace import Workspace
 from hexa_pin.indices.reference import regular_mask
-from hexa_pin.kinematics import leg_state
-from hexa_pin.loads import DEFAULT_GRAVITY, NO_PAYLOAD, Payload, check_gravity
-from hexa_pin.motion import PlatformMotion
-from hexa_pin.torques import UJOINT_SINGULAR_TOL, torques_at
-from hexa_pin.workspace import Workspace
 
 Array = NDArray[np.float64]
 
@@ -101,7 +102,7 @@ class TorqueBasis:
 
 def _regular(geom: Geometry, x: Array, R: Array) -> NDArray[np.bool_]:
     """Poses where the torques exist: regular (reach, serial, parallel) and no rod along its
-    motor axis (`hexa_pin.torques.UJOINT_SINGULAR_TOL`)."""
+    motor axis (`hexa_pin.families.hexa.inverse_dynamics.UJOINT_SINGULAR_TOL`)."""
     state = leg_state(geom, x, R)
     n = state.lam / geom.l2[..., None, None]
     c = np.einsum("...k,...k->...", np.broadcast_to(geom.hinge, n.shape), n)

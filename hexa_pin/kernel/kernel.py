@@ -41,10 +41,10 @@ import numba as nb
 import numpy as np
 from numpy.typing import NDArray
 
-from hexa_pin.constraints import ALL_PAIRS
 from hexa_pin.errors import InvalidInputError
+from hexa_pin.families.hexa.constraints import ALL_PAIRS
+from hexa_pin.families.hexa.kinematics import SINGULAR_TOL
 from hexa_pin.kernel.lanes import LANES, fdiv, fsqrt, slp_vectorizer, stack_buffer
-from hexa_pin.kinematics import SINGULAR_TOL
 
 Array = NDArray[np.float64]
 
@@ -372,7 +372,8 @@ def _segments_min_sq(
     clamping: s from the stationary point, t as the best for that s, and when t had to be
     clamped, s again as the best for that t (s = 0 first for parallel segments). That is
     fewer than a third of the operations of the five candidates of
-    `hexa_pin.constraints.segment_distance`, the reference it is tested against; for a pair
+    `hexa_pin.families.hexa.constraints.segment_distance`, the reference it is tested against; for
+    a pair
     that is near parallel in any lane (`NEAR_PARALLEL`) the block also takes those five, and
     keeps the least. The square root is left to the caller.
     """

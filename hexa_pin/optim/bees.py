@@ -62,8 +62,8 @@ from pymoo.operators.survival.rank_and_crowding import RankAndCrowding
 from pymoo.util.optimum import filter_optimum
 
 from hexa_pin.errors import InvalidInputError
+from hexa_pin.families.hexa.paper import TABLE1_NGH, TABLE1_RECRUITS, TABLE1_SCOUTS, TABLE1_SITES
 from hexa_pin.optim.archive import best_set, constraint_dominates, nondominated, order_front
-from hexa_pin.paper import TABLE1_NGH, TABLE1_RECRUITS, TABLE1_SCOUTS, TABLE1_SITES
 
 #: Table 1 neighbourhood in user units: 0.02 m for lengths, 2° for θ_P.
 PAPER_NGH: tuple[float, ...] = TABLE1_NGH

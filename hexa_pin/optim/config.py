@@ -12,9 +12,10 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from hexa_pin.cycle import MAX_GRID
-from hexa_pin.design import check_bounds
+from hexa_pin.cycle.timing import MAX_GRID
 from hexa_pin.errors import HexaPinError, InvalidInputError, ModelFileError
+from hexa_pin.families.hexa.design import check_bounds
+from hexa_pin.families.hexa.paper import PAPER_LOWER, PAPER_UPPER
 from hexa_pin.optim.objectives import (
     DEFAULT_OBJECTIVES,
     Bound,
@@ -22,7 +23,6 @@ from hexa_pin.optim.objectives import (
     objective,
     parse_objectives,
 )
-from hexa_pin.paper import PAPER_LOWER, PAPER_UPPER
 
 if TYPE_CHECKING:  # pymoo behind these takes 0.3 s to import: not for `hexa-pin --help`
     from hexa_pin.optim.problem import HexaProblem
@@ -106,7 +106,7 @@ def evaluator_entry(name: str) -> EvaluatorEntry:
 
 
 def _index_settings(**kw: Any) -> Any:
-    from hexa_pin.constraints import ConstraintLimits
+    from hexa_pin.families.hexa.constraints import ConstraintLimits
     from hexa_pin.indices import IndexSettings
 
     if isinstance(kw.get("limits"), Mapping):
@@ -154,7 +154,7 @@ class RunConfig:
         object.__setattr__(self, "constraints", tuple(b.text for b in bounds))
         check_objectives(self.objectives, bounds, self.task)
         if self.task is not None:
-            from hexa_pin.cycle import checked_task
+            from hexa_pin.cycle.timing import checked_task
 
             object.__setattr__(self, "task", checked_task(self.task).to_dict())
         object.__setattr__(self, "measurement", _measurement(self))
@@ -214,7 +214,7 @@ class RunConfig:
 #: run beyond the paper's objectives, so that a resume measures as the run started: the
 #: workspace volume's steps and falsi steps (`hexa_pin.volume`'s coarse setting) and the
 #: cycle solver's grid intervals, each with its allowed range (256 steps: ~2 min a volume;
-#: 10 falsi steps: far past rounding; the cycle grid up to `hexa_pin.cycle.MAX_GRID`).
+#: 10 falsi steps: far past rounding; the cycle grid up to `hexa_pin.cycle.timing.MAX_GRID`).
 MEASUREMENT_RANGES = {"volume_steps": (2, 256), "volume_refine_steps": (0, 10),
                       "cycle_grid": (2, MAX_GRID)}
 
@@ -350,7 +350,7 @@ def make_evaluation(config: RunConfig) -> tuple[Callable[..., Any], Any]:
     evaluate, settings = evaluator_entry(config.evaluator).evaluate, config.build_settings()
     if config.paper_objectives:
         return evaluate, settings
-    from hexa_pin.cycle import checked_task
+    from hexa_pin.cycle.timing import checked_task
     from hexa_pin.optim.objectives import ObjectiveSettings, evaluate_objectives
 
     task = None if config.task is None else checked_task(config.task)

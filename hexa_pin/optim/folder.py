@@ -32,10 +32,10 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from hexa_pin.design import GAMMA_NAMES, Design
 from hexa_pin.errors import InvalidInputError, ModelFileError
-from hexa_pin.files import atomic_write_bytes
-from hexa_pin.inputs import (
+from hexa_pin.families.hexa.design import GAMMA_NAMES, Design
+from hexa_pin.io.files import atomic_write_bytes
+from hexa_pin.io.inputs import (
     MAX_NPZ_BYTES,
     MAX_TEXT_BYTES,
     load_json,

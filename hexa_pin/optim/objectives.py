@@ -5,7 +5,7 @@ Every design is scored first by the run's evaluator (the paper's indices η_J, �
 constraint margins over the run's workspace, eqs. 53, 60, 62-64): the paper's constraints
 hold for every objective set, so a design must serve the run's task cube whatever else it
 is asked for. The costlier objectives — the workspace volume and the shapes inside it
-(`hexa_pin.volume`, at the coarse setting), the cycle time on a task (`hexa_pin.cycle`) —
+(`hexa_pin.volume`, at the coarse setting), the cycle time on a task (`hexa_pin.cycle.timing`) —
 are computed only for designs that meet those constraints: the others are infeasible
 already, pymoo and the Bees Algorithm never compare an infeasible design's objectives, and
 the time goes where the front is. Their values are NaN in the log and their bound margins 0
@@ -28,7 +28,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from hexa_pin.cycle import DEFAULT_GRID
+from hexa_pin.cycle.timing import DEFAULT_GRID
 from hexa_pin.errors import InvalidInputError
 from hexa_pin.volume.volumes import COARSE_REFINE_STEPS, COARSE_STEPS
 
@@ -185,7 +185,7 @@ class ObjectiveSettings:
 
     evaluate, settings: the run's evaluator and its settings (η_J, η_M, margins);
     objectives: names, in pareto.csv's order; bounds: constraints on them; task: the cycle's
-    (`hexa_pin.task.Task`), needed by cycle_time; volume_steps / volume_refine_steps: the
+    (`hexa_pin.cycle.task.Task`), needed by cycle_time; volume_steps / volume_refine_steps: the
     workspace measurement's (hexa_pin.volume's coarse setting by default); cycle_grid: the
     cycle solver's intervals.
     """
@@ -225,7 +225,7 @@ def check_objectives(objectives: Sequence[str], bounds: Sequence[Bound], task: A
     parse_objectives(objectives)
     sources = {objective(n).source for n in (*objectives, *(b.name for b in bounds))}
     if "cycle" in sources and task is None:
-        from hexa_pin.task import shipped_tasks
+        from hexa_pin.cycle.task import shipped_tasks
 
         raise InvalidInputError("cycle_time needs a task: give --task NAME or FILE (shipped: "
                                 f"{', '.join(shipped_tasks())})")
@@ -311,7 +311,7 @@ def _cycle_values(gammas: Array, rows: NDArray[np.intp], spec: ObjectiveSettings
                   ) -> tuple[Array, Array]:
     """cycle_time (N,) [s] (NaN where not computed or infeasible) and the `cycle feasible`
     margins (N,): +1 does the cycle, -1 cannot, 0 not computed."""
-    from hexa_pin.cycle import cycle_time
+    from hexa_pin.cycle.timing import cycle_time
 
     times = np.full(len(gammas), np.nan)
     feasible = np.zeros(len(gammas))

@@ -32,10 +32,10 @@ import numpy as np
 from numpy.typing import NDArray
 from pymoo.core.problem import Problem
 
-from hexa_pin.design import GAMMA_NAMES, check_bounds
 from hexa_pin.errors import InvalidInputError
+from hexa_pin.families.hexa.design import GAMMA_NAMES, check_bounds
+from hexa_pin.families.hexa.paper import PAPER_LOWER, PAPER_UPPER
 from hexa_pin.optim.objectives import DEFAULT_OBJECTIVES, OBJECTIVES, Objective
-from hexa_pin.paper import PAPER_LOWER, PAPER_UPPER
 
 #: Rows per evaluation task. Fixed so that the split of a batch never depends on the number
 #: of workers (bit-identical results); large enough that a task's overhead (pickling the

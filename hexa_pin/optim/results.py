@@ -12,9 +12,9 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from hexa_pin.design import Design
 from hexa_pin.errors import HexaPinError, ModelFileError
-from hexa_pin.inputs import MAX_TEXT_BYTES, read_text
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.io.inputs import MAX_TEXT_BYTES, read_text
 from hexa_pin.optim.folder import PARETO_FILE, RUN_FILE, _read_run_json, pareto_header
 
 

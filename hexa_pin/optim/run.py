@@ -23,10 +23,10 @@ from typing import Any
 
 import numpy as np
 
-from hexa_pin.design import GAMMA_NAMES
 from hexa_pin.errors import InvalidInputError, ModelFileError
-from hexa_pin.files import check_replaceable, foreign_entries, output_folder, remove_stale_temps
-from hexa_pin.locks import FOLDER_LOCK, hold_lock
+from hexa_pin.families.hexa.design import GAMMA_NAMES
+from hexa_pin.io.files import check_replaceable, foreign_entries, output_folder, remove_stale_temps
+from hexa_pin.io.locks import FOLDER_LOCK, hold_lock
 from hexa_pin.optim.config import RunConfig, _json_default, make_algorithm, make_problem
 from hexa_pin.optim.folder import (
     CHECKPOINT_FILE,
@@ -163,7 +163,7 @@ def start_run(
 ) -> RunSummary | None:
     """Run `config` into folder `out` (refused if it holds another run, unless `force`).
 
-    The folder is owned for the run's life (`hexa_pin.locks`): another process writing
+    The folder is owned for the run's life (`hexa_pin.io.locks`): another process writing
     there is refused. `stop_after` iterations (tests) leaves the run unfinished, as an
     interruption would, and returns None.
     """

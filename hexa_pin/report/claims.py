@@ -11,7 +11,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from hexa_pin import paper
+from hexa_pin.families.hexa import paper
 from hexa_pin.report.compare import agrees, rel_diff
 
 

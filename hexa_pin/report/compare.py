@@ -21,15 +21,15 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from hexa_pin import paper
-from hexa_pin.constraints import ALL_PAIRS, ConstraintLimits, segment_distance
-from hexa_pin.design import GAMMA_NAMES, Design
-from hexa_pin.geometry import Geometry
+from hexa_pin.families.hexa import paper
+from hexa_pin.families.hexa.constraints import ALL_PAIRS, ConstraintLimits, segment_distance
+from hexa_pin.families.hexa.design import GAMMA_NAMES, Design
+from hexa_pin.families.hexa.geometry import Geometry
+from hexa_pin.families.hexa.kinematics import leg_state
+from hexa_pin.families.hexa.paper import PAPER_LOWER, PAPER_UPPER
+from hexa_pin.families.hexa.workspace import Workspace
 from hexa_pin.indices import IndexSettings, evaluate_gammas
 from hexa_pin.indices.maps import MAP_GRID, PlaneMaps, plane_maps
-from hexa_pin.kinematics import leg_state
-from hexa_pin.paper import PAPER_LOWER, PAPER_UPPER
-from hexa_pin.workspace import Workspace
 
 Array = NDArray[np.float64]
 

@@ -8,7 +8,7 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from typing import Any
 
-from hexa_pin import paper
+from hexa_pin.families.hexa import paper
 
 Doc = Mapping[str, Any]
 

@@ -8,9 +8,9 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from hexa_pin import paper
-from hexa_pin.design import GAMMA_NAMES
 from hexa_pin.errors import ModelFileError
+from hexa_pin.families.hexa import paper
+from hexa_pin.families.hexa.design import GAMMA_NAMES
 from hexa_pin.indices.maps import PlaneMaps
 from hexa_pin.optim.objectives import DEFAULT_OBJECTIVES, objective
 from hexa_pin.viz import figures
@@ -39,16 +39,16 @@ def write_run_figures(
     force: bool = False,
 ) -> list[Path]:
     """Write the figures of the run in `run_dir` into folder `out` (made if missing); the
-    paths written. They are written as one set (`hexa_pin.files.write_together`): all or
+    paths written. They are written as one set (`hexa_pin.io.files.write_together`): all or
     none, refused where a file of that name exists unless `force`, with `out` owned
-    throughout (`hexa_pin.locks`).
+    throughout (`hexa_pin.io.locks`).
 
     A run without a front (nothing feasible found) still gets its front figure (the paper's
     points only, and ours for them) and its hypervolume figure; the parameter figures need
     a front and are skipped.
     """
-    from hexa_pin.files import Output, check_together, output_folder, write_together
-    from hexa_pin.locks import FOLDER_LOCK, hold_lock
+    from hexa_pin.io.files import Output, check_together, output_folder, write_together
+    from hexa_pin.io.locks import FOLDER_LOCK, hold_lock
 
     made = run_figures(run_dir, ours_table2, maps, label)
     if out.exists():  # refused before the rendering (seconds), not after

@@ -7,7 +7,7 @@ working mode and variant (`compare.VARIANTS`); (3) the paper's optimisation (Bee
 Table 1) once per layout, working mode and set of interference pairs, each beside `optimize`'s
 default algorithm at the same budget and seed (how much of the gap to the paper's front is the
 algorithm's convergence); (4) figures; (5) `report.json` and `REPORT.md`.
-Every number in the report comes from this run, except the paper's (`hexa_pin.paper`).
+Every number in the report comes from this run, except the paper's (`hexa_pin.families.hexa.paper`).
 """
 
 from __future__ import annotations
@@ -23,13 +23,14 @@ from typing import Any
 
 import numpy as np
 
-from hexa_pin import __version__, paper
-from hexa_pin.constraints import INTERFERENCE_MODES, ConstraintLimits
-from hexa_pin.design import LAYOUTS, MODES, Design
+from hexa_pin import __version__
 from hexa_pin.errors import InvalidInputError, ModelFileError
-from hexa_pin.files import atomic_write_bytes, foreign_entries, jsonable, output_folder
+from hexa_pin.families.hexa import paper
+from hexa_pin.families.hexa.constraints import INTERFERENCE_MODES, ConstraintLimits
+from hexa_pin.families.hexa.design import LAYOUTS, MODES, Design
 from hexa_pin.indices import IndexSettings
-from hexa_pin.locks import FOLDER_LOCK, hold_lock
+from hexa_pin.io.files import atomic_write_bytes, foreign_entries, jsonable, output_folder
+from hexa_pin.io.locks import FOLDER_LOCK, hold_lock
 from hexa_pin.optim.config import RunConfig, settings_dict
 from hexa_pin.optim.config import default_algorithm as default_algorithm_for
 from hexa_pin.optim.folder import RUN_FILE, load_config
@@ -298,7 +299,7 @@ def reproduce(out: Path | str, opts: ReproduceOptions,
               progress: Progress | None = None) -> dict[str, Any]:
     """Run every stage into `out`; the report document (also written as report.json).
 
-    The folder is owned for the whole job (`hexa_pin.locks`): another process writing
+    The folder is owned for the whole job (`hexa_pin.io.locks`): another process writing
     there is refused."""
     out = Path(out)
     check_out_dir(out, opts)

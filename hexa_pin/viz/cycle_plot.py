@@ -7,9 +7,9 @@ import io
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from hexa_pin.cycle import CycleResult
+from hexa_pin.cycle.task import Task
+from hexa_pin.cycle.timing import CycleResult
 from hexa_pin.errors import InvalidInputError
-from hexa_pin.task import Task
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -72,7 +72,7 @@ def cycle_figure(result: CycleResult, task: Task, title: str = "") -> Figure:
 def write_cycle_figure(fig: Figure, path: Path, force: bool) -> Path:
     """Write the figure to `path` (format by its suffix, one of PLOT_FORMATS) atomically,
     refusing to replace a file without `force`."""
-    from hexa_pin.files import atomic_write_bytes, check_output_path
+    from hexa_pin.io.files import atomic_write_bytes, check_output_path
 
     path = Path(path)
     fmt = path.suffix.lower().lstrip(".")

@@ -20,16 +20,16 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from hexa_pin import paper
-from hexa_pin.design import GAMMA_NAMES, GAMMA_UNITS, Design
 from hexa_pin.errors import HexaPinError, InvalidInputError, ModelFileError
-from hexa_pin.files import jsonable
-from hexa_pin.geometry import Geometry
+from hexa_pin.families.hexa import paper
+from hexa_pin.families.hexa.design import GAMMA_NAMES, GAMMA_UNITS, Design
+from hexa_pin.families.hexa.geometry import Geometry
+from hexa_pin.families.hexa.kinematics import leg_state, require_regular, rotation_from_rpy_deg
 from hexa_pin.indices import IndexSettings, evaluate_gammas, global_indices
 from hexa_pin.indices.binding import binding_constraint, relative_margins
 from hexa_pin.indices.maps import MAP_GRID, plane_maps
-from hexa_pin.inputs import MAX_TEXT_BYTES, read_text
-from hexa_pin.kinematics import leg_state, require_regular, rotation_from_rpy_deg
+from hexa_pin.io.files import jsonable
+from hexa_pin.io.inputs import MAX_TEXT_BYTES, read_text
 from hexa_pin.optim.objectives import objective
 from hexa_pin.optim.results import ParetoFront
 
@@ -49,7 +49,7 @@ class ExplorerRun:
     front: the run's Pareto front, None when it holds no designs (the page says so);
     settings: how the run scored designs; lower, upper: the run's γ bounds (user units);
     sweep: (N, 3) platform positions [m] the scene animates through (the workspace box);
-    task: a `hexa_pin.task.Task` whose cycle time each design shows, or None;
+    task: a `hexa_pin.cycle.task.Task` whose cycle time each design shows, or None;
     objectives: the run's (`hexa-pin optimize --objectives`), the front drawn in the first two.
     """
 
@@ -59,7 +59,7 @@ class ExplorerRun:
     lower: Array
     upper: Array
     sweep: Array
-    task: Any = None  # a hexa_pin.task.Task: its cycle time is shown too
+    task: Any = None  # a hexa_pin.cycle.task.Task: its cycle time is shown too
     objectives: tuple[str, ...] = ("eta_J", "eta_M")  # the front's axes: the first two
     measurement: Any = None  # the run's volume / cycle settings (RunConfig.measurement)
 
@@ -110,7 +110,7 @@ def open_run(run_dir: Path, sweep: Callable[[Array, Array], Array],
         raise ModelFileError(f"{run_dir} was scored by {config.evaluator}; the explorer needs "
                              "hexa-pin's own indices")
     if task is None and config.task is not None:
-        from hexa_pin.cycle import checked_task
+        from hexa_pin.cycle.timing import checked_task
 
         task = checked_task(config.task, f"the task of {run_dir}")
     try:
@@ -202,7 +202,7 @@ def extras(design: Design, task: Any = None, settings: IndexSettings | None = No
            ) -> dict[str, Any]:
     """Scores beyond the indices: the usable and reachable workspace volumes [m³] and the
     largest cube's side [m] at the optimiser's coarse setting (`hexa_pin.workspace_volume`,
-    `COARSE_STEPS`), and with a task (`hexa_pin.task.Task`) the design's minimum cycle time
+    `COARSE_STEPS`), and with a task (`hexa_pin.cycle.task.Task`) the design's minimum cycle time
     on it [s] and picks per minute (`hexa_pin.cycle_time`; an infeasible design says why)."""
     from hexa_pin.volume import COARSE_STEPS, workspace_volume
 
@@ -211,7 +211,7 @@ def extras(design: Design, task: Any = None, settings: IndexSettings | None = No
                            "reachable_volume_m3": room.reachable_volume,
                            "box_side_m": room.box_side}
     if task is not None:
-        from hexa_pin.cycle import cycle_time
+        from hexa_pin.cycle.timing import cycle_time
 
         result = cycle_time(design, task)
         if result.feasible:

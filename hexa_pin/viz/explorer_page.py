@@ -13,10 +13,11 @@ import json
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from hexa_pin.io.resources import DATA_DIR
+
 if TYPE_CHECKING:
     from hexa_pin.viz.explorer import ExplorerRun
 
-DATA_DIR = Path(__file__).resolve().parent.parent / "data"
 #: Marker colours: the front as the figures draw it, the paper's points, the chosen design
 #: and the slider's design.
 FRONT_COLOUR, PAPER_COLOUR = "#1f77b4", "#d62728"
@@ -103,7 +104,7 @@ def maps_figure(maps: dict[str, Any] | None) -> dict[str, Any]:
 def run_scene(run: ExplorerRun) -> list[str]:
     """The run's one meshcat scene (unit links, its workspace box), the camera framed on its
     first design (or the paper's design 60 for an empty front)."""
-    from hexa_pin import paper
+    from hexa_pin.families.hexa import paper
     from hexa_pin.viz.meshcat_scene import scene_commands
 
     design = run.ranked(1) if run.front is not None else run.design(paper.map_design().gamma)

@@ -4,7 +4,7 @@ Tornado (meshcat's own web framework, so no new dependency) serves the page, plo
 meshcat's viewer, and four JSON routes: `api/design?rank=K` (a front design, as
 `explorer.design_panel`), `api/score` (a slider move, `explorer.live_score`), `api/maps`
 (its plane maps once the sliders rest, `explorer.live_maps`) and `api/export`
-(a description package, `hexa_pin.model.package`, under the export folder only). The
+(a description package, `hexa_pin.families.hexa.model.package`, under the export folder only). The
 routes answer only requests that carry the page's token, every request must be for the
 server's own address and a state-changing one come from its own page
 (`hexa_pin.viz.explorer_requests`), so another site open in the same browser cannot drive
@@ -174,8 +174,12 @@ class _Explorer:
     def export(self, request: ExportRequest) -> Path:
         """Write the package the page asks for: a front design by rank when its γ is the
         front's, else the slider's γ; under the package's lock, as `export-urdf --package`."""
+        from hexa_pin.families.hexa.model.package import (
+            check_package_folder,
+            package_lock,
+            write_package,
+        )
         from hexa_pin.indices import global_indices
-        from hexa_pin.model.package import check_package_folder, package_lock, write_package
 
         folder, force, rank = request.folder, request.force, request.rank
         with package_lock(folder, "folder"):

@@ -16,8 +16,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from hexa_pin.design import GAMMA_NAMES, GAMMA_UNITS
 from hexa_pin.errors import InvalidInputError
+from hexa_pin.families.hexa.design import GAMMA_NAMES, GAMMA_UNITS
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
@@ -181,7 +181,7 @@ def render(fig: Figure, stem: Path | str, formats: Sequence[str] = FORMATS,
 
 def save(fig: Figure, stem: Path | str, formats: Sequence[str] = FORMATS) -> list[Path]:
     """Write `stem.png` and `stem.svg` atomically; the paths written."""
-    from hexa_pin.files import atomic_write_bytes
+    from hexa_pin.io.files import atomic_write_bytes
 
     Path(stem).parent.mkdir(parents=True, exist_ok=True)
     out = []

@@ -28,9 +28,9 @@ import umsgpack
 from numpy.typing import NDArray
 from scipy.spatial.transform import Rotation
 
-from hexa_pin.design import Design
 from hexa_pin.errors import Terminated
-from hexa_pin.kinematics import LegState
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.kinematics import LegState
 
 Array = NDArray[np.float64]
 

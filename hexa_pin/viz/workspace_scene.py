@@ -32,7 +32,7 @@ def draw_usable_surface(scene: HexaScene, result: WorkspaceVolume) -> None:
 def pose_inside(result: WorkspaceVolume) -> Array:
     """A platform position to show the robot at: the largest box's centre, else the paper's
     cube's centre."""
-    from hexa_pin.paper import PAPER_CENTER
+    from hexa_pin.families.hexa.paper import PAPER_CENTER
 
     if result.usable_volume > 0.0 and np.all(np.isfinite(result.box_center)):
         return np.asarray(result.box_center, float)
@@ -41,8 +41,8 @@ def pose_inside(result: WorkspaceVolume) -> Array:
 
 def workspace_scene_html(result: WorkspaceVolume) -> str:
     """A self-contained static meshcat page: the robot at `pose_inside` and the surface."""
-    from hexa_pin.geometry import Geometry
-    from hexa_pin.kinematics import leg_state, require_regular
+    from hexa_pin.families.hexa.geometry import Geometry
+    from hexa_pin.families.hexa.kinematics import leg_state, require_regular
     from hexa_pin.viz import meshcat_scene as ms
 
     design = result.design

@@ -25,11 +25,11 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from hexa_pin.constraints import CONSTRAINT_NAMES
-from hexa_pin.geometry import Geometry
+from hexa_pin.families.hexa.constraints import CONSTRAINT_NAMES
+from hexa_pin.families.hexa.geometry import Geometry
+from hexa_pin.families.hexa.workspace import tilt_set
 from hexa_pin.indices.batch import CHUNK_POSES
 from hexa_pin.indices.settings import IndexSettings
-from hexa_pin.workspace import tilt_set
 
 Array = NDArray[np.float64]
 
@@ -178,8 +178,8 @@ class UsableField:
             _, _, m = fast_local(self.kernel_geom, pos, rots, self.settings)
             per_pose = m[0][:, self.columns]
         else:
+            from hexa_pin.families.hexa.kinematics import leg_state
             from hexa_pin.indices.reference import local_indices
-            from hexa_pin.kinematics import leg_state
 
             local = local_indices(self.geom, leg_state(self.geom, pos, rots), self.settings)
             per_pose = np.column_stack([local.margins[n] for n in self.settings.constraint_names])

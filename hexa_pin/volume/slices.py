@@ -8,9 +8,9 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from hexa_pin.design import Design
 from hexa_pin.errors import InvalidInputError
-from hexa_pin.geometry import Geometry
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.geometry import Geometry
 from hexa_pin.indices.settings import IndexSettings
 from hexa_pin.volume.field import UsableField
 from hexa_pin.volume.volumes import design_bounds

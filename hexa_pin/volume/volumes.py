@@ -12,12 +12,12 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hexa_pin.budget import check_memory, most_items, product
-from hexa_pin.design import Design
 from hexa_pin.errors import InvalidInputError
-from hexa_pin.geometry import Geometry
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.geometry import Geometry
 from hexa_pin.indices.settings import IndexSettings, settings_for
 from hexa_pin.indices.symmetry import is_mirror_symmetric
+from hexa_pin.io.budget import check_memory, most_items, product
 from hexa_pin.volume.field import ReachField, UsableField, orientations
 from hexa_pin.volume.inscribed import Inscribed, largest_box, largest_cylinder
 from hexa_pin.volume.measure import LOCATE_FINEST, SCAN_STEPS, Measured, Plan, measure
@@ -192,7 +192,7 @@ def _count(n: float) -> str:
 def _check_budget(lower: Array, upper: Array, resolution: float | None, steps: int,
                   orientations: int, scan: bool) -> None:
     """Refuse, from the sizes alone, a measurement whose grids would exceed the memory
-    budget (`hexa_pin.budget`): the scan of the design's box for components off the column
+    budget (`hexa_pin.io.budget`): the scan of the design's box for components off the column
     (every one of its points evaluated at once), and a fine grid of the given resolution
     over the design's box. The fine passes check their own lattices again (`measure`)."""
     sides = [float(v) for v in upper - lower]
@@ -274,7 +274,7 @@ def workspace_volume(
     Raises:
         InvalidInputError: a resolution outside (0, half the design box's widest side], steps
             not an integer >= 2, aspect ratios beyond MAX_ASPECT, grids whose size would
-            exceed the memory budget (`hexa_pin.budget`, checked from the sizes before any
+            exceed the memory budget (`hexa_pin.io.budget`, checked from the sizes before any
             is made), or a tilt set over the caps (`MAX_ORIENTATIONS` here;
             `MAX_LATTICE_POINTS` grid points and `MAX_POSES` poses in hexa_pin.volume.measure).
     """

@@ -2,7 +2,7 @@
 # cube (side 0.1 m, centre (0, 0, 0.30) m): 7.5 mm up, 91.5 mm across, 7.5 mm down, and back,
 # along x and centred on the cube's centre, pick and place points at z = 0.30 m.
 # Base frame: origin at the base centre, z from the base toward the platform (so "up" is -z).
-# Corners blended C² over 3.75 mm either side (0.3 x 12.5 mm, hexa_pin.path).
+# Corners blended C² over 3.75 mm either side (0.3 x 12.5 mm, hexa_pin.cycle.path).
 # Payload, mounting and motor as in standard.yaml.
 name: standard cycle scaled by 0.3 into the paper's cube (7.5 mm up, 91.5 mm across, 7.5 mm down, and back)
 path:

@@ -3,7 +3,7 @@
 # Base frame: origin at the base centre, z from the base toward the platform (so "up" is -z);
 # the move runs along x, centred on the axis, its pick and place points on the plane
 # z = 0.35 m (the bottom of the paper's cube).
-# Corners blended C² over 12.5 mm either side (hexa_pin.path): half the rise, so the path
+# Corners blended C² over 12.5 mm either side (hexa_pin.cycle.path): half the rise, so the path
 # leaves and meets the pick and place points vertically and is straight at 25 mm height
 # from x = -140 to +140 mm.
 name: standard cycle (25 mm up, 305 mm across, 25 mm down, and back)

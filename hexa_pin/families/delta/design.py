@@ -21,7 +21,8 @@ from hexa_pin.errors import InvalidDesignError
 Array = NDArray[np.float64]
 
 VECTOR_NAMES: tuple[str, ...] = ("r_B", "r_P", "l_a", "l_b", "w")
-#: Bounds of the physical values, the Hexa's (`hexa_pin.design`): beyond them a value is a
+#: Bounds of the physical values, the Hexa's (`hexa_pin.families.hexa.design`): beyond them a value
+#: is a
 #: unit mistake, refused before products of lengths and masses overflow or underflow.
 MIN_LENGTH, MAX_LENGTH = 1e-4, 100.0  # [m]
 MIN_DENSITY, MAX_DENSITY = 1e-3, 1e5  # [kg/m³]

@@ -29,7 +29,8 @@ from hexa_pin.errors import (
 )
 from hexa_pin.families.delta import dynamics, kinematics
 from hexa_pin.families.delta.design import CLOSED_LOOP, DEFAULT_DELTA, MOTORS, DeltaDesign
-from hexa_pin.files import Output, write_together
+from hexa_pin.io.files import Output, write_together
+from hexa_pin.io.resources import model_file
 
 Array = NDArray[np.float64]
 
@@ -49,11 +50,7 @@ _MAX_DRAWS = 100
 
 def xacro_path() -> Path:
     """The Delta's xacro: `models/` of a source checkout, else the package's data folder."""
-    here = Path(__file__).resolve().parents[2]  # hexa_pin/
-    for candidate in (here.parent / "models" / XACRO_NAME, here / "data" / XACRO_NAME):
-        if candidate.is_file():
-            return candidate
-    raise ModelFileError(f"{XACRO_NAME} not found in models/ or hexa_pin/data/; reinstall")
+    return model_file(XACRO_NAME)
 
 
 def xacro_args(design: DeltaDesign, mount: str = "ceiling") -> dict[str, str]:

@@ -8,7 +8,7 @@
                                     (frame pairs), `type` ('3d'), `name_mot` (motors)
 
 Written as one set under the package's lock, with hexa-pin's manifest of its files
-(`hexa_pin.model.package_files`): `force` replaces only the files the manifest lists.
+(`hexa_pin.io.package_files`): `force` replaces only the files the manifest lists.
 """
 
 from __future__ import annotations
@@ -20,8 +20,8 @@ from pathlib import Path
 from hexa_pin.errors import InvalidInputError
 from hexa_pin.families.delta.design import DeltaDesign
 from hexa_pin.families.delta.model import ROBOT_YAML_NAME, URDF_NAME, model_outputs
-from hexa_pin.files import Output
-from hexa_pin.model.package_files import check_package_files, package_lock, write_package_files
+from hexa_pin.io.files import Output
+from hexa_pin.io.package_files import check_package_files, package_lock, write_package_files
 
 URDF = f"urdf/{URDF_NAME}"
 ROBOT_YAML = f"urdf/{ROBOT_YAML_NAME}"

@@ -2,7 +2,7 @@
 `tools/delta_check.py`: the second route the closed-form model is held against.
 
 Nothing here uses the closed-form model but to start the projection: the configuration is
-assembled by `hexa_pin.model.constrained.project` with the motors locked, J comes from the
+assembled by `hexa_pin.closedchain.constrained.project` with the motors locked, J comes from the
 closures' null space S, M is Sᵀ M S and τ is Sᵀ rnea at a closure-consistent q̈.
 """
 
@@ -15,10 +15,7 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import NDArray
 
-from hexa_pin.errors import ConvergenceError
-from hexa_pin.families.delta.design import CLOSED_LOOP, MOTORS, DeltaDesign
-from hexa_pin.families.delta.kinematics import arm_state
-from hexa_pin.model.constrained import (
+from hexa_pin.closedchain.constrained import (
     ClosedChain,
     actuator_forces,
     closed_chain,
@@ -29,6 +26,9 @@ from hexa_pin.model.constrained import (
     project,
     reduced_mass,
 )
+from hexa_pin.errors import ConvergenceError
+from hexa_pin.families.delta.design import CLOSED_LOOP, MOTORS, DeltaDesign
+from hexa_pin.families.delta.kinematics import arm_state
 
 Array = NDArray[np.float64]
 

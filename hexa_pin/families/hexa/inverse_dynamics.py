@@ -2,23 +2,26 @@
 
 **Route.** The motor angles θ are independent coordinates of the closed chain (ideal joints,
 no friction). Each body b has its centre velocity v_b = A_b θ̇ and angular velocity
-ω_b = B_b θ̇ linear in θ̇: the maps of the mass matrix (`hexa_pin.dynamics`, eqs. 26-49 and the
+ω_b = B_b θ̇ linear in θ̇: the maps of the mass matrix (`hexa_pin.families.hexa.mass_matrix`, eqs.
+26-49 and the
 rods' spin). By virtual power (d'Alembert, Kane) the motor torques are
 
     τ = Σ_b A_bᵀ m_b (a_b - g) + B_bᵀ (I_b α_b + ω_b × I_b ω_b)                        (1)
 
 with a_b, α_b the body's true accelerations and g the acceleration of gravity
-(`hexa_pin.loads`). Putting a_b = A_b θ̈ + Ȧ_b θ̇ and α_b = B_b θ̈ + Ḃ_b θ̇ in (1) gives
+(`hexa_pin.families.hexa.loads`). Putting a_b = A_b θ̈ + Ȧ_b θ̇ and α_b = B_b θ̈ + Ḃ_b θ̇ in (1) gives
 
     τ = M θ̈ + τ_v(θ, θ̇) + τ_g(θ),      M = Σ_b m_b A_bᵀ A_b + B_bᵀ I_b B_b (the same M),
     τ_v = Σ_b A_bᵀ m_b Ȧ_b θ̇ + B_bᵀ (I_b Ḃ_b θ̇ + ω_b × I_b ω_b),   τ_g = -Σ_b A_bᵀ m_b g,
 
 which is Lagrange's d/dt(∂T/∂θ̇) - ∂T/∂θ + ∂V/∂θ for T = ½ θ̇ᵀ M θ̇ (the tests check the
 power balance τ·θ̇ = d(T + V)/dt). Nothing here forms Ȧ or Ḃ: (1) is evaluated from each
-body's accelerations (`hexa_pin.motion`: θ̈ and the joints' accelerations in closed form), and
+body's accelerations (`hexa_pin.families.hexa.motion`: θ̈ and the joints' accelerations in closed
+form), and
 the transposed maps are applied as forces at the joints:
 
-- **Platform** and **payload** (m, centre c, inertia I_c; `hexa_pin.loads.Payload`): their
+- **Platform** and **payload** (m, centre c, inertia I_c; `hexa_pin.families.hexa.loads.Payload`):
+their
   twist is Ẋ = K θ̇ with K = J⁻¹, so their part of (1) is Kᵀ W, W = [f; n] the Newton-Euler
   wrench about the platform centre: f = m_P (a - g), n = I_w α + ω × I_w ω, I_w = R I_P Rᵀ;
   the payload at r = R c adds f_c = m (a + α × r + ω × (ω × r) - g) and
@@ -29,7 +32,8 @@ the transposed maps are applied as forces at the joints:
 - **Rod i**: its centre is (U_i + P_i)/2, so its translation is the force
   F_t = (m_r/2)(a_c - g) at each end. Its angular velocity is ω_r = ω_⊥ + s n with n = λ/l2,
   ω_⊥ = n × ṅ (eq. 39) and the spin s = c (h·ω_⊥)/(1 - c²), c = h·n, that the universal joint
-  fixes (`hexa_pin.dynamics`). Its angular momentum about its centre, H = I_t ω_⊥ + I_ax s n,
+  fixes (`hexa_pin.families.hexa.mass_matrix`). Its angular momentum about its centre, H = I_t ω_⊥
+  + I_ax s n,
   gives the torque N = Ḣ = I_t n × n̈ + I_ax (ṡ n + s ṅ) with
   ṡ = (ċ (h·ω_⊥) + c h·(n × n̈) + 2 s c ċ)/(1 - c²), ċ = h·ṅ; written as Ḣ, the gyroscopic
   ω_r × I ω_r = -(I_t - I_ax) s ṅ never appears (it turns the I_t s ṅ of I α_r into
@@ -59,12 +63,18 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hexa_pin.design import Design
 from hexa_pin.errors import InvalidInputError, SingularPoseError
-from hexa_pin.geometry import Geometry
-from hexa_pin.kinematics import LegState, as_geometry
-from hexa_pin.loads import DEFAULT_GRAVITY, NO_PAYLOAD, Payload, check_gravity
-from hexa_pin.motion import LegMotion, PlatformMotion, leg_motion, platform_motion, regular_state
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.geometry import Geometry
+from hexa_pin.families.hexa.kinematics import LegState, as_geometry
+from hexa_pin.families.hexa.loads import DEFAULT_GRAVITY, NO_PAYLOAD, Payload, check_gravity
+from hexa_pin.families.hexa.motion import (
+    LegMotion,
+    PlatformMotion,
+    leg_motion,
+    platform_motion,
+    regular_state,
+)
 
 Array = NDArray[np.float64]
 
@@ -219,7 +229,8 @@ def inverse_dynamics(
         omega, alpha: (N, 3) angular velocity [rad/s] and acceleration [rad/s²] in base
             axes, or None (zero).
         gravity: the acceleration of gravity in base axes [m/s²]; the default (0, 0, +9.81)
-            is a ceiling-mounted robot, (0, 0, -9.81) a floor-mounted one (`hexa_pin.loads`).
+            is a ceiling-mounted robot, (0, 0, -9.81) a floor-mounted one
+            (`hexa_pin.families.hexa.loads`).
         payload: a `Payload` carried by the platform, or None.
 
     Returns:

@@ -23,10 +23,10 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hexa_pin.design import Design
 from hexa_pin.errors import InvalidInputError
-from hexa_pin.geometry import Geometry
-from hexa_pin.kinematics import (
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.geometry import Geometry
+from hexa_pin.families.hexa.kinematics import (
     LegState,
     as_geometry,
     check_positions,

@@ -33,10 +33,10 @@ from typing import Any
 import numpy as np
 import yaml
 
-from hexa_pin.budget import MEMORY_BUDGET_BYTES, product, size_text
 from hexa_pin.errors import ModelFileError
+from hexa_pin.io.budget import MEMORY_BUDGET_BYTES, product, size_text
 
-#: A task or closures file [bytes]: the largest task allowed (`hexa_pin.path.MAX_WAYPOINTS`
+#: A task or closures file [bytes]: the largest task allowed (`hexa_pin.cycle.path.MAX_WAYPOINTS`
 #: waypoints and orientations of three 20-character numbers) is ~0.3 MiB; PyYAML's
 #: pure-Python parser (the bounds need its composer) reads ~0.2 MiB/s (4 MiB of waypoint
 #: rows in 18.6 s), so this is ~5 s at most.
@@ -78,7 +78,7 @@ def _refuse_size(size: int, limit: int, path: Path, what: str) -> None:
     if size > limit:
         raise ModelFileError(
             f"{what} {str(path)!r} is {size_text(size)}, over the cap of {size_text(limit)} "
-            f"for this kind of file (hexa_pin.inputs); it cannot be one hexa-pin reads")
+            f"for this kind of file (hexa_pin.io.inputs); it cannot be one hexa-pin reads")
 
 
 def read_bytes(path: str | Path, what: str, limit: int) -> bytes:
@@ -316,7 +316,7 @@ def npz_arrays(data: bytes, source: str, limit: int = MAX_NPZ_BYTES) -> dict[str
                 if total > limit:
                     raise ModelFileError(
                         f"{source}: its arrays declare {size_text(total)}, over the cap of "
-                        f"{size_text(limit)} (hexa_pin.inputs.MAX_NPZ_BYTES)")
+                        f"{size_text(limit)} (hexa_pin.io.inputs.MAX_NPZ_BYTES)")
         with np.load(io.BytesIO(data), allow_pickle=False) as npz:
             return {key: npz[key] for key in npz.files}
     except ModelFileError:

@@ -3,8 +3,9 @@
 Every grid, path, tilt set and input file is checked against `MEMORY_BUDGET_BYTES` from its
 size alone, before anything is allocated or read, and a request over it is one
 `InvalidInputError` naming the request, what it would take, the budget and what to change.
-The caps elsewhere (`hexa_pin.workspace.MAX_POSES`, `hexa_pin.cycle.MAX_GRID`, the input
-files' sizes in `hexa_pin.inputs`) are this budget divided by what one item costs.
+The caps elsewhere (`hexa_pin.families.hexa.workspace.MAX_POSES`, `hexa_pin.cycle.timing.MAX_GRID`,
+the input
+files' sizes in `hexa_pin.io.inputs`) are this budget divided by what one item costs.
 """
 
 from __future__ import annotations
@@ -46,7 +47,7 @@ def check_memory(nbytes: float, what: str, fix: str) -> None:
     if not nbytes <= MEMORY_BUDGET_BYTES:  # NaN and inf are over too
         raise InvalidInputError(
             f"{what} needs about {size_text(nbytes)}, over hexa-pin's memory budget of "
-            f"{size_text(MEMORY_BUDGET_BYTES)} (hexa_pin.budget.MEMORY_BUDGET_BYTES); {fix}")
+            f"{size_text(MEMORY_BUDGET_BYTES)} (hexa_pin.io.budget.MEMORY_BUDGET_BYTES); {fix}")
 
 
 def most_items(bytes_per_item: float, share: float = 1.0) -> int:

@@ -1,8 +1,10 @@
 """The Hexa's analytic model as a `ClosedChainModel`, for the generic battery.
 
-`HexaBatteryModel` wraps the closed-form IK and J (`hexa_pin.kinematics`), the mass matrix
-(`hexa_pin.dynamics`, "exact" or the paper's) and the full inverse dynamics
-(`hexa_pin.torques`) of a design whose tree URDF and Gepetto `robot.yaml` were written by
+`HexaBatteryModel` wraps the closed-form IK and J (`hexa_pin.families.hexa.kinematics`), the mass
+matrix
+(`hexa_pin.families.hexa.mass_matrix`, "exact" or the paper's) and the full inverse dynamics
+(`hexa_pin.families.hexa.inverse_dynamics`) of a design whose tree URDF and Gepetto `robot.yaml`
+were written by
 `write_battery_files`. The battery then checks them against Pinocchio and MuJoCo built from
 those files alone: `hexa_pin.verify_model(hexa_battery_model(design, folder))`.
 """
@@ -16,16 +18,16 @@ import numpy as np
 import yaml
 from numpy.typing import NDArray
 
-from hexa_pin.design import Design
-from hexa_pin.dynamics import mass_matrix
 from hexa_pin.errors import UnreachablePoseError
-from hexa_pin.files import Output
-from hexa_pin.kinematics import inverse_kinematics, jacobian
-from hexa_pin.loads import DEFAULT_MOUNT
-from hexa_pin.model.package import robot_yaml
-from hexa_pin.model.pinocchio_model import BASE_FRAME, PLATFORM_FRAME
-from hexa_pin.paper import PAPER_CENTER
-from hexa_pin.torques import inverse_dynamics
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.inverse_dynamics import inverse_dynamics
+from hexa_pin.families.hexa.kinematics import inverse_kinematics, jacobian
+from hexa_pin.families.hexa.loads import DEFAULT_MOUNT
+from hexa_pin.families.hexa.mass_matrix import mass_matrix
+from hexa_pin.families.hexa.model.package import robot_yaml
+from hexa_pin.families.hexa.model.pinocchio_model import BASE_FRAME, PLATFORM_FRAME
+from hexa_pin.families.hexa.paper import PAPER_CENTER
+from hexa_pin.io.files import Output
 
 Array = NDArray[np.float64]
 URDF_NAME = "hexa.urdf"
@@ -37,8 +39,8 @@ SAMPLE_TILT_DEG = 5.0
 def write_battery_files(design: Design, folder: Path, force: bool = False,
                         mount: str = DEFAULT_MOUNT) -> tuple[Path, Path]:
     """Write `hexa.urdf` (with its closures YAML) and Gepetto's `robot.yaml` into `folder`
-    as one set (`hexa_pin.model.urdf.write_model`); returns (urdf, robot.yaml)."""
-    from hexa_pin.model.urdf import write_model
+    as one set (`hexa_pin.families.hexa.model.urdf.write_model`); returns (urdf, robot.yaml)."""
+    from hexa_pin.families.hexa.model.urdf import write_model
 
     folder = Path(folder)
     text = yaml.safe_dump(robot_yaml(), sort_keys=False, default_flow_style=None)
@@ -54,7 +56,7 @@ class HexaBatteryModel:
     Attributes:
         design: the design the files were rendered from.
         urdf, closures: the tree URDF and its `robot.yaml`.
-        mass_model: "exact" or "paper" (`hexa_pin.dynamics.mass_matrix`).
+        mass_model: "exact" or "paper" (`hexa_pin.families.hexa.mass_matrix.mass_matrix`).
         base_frame, platform_frame, dof: as the protocol (`ClosedChainModel`).
     """
 
@@ -85,7 +87,8 @@ class HexaBatteryModel:
 
     def inverse_dynamics(self, x: Array, R: Array | None, v: Array, omega: Array | None,
                          a: Array, alpha: Array | None, gravity: Array) -> Array:
-        """τ (N, 6) [N m] with gravity (3,) [m/s²] in base axes (`hexa_pin.torques`)."""
+        """τ (N, 6) [N m] with gravity (3,) [m/s²] in base axes
+        (`hexa_pin.families.hexa.inverse_dynamics`)."""
         return inverse_dynamics(self.design, x, v, a, R, omega, alpha, gravity)
 
     def sample_poses(self, n: int, seed: int) -> tuple[Array, Array]:
@@ -97,7 +100,7 @@ class HexaBatteryModel:
     def reference_configuration(self) -> Array:
         """The assembly at the workspace centre on the design's working mode: the branch
         the battery's IK-then-FK must keep (the URDF does not fix it)."""
-        from hexa_pin.model.pinocchio_model import assemble, build_hexa
+        from hexa_pin.families.hexa.model.pinocchio_model import assemble, build_hexa
 
         return assemble(build_hexa(self.design), PAPER_CENTER)
 

@@ -13,14 +13,14 @@ from typing import Protocol
 import numpy as np
 from numpy.typing import NDArray
 
+from hexa_pin.cycle.task import Task
 from hexa_pin.errors import HexaPinError
-from hexa_pin.task import Task
 
 Array = NDArray[np.float64]
 
 
 class PathDynamics(Protocol):
-    """What this module reads of `hexa_pin.cycle.PathDynamics` (τ = A s̈ + B ṡ² + C, each
+    """What this module reads of `hexa_pin.cycle.timing.PathDynamics` (τ = A s̈ + B ṡ² + C, each
     (M, 6)); a protocol so that the two modules do not import each other."""
 
     @property

@@ -8,7 +8,8 @@ every API that takes gravity; a floor-mounted one has `FLOOR_GRAVITY = (0, 0, -9
 
 A payload is a rigid body fixed to the platform: its mass, its centre of mass in platform axes
 and its inertia about that centre in platform axes. The paper has none; it enters the motor
-torques (`hexa_pin.torques`) and the peak-torque outputs of `indices`, not the dexterity
+torques (`hexa_pin.families.hexa.inverse_dynamics`) and the peak-torque outputs of `indices`, not
+the dexterity
 indices η_J, η_M, which stay properties of the unloaded mechanism as the paper defines them.
 """
 

@@ -1,8 +1,10 @@
 """The compiled inverse dynamics: motor torques of many designs × many platform motions.
 
-`hexa_pin.torques` written for numba in the pose kernel's lane style (`hexa_pin.kernel.lanes`):
+`hexa_pin.families.hexa.inverse_dynamics` written for numba in the pose kernel's lane style
+(`hexa_pin.kernel.lanes`):
 the same IK (eq. 13) as `hexa_pin.kernel.kernel`, then per leg the closed-form motor rates and
-accelerations (`hexa_pin.motion`), the rod's end forces from its Newton-Euler terms with the
+accelerations (`hexa_pin.families.hexa.motion`), the rod's end forces from its Newton-Euler terms
+with the
 universal joint's spin, the arm's hinge inertia and weight, and the platform's and payload's
 wrench; finally Kᵀ W = diag(λ_q) J_X⁻ᵀ W by one Gauss-Jordan solve per lane. The numpy
 module is the specification; the tests hold this kernel to it at 1e-10.
@@ -177,7 +179,8 @@ def _rod_torque_force(
     nx: float, ny: float, nz: float, ndx: float, ndy: float, ndz: float, nnx: float,
     nny: float, nnz: float, h: Array, i_t: float, i_ax: float, inv_l2: float,
 ) -> tuple[float, float, float, float]:
-    """The rod's rotational Newton-Euler term as the force F_r on λ̇ (`hexa_pin.torques`),
+    """The rod's rotational Newton-Euler term as the force F_r on λ̇
+    (`hexa_pin.families.hexa.inverse_dynamics`),
     from n, ṅ, n̈; and 1 - (h·n)², the universal joint's distance from its singularity."""
     # ω_⊥ = n × ṅ, its rate n × n̈, the universal joint's spin s and ṡ
     wpx = ny * ndz - nz * ndy

@@ -1,6 +1,6 @@
 """The minimum cycle time of a design on a task: time-optimal along the path, motor-limited.
 
-Along the task's C² path X(s) (`hexa_pin.path`), the platform moves with v = X' ṡ,
+Along the task's C² path X(s) (`hexa_pin.cycle.path`), the platform moves with v = X' ṡ,
 a = X' s̈ + X'' ṡ² (and ω = w' ṡ, ω̇ = w' s̈ + w'' ṡ²). The motor torques of the full
 dynamics (`inverse_dynamics`: inertia, velocity terms, gravity, payload) are linear in the
 platform's acceleration and quadratic in its velocity, hence
@@ -32,14 +32,14 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from hexa_pin.cycle_rms import rms_scale
-from hexa_pin.design import Design
+from hexa_pin.cycle.path import MIN_BLEND_INTERVALS, BlendedPath, PathSamples
+from hexa_pin.cycle.rms import rms_scale
+from hexa_pin.cycle.task import Task
 from hexa_pin.errors import HexaPinError
-from hexa_pin.loads import Payload
-from hexa_pin.motion import motor_motion
-from hexa_pin.path import MIN_BLEND_INTERVALS, BlendedPath, PathSamples
-from hexa_pin.task import Task
-from hexa_pin.torques import inverse_dynamics
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.inverse_dynamics import inverse_dynamics
+from hexa_pin.families.hexa.loads import Payload
+from hexa_pin.families.hexa.motion import motor_motion
 
 Array = NDArray[np.float64]
 
@@ -141,7 +141,7 @@ def path_dynamics(design: Design, task: Task, samples: PathSamples) -> PathDynam
     calls, batched into one of the compiled kernel, `hexa_pin.indices.fast_torque`, the
     same torques as `hexa_pin.inverse_dynamics` to 1e-10). Raises UnreachablePoseError /
     SingularPoseError (from `inverse_dynamics`, which names the pose) off the design's reach."""
-    from hexa_pin.geometry import Geometry
+    from hexa_pin.families.hexa.geometry import Geometry
     from hexa_pin.indices.fast_torque import fast_torques
 
     m = len(samples.s)
@@ -275,7 +275,7 @@ def cycle_time(design: Design, task: Task, grid: int = DEFAULT_GRID,
         pieces, or a task path that is no path (coinciding waypoints, overlapping blends, a
         blend below the smallest), for every design alike.
     """
-    from hexa_pin import topp
+    from hexa_pin.cycle import topp
     from hexa_pin.errors import InvalidInputError
 
     if isinstance(grid, bool) or not isinstance(grid, int | np.integer):
@@ -318,7 +318,7 @@ def checked_task(data: object, source: str = "the run's task") -> Task:
     """The Task of task data (`Task.to_dict`, as run.json stores it) with its path built:
     ModelFileError for bad data, InvalidInputError for coinciding waypoints or overlapping
     blends, before any design is scored."""
-    from hexa_pin.task import task_from_dict
+    from hexa_pin.cycle.task import task_from_dict
 
     task = task_from_dict(data, source)
     task_path(task)

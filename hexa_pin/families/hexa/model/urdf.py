@@ -13,26 +13,20 @@ import xml.parsers.expat
 from collections.abc import Sequence
 from pathlib import Path
 
-from hexa_pin.design import Design
 from hexa_pin.errors import ModelFileError
-from hexa_pin.files import Output, write_together
-from hexa_pin.loads import DEFAULT_MOUNT, check_mount
-from hexa_pin.model.closures import dump_closures, hexa_closures
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.loads import DEFAULT_MOUNT, check_mount
+from hexa_pin.families.hexa.model.closures import dump_closures, hexa_closures
+from hexa_pin.io.files import Output, write_together
+from hexa_pin.io.resources import model_file
 
 XACRO_NAME = "hexa.urdf.xacro"
 CLOSURES_SUFFIX = ".closures.yaml"
 
 
 def xacro_path() -> Path:
-    """The model file: `models/` of a source checkout, else the package's data folder."""
-    here = Path(__file__).resolve().parent.parent  # hexa_pin/
-    for candidate in (here.parent / "models" / XACRO_NAME, here / "data" / XACRO_NAME):
-        if candidate.is_file():
-            return candidate
-    raise ModelFileError(
-        f"{XACRO_NAME} not found beside the hexa_pin package (looked in models/ and "
-        "hexa_pin/data/); reinstall hexa-pin"
-    )
+    """The Hexa's xacro: `models/` of a source checkout, else the package's data folder."""
+    return model_file(XACRO_NAME)
 
 
 def xacro_args(design: Design, mount: str = DEFAULT_MOUNT, part: str = "all") -> dict[str, str]:
@@ -106,7 +100,7 @@ def closures_path_for(urdf_path: Path) -> Path:
 
 def model_outputs(design: Design, urdf_path: Path, mount: str = DEFAULT_MOUNT) -> list[Output]:
     """The URDF of `design` (mounted as `mount`) and its closures YAML beside it, rendered
-    and checked (`check_urdf`), as outputs of one set (`hexa_pin.files.write_together`)."""
+    and checked (`check_urdf`), as outputs of one set (`hexa_pin.io.files.write_together`)."""
     urdf_path = Path(urdf_path)
     text = render_urdf(design, mount)
     spec = hexa_closures(design, urdf=urdf_path.name)

@@ -13,10 +13,10 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hexa_pin.budget import most_items
 from hexa_pin.errors import InvalidInputError
-from hexa_pin.kinematics import check_positions, check_rotations
-from hexa_pin.paper import PAPER_BOX
+from hexa_pin.families.hexa.kinematics import check_positions, check_rotations
+from hexa_pin.families.hexa.paper import PAPER_BOX
+from hexa_pin.io.budget import most_items
 
 Array = NDArray[np.float64]
 
@@ -29,13 +29,13 @@ DEFAULT_GRID = 9
 
 #: Poses per design beyond which a workspace is refused: the evaluation holds about
 #: `BYTES_PER_POSE` of intermediates per pose, and this cap keeps one design within half of
-#: the memory budget (`hexa_pin.budget`; the other half for the optimiser around it).
+#: the memory budget (`hexa_pin.io.budget`; the other half for the optimiser around it).
 BYTES_PER_POSE = 8_000
 MAX_POSES = most_items(BYTES_PER_POSE, share=0.5)
 
 
 #: A workspace box's corners lie within this of the base centre [m]: a design's lengths are
-#: at most `hexa_pin.design.MAX_LENGTH`; beyond, the grid's steps overflow (1e308).
+#: at most `hexa_pin.families.hexa.design.MAX_LENGTH`; beyond, the grid's steps overflow (1e308).
 MAX_BOX_M = 100.0
 
 
@@ -169,7 +169,7 @@ class Workspace:
             raise InvalidInputError(
                 f"grid={counts} with {orientations} orientation(s) is {total} poses, over "
                 f"the cap of {MAX_POSES} (~{MAX_POSES * BYTES_PER_POSE / 2**30:.1f} GiB per "
-                f"design, half of hexa_pin.budget's); {advice}"
+                f"design, half of hexa_pin.io.budget's); {advice}"
             )
         lo, hi = check_box(lower, upper)
         axes = [np.linspace(lo[k], hi[k], int(counts[k])) for k in range(3)]

@@ -28,7 +28,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from hexa_pin.errors import InvalidInputError
-from hexa_pin.kinematics import rotation_from_rpy_deg
+from hexa_pin.families.hexa.kinematics import rotation_from_rpy_deg
 
 Array = NDArray[np.float64]
 #: Which segment a sample at a waypoint belongs to: the one after it or the one before.
@@ -37,7 +37,7 @@ Side = Literal["left", "right"]
 #: Path metres per radian of platform turn: a 0.1 m lever, the size of a Hexa's platform.
 ROTATION_LENGTH_M = 0.1
 #: Waypoints a path may have, checked before it is built: a pick-and-place path has a
-#: handful; the cycle's solver grid (at most `hexa_pin.cycle.MAX_GRID` intervals) resolves
+#: handful; the cycle's solver grid (at most `hexa_pin.cycle.timing.MAX_GRID` intervals) resolves
 #: no more than a few thousand segments, and `grid` compares every grid knot with every
 #: corner (250 000 waypoints asked for 466 GiB there).
 MAX_WAYPOINTS = 2000
@@ -134,7 +134,7 @@ class BlendedPath:
         if x.ndim != 2 or x.shape[1] != 3 or not 2 <= len(x) <= MAX_WAYPOINTS:
             raise InvalidInputError(
                 f"waypoints of shape {x.shape}: need (K, 3) with 2 <= K <= {MAX_WAYPOINTS} "
-                "(hexa_pin.path.MAX_WAYPOINTS)")
+                "(hexa_pin.cycle.path.MAX_WAYPOINTS)")
         rpy = np.zeros_like(x) if orientations_deg is None else np.asarray(orientations_deg,
                                                                            float)
         rot = rotation_from_rpy_deg(rpy)

@@ -17,8 +17,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hexa_pin.errors import InvalidInputError
-from hexa_pin.geometry import Geometry
-from hexa_pin.kinematics import LegState
+from hexa_pin.families.hexa.geometry import Geometry
+from hexa_pin.families.hexa.kinematics import LegState
 
 Array = NDArray[np.float64]
 

@@ -15,7 +15,8 @@ Every inertial is written explicitly (`inertiafromgeom="false"`): geoms are only
 never collide, and carry no mass. Gravity is MuJoCo's default, -9.81 along world z (z up, as
 REP 103 has it for the URDF); the mount places the base body in the world: `ceiling` turns it
 by pi about x (quat 0 1 0 0, exact), so base z points down and gravity is +9.81 along base z,
-the package's default (`hexa_pin.loads.MOUNT_GRAVITY`); `floor` leaves it as the world.
+the package's default (`hexa_pin.families.hexa.loads.MOUNT_GRAVITY`); `floor` leaves it as the
+world.
 """
 
 from __future__ import annotations
@@ -26,10 +27,15 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 from scipy.spatial.transform import Rotation
 
-from hexa_pin.design import LEGS, Design
-from hexa_pin.geometry import Geometry
-from hexa_pin.kinematics import check_positions, check_rotations, leg_state, require_regular
-from hexa_pin.loads import DEFAULT_MOUNT, check_mount
+from hexa_pin.families.hexa.design import LEGS, Design
+from hexa_pin.families.hexa.geometry import Geometry
+from hexa_pin.families.hexa.kinematics import (
+    check_positions,
+    check_rotations,
+    leg_state,
+    require_regular,
+)
+from hexa_pin.families.hexa.loads import DEFAULT_MOUNT, check_mount
 
 Array = NDArray[np.float64]
 

@@ -22,7 +22,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hexa_pin.errors import InvalidDesignError, InvalidInputError
-from hexa_pin.paper import PAPER_LOWER, PAPER_UPPER
+from hexa_pin.families.hexa.paper import PAPER_LOWER, PAPER_UPPER
 
 Layout = Literal["radial", "tangential"]
 Mode = Literal["minus", "plus"]

@@ -13,14 +13,14 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hexa_pin.design import Design
 from hexa_pin.errors import (
     ConvergenceError,
     InvalidInputError,
     SingularPoseError,
     UnreachablePoseError,
 )
-from hexa_pin.geometry import Geometry
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.geometry import Geometry
 
 Array = NDArray[np.float64]
 

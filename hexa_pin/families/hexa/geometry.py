@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from hexa_pin.design import _PAIR_OFFSETS_DEG, _PAIR_SIGNS, Design
+from hexa_pin.families.hexa.design import _PAIR_OFFSETS_DEG, _PAIR_SIGNS, Design
 
 Array = NDArray[np.float64]
 _Z = np.array([0.0, 0.0, 1.0])

@@ -8,9 +8,9 @@ not; a folder without our manifest holds no file of ours. The manifest is writte
 the files, listing what is there already and what comes, so that a crash leaves every file
 of ours on the list.
 
-The files are written as one set (`hexa_pin.files.write_together`): a reader sees all the old
+The files are written as one set (`hexa_pin.io.files.write_together`): a reader sees all the old
 ones or all the new. The package's lock, `.DIR.hexa-pin.lock` beside the folder
-(`hexa_pin.locks`), is held by the caller from its first check to its last write
+(`hexa_pin.io.locks`), is held by the caller from its first check to its last write
 (`package_lock`), so a second export into the same folder is refused naming the first.
 """
 
@@ -24,14 +24,14 @@ from contextlib import contextmanager, suppress
 from pathlib import Path, PurePosixPath
 
 from hexa_pin.errors import InvalidInputError
-from hexa_pin.files import (
+from hexa_pin.io.files import (
     OWN_FILES,
     Output,
     atomic_write_bytes,
     check_replaceable,
     write_together,
 )
-from hexa_pin.locks import file_lock_path, hold_lock
+from hexa_pin.io.locks import file_lock_path, hold_lock
 
 #: hexa-pin's note of a package: the files it wrote there (module docstring).
 MANIFEST = ".hexa-pin-manifest.json"

@@ -1,7 +1,7 @@
 """TOPP-RA (`toppra`) on coefficients computed elsewhere: τ = A s̈ + B ṡ² + C, ṡ² <= x_max.
 
 toppra asks its constraints for these coefficients on the grid through a geometric path
-object; here they come from the analytic inverse dynamics (`hexa_pin.cycle`), so the
+object; here they come from the analytic inverse dynamics (`hexa_pin.cycle.timing`), so the
 constraint hands over the arrays and the path object only carries the parameter's range.
 Discretisation: toppra's first-order interpolation scheme by default, which also holds
 each interval's torques at its end point (collocation holds them at its start only); the

@@ -1,6 +1,6 @@
 """A pick-and-place task: the path a cycle follows, the payload, the mounting and the motors.
 
-Read from YAML (`load_task`, `parse_task`) with `hexa_pin.inputs`' bounded safe loader only:
+Read from YAML (`load_task`, `parse_task`) with `hexa_pin.io.inputs`' bounded safe loader only:
 a task file is data, never code, and its size, nesting and aliases are capped. Every field
 carries its unit in its name; every fault is one `ModelFileError` line naming the key, the
 value and what is allowed. Two tasks ship with the package, loaded by name anywhere
@@ -12,7 +12,7 @@ value and what is allowed. Two tasks ship with the package, loaded by name anywh
       waypoints_m: [[x, y, z], ...]      # platform centre in base axes [m], >= 2 points
       orientations_deg: [[r, p, y], ...] # optional, roll-pitch-yaw per waypoint [deg]
       blend_m: 0.0125                    # corners rounded from this far before to this far
-                                         # after each corner [m] (hexa_pin.path)
+                                         # after each corner [m] (hexa_pin.cycle.path)
                                          # (>= 1e-6, or 0: a stop at each corner)
       back: true                         # the cycle returns along the same path
       dwell_s: 0.0                       # optional rest at each end of the path [s]
@@ -41,10 +41,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from hexa_pin.cycle.path import MAX_WAYPOINTS
 from hexa_pin.errors import InvalidInputError, ModelFileError
-from hexa_pin.inputs import MAX_YAML_BYTES, load_yaml, read_text, short
-from hexa_pin.loads import Payload
-from hexa_pin.path import MAX_WAYPOINTS
+from hexa_pin.families.hexa.loads import Payload
+from hexa_pin.io.inputs import MAX_YAML_BYTES, load_yaml, read_text, short
+from hexa_pin.io.resources import DATA_DIR
 
 Array = NDArray[np.float64]
 
@@ -120,7 +121,7 @@ class Task:
         motor: the motor limits on all six axes, at the arm (`MotorLimits`).
         payload: the body fixed to the platform (`TaskPayload`; default none).
         gravity_m_s2: gravity in base axes [m/s²]; the default (0, 0, 9.81) is the ceiling
-            mount (`hexa_pin.loads`).
+            mount (`hexa_pin.families.hexa.loads`).
         name: free text, printed with the results.
 
     Raises:
@@ -207,7 +208,7 @@ class _Reader:
         most MAX_WAYPOINTS of them (counted before any array is built)."""
         if isinstance(value, list | tuple) and len(value) > MAX_WAYPOINTS:
             raise self.error(f"{self.key(name)} has {len(value)} rows, over the cap of "
-                             f"{MAX_WAYPOINTS} (hexa_pin.path.MAX_WAYPOINTS); a path needs a "
+                             f"{MAX_WAYPOINTS} (hexa_pin.cycle.path.MAX_WAYPOINTS); a path needs a "
                              "few waypoints, its corners blended")
         try:
             arr = np.array(value, dtype=float)
@@ -303,7 +304,7 @@ def task_from_dict(doc: object, source: str = "task") -> Task:
 
 
 def parse_task(text: str, source: str = "task") -> Task:
-    """A `Task` from YAML text (`hexa_pin.inputs.load_yaml`: data, never code, its nesting,
+    """A `Task` from YAML text (`hexa_pin.io.inputs.load_yaml`: data, never code, its nesting,
     aliases and integers bounded, a duplicate key refused); raises ModelFileError in one line
     for malformed YAML or any fault `task_from_dict` names."""
     if not isinstance(text, str):
@@ -312,7 +313,7 @@ def parse_task(text: str, source: str = "task") -> Task:
 
 
 #: The task files that ship with the package (`NAME.yaml`), loaded by name.
-SHIPPED_TASKS_DIR = Path(__file__).resolve().parent / "data" / "tasks"
+SHIPPED_TASKS_DIR = DATA_DIR / "tasks"
 
 
 def shipped_tasks() -> tuple[str, ...]:
@@ -343,7 +344,7 @@ def task_file(task: str | Path) -> Path:
 
 
 def load_task(path: str | Path) -> Task:
-    """Read and validate a task file (YAML; the format is in `hexa_pin.task`'s doc).
+    """Read and validate a task file (YAML; the format is in `hexa_pin.cycle.task`'s doc).
 
     Args:
         path: a shipped task's name (`standard`, `paper_cube`: `shipped_tasks()`) or a
@@ -355,7 +356,7 @@ def load_task(path: str | Path) -> Task:
     Raises:
         InvalidInputError: `path` is not a path (None, a number).
         ModelFileError: the file is missing or unreadable, not a regular file (a FIFO, a
-        device), over `hexa_pin.inputs.MAX_YAML_BYTES`, not YAML, has a missing, unknown or
+        device), over `hexa_pin.io.inputs.MAX_YAML_BYTES`, not YAML, has a missing, unknown or
         duplicate key or a value outside its range (one line naming it).
     """
     if not isinstance(path, str | Path) or not str(path).strip():

@@ -33,7 +33,7 @@ from typing import Any
 import numpy as np
 
 from hexa_pin.errors import InvalidInputError
-from hexa_pin.locks import FOLDER_LOCK, LOCK_SUFFIX, file_lock_path, hold_lock
+from hexa_pin.io.locks import FOLDER_LOCK, LOCK_SUFFIX, file_lock_path, hold_lock
 
 #: Temporary files of an atomic write end in this (and start with a dot): ours to remove.
 TMP_SUFFIX = ".hexa-pin.tmp"
@@ -143,7 +143,7 @@ def write_together(outputs: Sequence[Output], force: bool, *, lock: bool = True)
 
     Every output is checked first (`check_output_path`; an existing one needs `force`, unless
     a crashed write of this set left it). With `lock`, each output's lock is held
-    throughout (`hexa_pin.locks`); without, the caller owns their folder.
+    throughout (`hexa_pin.io.locks`); without, the caller owns their folder.
 
     Raises:
         InvalidInputError: an output refused, or two outputs naming one file.
@@ -180,7 +180,7 @@ def check_distinct(paths: Sequence[tuple[Path, str]]) -> None:
 @contextmanager
 def hold_output_locks(paths: Sequence[tuple[Path, str]]) -> Iterator[None]:
     """Hold the lock of each output (path, option) until the block ends, in one order
-    (`hexa_pin.locks`), so that a command can own its outputs from its first check to its
+    (`hexa_pin.io.locks`), so that a command can own its outputs from its first check to its
     last write; then `write_together(..., lock=False)` writes them. OutputInUseError names
     the holder of one held elsewhere; InvalidInputError as `check_distinct`."""
     check_distinct(paths)
@@ -229,7 +229,7 @@ def _note_path(first: Path) -> Path:
 
 def _read_note(note: Path) -> set[str]:
     from hexa_pin.errors import ModelFileError
-    from hexa_pin.inputs import MAX_YAML_BYTES, load_json, read_text
+    from hexa_pin.io.inputs import MAX_YAML_BYTES, load_json, read_text
 
     try:
         data = load_json(read_text(note, "set note", MAX_YAML_BYTES), str(note))

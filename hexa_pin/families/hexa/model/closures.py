@@ -26,7 +26,7 @@ from hexa_pin.closedchain.closures import ClosureSpec as ClosureSpec
 from hexa_pin.closedchain.closures import PointClosure as PointClosure
 from hexa_pin.closedchain.closures import dump_closures as dump_closures
 from hexa_pin.closedchain.closures import parse_closures as parse_closures
-from hexa_pin.design import LEGS, Design
+from hexa_pin.families.hexa.design import LEGS, Design
 
 #: Leg numbers in the model files' names (`motor_1` .. `motor_6`).
 LEG_NUMBERS = tuple(i + 1 for i in LEGS)

@@ -4,7 +4,7 @@ The second route to the dynamics: T = Σ_b ½ m_b |v_b|² + ½ ω_bᵀ I_b ω_b 
 from each body's velocity (never through M), V = -Σ_b m_b g·r_b, and the power balance
 τ·θ̇ = d(T + V)/dt along any motion (`hexa_pin.checks.power`). Bodies and their data are the
 mass matrix's: platform (+ payload), arms on their hinges (centre at mid-arm), rods with their
-spin about their own axis (`hexa_pin.dynamics`).
+spin about their own axis (`hexa_pin.families.hexa.mass_matrix`).
 """
 
 from __future__ import annotations
@@ -12,12 +12,12 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from hexa_pin.design import Design
-from hexa_pin.geometry import Geometry
-from hexa_pin.kinematics import as_geometry
-from hexa_pin.loads import DEFAULT_GRAVITY, NO_PAYLOAD, Payload, check_gravity
-from hexa_pin.motion import leg_motion, platform_motion, regular_state
-from hexa_pin.torques import spin_factor
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.geometry import Geometry
+from hexa_pin.families.hexa.inverse_dynamics import spin_factor
+from hexa_pin.families.hexa.kinematics import as_geometry
+from hexa_pin.families.hexa.loads import DEFAULT_GRAVITY, NO_PAYLOAD, Payload, check_gravity
+from hexa_pin.families.hexa.motion import leg_motion, platform_motion, regular_state
 
 Array = NDArray[np.float64]
 

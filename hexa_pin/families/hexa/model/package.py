@@ -3,8 +3,9 @@
     DIR/
       package.xml, CMakeLists.txt   a ROS 2 (ament_cmake) package installing urdf/ and mjcf/
       README.md                     γ, layout, the scores, how to load it
-      urdf/hexa.urdf                the tree URDF (`hexa_pin.model.urdf`)
-      urdf/hexa.closures.yaml       its six 3D loop closures and motors (`hexa_pin.model.closures`)
+      urdf/hexa.urdf                the tree URDF (`hexa_pin.families.hexa.model.urdf`)
+      urdf/hexa.closures.yaml       its six 3D loop closures and motors
+      (`hexa_pin.families.hexa.model.closures`)
       urdf/hexa_legs.urdf,          the same robot in two bodies, for pybullet (which fixes a
       urdf/hexa_platform.urdf       floating joint): the tree without the platform, the platform
       urdf/robot.yaml               the same closures in the form Gepetto's example-parallel-robots
@@ -13,7 +14,7 @@
       mjcf/hexa.xml                 the MJCF model, loops closed by <connect> (`model.mjcf`)
 
 The files are written as one set, under the package's lock, with hexa-pin's manifest of
-them (`hexa_pin.model.package_files`). `force` replaces the files the manifest lists and
+them (`hexa_pin.io.package_files`). `force` replaces the files the manifest lists and
 deletes nothing; a file of anyone else's at a path the package writes is refused.
 """
 
@@ -28,15 +29,15 @@ from typing import Any
 
 import yaml
 
-from hexa_pin.design import Design
 from hexa_pin.errors import InvalidInputError
-from hexa_pin.files import Output
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.loads import DEFAULT_MOUNT
+from hexa_pin.families.hexa.model.closures import hexa_closures
 from hexa_pin.indices import GlobalIndices
 from hexa_pin.indices.binding import binding_constraint
 from hexa_pin.indices.settings import IndexSettings
-from hexa_pin.loads import DEFAULT_MOUNT
-from hexa_pin.model.closures import hexa_closures
-from hexa_pin.model.package_files import check_package_files, package_lock, write_package_files
+from hexa_pin.io.files import Output
+from hexa_pin.io.package_files import check_package_files, package_lock, write_package_files
 
 URDF = "urdf/hexa.urdf"
 CLOSURES = "urdf/hexa.closures.yaml"
@@ -156,7 +157,8 @@ def _loading(mount: str) -> list[str]:
         '         for a, b in spec["closed_loop"]]',
         "```",
         "",
-        "hexa-pin: `hexa_pin.model.pinocchio_model.chain_from_files(\"urdf/hexa.urdf\")` reads "
+        "hexa-pin: `hexa_pin.families.hexa.model.pinocchio_model.chain_from_files("
+        "\"urdf/hexa.urdf\")` reads "
         "the URDF and `hexa.closures.yaml` beside it, in base axes (gravity turned with them).",
         "",
         'MuJoCo (tested: `mujoco.MjModel.from_xml_path("mjcf/hexa.xml")`, `mj_inverse` at '
@@ -304,8 +306,8 @@ def write_package(design: Design, folder: Path, scores: GlobalIndices,
         UnreachablePoseError, SingularPoseError: the MJCF's reference pose cannot be assembled
             (raised before anything is written).
     """
-    from hexa_pin.model.mjcf import mjcf_string
-    from hexa_pin.model.urdf import model_outputs, render_urdf
+    from hexa_pin.families.hexa.model.mjcf import mjcf_string
+    from hexa_pin.families.hexa.model.urdf import model_outputs, render_urdf
 
     folder = Path(folder)
     check_package_folder(folder, force)

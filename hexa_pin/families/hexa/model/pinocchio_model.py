@@ -16,13 +16,14 @@ import numpy as np
 import pinocchio as pin
 from numpy.typing import ArrayLike, NDArray
 
+from hexa_pin.closedchain import constrained as cc
+
 # the generic part lives in closedchain.loading; in_base_axes stays importable from here
 from hexa_pin.closedchain.loading import chain_from_urdf_text
 from hexa_pin.closedchain.loading import in_base_axes as in_base_axes
-from hexa_pin.design import Design
 from hexa_pin.errors import ModelFileError
-from hexa_pin.inputs import MAX_TEXT_BYTES, MAX_YAML_BYTES, read_text
-from hexa_pin.kinematics import (
+from hexa_pin.families.hexa.design import Design
+from hexa_pin.families.hexa.kinematics import (
     LegState,
     as_geometry,
     check_positions,
@@ -30,10 +31,15 @@ from hexa_pin.kinematics import (
     leg_state,
     require_regular,
 )
-from hexa_pin.loads import DEFAULT_MOUNT
-from hexa_pin.model import constrained as cc
-from hexa_pin.model.closures import LEG_NUMBERS, ClosureSpec, hexa_closures, parse_closures
-from hexa_pin.model.urdf import closures_path_for, render_urdf
+from hexa_pin.families.hexa.loads import DEFAULT_MOUNT
+from hexa_pin.families.hexa.model.closures import (
+    LEG_NUMBERS,
+    ClosureSpec,
+    hexa_closures,
+    parse_closures,
+)
+from hexa_pin.families.hexa.model.urdf import closures_path_for, render_urdf
+from hexa_pin.io.inputs import MAX_TEXT_BYTES, MAX_YAML_BYTES, read_text
 
 Array = NDArray[np.float64]
 PLATFORM_FRAME = "platform"
@@ -85,7 +91,8 @@ class HexaModel:
 def build_hexa(design: Design, mount: str = DEFAULT_MOUNT) -> HexaModel:
     """Render the URDF of `design` mounted as `mount` and build the closed-chain Pinocchio
     model in base axes (`in_base_axes`); its gravity is the one the file's mount gives under
-    Pinocchio's default (`hexa_pin.loads.MOUNT_GRAVITY`; ceiling: +9.81 along base z)."""
+    Pinocchio's default (`hexa_pin.families.hexa.loads.MOUNT_GRAVITY`; ceiling: +9.81 along base
+    z)."""
     chain = chain_from_urdf(render_urdf(design, mount), hexa_closures(design))
     m = chain.model
 
