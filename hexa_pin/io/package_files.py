@@ -155,3 +155,39 @@ def write_package_files(folder: Path, outputs: Sequence[Output], force: bool,
             with suppress(OSError):
                 sub.rmdir()  # only if empty: nothing of the user's goes
         raise
+
+
+def package_xml(name: str, mark: str, description: str) -> str:
+    """A ROS 2 (ament_cmake, REP 149 format 3) package.xml carrying hexa-pin's `mark`.
+
+    Args:
+        name: the package's name (REP 144).
+        mark: the XML comment that tells a package of ours from any other folder.
+        description: its one-paragraph description (XML-safe text).
+    """
+    return f"""<?xml version="1.0"?>
+<?xml-model href="http://download.ros.org/schema/package_format3.xsd"
+  schematypens="http://www.w3.org/2001/XMLSchema"?>
+{mark}
+<package format="3">
+  <name>{name}</name>
+  <version>0.1.0</version>
+  <description>{description}</description>
+  <maintainer email="nobody@example.invalid">hexa-pin user</maintainer>
+  <license>BSD-3-Clause</license>
+  <buildtool_depend>ament_cmake</buildtool_depend>
+  <export>
+    <build_type>ament_cmake</build_type>
+  </export>
+</package>
+"""
+
+
+def cmake_lists(name: str, folders: str) -> str:
+    """The package's CMakeLists.txt, installing `folders` (e.g. "urdf mjcf") to share/."""
+    return f"""cmake_minimum_required(VERSION 3.10)
+project({name} NONE)
+find_package(ament_cmake REQUIRED)
+install(DIRECTORY {folders} DESTINATION share/${{PROJECT_NAME}})
+ament_package()
+"""

@@ -21,7 +21,13 @@ from hexa_pin.errors import InvalidInputError
 from hexa_pin.families.delta.design import DeltaDesign
 from hexa_pin.families.delta.model import ROBOT_YAML_NAME, URDF_NAME, model_outputs
 from hexa_pin.io.files import Output
-from hexa_pin.io.package_files import check_package_files, package_lock, write_package_files
+from hexa_pin.io.package_files import (
+    check_package_files,
+    cmake_lists,
+    package_lock,
+    package_xml,
+    write_package_files,
+)
 
 URDF = f"urdf/{URDF_NAME}"
 ROBOT_YAML = f"urdf/{ROBOT_YAML_NAME}"
@@ -43,32 +49,13 @@ def _vector(design: DeltaDesign) -> str:
 
 
 def _package_xml(name: str, design: DeltaDesign) -> str:
-    return f"""<?xml version="1.0"?>
-<?xml-model href="http://download.ros.org/schema/package_format3.xsd"
-  schematypens="http://www.w3.org/2001/XMLSchema"?>
-{MARK}
-<package format="3">
-  <name>{name}</name>
-  <version>0.1.0</version>
-  <description>Clavel Delta robot, [r_B, r_P, l_a, l_b, w] = [{_vector(design)}] m: URDF
-    with its loop closures (robot.yaml), exported by hexa-pin.</description>
-  <maintainer email="nobody@example.invalid">hexa-pin user</maintainer>
-  <license>BSD-3-Clause</license>
-  <buildtool_depend>ament_cmake</buildtool_depend>
-  <export>
-    <build_type>ament_cmake</build_type>
-  </export>
-</package>
-"""
+    return package_xml(name, MARK, "Clavel Delta robot, [r_B, r_P, l_a, l_b, w] = "
+                       f"[{_vector(design)}] m: URDF\n    with its loop closures (robot.yaml), "
+                       "exported by hexa-pin.")
 
 
 def _cmake(name: str) -> str:
-    return f"""cmake_minimum_required(VERSION 3.10)
-project({name} NONE)
-find_package(ament_cmake REQUIRED)
-install(DIRECTORY urdf DESTINATION share/${{PROJECT_NAME}})
-ament_package()
-"""
+    return cmake_lists(name, "urdf")
 
 
 def readme(name: str, design: DeltaDesign, mount: str) -> str:

@@ -37,7 +37,13 @@ from hexa_pin.indices import GlobalIndices
 from hexa_pin.indices.binding import binding_constraint
 from hexa_pin.indices.settings import IndexSettings
 from hexa_pin.io.files import Output
-from hexa_pin.io.package_files import check_package_files, package_lock, write_package_files
+from hexa_pin.io.package_files import (
+    check_package_files,
+    cmake_lists,
+    package_lock,
+    package_xml,
+    write_package_files,
+)
 
 URDF = "urdf/hexa.urdf"
 CLOSURES = "urdf/hexa.closures.yaml"
@@ -77,32 +83,13 @@ def robot_yaml() -> dict[str, Any]:
 
 def _package_xml(name: str, design: Design) -> str:
     gamma = ", ".join(f"{v:.10g}" for v in design.gamma)
-    return f"""<?xml version="1.0"?>
-<?xml-model href="http://download.ros.org/schema/package_format3.xsd"
-  schematypens="http://www.w3.org/2001/XMLSchema"?>
-{MARK}
-<package format="3">
-  <name>{name}</name>
-  <version>0.1.0</version>
-  <description>Hexa parallel robot, gamma = [{gamma}] ({design.layout} arms, mode
-    {design.mode}): URDF with loop closures and MJCF, exported by hexa-pin.</description>
-  <maintainer email="nobody@example.invalid">hexa-pin user</maintainer>
-  <license>BSD-3-Clause</license>
-  <buildtool_depend>ament_cmake</buildtool_depend>
-  <export>
-    <build_type>ament_cmake</build_type>
-  </export>
-</package>
-"""
+    return package_xml(name, MARK, f"Hexa parallel robot, gamma = [{gamma}] ({design.layout} "
+                       f"arms, mode\n    {design.mode}): URDF with loop closures and MJCF, "
+                       "exported by hexa-pin.")
 
 
 def _cmake(name: str) -> str:
-    return f"""cmake_minimum_required(VERSION 3.10)
-project({name} NONE)
-find_package(ament_cmake REQUIRED)
-install(DIRECTORY urdf mjcf DESTINATION share/${{PROJECT_NAME}})
-ament_package()
-"""
+    return cmake_lists(name, "urdf mjcf")
 
 
 def _margin_rows(margins: Mapping[str, float], failing: Mapping[str, int]) -> list[str]:
