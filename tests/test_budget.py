@@ -141,3 +141,18 @@ def test_nsga3_reference_directions_are_capped():
     with memory_capped(), pytest.raises(InvalidInputError, match="reference directions"):
         RunConfig(algorithm="nsga3", algorithm_params={"n_partitions": 5000},
                   objectives=("eta_J", "eta_M", "volume"))
+
+
+def test_the_steps_hint_is_the_largest_that_fits():
+    # the hint must name a value that is accepted, and the next one must be refused
+    import re
+
+    from hexa_pin.volume.volumes import _check_budget
+
+    lower, upper = np.array([-0.4, -0.4, 0.0]), np.array([0.4, 0.4, 0.6])
+    with pytest.raises(InvalidInputError, match=r"--steps <= (\d+)") as info:
+        _check_budget(lower, upper, None, 600, 1, True)
+    most = int(re.search(r"--steps <= (\d+)", str(info.value)).group(1))
+    _check_budget(lower, upper, None, most, 1, True)
+    with pytest.raises(InvalidInputError, match=f"--steps <= {most}"):
+        _check_budget(lower, upper, None, most + 1, 1, True)

@@ -53,6 +53,15 @@ class NoGravity(HexaBatteryModel):
 
 
 @dataclasses.dataclass(frozen=True)
+class OwnGravity(HexaBatteryModel):
+    """Torques at the ceiling mount's gravity whatever gravity it is asked for: right at the
+    URDF's one gravity, wrong as soon as gravity changes."""
+
+    def inverse_dynamics(self, x, R, v, omega, a, alpha, gravity):
+        return super().inverse_dynamics(x, R, v, omega, a, alpha, np.array([0.0, 0.0, 9.81]))
+
+
+@dataclasses.dataclass(frozen=True)
 class OtherBranch(HexaBatteryModel):
     def inverse_kinematics(self, x, R):
         theta, ok = hp.inverse_kinematics(self.design.replace(mode="plus"), x, R)
@@ -89,6 +98,11 @@ def test_torques_without_gravity_fail_the_inverse_dynamics_row(hexa):
     report = hp.verify_model(_wrong(NoGravity, hexa), n_poses=POSES)
     assert "inverse_dynamics" in failed(report)
     assert report.row("mass").passed and report.row("closure").passed
+
+
+def test_torques_that_ignore_the_gravity_argument_fail_the_inverse_dynamics_row(hexa):
+    report = hp.verify_model(_wrong(OwnGravity, hexa), n_poses=POSES)
+    assert failed(report) == {"inverse_dynamics"}, report.table()
 
 
 def test_ik_on_the_other_branch_fails_the_closure_row(hexa):

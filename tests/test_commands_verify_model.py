@@ -38,7 +38,7 @@ def test_a_failing_row_exits_1(tmp_path, capsys):
 
 @pytest.mark.slow
 @pytest.mark.parametrize("spec, word", [
-    ("nofile.py:X", "not a Python file"),
+    ("nofile.py:X", "no file"),
     ("{example}", "FILE.py:NAME"),
     ("{example}:NotThere", "defines no"),
     ("{yaml}:X", "not a Python file"),
@@ -66,3 +66,41 @@ def test_hexa_design_options_are_refused_with_model(capsys):
     code = main(["verify", "--model", f"{EXAMPLE}:Design60", "--gamma", "0.2,0.15,120,0.25,0.4"])
     err = capsys.readouterr().err
     assert code == 2 and "--gamma" in err and len(err.strip().splitlines()) == 1
+
+
+_SUBCLASS = ("import importlib.util\n"
+             "import numpy as np\n"
+             "spec = importlib.util.spec_from_file_location('ex', {example!r})\n"
+             "ex = importlib.util.module_from_spec(spec); spec.loader.exec_module(ex)\n"
+             "class Bad(ex.Design60):\n")
+
+
+@pytest.mark.parametrize("body, word", [
+    ("    def inverse_kinematics(self, x, R):\n        return 'abc'\n",
+     "inverse_kinematics returned str"),
+    ("    def inverse_kinematics(self, x, R):\n        return np.zeros((len(x), 5))\n",
+     "returned shape"),
+    ("    dof = 6.7\n", "dof=6.7"),
+    ("    def inverse_kinematics(self, x, R):\n        raise SystemExit(0)\n",
+     "SystemExit"),
+])
+def test_a_model_s_bad_outputs_are_one_line_exit_2(tmp_path, capsys, body, word):
+    bad = tmp_path / "bad.py"
+    bad.write_text(_SUBCLASS.format(example=str(EXAMPLE)) + body)
+    assert main(["verify", "--model", f"{bad}:Bad", "--poses", "2"]) == 2
+    err = capsys.readouterr().err
+    assert word in err and len(err.strip().splitlines()) == 1, err
+
+
+def test_a_file_that_exits_is_refused_not_a_silent_success(tmp_path, capsys):
+    quits = tmp_path / "quits.py"
+    quits.write_text("import sys\nsys.exit(0)\n")
+    assert main(["verify", "--model", f"{quits}:X"]) == 2
+    assert "SystemExit" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("extra", [["--orientations", "5"], ["--designs", "2"],
+                                   ["--family", "delta"], ["--lumped"]])
+def test_options_the_battery_would_ignore_are_refused(capsys, extra):
+    assert main(["verify", "--model", f"{EXAMPLE}:Design60", *extra]) == 2
+    assert "drop" in capsys.readouterr().err

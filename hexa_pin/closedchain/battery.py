@@ -90,6 +90,10 @@ def _check_model(model: object) -> None:
         raise InvalidInputError(
             f"{type(model).__name__} is not a ClosedChainModel: it lacks "
             f"{missing or ['inverse_kinematics']}")
+    dof = getattr(model, "dof")  # noqa: B009 (checked above, not typed)
+    if isinstance(dof, bool) or not isinstance(dof, int | np.integer) or dof not in (3, 6):
+        raise InvalidInputError(f"{type(model).__name__}.dof={dof!r}: must be the integer 3 "
+                                "(translations) or 6")
 
 
 def _sampled_poses(mech: asm.Mechanism, q_ref: Array, n: int,
@@ -162,7 +166,10 @@ def _first_assembly(model: Any, mech: asm.Mechanism, p: Poses) -> Array:
     pose, and the `closure` row says so."""
     R0 = None if p.R is None else p.R[0]
     try:
-        theta = np.asarray(model.inverse_kinematics(p.x[:1], None if R0 is None else R0[None]))
+        theta, ok = pr.inverse_kinematics(model, p.x[:1], None if R0 is None else R0[None],
+                                          mech.n)
+        if not ok[0]:
+            return asm.neutral(mech)
         return asm.assemble(mech, theta[0], p.x[0], R0, asm.neutral(mech))
     except HexaPinError:
         return asm.neutral(mech)

@@ -27,6 +27,10 @@ SPEED, SPIN, ACCEL, SPIN_ACCEL = 0.3, 1.0, 3.0, 5.0
 #: Time step of the power balance's five-point difference of T + V [s]: truncation
 #: h⁴ |E⁽⁵⁾| / 30 and rounding 1.5 eps |E| / h both ~1e-10 of the power at these speeds.
 POWER_STEP = 1e-3
+#: A second gravity [m/s²] in base axes, tilted and of another size, at which the model's
+#: torques are asked again: a model that ignored its `gravity` argument would otherwise pass
+#: at the one gravity the URDF's mount gives.
+GRAVITY_PROBE = np.array([3.0, -4.0, 6.0])
 _STENCIL = ((-2.0, 1.0), (-1.0, -8.0), (1.0, 8.0), (2.0, -1.0))  # (t / h, weight · 12)
 
 
@@ -68,22 +72,38 @@ def rcond_at(mech: asm.Mechanism, q: Array) -> float:
     return asm.dependent_rcond(cc.constraint_jacobian(mech.chain, q), mech.chain.actuated_v)
 
 
-def _ik(model: Any, x: Array, R: Array | None, n: int) -> tuple[Array, NDArray[np.bool_]]:
-    """The model's angles (N, n) and where it gave them; a pose its IK refuses (a
+def _angles(model: Any, x: Array, R: Array | None, n: int) -> Array:
+    """`model.inverse_kinematics(x, R)` as a float array (len(x), n); raises
+    `InvalidInputError` naming the method for anything else (a non-number, a wrong shape)."""
+    out = model.inverse_kinematics(x, R)
+    try:
+        theta = np.asarray(out, dtype=float)
+    except (TypeError, ValueError):
+        raise InvalidInputError(f"{type(model).__name__}.inverse_kinematics returned "
+                                f"{type(out).__name__}, not an array of angles") from None
+    if theta.shape != (len(x), n):
+        raise InvalidInputError(f"{type(model).__name__}.inverse_kinematics returned shape "
+                                f"{theta.shape}; expected {(len(x), n)}")
+    return theta
+
+
+def inverse_kinematics(model: Any, x: Array, R: Array | None,
+                       n: int) -> tuple[Array, NDArray[np.bool_]]:
+    """The model's angles (N, n) and where it gave them (finite); a pose its IK refuses (a
     `HexaPinError`) gets NaN angles, found by asking pose by pose."""
     try:
-        theta = np.asarray(model.inverse_kinematics(x, R), dtype=float)
+        theta = _angles(model, x, R, n)
+    except InvalidInputError:
+        raise
     except HexaPinError:
         theta = np.full((len(x), n), np.nan)
         for k in range(len(x)):
             try:
-                theta[k] = np.asarray(model.inverse_kinematics(
-                    x[k:k + 1], None if R is None else R[k:k + 1]), dtype=float).reshape(n)
+                theta[k] = _angles(model, x[k:k + 1], None if R is None else R[k:k + 1], n)[0]
+            except InvalidInputError:
+                raise
             except HexaPinError:
                 pass
-    if theta.shape != (len(x), n):
-        raise InvalidInputError(f"{type(model).__name__}.inverse_kinematics returned shape "
-                                f"{theta.shape}; expected {(len(x), n)}")
     return theta, np.all(np.isfinite(theta), axis=1)
 
 
@@ -126,7 +146,7 @@ def references(model: Any, mech: asm.Mechanism, q_ref: Array, x: Array, R: Array
                progress: Callable[[int], object] | None = None) -> References:
     """Pinocchio's side of every row at the poses (x, R) (`References`)."""
     N, n, dof, nq = len(x), mech.n, mech.dof, mech.chain.model.nq
-    theta, ok = _ik(model, x, R, n)
+    theta, ok = inverse_kinematics(model, x, R, n)
     v, a = SPEED * _unit(rng, N), ACCEL * _unit(rng, N)
     omega = None if dof == 3 else SPIN * _unit(rng, N)
     s = SPIN_ACCEL * rng.uniform(-1.0, 1.0, N)
@@ -269,11 +289,36 @@ def _dynamics_errors(model: Any, mech: asm.Mechanism, refs: References, xs: Arra
         dq = cc.null_space_map(chain, q) @ refs.dtheta[ok][i]
         ddq = cc.constrained_accelerations(chain, q, dq, cc.actuated_torque_vector(chain, tau[i]))
         ddtheta[i] = ddq[chain.actuated_v]
+    gravity_err = _gravity_errors(model, mech, refs, xs, Rs, tau)
     p_model = np.einsum("ni,ni->n", tau, refs.dtheta[ok])
     scale = np.einsum("ni,ni->n", np.abs(tau), np.abs(refs.dtheta[ok]))
     power = np.abs(p_model - refs.power[ok]) / np.where(scale > 0, scale, 1.0)
-    return {"inverse_dynamics": (spread(rel_err(tau, refs.tau[ok])), "tau vs S^T rnea"),
+    return {"inverse_dynamics": (spread(np.maximum(rel_err(tau, refs.tau[ok]), gravity_err)),
+                                 "tau vs S^T rnea, and its change with gravity"),
             "forward_dynamics": (spread(rel_err(ddtheta, refs.ddtheta[ok])),
                                  "constraintDynamics(tau) vs theta_ddot"),
             "power_balance": (spread(power), "tau.theta_dot vs d(T+V)/dt, / sum|tau_i "
                               "theta_dot_i|")}
+
+
+def _gravity_errors(model: Any, mech: asm.Mechanism, refs: References, xs: Array,
+                    Rs: Array | None, tau: Array) -> Array:
+    """Per pose: the change of the model's torques when gravity goes from the URDF's to
+    `GRAVITY_PROBE`, against Sᵀ times the change of Pinocchio's generalised gravity."""
+    ok = refs.assembled
+    chain = mech.chain
+    pick = (lambda a: None if a is None else a[ok])  # noqa: E731
+    tau2 = call(model, "inverse_dynamics", tau.shape, xs, Rs, refs.v[ok], pick(refs.omega),
+                refs.a[ok], pick(refs.alpha), GRAVITY_PROBE)
+    ref = np.empty_like(tau)
+    saved = pin.Motion(chain.model.gravity)
+    for i, q in enumerate(refs.q[ok]):
+        S = cc.null_space_map(chain, q)
+        g1 = np.asarray(pin.computeGeneralizedGravity(chain.model, chain.data, q)).copy()
+        chain.model.gravity = pin.Motion(GRAVITY_PROBE, np.zeros(3))
+        try:
+            g2 = np.asarray(pin.computeGeneralizedGravity(chain.model, chain.data, q))
+        finally:
+            chain.model.gravity = saved
+        ref[i] = S.T @ (g2 - g1)
+    return np.asarray(rel_err(tau2 - tau, ref))

@@ -79,9 +79,10 @@ def register(sub: Any) -> None:
 def _delta(args: argparse.Namespace) -> int:
     """The battery on the Delta's analytic model (its files in a temporary folder)."""
     from hexa_pin.commands._delta import delta_design
-    from hexa_pin.commands.verify_model import run_battery
+    from hexa_pin.commands.verify_model import refuse_hexa_checks, run_battery
     from hexa_pin.families.delta.model import DeltaModel
 
+    refuse_hexa_checks(args, "--family delta")
     design = delta_design(args)
     with tempfile.TemporaryDirectory(prefix="hexa-pin-delta-") as folder:
         model = DeltaModel.build(design, folder=Path(folder), lumped=args.lumped)

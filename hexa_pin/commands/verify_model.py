@@ -27,8 +27,10 @@ def parse_model_option(text: str) -> tuple[Path, str]:
     if not sep or not name.isidentifier():
         raise InvalidInputError(f"--model={text!r}: expected FILE.py:NAME, NAME a Python name")
     path = Path(path_text)
-    if path.suffix != ".py" or not path.is_file():
+    if path.suffix != ".py":
         raise InvalidInputError(f"--model={text!r}: {path_text!r} is not a Python file (.py)")
+    if not path.is_file():
+        raise InvalidInputError(f"--model={text!r}: no file {path_text!r}")
     return path, name
 
 
@@ -43,7 +45,7 @@ def load_model(text: str) -> Any:
         spec.loader.exec_module(module)
     except HexaPinError:
         raise
-    except Exception as exc:  # the user's code: one line, exit 2, not a traceback
+    except (Exception, SystemExit) as exc:  # the user's code: one line, exit 2
         raise InvalidInputError(
             f"--model={text!r}: running {path.name} raised {type(exc).__name__}: {exc}"
         ) from None
@@ -55,7 +57,7 @@ def load_model(text: str) -> Any:
             obj = obj()
         except HexaPinError:
             raise
-        except Exception as exc:
+        except (Exception, SystemExit) as exc:
             raise InvalidInputError(
                 f"--model={text!r}: {name}() raised {type(exc).__name__}: {exc}") from None
     return obj
@@ -67,12 +69,29 @@ def run_model(args: argparse.Namespace) -> int:
     Raises `InvalidInputError` when a Hexa design option is given too (it would be ignored).
     """
     given = sorted(given_design_options(args))
-    if args.gamma is not None or args.radius_sweep or given:
-        names = ["gamma"] * (args.gamma is not None) + ["radius-sweep"] * bool(
-            args.radius_sweep) + [g.replace("_", "-") for g in given]
+    if args.gamma is not None or given:
+        names = ["gamma"] * (args.gamma is not None) + [g.replace("_", "-") for g in given]
         raise InvalidInputError(
             f"--model takes no Hexa design option; drop {', '.join('--' + n for n in names)}")
+    refuse_hexa_checks(args, "--model")
+    if args.family != "hexa" or args.lumped:
+        raise InvalidInputError("--model runs the battery on the model given; drop --family "
+                                "and --lumped")
     return run_battery(load_model(args.model), args, f"--model={args.model!r}")
+
+
+def refuse_hexa_checks(args: argparse.Namespace, where: str) -> None:
+    """Refuse the options of the Hexa's own checks (random designs, tilts, the motion, the
+    radius sweep), which the battery would ignore. Raises `InvalidInputError`."""
+    from hexa_pin.checks.motion import DEFAULT_ACCEL, DEFAULT_SPEED
+
+    given = [name for name, value, default in (
+        ("--designs", args.designs, 4), ("--orientations", args.orientations, 0.0),
+        ("--speed", args.speed, DEFAULT_SPEED), ("--accel", args.accel, DEFAULT_ACCEL),
+        ("--radius-sweep", args.radius_sweep, [])) if value != default]
+    if given:
+        raise InvalidInputError(f"{where} runs the closed-chain battery, which has "
+                                f"no {', '.join(given)} (the Hexa's own checks do); drop them")
 
 
 def run_battery(model: Any, args: argparse.Namespace, where: str = "the model") -> int:
@@ -91,7 +110,7 @@ def run_battery(model: Any, args: argparse.Namespace, where: str = "the model") 
                               progress=bar.update if bar is not None else None)
     except HexaPinError:
         raise
-    except Exception as exc:  # the model's code: a one-line error, not a traceback
+    except (Exception, SystemExit) as exc:  # the model's code: one line, not a traceback
         frame = traceback.extract_tb(exc.__traceback__)[-1]
         raise InvalidInputError(
             f"{where}: {type(exc).__name__}: {exc} (at {Path(frame.filename).name}:"

@@ -234,7 +234,7 @@ def _check_cost(step: float, lo: Array, hi: Array, coarse: float, coarse_inside:
         raise InvalidInputError(
             f"resolution {step:.3g} m needs a grid of {points:.3g} points over the box "
             f"{np.round(lo, 3).tolist()}..{np.round(hi, 3).tolist()} m, over the cap of "
-            f"{MAX_LATTICE_POINTS:g}; use a resolution >= {least:.2g} m"
+            f"{MAX_LATTICE_POINTS:g}; use --resolution >= {least:.2g} m, or fewer --steps"
         )
     # the fine pass evaluates the inside and a shell: the coarse inside count, scaled
     poses = (coarse_inside + 1) * (coarse / step) ** 3 * 1.5 * orientations

@@ -17,7 +17,7 @@ from hexa_pin.families.hexa.design import Design
 from hexa_pin.families.hexa.geometry import Geometry
 from hexa_pin.indices.settings import IndexSettings, settings_for
 from hexa_pin.indices.symmetry import is_mirror_symmetric
-from hexa_pin.io.budget import check_memory, most_items, product
+from hexa_pin.io.budget import MEMORY_BUDGET_BYTES, check_memory, most_items, product
 from hexa_pin.volume.field import ReachField, UsableField, orientations
 from hexa_pin.volume.inscribed import Inscribed, largest_box, largest_cylinder
 from hexa_pin.volume.measure import LOCATE_FINEST, SCAN_STEPS, Measured, Plan, measure
@@ -208,7 +208,10 @@ def _check_budget(lower: Array, upper: Array, resolution: float | None, steps: i
         points = product([side / (width / n) + 3.0 for side in sides])
         per_point = SCAN_POINT_BYTES * orientations
         shape = product([side / width for side in sides])  # the box's points over n**3
-        most = max(SCAN_STEPS, int((most_items(per_point) / shape) ** (1 / 3)) - 3)
+        most = max(SCAN_STEPS, int((most_items(per_point) / shape) ** (1 / 3)))
+        while most > SCAN_STEPS and product(
+                [side / (width / most) + 3.0 for side in sides]) * per_point > MEMORY_BUDGET_BYTES:
+            most -= 1  # the estimate above ignores the +3; step down to the largest that fits
         check_memory(points * per_point,
                      f"steps {steps}: the scan for usable components off the column, "
                      f"{_count(points)} positions x {orientations} orientation(s),",
