@@ -90,3 +90,13 @@ def test_view_refusals_are_one_line(tmp_path: Path, capsys: pytest.CaptureFixtur
     err = capsys.readouterr().err
     assert word in err and len(err.strip().splitlines()) == 1
     assert not html.exists()
+
+
+def test_a_design_that_does_not_assemble_is_not_exported(tmp_path, capsys):
+    # rods too short for the arms: the files would describe a robot no loader can close
+    out = tmp_path / "d.urdf"
+    argv = ["export-urdf", "--family", "delta", "--gamma", "0.2,0.05,0.3,0.2,0.1", "-o", str(out)]
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert "does not assemble" in err and len(err.strip().splitlines()) == 1
+    assert not out.exists()

@@ -143,3 +143,13 @@ def test_a_package_is_not_written_into_a_run_folder(tmp_path: Path, capsys) -> N
     assert _export(run, "--force") == 2
     assert "is a run folder" in one_line_error(capsys, "export-urdf")
     assert sorted(p.name for p in run.iterdir()) == before
+
+
+def test_a_package_of_another_robot_is_not_half_replaced(tmp_path, capsys):
+    # a Delta package, then the Hexa's --force into it: it would keep the Delta's URDF listed
+    pkg = tmp_path / "pkg"
+    assert main(["export-urdf", "--family", "delta", "--package", str(pkg)]) == 0
+    before = {p: p.read_bytes() for p in pkg.rglob("*") if p.is_file()}
+    assert main(["export-urdf", "--package", str(pkg), "--force"]) == 2
+    assert "urdf/delta.urdf" in capsys.readouterr().err
+    assert {p: p.read_bytes() for p in pkg.rglob("*") if p.is_file()} == before

@@ -49,12 +49,27 @@ def delta_design(args: argparse.Namespace) -> Any:
     return DeltaDesign.from_vector(values, **bodies)
 
 
+def assembled_at_home(design: Any) -> None:
+    """Refuse a design that does not assemble with every arm at its home angle: its files
+    would describe a robot no loader can close. Raises `InvalidDesignError` naming it."""
+    from hexa_pin.errors import HexaPinError, InvalidDesignError
+    from hexa_pin.families.delta import kinematics
+
+    try:
+        kinematics.home_position(design)
+    except HexaPinError as exc:
+        vector = ", ".join(f"{v:g}" for v in design.vector)
+        raise InvalidDesignError(f"the Delta [{vector}] m does not assemble at its home "
+                                 f"angles ({exc}); change --gamma") from None
+
+
 def export(args: argparse.Namespace) -> int:
     """`export-urdf --family delta`: -o OUT (URDF, and robot.yaml beside it) or --package."""
     from hexa_pin.families.delta.model import ROBOT_YAML_NAME, model_outputs
     from hexa_pin.io.files import Output, check_output_path, write_together
 
     design = delta_design(args)
+    assembled_at_home(design)
     if args.mjcf is not None:
         raise InvalidInputError("--mjcf is not written for --family delta yet; drop it")
     if args.package is not None:

@@ -100,6 +100,12 @@ def check_package_files(folder: Path, names: Sequence[str], force: bool,
             raise InvalidInputError(f"{_named(option, folder)} is a {kind} folder; write the "
                                     "package into a folder of its own")
     ours = listed_files(folder) or set()
+    others = sorted(ours - set(names))
+    if others:  # another robot's package (or another layout): replacing part of it mixes two
+        raise InvalidInputError(
+            f"{_named(option, folder)} holds a package hexa-pin wrote with other files "
+            f"({', '.join(others[:3])}{', ...' if len(others) > 3 else ''}); remove it or "
+            "choose another folder")
     for name in names:
         path = folder / name
         for sub in reversed(path.relative_to(folder).parents[:-1]):
