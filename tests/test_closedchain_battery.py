@@ -188,3 +188,10 @@ def test_bad_poses_and_shapes_are_refused_by_name(hexa, poses, word):
 def test_a_method_of_the_wrong_shape_is_named(hexa):
     with pytest.raises(hp.HexaPinError, match=r"JacobianTransposed.jacobian returned shape"):
         hp.verify_model(_wrong(JacobianTransposed, hexa), n_poses=2)
+
+
+@pytest.mark.parametrize("kwargs", [{"n_poses": 2.5}, {"n_poses": True}, {"seed": -1},
+                                    {"seed": "1"}])
+def test_counts_and_seeds_are_checked_by_name(hexa, kwargs):
+    with pytest.raises(hp.HexaPinError, match=next(iter(kwargs))):
+        hp.verify_model(hexa, **kwargs)

@@ -200,8 +200,11 @@ def verify_model(model: ClosedChainModel, poses: tuple[Any, Any] | None = None,
         ConvergenceError: no reference configuration.
     """
     _check_model(model)
-    if not 1 <= n_poses <= MAX_POSES:
-        raise InvalidInputError(f"n_poses={n_poses}; must be in [1, {MAX_POSES}]")
+    for name, value, low, high in (("n_poses", n_poses, 1, MAX_POSES),
+                                   ("seed", seed, 0, 2**63 - 1)):
+        if (isinstance(value, bool) or not isinstance(value, int | np.integer)
+                or not low <= value <= high):
+            raise InvalidInputError(f"{name}={value!r}; must be an integer in [{low}, {high}]")
     chain = load_closed_chain(Path(model.urdf), Path(model.closures), model.base_frame)
     mech = asm.mechanism(chain, model.platform_frame, int(model.dof))
     rng = np.random.default_rng(seed)
