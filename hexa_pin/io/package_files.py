@@ -86,6 +86,21 @@ def _relative(name: str) -> bool:
     return bool(parts) and not PurePosixPath(name).is_absolute() and ".." not in parts
 
 
+def check_package_dir(folder: Path, names: Sequence[str], force: bool,
+                      option: str = "--package") -> None:
+    """Refuse a package folder we may not write the files `names` into: no name, its parent
+    missing, not a folder, or `check_package_files`'s refusals. Raises InvalidInputError."""
+    folder = Path(folder)
+    if not folder.name or folder.name in (".", ".."):
+        raise InvalidInputError(f"{option} {str(folder)!r} has no folder name; give one")
+    if not folder.parent.is_dir():
+        raise InvalidInputError(
+            f"{option} {str(folder)!r}: folder {str(folder.parent)!r} does not exist")
+    if folder.is_symlink() or (folder.exists() and not folder.is_dir()):
+        raise InvalidInputError(f"{option} {str(folder)!r} exists and is not a folder")
+    check_package_files(folder, names, force, option)
+
+
 def check_package_files(folder: Path, names: Sequence[str], force: bool,
                         option: str = "--package") -> None:
     """Refuse to write files `names` (relative paths) into package folder `folder` where one

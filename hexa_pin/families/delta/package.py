@@ -22,7 +22,7 @@ from hexa_pin.families.delta.design import DeltaDesign
 from hexa_pin.families.delta.model import ROBOT_YAML_NAME, URDF_NAME, model_outputs
 from hexa_pin.io.files import Output
 from hexa_pin.io.package_files import (
-    check_package_files,
+    check_package_dir,
     cmake_lists,
     package_lock,
     package_xml,
@@ -81,15 +81,7 @@ of `closed_loop` between the two frames' parent joints and placements.
 
 def check_package_folder(folder: Path, force: bool, option: str = "--package") -> None:
     """Refuse a package folder (its parent missing, not a folder, files not ours)."""
-    folder = Path(folder)
-    if not folder.name or folder.name in (".", ".."):
-        raise InvalidInputError(f"{option} {str(folder)!r} has no folder name; give one")
-    if not folder.parent.is_dir():
-        raise InvalidInputError(
-            f"{option} {str(folder)!r}: folder {str(folder.parent)!r} does not exist")
-    if folder.is_symlink() or (folder.exists() and not folder.is_dir()):
-        raise InvalidInputError(f"{option} {str(folder)!r} exists and is not a folder")
-    check_package_files(folder, PACKAGE_FILES, force, option)
+    check_package_dir(folder, PACKAGE_FILES, force, option)
 
 
 def write_package(design: DeltaDesign, folder: Path, force: bool = False,

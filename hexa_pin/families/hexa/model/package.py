@@ -38,7 +38,7 @@ from hexa_pin.indices.binding import binding_constraint
 from hexa_pin.indices.settings import IndexSettings
 from hexa_pin.io.files import Output
 from hexa_pin.io.package_files import (
-    check_package_files,
+    check_package_dir,
     cmake_lists,
     package_lock,
     package_xml,
@@ -257,16 +257,8 @@ def readme(name: str, design: Design, scores: GlobalIndices, settings: IndexSett
 def check_package_folder(folder: Path, force: bool, option: str = "--package") -> None:
     """Refuse a package folder we may not write: missing parent, a file, or one where a file
     the package writes exists and is not one of ours (its manifest's), or is ours without
-    `force` (`package_files.check_package_files`)."""
-    folder = Path(folder)
-    if not folder.name or folder.name in (".", ".."):
-        raise InvalidInputError(f"{option} {str(folder)!r} has no folder name; give one")
-    if not folder.parent.is_dir():
-        raise InvalidInputError(
-            f"{option} {str(folder)!r}: folder {str(folder.parent)!r} does not exist")
-    if folder.is_symlink() or (folder.exists() and not folder.is_dir()):
-        raise InvalidInputError(f"{option} {str(folder)!r} exists and is not a folder")
-    check_package_files(folder, PACKAGE_FILES, force, option)
+    `force` (`hexa_pin.io.package_files.check_package_dir`)."""
+    check_package_dir(folder, PACKAGE_FILES, force, option)
 
 
 def write_package(design: Design, folder: Path, scores: GlobalIndices,
