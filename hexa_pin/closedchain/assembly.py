@@ -116,16 +116,10 @@ def assemble(mech: Mechanism, theta: Array, x: Array, R: Array | None, q0: Array
         A = _assembly_jacobian(mech, q, R is not None)[:, free]
         step = np.zeros(m.nv)
         step[free] = np.linalg.lstsq(A, -r, rcond=None)[0]
-        norm = float(np.linalg.norm(r))
-        for _ in range(30):
-            trial = pin.integrate(m, q, step)
-            r_trial = _assembly_residual(mech, trial, x, R)
-            if np.linalg.norm(r_trial) < norm:
-                q, r = trial, r_trial
-                break
-            step *= 0.5
-        else:
+        found = cc.backtrack(m, q, step, r, lambda t: _assembly_residual(mech, t, x, R))
+        if found is None:
             break
+        q, r = found
     raise ConvergenceError(
         f"no assembly at x={np.round(x, 6).tolist()} m with the model's angles (largest "
         f"gap {np.max(np.abs(r)):.3g} > {ASSEMBLY_TOL:g})")

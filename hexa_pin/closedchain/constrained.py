@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import contextlib
 import functools
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -200,20 +200,33 @@ def project(
         mu = PROJECTION_DAMPING * max(float(np.trace(JJ)), 1.0)
         step = np.zeros(m.nv)
         step[free] = -Jf.T @ np.linalg.solve(JJ + mu * np.eye(len(r)), r)
-        norm = float(np.linalg.norm(r))
-        for _ in range(30):
-            trial = pin.integrate(m, q, step)
-            r_trial = closure_residual(chain, trial)
-            if np.linalg.norm(r_trial) < norm:
-                q, r = trial, r_trial
-                break
-            step *= 0.5
-        else:
+        found = backtrack(m, q, step, r, lambda t: closure_residual(chain, t))
+        if found is None:
             break
+        q, r = found
     raise ConvergenceError(
         f"projection onto the loop closures did not converge in {max_iter} iterations "
         f"(largest gap {np.max(np.abs(r)):.3g} m > {tol:g} m); try a closer start"
     )
+
+
+#: Halvings of a Gauss–Newton step before it counts as making no progress (2⁻³⁰ of it).
+BACKTRACK_HALVINGS = 30
+
+
+def backtrack(model: pin.Model, q: Array, step: Array, r: Array,
+              residual: Callable[[Array], Array]) -> tuple[Array, Array] | None:
+    """The first of step, step/2, step/4, ... (`BACKTRACK_HALVINGS` at most) from q whose
+    residual is smaller than r's (2-norm): (the new q, its residual), or None if none is."""
+    norm = float(np.linalg.norm(r))
+    step = np.array(step, dtype=float)
+    for _ in range(BACKTRACK_HALVINGS):
+        trial = pin.integrate(model, q, step)
+        r_trial = residual(trial)
+        if np.linalg.norm(r_trial) < norm:
+            return trial, r_trial
+        step *= 0.5
+    return None
 
 
 def null_space_from_jacobian(Jc: Array, independent: Indices) -> Array:

@@ -102,12 +102,9 @@ def _warn_unreachable(args: argparse.Namespace, design: Design) -> None:
 
 
 def _package(args: argparse.Namespace, design: Design) -> int:
-    from hexa_pin.families.hexa.model.package import (
-        check_package_folder,
-        package_lock,
-        write_package,
-    )
+    from hexa_pin.families.hexa.model.package import check_package_folder, write_package
     from hexa_pin.indices import global_indices
+    from hexa_pin.io.package_files import package_lock
 
     if args.mjcf is not None:
         raise InvalidInputError("--package writes its own mjcf/hexa.xml; drop --mjcf")

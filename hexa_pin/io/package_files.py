@@ -20,7 +20,7 @@ import json
 import os
 import stat
 from collections.abc import Iterator, Sequence
-from contextlib import contextmanager, suppress
+from contextlib import contextmanager, nullcontext, suppress
 from pathlib import Path, PurePosixPath
 
 from hexa_pin.errors import InvalidInputError
@@ -212,3 +212,15 @@ find_package(ament_cmake REQUIRED)
 install(DIRECTORY {folders} DESTINATION share/${{PROJECT_NAME}})
 ament_package()
 """
+
+
+def write_package_set(folder: Path, outputs: Sequence[Output], force: bool,
+                      lock: bool = True) -> None:
+    """`write_package_files` under the package's lock (unless the caller holds it: `lock`
+    False), a failed write one `InvalidInputError` naming the folder."""
+    with package_lock(folder) if lock else nullcontext():
+        try:
+            write_package_files(folder, outputs, force)
+        except OSError as exc:
+            raise InvalidInputError(
+                f"--package {str(folder)!r}: cannot write ({exc.strerror})") from None

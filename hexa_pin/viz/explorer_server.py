@@ -174,12 +174,9 @@ class _Explorer:
     def export(self, request: ExportRequest) -> Path:
         """Write the package the page asks for: a front design by rank when its γ is the
         front's, else the slider's γ; under the package's lock, as `export-urdf --package`."""
-        from hexa_pin.families.hexa.model.package import (
-            check_package_folder,
-            package_lock,
-            write_package,
-        )
+        from hexa_pin.families.hexa.model.package import check_package_folder, write_package
         from hexa_pin.indices import global_indices
+        from hexa_pin.io.package_files import package_lock
 
         folder, force, rank = request.folder, request.force, request.rank
         with package_lock(folder, "folder"):

@@ -14,19 +14,16 @@ Written as one set under the package's lock, with hexa-pin's manifest of its fil
 from __future__ import annotations
 
 import re
-from contextlib import nullcontext
 from pathlib import Path
 
-from hexa_pin.errors import InvalidInputError
 from hexa_pin.families.delta.design import DeltaDesign
 from hexa_pin.families.delta.model import ROBOT_YAML_NAME, URDF_NAME, model_outputs
 from hexa_pin.io.files import Output
 from hexa_pin.io.package_files import (
     check_package_dir,
     cmake_lists,
-    package_lock,
     package_xml,
-    write_package_files,
+    write_package_set,
 )
 
 URDF = f"urdf/{URDF_NAME}"
@@ -110,10 +107,5 @@ def write_package(design: DeltaDesign, folder: Path, force: bool = False,
     outputs = [*model_outputs(design, folder / "urdf", mount, "--package"),
                *(Output(folder / rel, text.encode("utf-8"), "--package")
                  for rel, text in texts.items())]
-    with package_lock(folder) if lock else nullcontext():
-        try:
-            write_package_files(folder, outputs, force)
-        except OSError as exc:
-            raise InvalidInputError(
-                f"--package {str(folder)!r}: cannot write ({exc.strerror})") from None
+    write_package_set(folder, outputs, force, lock)
     return folder

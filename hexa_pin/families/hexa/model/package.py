@@ -23,13 +23,11 @@ from __future__ import annotations
 import math
 import re
 from collections.abc import Mapping
-from contextlib import nullcontext
 from pathlib import Path
 from typing import Any
 
 import yaml
 
-from hexa_pin.errors import InvalidInputError
 from hexa_pin.families.hexa.design import Design
 from hexa_pin.families.hexa.loads import DEFAULT_MOUNT
 from hexa_pin.families.hexa.model.closures import hexa_closures
@@ -40,9 +38,8 @@ from hexa_pin.io.files import Output
 from hexa_pin.io.package_files import (
     check_package_dir,
     cmake_lists,
-    package_lock,
     package_xml,
-    write_package_files,
+    write_package_set,
 )
 
 URDF = "urdf/hexa.urdf"
@@ -304,10 +301,5 @@ def write_package(design: Design, folder: Path, scores: GlobalIndices,
     outputs = [*model_outputs(design, folder / URDF, mount),
                *(Output(folder / rel, text.encode("utf-8"), "--package")
                  for rel, text in texts.items())]
-    with package_lock(folder) if lock else nullcontext():
-        try:
-            write_package_files(folder, outputs, force)
-        except OSError as exc:
-            raise InvalidInputError(
-                f"--package {str(folder)!r}: cannot write ({exc.strerror})") from None
+    write_package_set(folder, outputs, force, lock)
     return folder
