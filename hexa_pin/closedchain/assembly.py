@@ -17,6 +17,7 @@ from numpy.typing import NDArray
 from scipy.linalg import lapack
 
 from hexa_pin.closedchain import constrained as cc
+from hexa_pin.closedchain.newton import backtrack
 from hexa_pin.errors import ConvergenceError, InvalidInputError, ModelFileError
 
 Array = NDArray[np.float64]
@@ -116,7 +117,7 @@ def assemble(mech: Mechanism, theta: Array, x: Array, R: Array | None, q0: Array
         A = _assembly_jacobian(mech, q, R is not None)[:, free]
         step = np.zeros(m.nv)
         step[free] = np.linalg.lstsq(A, -r, rcond=None)[0]
-        found = cc.backtrack(m, q, step, r, lambda t: _assembly_residual(mech, t, x, R))
+        found = backtrack(m, q, step, r, lambda t: _assembly_residual(mech, t, x, R))
         if found is None:
             break
         q, r = found

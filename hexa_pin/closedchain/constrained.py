@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import contextlib
 import functools
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -26,6 +26,7 @@ import pinocchio as pin
 from numpy.typing import NDArray
 from scipy.linalg import lapack
 
+from hexa_pin.closedchain.newton import backtrack
 from hexa_pin.errors import ConvergenceError, InvalidInputError, ModelFileError, SingularPoseError
 
 Array = NDArray[np.float64]
@@ -208,25 +209,6 @@ def project(
         f"projection onto the loop closures did not converge in {max_iter} iterations "
         f"(largest gap {np.max(np.abs(r)):.3g} m > {tol:g} m); try a closer start"
     )
-
-
-#: Halvings of a Gauss–Newton step before it counts as making no progress (2⁻³⁰ of it).
-BACKTRACK_HALVINGS = 30
-
-
-def backtrack(model: pin.Model, q: Array, step: Array, r: Array,
-              residual: Callable[[Array], Array]) -> tuple[Array, Array] | None:
-    """The first of step, step/2, step/4, ... (`BACKTRACK_HALVINGS` at most) from q whose
-    residual is smaller than r's (2-norm): (the new q, its residual), or None if none is."""
-    norm = float(np.linalg.norm(r))
-    step = np.array(step, dtype=float)
-    for _ in range(BACKTRACK_HALVINGS):
-        trial = pin.integrate(model, q, step)
-        r_trial = residual(trial)
-        if np.linalg.norm(r_trial) < norm:
-            return trial, r_trial
-        step *= 0.5
-    return None
 
 
 def null_space_from_jacobian(Jc: Array, independent: Indices) -> Array:
