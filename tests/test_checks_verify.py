@@ -19,3 +19,21 @@ def test_tolerance_breach_fails_the_report():
                     tolerances=strict)
     assert not report.passed
     assert report.failures[0].startswith("jacobian_max_rel_err=")
+
+
+def test_the_rows_are_the_batterys_on_the_analytic_model(monkeypatch):
+    """verify runs the battery on the Hexa's analytic model: the paper's M given as the model's
+    fails the exact-M and energy rows (by ~1e-4, the rods' spin) and nothing else moves."""
+    from hexa_pin.families.hexa import battery_model
+    from hexa_pin.families.hexa.mass_matrix import mass_matrix
+
+    designs = [Design.from_gamma(PAPER_DESIGN_60)]
+    good = verify(designs, 6, np.random.default_rng(1))
+    monkeypatch.setattr(battery_model.HexaBatteryModel, "mass_matrix",
+                        lambda self, x, R: mass_matrix(self.design, x, R, model="paper"))
+    bad = verify(designs, 6, np.random.default_rng(1))
+    assert good.passed and not bad.passed
+    failed = {f.split("=")[0] for f in bad.failures}
+    assert failed == {"mass_exact_max_rel_err", "energy_max_rel_err"}, bad.failures
+    assert bad.mass_exact_max_rel_err > 1e-6
+    assert bad.jacobian_max_rel_err == good.jacobian_max_rel_err

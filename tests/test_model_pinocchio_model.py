@@ -8,7 +8,6 @@ import pytest
 from helpers import assert_close, sample_poses
 
 from hexa_pin.checks.verify import (
-    CLOSURE_TOL,
     ENERGY_TOL,
     FORWARD_DYNAMICS_TOL,
     JACOBIAN_TOL,
@@ -33,6 +32,9 @@ from hexa_pin.families.hexa.paper import PAPER_DESIGN_60
 
 TILT_DEG = 5.0
 POSES = 6
+#: The analytic assembly places every joint in closed form: the loops close to rounding of
+#: ~1 m coordinates (3e-16 seen).
+ASSEMBLY_GAP = 1e-12
 #: IK then FK by projection: the projection stops at 1e-13 m gaps, so poses agree to ~1e-12.
 FK_TOL = 1e-10
 #: Universal-joint axes from Pinocchio's composed placements: their right angles and h vs
@@ -55,7 +57,7 @@ def test_assembled_configurations_close_every_loop(designs):
         hexa = build_hexa(design)
         x, R = sample_poses(design, rng, POSES, TILT_DEG)
         for q in assemble(hexa, x, R):
-            assert np.max(np.abs(cc.closure_residual(hexa.chain, q))) <= CLOSURE_TOL
+            assert np.max(np.abs(cc.closure_residual(hexa.chain, q))) <= ASSEMBLY_GAP
 
 
 def test_universal_joint_axes_are_normal_to_the_rod(designs):

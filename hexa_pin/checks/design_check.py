@@ -1,17 +1,27 @@
-"""Every per-pose check of one design: the analytic model against Pinocchio's closed chain and
-finite differences at given poses (what `verify` runs for each design; see its docstring)."""
+"""Every per-pose check of one design (what `verify` runs for each design; see its doc).
+
+The rows every closed chain has come from the battery (`hexa_pin.closedchain.battery`) run
+on the Hexa's analytic model (`hexa_pin.families.hexa.battery_model`) at the design's
+poses, on the URDF and `robot.yaml` the design renders: closure, J and its finite
+differences, M, energy, inverse and forward dynamics, power balance. The Hexa's own rows
+then use the battery's assemblies: the paper's M, the departures by body group, the
+constraint margins, and the payload in the inverse dynamics (`PAYLOAD_POSES` poses).
+"""
 
 from __future__ import annotations
 
 import dataclasses
+import tempfile
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from hexa_pin.checks.poses import fd_jacobian, rel_err
+from hexa_pin.closedchain.report import rel_err
+from hexa_pin.errors import VerificationError
 from hexa_pin.families.hexa.constraints import ConstraintLimits, pose_margins
 from hexa_pin.families.hexa.design import Design
 from hexa_pin.families.hexa.geometry import Geometry
@@ -19,6 +29,11 @@ from hexa_pin.families.hexa.kinematics import leg_state
 from hexa_pin.families.hexa.mass_matrix import mass_matrix_from_state
 
 Array = NDArray[np.float64]
+
+#: Poses per design whose inverse dynamics is checked with `VERIFY_PAYLOAD` on the platform
+#: (alternately ceiling- and floor-mounted): the protocol's torques take no payload, and a
+#: payload's terms are the same formula at every pose.
+PAYLOAD_POSES = 4
 
 
 @dataclass(frozen=True)
@@ -35,8 +50,8 @@ class PoseErrors:
     reach: Array
     joint_angles: Array
     clearances: Array
-    inverse_dynamics: Array  # checks.dynamics: Sᵀ rnea and constraintDynamics
-    power_balance: Array  # checks.power, along one motion
+    inverse_dynamics: Array  # the battery's, and with the payload (`PAYLOAD_POSES`)
+    power_balance: Array
     departures_paper: dict[str, Array]
     departures_exact: dict[str, Array]
 
@@ -63,99 +78,142 @@ def _analytic_parts(geom: Geometry, state: Any) -> dict[str, dict[str, Array]]:
     return out
 
 
-def check_design(
-    design: Design, x: Array, R: Array, rng: np.random.Generator,
-    progress: Callable[[int], None] | None = None,
-) -> PoseErrors:
-    """All per-pose checks of one design at poses (x, R)."""
-    from hexa_pin.checks.dynamics import verify_dynamics
-    from hexa_pin.checks.margins import pinocchio_margins, pinocchio_reach
-    from hexa_pin.closedchain import constrained as cc
-    from hexa_pin.families.hexa.model.pinocchio_model import (
-        assemble,
-        build_hexa,
-        null_space_and_twist_map,
-        place_platform,
-    )
+def _battery(hexa: Any, x: Array, R: Array, rng: np.random.Generator,
+             progress: Callable[[int], object] | None) -> tuple[dict[str, Array], Any]:
+    """The battery's errors per row (N,) at the poses, and its references (`References`)."""
+    from hexa_pin.closedchain import assembly as asm
+    from hexa_pin.closedchain import pinocchio_route as pr
+    from hexa_pin.closedchain.loading import load_closed_chain
+    from hexa_pin.closedchain.tolerances import FD_STEP
+    from hexa_pin.families.hexa.battery_model import hexa_battery_model
+    from hexa_pin.families.hexa.model.pinocchio_model import assemble
 
-    geom = Geometry.of(design)
-    state = leg_state(geom, x, R)
-    J_a = state.J
-    parts = _analytic_parts(geom, state)
-    M_exact = np.sum(list(parts["exact"].values()), axis=0)
-    M_paper = np.sum(list(parts["paper"].values()), axis=0)
-    J_fd = fd_jacobian(design, x, R)
+    with tempfile.TemporaryDirectory(prefix="hexa-pin-verify-") as folder:
+        # not re-read by yourdfpy: the battery's Pinocchio reads them, and export checks its own
+        model = hexa_battery_model(hexa.design, Path(folder), check=False)
+        chain = load_closed_chain(model.urdf, model.closures, model.base_frame)
+    mech = asm.mechanism(chain, model.platform_frame, model.dof)
+    # the design's working mode at its first (regular) pose: the branch FK must keep
+    q_ref = assemble(hexa, x[:1], R[:1])[0]
+    refs = pr.references(model, mech, q_ref, x, R, rng, progress)
+    errors = pr.model_errors(model, mech, refs, x, R, FD_STEP)
+    out = {}
+    for name, (err, _) in errors.items():
+        assert err is not None  # the Hexa's model gives every method
+        out[name] = err
+    return out, refs
 
-    hexa = build_hexa(design)
-    chain = hexa.chain
-    names = [chain.model.names[j] for j in range(chain.model.njoints)]
-    groups = {
+
+def _body_groups(names: Sequence[str]) -> dict[str, list[int]]:
+    return {
         "platform": [j for j, s in enumerate(names) if s == "platform_joint"],
         "arms": [j for j, s in enumerate(names) if s.startswith("motor_")],
         "rods": [j for j, s in enumerate(names) if s.endswith("_b")],
     }
-    qs = assemble(hexa, x, R)
-    n = len(x)
-    J_p, M_p, closure = np.empty((n, 6, 6)), np.empty((n, 6, 6)), np.empty(n)
-    fwd, energy = np.empty(n), np.empty(n)
-    body = {g: np.empty((n, 6, 6)) for g in groups}
-    zero_v = np.zeros(chain.model.nv)
-    for k, q in enumerate(qs):
-        closure[k] = np.max(np.abs(cc.closure_residual(chain, q)))
-        S, twist = null_space_and_twist_map(hexa, q)
-        J_p[k] = np.linalg.inv(twist)
-        M_p[k] = cc.reduced_mass(chain, q, S)
-        per_body = cc.body_reduced_masses(chain, q, S)
+
+
+def check_design(
+    design: Design, x: Array, R: Array, rng: np.random.Generator,
+    progress: Callable[[int], object] | None = None,
+) -> PoseErrors:
+    """All per-pose checks of one design at regular poses x (N, 3) [m], R (N, 3, 3).
+
+    Raises:
+        VerificationError: a pose the battery could not assemble, or a rendered URDF whose
+            joints are not the Hexa model's.
+    """
+    from hexa_pin.checks.margins import pinocchio_margins, pinocchio_reach
+    from hexa_pin.closedchain import constrained as cc
+    from hexa_pin.families.hexa.model.pinocchio_model import build_hexa, place_platform
+
+    hexa = build_hexa(design)
+    battery, refs = _battery(hexa, x, R, rng, progress)
+    if not np.all(refs.assembled):
+        k = int(np.flatnonzero(~refs.assembled)[0])
+        raise VerificationError(f"pose #{k} x={x[k].tolist()} m did not assemble on the "
+                                "URDF the design renders")
+    chain = hexa.chain
+    names = [chain.model.names[j] for j in range(chain.model.njoints)]
+    if refs.q.shape[1] != chain.model.nq:
+        raise VerificationError("the rendered URDF's joints are not the Hexa model's")
+    groups = _body_groups(names)
+    geom = Geometry.of(design)
+    state = leg_state(geom, x, R)
+    parts = _analytic_parts(geom, state)
+    M_paper = np.sum(list(parts["paper"].values()), axis=0)
+    body = {g: np.empty((len(x), 6, 6)) for g in groups}
+    for k, q in enumerate(refs.q):
+        per_body = cc.body_reduced_masses(chain, q, cc.null_space_map(chain, q))
         for g, joints in groups.items():
             body[g][k] = per_body[joints].sum(axis=0)
-        responses = np.stack(
-            [
-                cc.constrained_accelerations(
-                    chain, q, zero_v, cc.actuated_torque_vector(chain, e), with_gravity=False
-                )[chain.actuated_v]
-                for e in np.eye(6)
-            ],
-            axis=-1,
-        )
-        fwd[k] = rel_err(responses, np.linalg.inv(M_exact[k]))
-        rate = rng.normal(size=6)
-        ke_pin = cc.kinetic_energy(chain, q, S @ rate)
-        energy[k] = abs(0.5 * rate @ M_exact[k] @ rate - ke_pin) / ke_pin
-        if progress is not None:
-            progress(1)
-    scale = np.max(np.abs(M_p), axis=(-1, -2))
+    scale = np.max(np.abs(refs.M), axis=(-1, -2))
     limits = ConstraintLimits()
-    margins_p = pinocchio_margins(hexa, qs, limits)
+    margins_p = pinocchio_margins(hexa, refs.q, limits)
     margins_a = pose_margins(geom, state, limits)
     # the same poses lifted beyond every rod's reach: the model's reach needs no closed legs
     lifted = x + np.array([0.0, 0.0, design.l1 + design.l2])
     reach_p = pinocchio_reach(hexa, place_platform(hexa, lifted, R))
     reach_a = pose_margins(geom, leg_state(geom, lifted, R), limits)["reach"]
-    # own generator: the random motions must not shift the main run's random stream
-    inv_dyn, power = verify_dynamics(hexa, x, R, rng.spawn(1)[0])
 
     def worst_diff(keys: Sequence[str]) -> Array:
         return np.max([np.abs(margins_p[k] - margins_a[k]) for k in keys], axis=0)
 
     def dep(model: str) -> dict[str, Array]:
-        return {
-            g: np.max(np.abs(parts[model][g] - body[g]), axis=(-1, -2)) / scale for g in groups
-        }
+        return {g: np.max(np.abs(parts[model][g] - body[g]), axis=(-1, -2)) / scale
+                for g in groups}
 
     return PoseErrors(
-        jacobian=rel_err(J_a, J_p),
-        jacobian_fd=rel_err(J_fd, J_a),
-        mass_exact=rel_err(M_exact, M_p),
-        mass_paper=rel_err(M_paper, M_p),
-        forward_dynamics=fwd,
-        energy=energy,
-        closure=closure,
+        jacobian=battery["jacobian"],
+        jacobian_fd=battery["jacobian_fd"],
+        mass_exact=battery["mass"],
+        mass_paper=rel_err(M_paper, refs.M),
+        forward_dynamics=battery["forward_dynamics"],
+        energy=battery["energy"],
+        closure=battery["closure"],
         reach=np.maximum(worst_diff(["reach"]),
                          np.abs(reach_p - reach_a) / np.maximum(1.0, np.abs(reach_a))),
         joint_angles=worst_diff(["universal_joint", "spherical_joint"]),
         clearances=worst_diff(["rod_clearance", "arm_clearance"]),
-        inverse_dynamics=inv_dyn,
-        power_balance=power,
+        inverse_dynamics=_with_payload(hexa, x, R, rng, battery["inverse_dynamics"]),
+        power_balance=battery["power_balance"],
         departures_paper=dep("paper"),
         departures_exact=dep("exact"),
     )
+
+
+def _with_payload(hexa: Any, x: Array, R: Array, rng: np.random.Generator,
+                  errors: Array) -> Array:
+    """`errors` with, at the first `PAYLOAD_POSES` poses, the worst of the payload checks
+    (`hexa_pin.checks.dynamics.compare_inverse_dynamics`) at random fast motions."""
+    from hexa_pin.checks.dynamics import (
+        VERIFY_MOTION,
+        VERIFY_PAYLOAD,
+        compare_inverse_dynamics,
+        random_motions,
+    )
+    from hexa_pin.families.hexa.loads import CEILING_GRAVITY, FLOOR_GRAVITY
+
+    out = np.array(errors, dtype=float)
+    k = min(PAYLOAD_POSES, len(x))
+    # own generator: the payload's motions must not shift the main run's random stream
+    v, w, a, al = random_motions(rng.spawn(1)[0], k, *VERIFY_MOTION.values())
+    for idx, gravity in ((np.arange(0, k, 2), CEILING_GRAVITY),
+                         (np.arange(1, k, 2), FLOOR_GRAVITY)):
+        if idx.size:
+            e = compare_inverse_dynamics(hexa, x[idx], v[idx], a[idx], R[idx], w[idx],
+                                         al[idx], gravity, VERIFY_PAYLOAD)
+            out[idx] = np.maximum(out[idx], np.max([e.torque, e.linear, e.angular], axis=0))
+    return out
+
+
+def paper_mass_errors(design: Design, x: Array, R: Array) -> Array:
+    """The paper's M against Sᵀ M S (N,) at poses (x, R): `verify --radius-sweep`'s row."""
+    from hexa_pin.closedchain import constrained as cc
+    from hexa_pin.families.hexa.model.pinocchio_model import assemble, build_hexa
+
+    hexa = build_hexa(design)
+    M_paper = mass_matrix_from_state(Geometry.of(design), leg_state(Geometry.of(design), x, R),
+                                     "paper")
+    M_p = np.array([cc.reduced_mass(hexa.chain, q, cc.null_space_map(hexa.chain, q))
+                    for q in assemble(hexa, x, R)])
+    return rel_err(M_paper, M_p)

@@ -178,47 +178,11 @@ def random_motions(
     return out[0], out[1], out[2], out[3]
 
 
-#: The motions `verify_dynamics` checks at: speeds up to 1 m/s and 2 rad/s, accelerations up
-#: to 10 m/s² and 20 rad/s² (a fast pick-and-place Hexa's), random directions.
+#: The motions of verify's payload check (`hexa_pin.checks.design_check`): speeds up to
+#: 1 m/s and 2 rad/s, accelerations up to 10 m/s² and 20 rad/s² (a fast pick-and-place
+#: Hexa's), random directions.
 VERIFY_MOTION = {"speed": 1.0, "accel": 10.0, "spin": 2.0, "spin_accel": 20.0}
-#: The payload on half of verify's poses: off the platform's centre, with a full inertia.
+#: verify's payload: off the platform's centre, with a full inertia.
 VERIFY_PAYLOAD = Payload(
     0.5, (0.01, -0.02, 0.03), ((2e-4, 1e-5, 0.0), (1e-5, 3e-4, 2e-5), (0.0, 2e-5, 4e-4))
 )
-#: Samples of verify's power-balance motion (one second about a design's first pose).
-POWER_SAMPLES = 11
-
-
-def verify_dynamics(
-    hexa: HexaModel, x: Array, R: Array, rng: np.random.Generator
-) -> tuple[Array, Array]:
-    """verify's two dynamics rows for one design: per pose (N,) the worst of the Pinocchio
-    checks at a random motion (payload on every other pose, gravity both ways in turn), and
-    the power balance (`hexa_pin.checks.power`) along a smooth motion about the first pose
-    with the payload, ceiling-mounted (5 mm and 2° about the pose, less if that leaves the
-    regular poses; empty if even 0.05 mm does)."""
-    from hexa_pin.checks.power import power_balance, smooth_motion
-    from hexa_pin.errors import HexaPinError
-    from hexa_pin.families.hexa.loads import CEILING_GRAVITY, FLOOR_GRAVITY
-
-    n = len(x)
-    v, w, a, al = random_motions(rng, n, *VERIFY_MOTION.values())
-    errors = np.empty(n)
-    for k in range(4):
-        idx = np.arange(k, n, 4)
-        if idx.size == 0:
-            continue
-        e = compare_inverse_dynamics(
-            hexa, x[idx], v[idx], a[idx], R[idx], w[idx], al[idx],
-            CEILING_GRAVITY if k < 2 else FLOOR_GRAVITY, VERIFY_PAYLOAD if k % 2 else NO_PAYLOAD,
-        )
-        errors[idx] = np.max([e.torque, e.linear, e.angular], axis=0)
-    for scale in (1.0, 0.1, 0.01):  # smaller motions if one leaves the regular poses
-        motion = smooth_motion(rng, x[0], R[0], amplitude=0.005 * scale, angle_deg=2.0 * scale)
-        try:
-            power = power_balance(hexa.design, motion, np.linspace(0.0, 1.0, POWER_SAMPLES),
-                                  CEILING_GRAVITY, VERIFY_PAYLOAD)
-        except HexaPinError:
-            continue
-        return errors, power
-    return errors, np.empty(0)

@@ -20,7 +20,11 @@ FD_STEP = 1e-7
 #: Sampled poses keep the serial measure (kinematics.LegState; ~ sine of how far a leg is
 #: from stretched/folded) above POSE_MIN_SERIAL (about 3 degrees) and the parallel measure
 #: above POSE_MIN_PARALLEL: the checks compare regular poses, and near singularities every
-#: relative error grows like a power of 1/measure (see FD_TOL).
+#: relative error grows like a power of 1/measure. Central differences the most: near the
+#: serial singularity θ(x) behaves like the square root of the reach margin, so their
+#: truncation error h² |θ‴| / 6 grows like 1/measure⁵; at measure 0.05 it is ~2e-8 for
+#: h = 1e-7, where rounding (eps |θ| / h ~ 1e-8 rad/m) is of the same size, so the battery's
+#: 1e-6 (`TOLERANCES["jacobian_fd"]`) holds with a margin of ~50.
 POSE_MIN_SERIAL = 0.05
 POSE_MIN_PARALLEL = 1e-3
 POSE_BATCHES = 20

@@ -1,13 +1,17 @@
-"""Analytic model vs Pinocchio's closed chain (and vs finite differences): a report.
+"""The Hexa's `verify`: the closed-chain battery run on its analytic model, and its own rows.
 
-Each pose is checked for J (analytic vs the null space of Pinocchio's constraint Jacobian,
-and vs central differences of the IK), M (`exact` and `paper` vs Sᵀ M S), forward dynamics
-(constraintDynamics at zero velocity, gravity off, unit motor torques vs M_exact⁻¹), and
-kinetic energy (½ θ̇ᵀ M θ̇ vs the sum over Pinocchio's bodies at a random θ̇), and the
-constraint margins (reach from the model's elbow circles, also out of reach, joint angles
-from its frames, link clearances from coal on the links' capsules; `hexa_pin.checks.margins`),
-which are compared in absolute terms (reach relative to max(1, |margin|)). With the `mujoco`
-extra, the exported MJCF's M and inverse dynamics in MuJoCo too (`hexa_pin.checks.verify_mujoco`).
+For each design, at regular poses of the paper's box, the battery
+(`hexa_pin.closedchain.battery`, on the URDF and `robot.yaml` the design renders) checks
+the closure (IK, then FK by projection, gives the pose back), J against Pinocchio and
+against central differences of the IK, the exact M against Sᵀ M S, the kinetic energy, the
+inverse dynamics against Sᵀ rnea (at the URDF's gravity and a second one), the forward
+dynamics (`constraintDynamics` of the model's τ gives θ̈ back) and the power balance. The
+Hexa's own rows (`hexa_pin.checks.design_check`) add the paper's M, its departures by body
+group, the payload in the torques, and the constraint margins (reach from the model's
+elbow circles, also out of reach, joint angles from its frames, link clearances from coal on
+the links' capsules; `hexa_pin.checks.margins`), compared in absolute terms (reach relative
+to max(1, |margin|)). With MuJoCo, the exported MJCF's M and inverse dynamics in MuJoCo too
+(`hexa_pin.checks.verify_mujoco`).
 
 Relative error of a pose = max|A - B| / max|B| over the matrix (or vector) entries, B the
 reference (Pinocchio, or the analytic J for finite differences); each key reports the worst
@@ -25,13 +29,14 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from hexa_pin.checks.design_check import PoseErrors, check_design
+from hexa_pin.checks.design_check import PoseErrors, check_design, paper_mass_errors
 from hexa_pin.checks.dynamics import INVERSE_DYNAMICS_TOL
 from hexa_pin.checks.motion import check_move, move_summary, worst_move
 from hexa_pin.checks.mujoco_tolerances import MJCF_REL_TOL, MUJOCO_DYNAMICS_TOL
 from hexa_pin.checks.poses import FD_STEP, sample_poses
 from hexa_pin.checks.power import POWER_BALANCE_TOL
 from hexa_pin.checks.verify_mujoco import mujoco_available, mujoco_rows
+from hexa_pin.closedchain.tolerances import TOLERANCES
 from hexa_pin.errors import InvalidInputError, UnreachablePoseError
 from hexa_pin.families.hexa.design import Design
 
@@ -39,25 +44,13 @@ Array = NDArray[np.float64]
 #: Each checked design with its poses: positions (N, 3) [m], rotations (N, 3, 3).
 Posed = list[tuple[Design, Array, Array]]
 
-#: Analytic J vs Pinocchio: both are exact, so only rounding separates them (observed
-#: ~1e-14); 1e-9 leaves room for ill-conditioned poses of random designs.
-JACOBIAN_TOL = 1e-9
-#: Central differences of the IK. Near the serial singularity (leg stretched or folded) θ(x)
-#: behaves like the square root of the reach margin, so the truncation error h² |θ‴| / 6
-#: grows like 1/serial_measure⁵: at measure 0.05 it is ~2e-6 for h = 1e-6 but ~2e-8 for
-#: h = 1e-7, where rounding (eps |θ| / h ~ 1e-8 rad/m) is of the same size. 1e-6 then holds
-#: with a margin of ~50 on the poses sampled (serial measure >= POSE_MIN_SERIAL).
-FD_TOL = 1e-6
-#: Exact analytic M vs Sᵀ M S: both exact (observed ~1e-15).
-MASS_EXACT_TOL = 1e-9
-#: constraintDynamics solves a KKT system whose accuracy follows the condition of the
-#: dependent block of the constraint Jacobian (20 to 1e3 at sampled poses, more near a
-#: parallel singularity): looser than M's, observed ~1e-14 to 1e-12.
-FORWARD_DYNAMICS_TOL = 1e-8
-#: ½ θ̇ᵀ M θ̇ vs the sum over Pinocchio bodies: both exact (observed ~1e-14).
-ENERGY_TOL = 1e-9
-#: Assembled configurations close every loop to rounding of ~1 m coordinates.
-CLOSURE_TOL = 1e-12
+#: The rows the battery computes are held to its named tolerances (`TOLERANCES`' reasons).
+JACOBIAN_TOL = TOLERANCES["jacobian"]
+FD_TOL = TOLERANCES["jacobian_fd"]
+MASS_EXACT_TOL = TOLERANCES["mass"]
+FORWARD_DYNAMICS_TOL = TOLERANCES["forward_dynamics"]
+ENERGY_TOL = TOLERANCES["energy"]
+CLOSURE_TOL = TOLERANCES["closure"]
 #: Reach margins, analytic (eq. 13's 1 - |c|/sqrt(a²+b²)) vs the elbow circle of the model's
 #: points, at the poses and at the same poses lifted out of reach, relative to max(1, |margin|)
 #: (it is large and negative far out of reach): both exact (observed ~1e-15 and ~1e-14).
@@ -237,9 +230,7 @@ def _check_designs(
         results.append(check_design(design, x, R, rng, progress))
         posed.append((design, x, R))
         for radius in radius_sweep:
-            # own generator: the sweep must not shift the main run's random stream
-            swept = check_design(design.replace(link_radius=radius), x, R, np.random.default_rng(0))
-            sweep_rows[radius].append(swept.mass_paper)
+            sweep_rows[radius].append(paper_mass_errors(design.replace(link_radius=radius), x, R))
         used += len(x)
         if used >= poses:
             break

@@ -17,7 +17,7 @@ from numpy.typing import NDArray
 from scipy.linalg import lapack
 
 from hexa_pin.closedchain import constrained as cc
-from hexa_pin.closedchain.newton import backtrack
+from hexa_pin.closedchain.newton import backtrack, polish
 from hexa_pin.errors import ConvergenceError, InvalidInputError, ModelFileError
 
 Array = NDArray[np.float64]
@@ -29,7 +29,10 @@ ASSEMBLY_MAX_ITER = 100
 #: Forward kinematics moves the actuated angles from the reference configuration to the
 #: target in steps of at most this [rad], projecting after each: every projection then
 #: starts close enough to stay on the reference configuration's branch.
-CONTINUATION_STEP = 0.05
+CONTINUATION_STEP = 0.1
+#: The projections on the way to the last step stop at this gap [m], unpolished: they only
+#: keep the branch; the last one meets `ASSEMBLY_TOL` and is polished to rounding.
+CONTINUATION_TOL = 1e-8
 LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
 
@@ -98,26 +101,34 @@ def _assembly_jacobian(mech: Mechanism, q: Array, rotation: bool) -> Array:
 
 
 def assemble(mech: Mechanism, theta: Array, x: Array, R: Array | None, q0: Array,
-             free_actuated: bool = False) -> Array:
+             free_actuated: bool = False, polished: bool = True) -> Array:
     """The configuration with actuated angles `theta` and the platform at (x, R) that closes
     every loop, by Gauss–Newton on the passive joints from q0.
 
     R None prescribes the position only (dof 3). With `free_actuated` the actuated joints
-    move too (from `theta`): the pose alone fixes the configuration. Raises
+    move too (from `theta`): the pose alone fixes the configuration. Polished to rounding
+    once below `ASSEMBLY_TOL` (`newton.polish`) unless `polished` is False. Raises
     `ConvergenceError` when the gaps stay above `ASSEMBLY_TOL` (no such assembly near q0).
     """
     chain, m = mech.chain, mech.chain.model
     q = np.array(q0, dtype=float)
     q[mech.actuated_q] = theta
     free = np.arange(m.nv) if free_actuated else chain.dependent_v(chain.actuated_v)
-    r = _assembly_residual(mech, q, x, R)
-    for _ in range(ASSEMBLY_MAX_ITER):
-        if np.max(np.abs(r)) < ASSEMBLY_TOL:
-            return q
-        A = _assembly_jacobian(mech, q, R is not None)[:, free]
+
+    def residual(t: Array) -> Array:
+        return _assembly_residual(mech, t, x, R)
+
+    def step_at(t: Array, r: Array) -> Array:
+        A = _assembly_jacobian(mech, t, R is not None)[:, free]
         step = np.zeros(m.nv)
         step[free] = np.linalg.lstsq(A, -r, rcond=None)[0]
-        found = backtrack(m, q, step, r, lambda t: _assembly_residual(mech, t, x, R))
+        return step
+
+    r = residual(q)
+    for _ in range(ASSEMBLY_MAX_ITER):
+        if np.max(np.abs(r)) < ASSEMBLY_TOL:
+            return polish(m, q, r, step_at, residual)[0] if polished else q
+        found = backtrack(m, q, step_at(q, r), r, residual)
         if found is None:
             break
         q, r = found
@@ -139,16 +150,24 @@ def reference_configuration(mech: Mechanism) -> Array:
 
 def forward_kinematics(mech: Mechanism, q_ref: Array, theta: Array) -> Array:
     """The configuration with actuated angles `theta` on q_ref's branch: the angles move
-    from q_ref's in steps of at most `CONTINUATION_STEP`, projecting with them locked.
+    from q_ref's in steps of at most `CONTINUATION_STEP`, each predicted along the closures'
+    tangent and projected with the angles locked.
 
     Raises `ConvergenceError` when a projection fails (no assembly on the way).
     """
+    chain = mech.chain
     start = np.asarray(q_ref[mech.actuated_q], dtype=float)
     steps = max(1, math.ceil(float(np.max(np.abs(theta - start))) / CONTINUATION_STEP))
     q = np.array(q_ref, dtype=float)
     for k in range(1, steps + 1):
-        q[mech.actuated_q] = start + (theta - start) * (k / steps)
-        q = cc.project(mech.chain, q, locked_v=mech.chain.actuated_v)
+        target = start + (theta - start) * (k / steps)
+        # predictor along the closures' tangent, so the projection starts a step² away
+        dq = cc.null_space_map(chain, q) @ (target - q[mech.actuated_q])
+        q = np.array(pin.integrate(chain.model, q, dq))
+        q[mech.actuated_q] = target
+        last = k == steps
+        q = cc.project(chain, q, locked_v=chain.actuated_v,
+                       tol=ASSEMBLY_TOL if last else CONTINUATION_TOL, polished=last)
     return q
 
 
@@ -179,6 +198,13 @@ class JointMotion:
     dtheta: Array
     ddtheta: Array
     rcond: float
+
+
+def joint_velocity(mech: Mechanism, q: Array, twist: Array) -> Array:
+    """q̇ (nv,) at q that gives the platform the twist t = v or [v; ω] (base axes) and keeps
+    every loop closed. Raises `SingularPoseError` at a singular dependent block."""
+    S, Jf = cc.null_space_and_frame_jacobian(mech.chain, q, mech.platform)
+    return np.asarray(S @ np.linalg.solve(Jf[: mech.dof] @ S, twist))
 
 
 def joint_motion(mech: Mechanism, q: Array, twist: Array, accel: Array) -> JointMotion:

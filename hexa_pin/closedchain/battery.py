@@ -36,32 +36,11 @@ from hexa_pin.closedchain import pinocchio_route as pr
 from hexa_pin.closedchain.loading import load_closed_chain
 from hexa_pin.closedchain.protocol import ClosedChainModel
 from hexa_pin.closedchain.report import NOT_GIVEN, NOT_RUN, BatteryReport, Row, make_row
+from hexa_pin.closedchain.tolerances import FD_STEP, TOLERANCES
 from hexa_pin.errors import HexaPinError, InvalidInputError
 
 Array = NDArray[np.float64]
 
-#: The named tolerances, and why. Every reference is exact to rounding.
-TOLERANCES: dict[str, float] = {
-    # projections stop at 1e-13 m gaps; the pose found is that times the dependent
-    # block's condition (up to ~1e3 at sampled poses)
-    "closure": 1e-9,
-    # two exact routes; J from Pinocchio passes through one inverse (condition < 1e4)
-    "jacobian": 1e-9,
-    # central differences, step FD_STEP: truncation h² |θ'''| / 6 and rounding eps/h ~ 1e-9
-    "jacobian_fd": 1e-6,
-    "mass": 1e-9,
-    "energy": 1e-9,
-    "inverse_dynamics": 1e-9,
-    # constraintDynamics solves a KKT system as accurate as the dependent block's condition
-    "forward_dynamics": 1e-8,
-    # five-point differences of T + V at step POWER_STEP: ~1e-10, and a margin of 1000
-    "power_balance": 1e-7,
-    # MuJoCo's own Jacobians and mass matrix; the Hexa's hand-written MJCF meets 1e-8
-    "mujoco_mass": 1e-8,
-    "mujoco_inverse_dynamics": 1e-8,
-}
-#: Central-difference step of the IK [m, rad].
-FD_STEP = 1e-7
 #: Poses the battery checks at most: each costs a few ms of Pinocchio.
 MAX_POSES = 20_000
 #: Spread of the random actuated angles about the reference configuration's [rad].

@@ -26,7 +26,7 @@ import pinocchio as pin
 from numpy.typing import NDArray
 from scipy.linalg import lapack
 
-from hexa_pin.closedchain.newton import backtrack
+from hexa_pin.closedchain.newton import backtrack, polish
 from hexa_pin.errors import ConvergenceError, InvalidInputError, ModelFileError, SingularPoseError
 
 Array = NDArray[np.float64]
@@ -183,25 +183,34 @@ def project(
     locked_v: Indices = (),
     tol: float = PROJECTION_TOL,
     max_iter: int = PROJECTION_MAX_ITER,
+    polished: bool = True,
 ) -> Array:
     """The configuration nearest q0 (in the free coordinates) that closes every loop.
 
-    Damped Gauss–Newton with backtracking on the world-axes residual; velocity coordinates
-    in `locked_v` keep their value. Raises `ConvergenceError` if the gap stays above `tol`.
+    Damped Gauss–Newton with backtracking on the world-axes residual, polished to rounding
+    once below `tol` (`newton.polish`) unless `polished` is False; velocity coordinates in
+    `locked_v` keep their value. Raises `ConvergenceError` if the gap stays above `tol`.
     """
     m = chain.model
     free = chain.dependent_v(locked_v)
-    q = np.array(q0, dtype=float)
-    r = closure_residual(chain, q)
-    for _ in range(max_iter):
-        if np.max(np.abs(r)) < tol:
-            return q
-        Jf = closure_jacobian(chain, q)[:, free]
+
+    def residual(t: Array) -> Array:
+        return closure_residual(chain, t)
+
+    def step_at(t: Array, r: Array) -> Array:
+        Jf = closure_jacobian(chain, t)[:, free]
         JJ = Jf @ Jf.T
         mu = PROJECTION_DAMPING * max(float(np.trace(JJ)), 1.0)
         step = np.zeros(m.nv)
         step[free] = -Jf.T @ np.linalg.solve(JJ + mu * np.eye(len(r)), r)
-        found = backtrack(m, q, step, r, lambda t: closure_residual(chain, t))
+        return step
+
+    q = np.array(q0, dtype=float)
+    r = residual(q)
+    for _ in range(max_iter):
+        if np.max(np.abs(r)) < tol:
+            return polish(m, q, r, step_at, residual)[0] if polished else q
+        found = backtrack(m, q, step_at(q, r), r, residual)
         if found is None:
             break
         q, r = found
@@ -310,24 +319,10 @@ def constrained_accelerations(
     return np.array(ddq)
 
 
-def body_kinetic_energies(chain: ClosedChain, q: Array, v: Array) -> Array:
-    """½ (m |v_c|² + ωᵀ I_c ω) of every joint's body (njoints,), from Pinocchio's `data.v`."""
-    m, d = chain.model, chain.data
-    pin.forwardKinematics(m, d, q, v)
-    out = np.zeros(m.njoints)
-    for j in range(1, m.njoints):
-        body = m.inertias[j]
-        if body.mass == 0.0:
-            continue
-        w = d.v[j].angular
-        vc = d.v[j].linear + np.cross(w, body.lever)
-        out[j] = 0.5 * (body.mass * vc @ vc + w @ body.inertia @ w)
-    return out
-
-
 def kinetic_energy(chain: ClosedChain, q: Array, v: Array) -> float:
-    """Total kinetic energy [J] as a sum over bodies."""
-    return float(body_kinetic_energies(chain, q, v).sum())
+    """Total kinetic energy [J], Pinocchio's sum over the bodies' spatial velocities (never
+    its joint-space mass matrix, which the energy checks hold M against)."""
+    return float(pin.computeKineticEnergy(chain.model, chain.data, q, v))
 
 
 def body_reduced_masses(chain: ClosedChain, q: Array, S: Array) -> Array:

@@ -1,5 +1,5 @@
-"""The backtracking line search of the Gauss–Newton solves on a closed chain (projection
-onto the closures, assembly at a pose)."""
+"""The backtracking line search and the final polish of the Gauss–Newton solves on a closed
+chain (projection onto the closures, assembly at a pose)."""
 
 from __future__ import annotations
 
@@ -13,6 +13,11 @@ Array = NDArray[np.float64]
 
 #: Halvings of a Gauss–Newton step before it counts as making no progress (2⁻³⁰ of it).
 BACKTRACK_HALVINGS = 30
+#: Full Gauss–Newton steps taken once the gaps are below a solve's tolerance, each kept only
+#: if it shrinks the residual: convergence is quadratic there, so from a 1e-8 m gap two
+#: steps reach rounding (~1e-16 m) and what is compared at a configuration is exact to
+#: rounding, not to the tolerance.
+POLISH_STEPS = 2
 
 
 def backtrack(model: pin.Model, q: Array, step: Array, r: Array,
@@ -28,3 +33,16 @@ def backtrack(model: pin.Model, q: Array, step: Array, r: Array,
             return trial, r_trial
         step *= 0.5
     return None
+
+
+def polish(model: pin.Model, q: Array, r: Array, step_at: Callable[[Array, Array], Array],
+           residual: Callable[[Array], Array]) -> tuple[Array, Array]:
+    """Up to `POLISH_STEPS` full steps `step_at(q, r)` from a converged q, each kept only if
+    it shrinks the residual (2-norm): the final (q, r)."""
+    for _ in range(POLISH_STEPS):
+        trial = pin.integrate(model, q, step_at(q, r))
+        r_trial = residual(trial)
+        if not np.linalg.norm(r_trial) < np.linalg.norm(r):
+            break
+        q, r = trial, r_trial
+    return q, r

@@ -25,12 +25,16 @@ Array = NDArray[np.float64]
 #: the short motion of the power balance is a rotation about a fixed axis).
 SPEED, SPIN, ACCEL, SPIN_ACCEL = 0.3, 1.0, 3.0, 5.0
 #: Time step of the power balance's five-point difference of T + V [s]: truncation
-#: h⁴ |E⁽⁵⁾| / 30 and rounding 1.5 eps |E| / h both ~1e-10 of the power at these speeds.
-POWER_STEP = 1e-3
+#: h⁴ |E⁽⁵⁾| / 30 falls as h⁴ and rounding 1.5 eps |E| / h rises as 1/h; at 2e-4 the worst
+#: of 200 poses of verify's 8 random Hexa designs is 1.7e-11 of the power (1e-3: 1.1e-8,
+#: truncation; 1e-4: 1.3e-11, rounding taking over).
+POWER_STEP = 2e-4
 #: A second gravity [m/s²] in base axes, tilted and of another size, at which the model's
 #: torques are asked again: a model that ignored its `gravity` argument would otherwise pass
 #: at the one gravity the URDF's mount gives.
 GRAVITY_PROBE = np.array([3.0, -4.0, 6.0])
+#: FK's pose within this [m, rad] of the target: the assembly starts from FK's configuration.
+START_NEAR = 1e-6
 _STENCIL = ((-2.0, 1.0), (-1.0, -8.0), (1.0, 8.0), (2.0, -1.0))  # (t / h, weight · 12)
 
 
@@ -129,15 +133,19 @@ def _pose_at(x: Array, R: Array | None, v: Array, a: Array, w: Array | None, s: 
     return xt, Rt, np.concatenate([v + a * t, axis * (spin + s * t)])
 
 
-def _power(mech: asm.Mechanism, q: Array, x: Array, R: Array | None, v: Array, a: Array,
-           w: Array | None, s: float) -> float:
-    """d(T + V)/dt at t = 0 by the five-point difference along the short motion."""
+def _power(mech: asm.Mechanism, jm: asm.JointMotion, q: Array, x: Array, R: Array | None,
+           v: Array, a: Array, w: Array | None, s: float) -> float:
+    """d(T + V)/dt at t = 0 by the five-point difference along the short motion; each
+    assembly starts from q's second-order prediction (q ⊕ (q̇ t + ½ q̈ t²))."""
     total = 0.0
     for step, weight in _STENCIL:
-        xt, Rt, twist = _pose_at(x, R, v, a, w, s, step * POWER_STEP)
-        qt = asm.assemble(mech, q[mech.actuated_q], xt, Rt, q, free_actuated=True)
-        jm = asm.joint_motion(mech, qt, twist, np.zeros(mech.dof))
-        total += weight * _energy(mech, qt, jm.dq)
+        t = step * POWER_STEP
+        xt, Rt, twist = _pose_at(x, R, v, a, w, s, t)
+        guess = pin.integrate(mech.chain.model, q, jm.dq * t + 0.5 * jm.ddq * t * t)
+        # unpolished: a 1e-13 gap moves T + V by ~1e-13 of itself, 1e-10 of the power
+        qt = asm.assemble(mech, guess[mech.actuated_q], xt, Rt, guess, free_actuated=True,
+                          polished=False)
+        total += weight * _energy(mech, qt, asm.joint_velocity(mech, qt, twist))
     return total / (12.0 * POWER_STEP)
 
 
@@ -173,6 +181,7 @@ def _pose(mech: asm.Mechanism, q_ref: Array, theta: Array, x: Array, R: Array | 
           v: Array, a: Array, w: Array | None, alpha: Array | None, s: float,
           out: dict[str, Array], k: int) -> bool:
     chain = mech.chain
+    q_fk = q_ref
     try:
         q_fk = asm.forward_kinematics(mech, q_ref, theta)
         x_fk, R_fk = asm.platform_pose(mech, q_fk)
@@ -182,7 +191,8 @@ def _pose(mech: asm.Mechanism, q_ref: Array, theta: Array, x: Array, R: Array | 
     except HexaPinError:
         err = np.inf
     try:
-        q = asm.assemble(mech, theta, x, R, q_ref)
+        # from FK's configuration where it found the pose (it is that assembly, polished)
+        q = asm.assemble(mech, theta, x, R, q_fk if err < START_NEAR else q_ref)
     except HexaPinError:
         out["closure"][k] = np.inf
         return False
@@ -200,7 +210,7 @@ def _pose(mech: asm.Mechanism, q_ref: Array, theta: Array, x: Array, R: Array | 
     out["energy"][k] = cc.kinetic_energy(chain, q, jm.dq)
     out["tau"][k] = jm.S.T @ np.asarray(pin.rnea(chain.model, chain.data, q, jm.dq, jm.ddq))
     try:
-        out["power"][k] = _power(mech, q, x, R, v, a, w, s)
+        out["power"][k] = _power(mech, jm, q, x, R, v, a, w, s)
     except HexaPinError:
         pass
     return True
@@ -231,7 +241,9 @@ def _fd_jacobian(model: Any, x: Array, R: Array | None, dof: int, n: int, h: flo
             turn = [Rotation.from_rotvec(sg * h * np.eye(3)[j - 3]).as_matrix()
                     for sg in (1.0, -1.0)]
             plus, minus = (call(model, "inverse_kinematics", shape, x, t @ R) for t in turn)
-        cols.append((np.asarray(plus) - np.asarray(minus)) / (2.0 * h))
+        # wrapped: a revolute angle the IK reports in (-π, π] may jump by 2π across a step
+        diff = np.angle(np.exp(1j * (np.asarray(plus) - np.asarray(minus))))
+        cols.append(diff / (2.0 * h))
     return np.stack(cols, axis=-1)
 
 

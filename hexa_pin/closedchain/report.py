@@ -61,7 +61,7 @@ class Row:
     """One check of the battery.
 
     Attributes:
-        name: the check (`battery.TOLERANCES`' keys).
+        name: the check (`tolerances.TOLERANCES`' keys).
         status: "pass", "FAIL", "not given" (the model lacks the method) or "not run"
             (e.g. MuJoCo is not installed).
         worst: the worst pose's error, None when not given or not run.

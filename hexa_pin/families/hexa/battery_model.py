@@ -37,15 +37,17 @@ SAMPLE_TILT_DEG = 5.0
 
 
 def write_battery_files(design: Design, folder: Path, force: bool = False,
-                        mount: str = DEFAULT_MOUNT) -> tuple[Path, Path]:
+                        mount: str = DEFAULT_MOUNT, check: bool = True) -> tuple[Path, Path]:
     """Write `hexa.urdf` (with its closures YAML) and Gepetto's `robot.yaml` into `folder`
-    as one set (`hexa_pin.families.hexa.model.urdf.write_model`); returns (urdf, robot.yaml)."""
+    as one set (`hexa_pin.families.hexa.model.urdf.write_model`, `check` as there);
+    returns (urdf, robot.yaml)."""
     from hexa_pin.families.hexa.model.urdf import write_model
 
     folder = Path(folder)
     text = yaml.safe_dump(robot_yaml(), sort_keys=False, default_flow_style=None)
     extra = [Output(folder / ROBOT_YAML_NAME, text.encode("utf-8"), "robot.yaml")]
-    urdf, _ = write_model(design, folder / URDF_NAME, force, extra=extra, mount=mount)
+    urdf, _ = write_model(design, folder / URDF_NAME, force, extra=extra, mount=mount,
+                          check=check)
     return urdf, folder / ROBOT_YAML_NAME
 
 
@@ -106,7 +108,8 @@ class HexaBatteryModel:
 
 
 def hexa_battery_model(design: Design, folder: Path, mass_model: str = "exact",
-                       force: bool = False) -> HexaBatteryModel:
-    """Write the design's files into `folder` (`write_battery_files`) and wrap its model."""
-    urdf, closures = write_battery_files(design, folder, force)
+                       force: bool = False, check: bool = True) -> HexaBatteryModel:
+    """Write the design's files into `folder` (`write_battery_files`, `check` as there) and
+    wrap its model."""
+    urdf, closures = write_battery_files(design, folder, force, check=check)
     return HexaBatteryModel(design, urdf, closures, mass_model)

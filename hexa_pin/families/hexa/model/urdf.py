@@ -67,10 +67,15 @@ def render_xacro(path: Path, mappings: dict[str, str]) -> str:
     return doc.toprettyxml(indent="  ")
 
 
-@functools.lru_cache(maxsize=64)
 def render_urdf(design: Design, mount: str = DEFAULT_MOUNT, part: str = "all") -> str:
     """The tree URDF of `design` mounted as `mount` (cached: designs are frozen and
     hashable); `part` as in `xacro_args`."""
+    return _rendered(design, mount, part)
+
+
+@functools.lru_cache(maxsize=64)
+def _rendered(design: Design, mount: str, part: str) -> str:
+    # every argument given: lru_cache keys `f(d)` and `f(d, DEFAULT_MOUNT)` apart
     return render_xacro(xacro_path(), xacro_args(design, mount, part))
 
 
@@ -98,13 +103,16 @@ def closures_path_for(urdf_path: Path) -> Path:
     return p.with_name(stem + CLOSURES_SUFFIX)
 
 
-def model_outputs(design: Design, urdf_path: Path, mount: str = DEFAULT_MOUNT) -> list[Output]:
+def model_outputs(design: Design, urdf_path: Path, mount: str = DEFAULT_MOUNT,
+                  check: bool = True) -> list[Output]:
     """The URDF of `design` (mounted as `mount`) and its closures YAML beside it, rendered
-    and checked (`check_urdf`), as outputs of one set (`hexa_pin.io.files.write_together`)."""
+    and checked (`check_urdf`, unless `check` is False: files only hexa-pin reads back), as
+    outputs of one set (`hexa_pin.io.files.write_together`)."""
     urdf_path = Path(urdf_path)
     text = render_urdf(design, mount)
     spec = hexa_closures(design, urdf=urdf_path.name)
-    check_urdf(text, spec.actuated_joints)
+    if check:
+        check_urdf(text, spec.actuated_joints)
     return [
         Output(urdf_path, text.encode("utf-8"), "-o"),
         Output(closures_path_for(urdf_path), dump_closures(spec).encode("utf-8"), "closures"),
@@ -113,10 +121,11 @@ def model_outputs(design: Design, urdf_path: Path, mount: str = DEFAULT_MOUNT) -
 
 def write_model(design: Design, urdf_path: Path, force: bool = False,
                 extra: Sequence[Output] = (), mount: str = DEFAULT_MOUNT,
-                lock: bool = True) -> tuple[Path, Path]:
+                lock: bool = True, check: bool = True) -> tuple[Path, Path]:
     """Write the URDF (mounted as `mount`) and its closures YAML, with any `extra` outputs,
     as one set: all of them or none appear (`write_together`, holding their locks unless
-    `lock` is False: the caller holds them); refuse to overwrite any unless `force`."""
-    outputs = model_outputs(design, urdf_path, mount)
+    `lock` is False: the caller holds them); refuse to overwrite any unless `force`;
+    `check` as in `model_outputs`."""
+    outputs = model_outputs(design, urdf_path, mount, check)
     write_together([*outputs, *extra], force, lock=lock)
     return outputs[0].path, outputs[1].path
