@@ -85,12 +85,15 @@ def _battery(hexa: Any, x: Array, R: Array, rng: np.random.Generator,
     from hexa_pin.closedchain import pinocchio_route as pr
     from hexa_pin.closedchain.loading import load_closed_chain
     from hexa_pin.closedchain.tolerances import FD_STEP
-    from hexa_pin.families.hexa.battery_model import hexa_battery_model
+    from hexa_pin.families.hexa.battery_model import HexaBatteryModel, battery_outputs
     from hexa_pin.families.hexa.model.pinocchio_model import assemble
 
     with tempfile.TemporaryDirectory(prefix="hexa-pin-verify-") as folder:
-        # not re-read by yourdfpy: the battery's Pinocchio reads them, and export checks its own
-        model = hexa_battery_model(hexa.design, Path(folder), check=False)
+        # files only the battery reads, gone after it: no yourdfpy check, no lock or fsync
+        outputs = battery_outputs(hexa.design, Path(folder), check=False)
+        for file in outputs:
+            file.path.write_bytes(file.data)
+        model = HexaBatteryModel(hexa.design, outputs[0].path, outputs[-1].path)
         chain = load_closed_chain(model.urdf, model.closures, model.base_frame)
     mech = asm.mechanism(chain, model.platform_frame, model.dof)
     # the design's working mode at its first (regular) pose: the branch FK must keep

@@ -27,7 +27,7 @@ from hexa_pin.families.hexa.mass_matrix import mass_matrix
 from hexa_pin.families.hexa.model.package import robot_yaml
 from hexa_pin.families.hexa.model.pinocchio_model import BASE_FRAME, PLATFORM_FRAME
 from hexa_pin.families.hexa.paper import PAPER_CENTER
-from hexa_pin.io.files import Output
+from hexa_pin.io.files import Output, write_together
 
 Array = NDArray[np.float64]
 URDF_NAME = "hexa.urdf"
@@ -36,19 +36,25 @@ ROBOT_YAML_NAME = "robot.yaml"
 SAMPLE_TILT_DEG = 5.0
 
 
-def write_battery_files(design: Design, folder: Path, force: bool = False,
-                        mount: str = DEFAULT_MOUNT, check: bool = True) -> tuple[Path, Path]:
-    """Write `hexa.urdf` (with its closures YAML) and Gepetto's `robot.yaml` into `folder`
-    as one set (`hexa_pin.families.hexa.model.urdf.write_model`, `check` as there);
-    returns (urdf, robot.yaml)."""
-    from hexa_pin.families.hexa.model.urdf import write_model
+def battery_outputs(design: Design, folder: Path, mount: str = DEFAULT_MOUNT,
+                    check: bool = True) -> list[Output]:
+    """`hexa.urdf`, its closures YAML and Gepetto's `robot.yaml` in `folder`, as one set's
+    outputs (`hexa_pin.families.hexa.model.urdf.model_outputs`, `check` as there)."""
+    from hexa_pin.families.hexa.model.urdf import model_outputs
 
     folder = Path(folder)
     text = yaml.safe_dump(robot_yaml(), sort_keys=False, default_flow_style=None)
-    extra = [Output(folder / ROBOT_YAML_NAME, text.encode("utf-8"), "robot.yaml")]
-    urdf, _ = write_model(design, folder / URDF_NAME, force, extra=extra, mount=mount,
-                          check=check)
-    return urdf, folder / ROBOT_YAML_NAME
+    return [*model_outputs(design, folder / URDF_NAME, mount, check),
+            Output(folder / ROBOT_YAML_NAME, text.encode("utf-8"), "robot.yaml")]
+
+
+def write_battery_files(design: Design, folder: Path, force: bool = False,
+                        mount: str = DEFAULT_MOUNT) -> tuple[Path, Path]:
+    """Write `battery_outputs` into `folder` as one set (`hexa_pin.io.files.write_together`:
+    all or none, never overwriting unless `force`); returns (urdf, robot.yaml)."""
+    outputs = battery_outputs(design, folder, mount)
+    write_together(outputs, force)
+    return outputs[0].path, outputs[-1].path
 
 
 @dataclass(frozen=True)
@@ -108,8 +114,7 @@ class HexaBatteryModel:
 
 
 def hexa_battery_model(design: Design, folder: Path, mass_model: str = "exact",
-                       force: bool = False, check: bool = True) -> HexaBatteryModel:
-    """Write the design's files into `folder` (`write_battery_files`, `check` as there) and
-    wrap its model."""
-    urdf, closures = write_battery_files(design, folder, force, check=check)
+                       force: bool = False) -> HexaBatteryModel:
+    """Write the design's files into `folder` (`write_battery_files`) and wrap its model."""
+    urdf, closures = write_battery_files(design, folder, force)
     return HexaBatteryModel(design, urdf, closures, mass_model)

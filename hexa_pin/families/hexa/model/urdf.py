@@ -121,11 +121,10 @@ def model_outputs(design: Design, urdf_path: Path, mount: str = DEFAULT_MOUNT,
 
 def write_model(design: Design, urdf_path: Path, force: bool = False,
                 extra: Sequence[Output] = (), mount: str = DEFAULT_MOUNT,
-                lock: bool = True, check: bool = True) -> tuple[Path, Path]:
+                lock: bool = True) -> tuple[Path, Path]:
     """Write the URDF (mounted as `mount`) and its closures YAML, with any `extra` outputs,
     as one set: all of them or none appear (`write_together`, holding their locks unless
-    `lock` is False: the caller holds them); refuse to overwrite any unless `force`;
-    `check` as in `model_outputs`."""
-    outputs = model_outputs(design, urdf_path, mount, check)
+    `lock` is False: the caller holds them); refuse to overwrite any unless `force`."""
+    outputs = model_outputs(design, urdf_path, mount)
     write_together([*outputs, *extra], force, lock=lock)
     return outputs[0].path, outputs[1].path
