@@ -154,7 +154,20 @@ def verify(
     link radii [m] at which the paper's mass model is re-checked. Raises InvalidInputError
     for bad arguments and UnreachablePoseError when no design reaches a regular pose.
     """
+    from threadpoolctl import threadpool_limits
+
+    from hexa_pin.closedchain.battery import ONE_BLAS_THREAD
+
     _check_arguments(designs, poses, orientation_deg, motion)
+    with threadpool_limits(limits=ONE_BLAS_THREAD, user_api="blas"):
+        return _verify(designs, poses, rng, orientation_deg, motion, tolerances, radius_sweep,
+                       progress)
+
+
+def _verify(designs: Sequence[Design], poses: int, rng: np.random.Generator,
+            orientation_deg: float, motion: dict[str, Any] | None, tolerances: Tolerances | None,
+            radius_sweep: Sequence[float], progress: Callable[[int], None] | None,
+            ) -> VerifyReport:
     results, used, sweep_rows, posed = _check_designs(designs, poses, rng, orientation_deg,
                                                       radius_sweep, progress)
     checked = designs[: len(results)]

@@ -30,6 +30,7 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
+from threadpoolctl import threadpool_limits
 
 from hexa_pin.closedchain import assembly as asm
 from hexa_pin.closedchain import pinocchio_route as pr
@@ -41,6 +42,10 @@ from hexa_pin.errors import HexaPinError, InvalidInputError
 
 Array = NDArray[np.float64]
 
+#: Why the battery runs with one BLAS thread: its matrices are at most a few hundred entries
+#: a side, where threads cost more than they save; on two busy cores OpenBLAS's threads made
+#: the Hexa's `verify` 3.6 times slower (12.1 s against 3.3 s, `tools/README.md`).
+ONE_BLAS_THREAD = 1
 #: Poses the battery checks at most: each costs a few ms of Pinocchio.
 MAX_POSES = 20_000
 #: Spread of the random actuated angles about the reference configuration's [rad].
@@ -187,9 +192,10 @@ def verify_model(model: ClosedChainModel, poses: tuple[Any, Any] | None = None,
     chain = load_closed_chain(Path(model.urdf), Path(model.closures), model.base_frame)
     mech = asm.mechanism(chain, model.platform_frame, int(model.dof))
     rng = np.random.default_rng(seed)
-    p, q_ref = _poses_and_reference(model, mech, poses, n_poses, seed, rng)
-    refs = pr.references(model, mech, q_ref, p.x, p.R, rng, progress)
-    return BatteryReport(_rows(model, mech, refs, p), len(p.x), seed, mech.dof)
+    with threadpool_limits(limits=ONE_BLAS_THREAD, user_api="blas"):
+        p, q_ref = _poses_and_reference(model, mech, poses, n_poses, seed, rng)
+        refs = pr.references(model, mech, q_ref, p.x, p.R, rng, progress)
+        return BatteryReport(_rows(model, mech, refs, p), len(p.x), seed, mech.dof)
 
 
 def _rows(model: Any, mech: asm.Mechanism, refs: pr.References, p: Poses) -> tuple[Row, ...]:
