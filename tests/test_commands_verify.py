@@ -130,7 +130,8 @@ def test_random_layout_must_be_known():
     with pytest.raises(InvalidInputError, match="layout"):
         verify_command._designs(Namespace(gamma=None, layout="diagonal", designs=1, mode="minus",
                                           link_radius=0.01, plate_thickness=0.01,
-                                          density=2700.0), np.random.default_rng(0))
+                                          density=2700.0, run=None, rank=None),
+                                np.random.default_rng(0))
 
 
 def test_command_modules_load_without_pinocchio():

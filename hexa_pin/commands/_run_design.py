@@ -42,18 +42,24 @@ def design_from_run_or_args(args: argparse.Namespace) -> Design:
         raise InvalidInputError("give either --gamma or --from RUN --rank K, not both")
     if args.rank is None:
         raise InvalidInputError(f"--from {args.run}: also give --rank K")
+    designs = front_designs(args)
+    if not 1 <= args.rank <= len(designs):
+        raise InvalidInputError(
+            f"--rank {args.rank} is outside the front of {args.run} (ranks 1..{len(designs)})"
+        )
+    return designs[args.rank - 1]
+
+
+def front_designs(args: argparse.Namespace) -> list[Design]:
+    """Every design of `--from RUN`'s front, in rank order, with the physical data the run
+    was scored with where it recorded them, unless a design option is given."""
     from hexa_pin.optim.results import load_pareto
 
     front = load_pareto(args.run)
-    if not 1 <= args.rank <= len(front):
-        raise InvalidInputError(
-            f"--rank {args.rank} is outside the front of {args.run} (ranks 1..{len(front)})"
-        )
-    # the physical data the run was scored with, where it recorded them
     settings = front.config.get("settings") or {}
     changes = {k: settings[k] for k in PHYSICAL if k in settings}
     changes.update(given_design_options(args))
-    return front.designs[args.rank - 1].replace(**changes)
+    return [d.replace(**changes) for d in front.designs]
 
 
 def settings_of_run_or_design(args: argparse.Namespace, design: Design) -> IndexSettings:

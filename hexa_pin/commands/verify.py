@@ -21,12 +21,14 @@ from hexa_pin.commands._common import (
     seed_int,
 )
 from hexa_pin.commands._delta import add_family_arg
+from hexa_pin.commands._run_design import add_run_args, design_from_run_or_args, front_designs
 from hexa_pin.errors import InvalidInputError
 from hexa_pin.families.hexa.design import LAYOUTS, Design, parse_gamma, random_designs
 from hexa_pin.families.hexa.kinematics import inverse_kinematics
 from hexa_pin.families.hexa.paper import PAPER_CENTER
 
 BOTH = "both"
+DEFAULT_DESIGNS = 4
 #: Random designs are drawn until this many per wanted design reach the workspace centre.
 MAX_DRAWS = 50
 
@@ -45,15 +47,18 @@ def register(sub: Any) -> None:
     p = sub.add_parser(
         "verify",
         help="check the analytic J and M against Pinocchio and finite differences",
-        description="Sample reachable poses of one design (--gamma) or of random designs in "
-        "the paper's ranges, and report the worst relative differences (max|A-B|/max|B| per "
-        "pose, worst pose) between the analytic model and Pinocchio's closed chain, and, with "
-        "the [mujoco] extra, MuJoCo on the exported MJCF. Exit 1 when a tolerance is exceeded.",
+        description="Sample reachable poses of one design (--gamma, or --from RUN --rank K), "
+        "of every design of a run's front (--from RUN) or of random designs in the paper's "
+        "ranges; run the closed-chain battery on the Hexa's analytic model there, with the "
+        "Hexa's own rows, and report the worst relative differences (max|A-B|/max|B| per "
+        "pose, worst pose) against Pinocchio's closed chain, finite differences and MuJoCo "
+        "on the exported MJCF. Exit 1 when a tolerance is exceeded.",
     )
     add_design_args(p, layouts=(*LAYOUTS, BOTH),
                     layout_default=f"{BOTH} for random designs, radial with --gamma")
-    p.add_argument("--designs", type=positive_int, default=4,
-                   help="random designs per layout when --gamma is not given (default 4)")
+    p.add_argument("--designs", type=positive_int, default=DEFAULT_DESIGNS,
+                   help="random designs per layout when neither --gamma nor --from is given "
+                   f"(default {DEFAULT_DESIGNS})")
     p.add_argument("--poses", type=positive_int, default=200, help="poses in all (default 200)")
     p.add_argument("--seed", type=seed_int, default=0, help="random seed (default 0)")
     p.add_argument("--orientations", type=float, default=0.0, metavar="DEG",
@@ -68,6 +73,7 @@ def register(sub: Any) -> None:
     p.add_argument("--model", metavar="FILE.py:NAME",
                    help="instead, run the closed-chain battery on the ClosedChainModel NAME "
                    "(or a function returning one) in the Python file FILE.py")
+    add_run_args(p)
     add_family_arg(p)
     p.add_argument("--lumped", action="store_true",
                    help="--family delta: check Codourey's lumped model (each rod's mass split "
@@ -89,7 +95,28 @@ def _delta(args: argparse.Namespace) -> int:
         return run_battery(model, args, "--family delta")
 
 
+def _run_designs(args: argparse.Namespace) -> list[Design]:
+    """`--from RUN`: its design `--rank K`, or every design of its front."""
+    from hexa_pin.checks.verify import MAX_VERIFY_DESIGNS
+
+    if args.designs != DEFAULT_DESIGNS:
+        raise InvalidInputError("--designs draws random designs; --from RUN checks the "
+                                "run's front (one design with --rank K): drop --designs")
+    if args.rank is not None or args.gamma is not None:
+        return [design_from_run_or_args(args)]
+    designs = front_designs(args)
+    if len(designs) > MAX_VERIFY_DESIGNS:
+        raise InvalidInputError(
+            f"--from {args.run}: its front has {len(designs)} designs, over verify's "
+            f"{MAX_VERIFY_DESIGNS}; check one with --rank K (1..{len(designs)})")
+    return designs
+
+
 def _designs(args: argparse.Namespace, rng: np.random.Generator) -> list[Design]:
+    if args.run is not None:
+        return _run_designs(args)
+    if args.rank is not None:
+        raise InvalidInputError("--rank needs --from RUN")
     given = given_design_options(args)
     layout = given.pop("layout", None)
     if layout not in (None, BOTH, *LAYOUTS):

@@ -86,7 +86,8 @@ def refuse_hexa_checks(args: argparse.Namespace, where: str) -> None:
     from hexa_pin.checks.motion import DEFAULT_ACCEL, DEFAULT_SPEED
 
     given = [name for name, value, default in (
-        ("--designs", args.designs, 4), ("--orientations", args.orientations, 0.0),
+        ("--designs", args.designs, 4), ("--from", args.run, None), ("--rank", args.rank, None),
+        ("--orientations", args.orientations, 0.0),
         ("--speed", args.speed, DEFAULT_SPEED), ("--accel", args.accel, DEFAULT_ACCEL),
         ("--radius-sweep", args.radius_sweep, [])) if value != default]
     if given:
