@@ -13,3 +13,8 @@ PIN_TOL = 1e-10
 #: order (and the SVD by different algorithms): they agree to ~1e-12 on 1/k and margins of
 #: order 1; 1e-10 is the issue's bar and still 100× above what was seen.
 FAST_TOL = 1e-10
+#: The Delta package's MJCF, loaded by MuJoCo, against the closed-form static torques: seen
+#: ~1e-10 (the massless universal-joint crosses get 1e-10 kg, `MASSLESS_MASS`, and the
+#: assembly closes to 1e-12 m). 1e-8 is the battery's MuJoCo bar; the MJCF at MuJoCo's own
+#: six printed digits is off by 4e-7, gravity turned the wrong way by 2.
+MJCF_TORQUE_TOL = 1e-8

@@ -91,11 +91,12 @@ def mjcf_spec(urdf: Path, closures: Path) -> Any:
 
 
 class _Mujoco:
-    """The compiled model and the index maps from Pinocchio's configuration."""
+    """A compiled model (`mjcf_spec(...).compile()`, or a loaded MJCF's) and the index maps
+    from Pinocchio's configuration."""
 
-    def __init__(self, spec: Any, mech: asm.Mechanism, names: tuple[str, ...],
+    def __init__(self, model: Any, mech: asm.Mechanism, names: tuple[str, ...],
                  base: str) -> None:
-        self.model = spec.compile()
+        self.model = model
         # every constraint off (loops, limits, contacts): Sᵀ qfrc_inverse is then the
         # actuators' share of the inertia, bias and gravity forces alone
         self.model.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONSTRAINT)
@@ -165,7 +166,7 @@ def errors(model: Any, mech: asm.Mechanism, refs: Any, x: Array, R: Array | None
            ) -> dict[str, tuple[Array | None, str]]:
     """`mujoco_mass` and `mujoco_inverse_dynamics` per pose (NaN where not assembled)."""
     names = load_robot_yaml(Path(model.closures)).name_mot
-    mj = _Mujoco(mjcf_spec(Path(model.urdf), Path(model.closures)), mech, names,
+    mj = _Mujoco(mjcf_spec(Path(model.urdf), Path(model.closures)).compile(), mech, names,
                  model.base_frame)
     ok = refs.assembled
     N, n = len(x), mech.n
