@@ -8,9 +8,9 @@ closed by a `<connect>` between two sites) and makes it a file to ship:
 - a keyframe `home` at the model's `reference_configuration` (the URDF's zero
   configuration is not assembled: loops opened by whole rod lengths);
 - geoms that never collide (`contype` and `conaffinity` 0, as in the Hexa's MJCF): only
-  the loops hold the bodies together, as in the models the battery checks;
+  the loops hold the bodies, and no contact force enters (none does in the analytic models);
 - every number at full double precision. MuJoCo's XML writer prints `%g` (six digits):
-  the loops would then open by ~1e-6 m and the static torques move by ~4e-7 relative.
+  the loops would then open by ~1e-7 m and the static torques move by ~4e-7 relative.
   Its API has no precision setting, so each number it printed is printed again (`repr`)
   from the spec object the element names (every element is named for that).
 
@@ -122,13 +122,15 @@ def full_precision_xml(spec: Any) -> str:
     return ET.tostring(root, encoding="unicode") + "\n"
 
 
-def mjcf_text(model: Any) -> str:
+def mjcf_text(model: Any, full_precision: bool = True) -> str:
     """The MJCF text of a `ClosedChainModel`'s URDF and closures (the module's doc).
 
     Args:
         model: `urdf`, `closures`, `base_frame`, `platform_frame`, `dof`, and optionally
             `reference_configuration` (q of the URDF's Pinocchio model, or a function
             giving it): the keyframe `home`.
+        full_precision: print every number again at full precision (False: MuJoCo's six
+            digits, which `tools/delta_mjcf_torques.py` sizes).
 
     Returns:
         The file's text (UTF-8), loadable by `mujoco.MjModel.from_xml_string` on MuJoCo's
@@ -153,7 +155,7 @@ def mjcf_text(model: Any) -> str:
         spec.add_key(name="home", qpos=mj.data.qpos.copy())
     _name_unnamed(spec)
     spec.compile()
-    return full_precision_xml(spec)
+    return full_precision_xml(spec) if full_precision else spec.to_xml()
 
 
 def static_torques(mj_model: Any, model: Any, x: Array, R: Array | None) -> Array:
