@@ -70,3 +70,18 @@ def test_mjcf_drives_the_motors_and_starts_assembled(tmp_path: Path) -> None:
     assert mj_model.neq == 6 and np.max(np.abs(gaps)) < 1e-11  # the assembly's 1e-12 m
     readme = (tmp_path / "delta_floor" / "README.md").read_text()
     assert MJCF in readme and "from_xml_path" in readme
+
+
+def test_export_writes_the_mjcf_beside_the_urdf(tmp_path: Path,
+                                                 capsys: pytest.CaptureFixture[str]) -> None:
+    from hexa_pin.cli import main
+
+    urdf, xml = tmp_path / "d.urdf", tmp_path / "d.xml"
+    assert main(["export-urdf", "--family", "delta", "-o", str(urdf), "--mjcf", str(xml)]) == 0
+    mj_model = mujoco.MjModel.from_xml_path(str(xml))
+    assert mj_model.nu == 3 and mj_model.neq == 6 and (tmp_path / "robot.yaml").is_file()
+    assert main(["export-urdf", "--family", "delta", "--package", str(tmp_path / "p"),
+                 "--mjcf", str(tmp_path / "e.xml")]) == 2
+    err = capsys.readouterr().err
+    assert "drop --mjcf" in err and len(err.strip().splitlines()) == 1
+    assert not (tmp_path / "p").exists() and not (tmp_path / "e.xml").exists()

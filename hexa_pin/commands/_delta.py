@@ -64,14 +64,16 @@ def assembled_at_home(design: Any) -> None:
 
 
 def export(args: argparse.Namespace) -> int:
-    """`export-urdf --family delta`: -o OUT (URDF, and robot.yaml beside it) or --package."""
+    """`export-urdf --family delta`: -o OUT (URDF, robot.yaml beside it, and --mjcf FILE if
+    given) or --package."""
     from hexa_pin.families.delta.model import ROBOT_YAML_NAME, model_outputs
+    from hexa_pin.families.delta.package import mjcf
     from hexa_pin.io.files import Output, check_output_path, write_together
 
     design = delta_design(args)
     assembled_at_home(design)
-    if args.mjcf is not None:
-        raise InvalidInputError("--mjcf is not written for --family delta yet; drop it")
+    if args.mjcf is not None and args.package is not None:
+        raise InvalidInputError("--package writes its own mjcf/delta.xml; drop --mjcf")
     if args.package is not None:
         from hexa_pin.families.delta.package import write_package
 
@@ -79,11 +81,18 @@ def export(args: argparse.Namespace) -> int:
         print(f"wrote the description package {folder}")
         return 0
     check_output_path(args.output, True, "-o")
+    if args.mjcf is not None:
+        check_output_path(args.mjcf, True, "--mjcf")
     urdf, robot = model_outputs(design, args.output.parent, args.mount, "-o")
     outputs = [Output(args.output, urdf.data, "-o"),
                Output(args.output.parent / ROBOT_YAML_NAME, robot.data, "robot.yaml")]
+    if args.mjcf is not None:  # compiled before anything is written
+        outputs.append(Output(args.mjcf, mjcf(design, [urdf, robot]).encode("utf-8"),
+                              "--mjcf"))
     paths = write_together(outputs, args.force)
     print(f"wrote {paths[0]} and {paths[1]}")
+    if args.mjcf is not None:
+        print(f"wrote {paths[2]}")
     return 0
 
 
