@@ -113,11 +113,12 @@ def full_precision_xml(spec: Any) -> str:
     for elem in root.iter():
         name = elem.get("name")
         if elem.tag in _LOOKUP and name:
-            _reprint(elem, getattr(spec, _LOOKUP[elem.tag])(name), {})
+            obj = getattr(spec, _LOOKUP[elem.tag])(name)
+            _reprint(elem, obj, {})
+            for child in elem.findall("inertial") if elem.tag == "body" else ():
+                _reprint_inertial(child, obj)
         if elem.tag == "general" and not _GENERAL_ONLY & set(elem.attrib):
             elem.tag = "motor"
-        for child in elem.findall("inertial"):
-            _reprint_inertial(child, spec.body(name))
     ET.indent(root, space="  ")
     return ET.tostring(root, encoding="unicode") + "\n"
 

@@ -83,8 +83,8 @@ Gepetto's example-parallel-robots and toolbox-parallel-robots read (`closed_loop
 pairs whose origins coincide; `type`: '3d'; `name_mot`: the motors); `{MJCF}`, the
 same robot written by MuJoCo's own compiler from those two files, each loop closed by an
 `<equality><connect>` between two sites, a `<motor>` per motor (`ctrl` is its torque
-[N m]), a keyframe `home` where the loops close (the zero `qpos` leaves them open), and
-geoms that never collide.
+[N m], held to the URDF's effort limit), a keyframe `home` where the loops close (the zero
+`qpos` leaves them open), and geoms that never collide.
 
 With Pinocchio, close the loops with one `RigidConstraintModel(CONTACT_3D, ...)` per pair
 of `closed_loop` between the two frames' parent joints and placements.
