@@ -182,7 +182,7 @@ def test_without_mujoco_one_line_says_how_to_get_the_rows(monkeypatch, capsys):
     assert main(["verify", "--gamma", GAMMA, "--poses", "6"]) == 0
     text = capsys.readouterr().out
     assert "MuJoCo (MJCF)" not in text and text.count(MUJOCO_HINT) == 1
-    assert 'pip install "hexa-pin[mujoco]"' in MUJOCO_HINT
+    assert 'pip install "mujoco>=3.2"' in MUJOCO_HINT
     assert main(["verify", "--gamma", GAMMA, "--poses", "6", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["mujoco_mass_max_rel_err"] is None and out["passed"] is True

@@ -6,7 +6,8 @@ Sᵀ M S (`hexa_pin.checks.mjcf_agreement.mujoco_reduced`) against the exact ana
 (2) the motor torques of a random motion with the payload, ceiling-mounted, from
 `mj_inverse` reduced by the loop equalities (`hexa_pin.checks.mujoco_dynamics`) against
 `hexa_pin.inverse_dynamics`. Both are relative errors, worst pose. MuJoCo is the optional
-`mujoco` extra: without it the rows are absent and `MUJOCO_HINT` says how to get them.
+a dependency; where it does not import (a broken install) the rows are absent and
+`MUJOCO_HINT` says so.
 """
 
 from __future__ import annotations
@@ -27,11 +28,12 @@ Array = NDArray[np.float64]
 #: design cover the designs without slowing verify.
 MUJOCO_POSES = 4
 #: The line verify prints when MuJoCo is not installed.
-MUJOCO_HINT = 'MuJoCo rows (the MJCF export in MuJoCo): pip install "hexa-pin[mujoco]"'
+MUJOCO_HINT = ("MuJoCo rows (the MJCF export in MuJoCo) not run: mujoco, a dependency of "
+               'hexa-pin, does not import; reinstall it: pip install "mujoco>=3.2"')
 
 
 def mujoco_available() -> bool:
-    """Whether the `mujoco` package can be imported (the `[mujoco]` extra)."""
+    """Whether the `mujoco` package can be imported."""
     return importlib.util.find_spec("mujoco") is not None
 
 
