@@ -2,8 +2,10 @@
 MuJoCo) built from the model's own URDF and closures, and against finite differences.
 
 `verify_model(model)` samples poses (the model's `sample_poses`, else forward kinematics
-from random actuated angles near the reference configuration), assembles each on Pinocchio
-with the model's IK angles, and compares (errors as in `hexa_pin.closedchain.report`):
+from random actuated angles near the reference configuration: the model's
+`reference_configuration`, else an assembly on its IK's own branch that the battery finds,
+`hexa_pin.closedchain.branch`), assembles each on Pinocchio with the model's IK angles, and
+compares (errors as in `hexa_pin.closedchain.report`):
 
 - `closure`: IK, then FK by projection from the reference configuration, gives the pose
   back (same branch), and the assembly closes every loop [m, rad, absolute];
@@ -32,6 +34,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from hexa_pin.closedchain import assembly as asm
+from hexa_pin.closedchain import branch
 from hexa_pin.closedchain import pinocchio_route as pr
 from hexa_pin.closedchain.loading import load_closed_chain
 from hexa_pin.closedchain.protocol import ClosedChainModel
@@ -146,6 +149,8 @@ def _given_reference(model: Any, mech: asm.Mechanism) -> Array | None:
 def _poses_and_reference(model: Any, mech: asm.Mechanism, poses: tuple[Any, Any] | None,
                          n: int, seed: int, rng: np.random.Generator) -> tuple[Poses, Array]:
     q_ref = _given_reference(model, mech)
+    # the search has a stream of its own: with or without it the motions drawn are the same
+    search = np.random.default_rng((seed, 1))
     if poses is not None:
         p = _checked_poses(poses[0], poses[1], mech.dof)
     elif _has(model, "sample_poses"):
@@ -153,26 +158,14 @@ def _poses_and_reference(model: Any, mech: asm.Mechanism, poses: tuple[Any, Any]
         p = _checked_poses(x, R, mech.dof)
     else:
         if q_ref is None:
-            q_ref = asm.reference_configuration(mech)
+            q_ref = branch.own_branch(model, mech, search, SAMPLE_MIN_RCOND, SAMPLE_SPREAD)
         return _sampled_poses(mech, q_ref, n, rng), q_ref
     if q_ref is None:
-        q_ref = _first_assembly(model, mech, p)
+        # where no start assembles at the IK's angles (a wrong IK), the zero configuration:
+        # FK from it then misses every pose, and the `closure` row says so
+        q_ref = branch.first_assembly(model, mech, p.x, p.R, search)
+        q_ref = asm.neutral(mech) if q_ref is None else q_ref
     return p, q_ref
-
-
-def _first_assembly(model: Any, mech: asm.Mechanism, p: Poses) -> Array:
-    """The first pose's assembly at the model's angles, from the URDF's zero configuration;
-    where it has none (a wrong IK), that zero configuration: FK from it then misses every
-    pose, and the `closure` row says so."""
-    R0 = None if p.R is None else p.R[0]
-    try:
-        theta, ok = pr.inverse_kinematics(model, p.x[:1], None if R0 is None else R0[None],
-                                          mech.n)
-        if not ok[0]:
-            return asm.neutral(mech)
-        return asm.assemble(mech, theta[0], p.x[0], R0, asm.neutral(mech))
-    except HexaPinError:
-        return asm.neutral(mech)
 
 
 def verify_model(model: ClosedChainModel, poses: tuple[Any, Any] | None = None,
@@ -184,9 +177,10 @@ def verify_model(model: ClosedChainModel, poses: tuple[Any, Any] | None = None,
         model: a `ClosedChainModel`; an optional attribute `reference_configuration` (a
             configuration q of the URDF's Pinocchio model, or a function giving one) sets
             the assembled configuration FK starts from and whose branch IK must keep.
-            Without it: the assembly at the first pose checked, or, when the battery
-            samples the poses itself, the URDF's zero configuration projected onto the
-            closures.
+            Without it: the assembly at the model's IK angles at the first pose checked
+            that the IK accepts, or, when the battery samples the poses itself, an assembly
+            on the IK's branch away from singularities that it searches for (seeded,
+            `hexa_pin.closedchain.branch.own_branch`).
         poses: (x (N, 3), R (N, 3, 3) or None) to check; None: `n_poses` sampled.
         n_poses: poses sampled when `poses` is None (at most `MAX_POSES`).
         seed: seeds the sampling and the random motions.
@@ -197,7 +191,8 @@ def verify_model(model: ClosedChainModel, poses: tuple[Any, Any] | None = None,
 
     Raises:
         InvalidInputError: not a model, bad poses or counts; ModelFileError: its files;
-        ConvergenceError: no reference configuration.
+        ConvergenceError: no configuration on the IK's branch found to sample poses about
+        (the one line says what was tried).
     """
     _check_model(model)
     for name, value, low, high in (("n_poses", n_poses, 1, MAX_POSES),
