@@ -5,12 +5,13 @@ a model's IK of another precision than float64 is named, never a bare "closure i
 from __future__ import annotations
 
 import dataclasses
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 import hexa_pin as hp
-from hexa_pin.errors import ConvergenceError, UnreachablePoseError
+from hexa_pin.errors import ConvergenceError, InvalidInputError, UnreachablePoseError
 from hexa_pin.families.delta.model import DeltaModel
 from hexa_pin.families.hexa.battery_model import HexaBatteryModel, hexa_battery_model
 
@@ -102,3 +103,52 @@ def test_two_motors_swapped_without_a_reference_are_named(hexa):
             as caught:
         hp.verify_model(_wrong(MotorsSwapped, hexa), n_poses=POSES, seed=2)
     assert "\n" not in str(caught.value) and "name_mot" in str(caught.value)
+
+
+class _Listed(Bare):
+    """The Delta's IK as a Python list of floats."""
+
+    def inverse_kinematics(self, x, R):
+        return np.asarray(self._model.inverse_kinematics(x, R)).tolist()
+
+
+def test_an_ik_that_returns_a_list_is_checked_as_its_floats(delta):
+    _all_given_pass(hp.verify_model(_Listed(delta), n_poses=3, seed=2))
+
+
+@pytest.mark.parametrize("convert", [
+    lambda theta: theta.astype(np.float32),
+    lambda theta: list(theta.astype(np.float32)),
+    lambda theta: theta.astype(np.float16),
+], ids=["float32", "list of float32", "float16"])
+def test_an_ik_of_single_precision_is_named_not_closure_inf(hexa, convert):
+    """float32 angles are good to ~1e-7 rad: no assembly closes at them to 1e-13, which
+    once gave `closure inf` and every other row "no pose assembled"."""
+
+    @dataclasses.dataclass(frozen=True)
+    class Single(HexaBatteryModel):
+        def inverse_kinematics(self, x, R):
+            return convert(np.asarray(super().inverse_kinematics(x, R)))
+
+    model = Single(hexa.design, hexa.urdf, hexa.closures)
+    with pytest.raises(InvalidInputError, match=r"Single.inverse_kinematics returned"
+                       r" float(32|16) angles") as caught:
+        hp.verify_model(model, n_poses=2, seed=2)
+    assert "\n" not in str(caught.value)
+
+
+def test_the_command_says_so_in_one_line(tmp_path, capsys):
+    from hexa_pin.cli import main
+
+    example = Path(__file__).resolve().parent.parent / "examples" / "hexa_model.py"
+    single = tmp_path / "single.py"
+    single.write_text(
+        "import importlib.util\nimport numpy as np\n"
+        f"spec = importlib.util.spec_from_file_location('ex', {str(example)!r})\n"
+        "ex = importlib.util.module_from_spec(spec); spec.loader.exec_module(ex)\n"
+        "class Single(ex.Design60):\n"
+        "    def inverse_kinematics(self, x, R):\n"
+        "        return super().inverse_kinematics(x, R).astype(np.float32)\n")
+    assert main(["verify", "--model", f"{single}:Single", "--poses", "2"]) == 2
+    err = capsys.readouterr().err
+    assert "float32 angles" in err and len(err.strip().splitlines()) == 1, err

@@ -73,14 +73,24 @@ def rcond_at(mech: asm.Mechanism, q: Array) -> float:
 
 
 def _angles(model: Any, x: Array, R: Array | None, n: int) -> Array:
-    """`model.inverse_kinematics(x, R)` as a float array (len(x), n); raises
-    `InvalidInputError` naming the method for anything else (a non-number, a wrong shape)."""
+    """`model.inverse_kinematics(x, R)` (an array or nested lists) as a float64 array
+    (len(x), n); raises `InvalidInputError` naming the method for anything else: a
+    non-number, a wrong shape, or floats of fewer than 64 bits (float32 is good to ~1e-7
+    rad, so no assembly would close at its angles to `assembly.ASSEMBLY_TOL`)."""
+    if len(x) == 0:  # nothing to ask (no pose assembled); `[]` would have no columns
+        return np.zeros((0, n))
     out = model.inverse_kinematics(x, R)
     try:
-        theta = np.asarray(out, dtype=float)
+        raw = np.asarray(out)
+        theta = np.asarray(raw, dtype=np.float64)
     except (TypeError, ValueError):
         raise InvalidInputError(f"{type(model).__name__}.inverse_kinematics returned "
                                 f"{type(out).__name__}, not an array of angles") from None
+    if raw.dtype.kind == "f" and raw.dtype.itemsize < 8:
+        raise InvalidInputError(
+            f"{type(model).__name__}.inverse_kinematics returned {raw.dtype} angles, good to "
+            f"~{np.finfo(raw.dtype).eps:.0e} rad; the battery assembles the robot at the IK's "
+            f"angles to {asm.ASSEMBLY_TOL:g} [m, rad]: return float64")
     if theta.shape != (len(x), n):
         raise InvalidInputError(f"{type(model).__name__}.inverse_kinematics returned shape "
                                 f"{theta.shape}; expected {(len(x), n)}")
@@ -209,6 +219,8 @@ def _pose(mech: asm.Mechanism, q_ref: Array, theta: Array, x: Array, R: Array | 
 def call(model: Any, method: str, shape: tuple[int, ...], *args: Any) -> Array:
     """`model.method(*args)` as a float array of `shape`; raises `InvalidInputError` naming
     the method when it returns another shape or a non-finite value."""
+    if shape[0] == 0:  # no pose to ask about
+        return np.zeros(shape)
     out = np.asarray(getattr(model, method)(*args), dtype=float)
     if out.shape != shape:
         raise InvalidInputError(f"{type(model).__name__}.{method} returned shape {out.shape}; "

@@ -60,6 +60,7 @@ class ClosedChainModel(Protocol):
 
     def inverse_kinematics(self, x: Array, R: Array | None) -> Array:
         """Actuated joint angles (N, n) [rad] in `name_mot` order for poses x (N, 3) [m],
-        R (N, 3, 3) or None (dof 3); raises `hexa_pin.errors.UnreachablePoseError` for a
-        pose out of reach."""
+        R (N, 3, 3) or None (dof 3), as float64 (an array or nested lists; the battery
+        refuses float32, good to ~1e-7 rad only); raises
+        `hexa_pin.errors.UnreachablePoseError` for a pose out of reach."""
         ...
