@@ -207,11 +207,17 @@ def _times(grid: Array, sd: Array) -> Array:
     return np.concatenate([[0.0], np.cumsum(2.0 * np.diff(grid) / mean)])
 
 
-def _binding(dyn: PathDynamics, torque: Array, x: Array, task: Task) -> tuple[str, ...]:
+def _binding(dyn: PathDynamics, torque: Array, end_torque: Array, x: Array,
+             task: Task) -> tuple[str, ...]:
     """Per grid point, the limit that binds there ('' none), as 'torque 1,2' or 'speed 3':
     the kind and the motors within BIND_TOL of it (the torque first: it binds the
-    acceleration, the speed only the speed)."""
-    tau_at = np.abs(torque) >= task.motor.peak_torque_Nm * (1.0 - BIND_TOL)
+    acceleration, the speed only the speed). The torque binds at a point when it does at
+    either interval's end there: `torque` (N + 1, 6) with the s̈ of the interval a point
+    starts, `end_torque` (N, 6) at each interval's end with its own s̈ (the solver holds the
+    limit at both ends; where ṡ² changes fast, after a stop, one end alone may bind)."""
+    peak = task.motor.peak_torque_Nm * (1.0 - BIND_TOL)
+    tau_at = np.abs(torque) >= peak
+    tau_at[1:] |= np.abs(end_torque) >= peak
     speed_at = np.abs(dyn.dtheta) * np.sqrt(x)[:, None] >= \
         task.motor.max_speed_rad_s * (1.0 - BIND_TOL)
     names = {}
@@ -338,7 +344,8 @@ def _result(dyn: PathDynamics, task: Task, sd: Array, sdd: Array, t: Array,
     s = dyn.samples.s
     u = np.concatenate([sdd, sdd[-1:]])
     torque = dyn.torque(u, sd**2)
-    labels = _binding(dyn, torque, sd**2, task)
+    end_torque = ends[0] * sdd[:, None] + ends[1] * (sd[1:] ** 2)[:, None] + dyn.C[1:]
+    labels = _binding(dyn, torque, end_torque, sd**2, task)
     try:
         lam, rms = rms_scale(dyn, task, sd, sdd, t, ends)
     except HexaPinError as exc:
