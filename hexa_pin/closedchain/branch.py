@@ -161,8 +161,9 @@ def own_branch(model: Any, mech: asm.Mechanism, rng: np.random.Generator,
         f"poses about; tried {2 * len(AXIS_DISTANCES) * 3} poses on the base's axes, the "
         f"URDF's zero configuration and {START_TRIES} random ones projected onto the closures ("
         + ", ".join(f"{why}: {k}" for why, k in tally.items())
-        + "); check the IK's motor order against name_mot, or give sample_poses or "
-        "reference_configuration")
+        + "); check the IK's motor order against name_mot and that its angles are exact to "
+        f"rounding (the assembly at them closes to {asm.ASSEMBLY_TOL:g}), or give "
+        "sample_poses or reference_configuration")
 
 
 def first_assembly(model: Any, mech: asm.Mechanism, x: Array, R: Array | None,
