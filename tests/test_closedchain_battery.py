@@ -116,6 +116,26 @@ def test_two_motors_swapped_fail_the_closure_row(hexa):
 
 
 @dataclasses.dataclass(frozen=True)
+class InexactIk(HexaBatteryModel):
+    """An IK off by `offset` [rad] at every motor, as an iterative IK stopped early is."""
+
+    offset: float = 0.0
+
+    def inverse_kinematics(self, x, R):
+        return super().inverse_kinematics(x, R) + self.offset
+
+
+@pytest.mark.parametrize("offset", [1e-11, 1e-7])
+def test_an_inexact_ik_is_measured_by_the_closure_row_alone(hexa, offset):
+    """Pinocchio assembles at the pose, not at the IK's angles: the closure row reports how far
+    the IK is off (passing below its tolerance, failing above), the other rows are unmoved."""
+    report = hp.verify_model(_wrong(InexactIk, hexa, offset=offset), n_poses=POSES)
+    assert report.row("closure").worst == pytest.approx(offset, rel=1e-3)
+    assert failed(report) == ({"closure"} if offset > TOLERANCES["closure"] else set())
+    assert report.row("mass").worst <= TOLERANCES["mass"]
+
+
+@dataclasses.dataclass(frozen=True)
 class IkOnly:
     """The protocol's minimum: files, frames, IK; the battery samples poses by FK."""
 

@@ -26,6 +26,9 @@ Array = NDArray[np.float64]
 #: rad]: the projection's own tolerance (`constrained.PROJECTION_TOL`).
 ASSEMBLY_TOL = cc.PROJECTION_TOL
 ASSEMBLY_MAX_ITER = 100
+#: `assemble_at_pose` first closes the loops at the IK's angles to this gap [m, rad]: an IK
+#: off by up to about this much still gets its error measured, not a failed assembly.
+IK_NEAR = 1e-4
 #: Forward kinematics moves the actuated angles from the reference configuration to the
 #: target in steps of at most this [rad], projecting after each: every projection then
 #: starts close enough to stay on the reference configuration's branch.
@@ -101,14 +104,15 @@ def _assembly_jacobian(mech: Mechanism, q: Array, rotation: bool) -> Array:
 
 
 def assemble(mech: Mechanism, theta: Array, x: Array, R: Array | None, q0: Array,
-             free_actuated: bool = False, polished: bool = True) -> Array:
+             free_actuated: bool = False, polished: bool = True,
+             tol: float = ASSEMBLY_TOL) -> Array:
     """The configuration with actuated angles `theta` and the platform at (x, R) that closes
     every loop, by Gauss–Newton on the passive joints from q0.
 
     R None prescribes the position only (dof 3). With `free_actuated` the actuated joints
     move too (from `theta`): the pose alone fixes the configuration. Polished to rounding
-    once below `ASSEMBLY_TOL` (`newton.polish`) unless `polished` is False. Raises
-    `ConvergenceError` when the gaps stay above `ASSEMBLY_TOL` (no such assembly near q0).
+    once below `tol` (`newton.polish`) unless `polished` is False. Raises
+    `ConvergenceError` when the gaps stay above `tol` (no such assembly near q0).
     """
     chain, m = mech.chain, mech.chain.model
     q = np.array(q0, dtype=float)
@@ -126,7 +130,7 @@ def assemble(mech: Mechanism, theta: Array, x: Array, R: Array | None, q0: Array
 
     r = residual(q)
     for _ in range(ASSEMBLY_MAX_ITER):
-        if np.max(np.abs(r)) < ASSEMBLY_TOL:
+        if np.max(np.abs(r)) < tol:
             return polish(m, q, r, step_at, residual)[0] if polished else q
         found = backtrack(m, q, step_at(q, r), r, residual)
         if found is None:
@@ -134,18 +138,25 @@ def assemble(mech: Mechanism, theta: Array, x: Array, R: Array | None, q0: Array
         q, r = found
     raise ConvergenceError(
         f"no assembly at x={np.round(x, 6).tolist()} m with the model's angles (largest "
-        f"gap {np.max(np.abs(r)):.3g} > {ASSEMBLY_TOL:g})")
+        f"gap {np.max(np.abs(r)):.3g} > {tol:g})")
+
+
+def assemble_at_pose(mech: Mechanism, theta: Array, x: Array, R: Array | None,
+                     q0: Array) -> tuple[Array, float]:
+    """The configuration that puts the platform at (x, R) and closes every loop (the pose
+    alone fixes it: Pinocchio's own IK), and how far its actuated angles are from `theta`
+    [rad, wrapped]: the error of the IK that gave `theta`. First the passive joints move
+    from q0 with the actuated ones at `theta`, to `IK_NEAR` (that keeps θ's branch), then
+    every joint to `ASSEMBLY_TOL`. Raises `ConvergenceError` as `assemble`."""
+    near = assemble(mech, theta, x, R, q0, polished=False, tol=IK_NEAR)
+    q = assemble(mech, theta, x, R, near, free_actuated=True)
+    gap = np.angle(np.exp(1j * (q[mech.actuated_q] - np.asarray(theta, dtype=float))))
+    return q, float(np.max(np.abs(gap)))
 
 
 def neutral(mech: Mechanism) -> Array:
     """The URDF's zero configuration (Pinocchio's neutral: identity free joints)."""
     return np.array(pin.neutral(mech.chain.model))
-
-
-def reference_configuration(mech: Mechanism) -> Array:
-    """The URDF's zero configuration projected onto the closures, every joint free: the
-    assembled configuration whose branch the battery's own samples keep."""
-    return cc.project(mech.chain, np.array(pin.neutral(mech.chain.model)))
 
 
 def forward_kinematics(mech: Mechanism, q_ref: Array, theta: Array) -> Array:

@@ -7,7 +7,7 @@ So candidates come from platform poses: first poses on the base frame's axes wit
 platform in the base's orientation (where a symmetric parallel robot has its workspace),
 then the platform poses of configurations projected onto the closures (the zero
 configuration, then seeded random ones). At each pose the model's IK gives θ; the assembly
-at (θ, pose) with the passive joints free is on the IK's branch by construction. A candidate
+at the pose from θ (every joint free) is on the IK's branch when its angles are θ. A candidate
 is kept when it is away from singularities and the IK keeps its branch about it; the best
 conditioned one of the first group that has any is the start.
 """
@@ -35,9 +35,11 @@ AXIS_DISTANCES = tuple(0.05 * 2.0**k for k in range(7))
 #: every joint free and with the actuated ones at zero): ~5 ms each.
 START_TRIES = 12
 #: Poses about a candidate at which FK, then IK, must give the angles back to `PROBE_TOL`
-#: [rad] (a branch change or a wrapped angle is a jump of order one; rounding is ~1e-12).
+#: [rad], as must the assembly at a candidate pose: a branch change or a wrapped angle is a
+#: jump of order one, rounding ~1e-12; between them, an inexact IK is still a start, and
+#: the `closure` row measures how inexact.
 PROBES = 4
-PROBE_TOL = 1e-6
+PROBE_TOL = 1e-3
 
 
 def _axis_poses(mech: asm.Mechanism) -> tuple[Array, Array | None]:
@@ -65,8 +67,8 @@ def _starts(mech: asm.Mechanism, rng: np.random.Generator) -> Iterator[tuple[Arr
 
 def assembled_at(model: Any, mech: asm.Mechanism, x: Array, R: Array | None,
                  q0: Array) -> tuple[Array | None, str]:
-    """The assembly at the model's IK angles at the pose (x (3,), R (3, 3) or None) by
-    Gauss–Newton on the passive joints from q0, or None and why not."""
+    """The assembly at the pose (x (3,), R (3, 3) or None) from q0 with the model's IK angles,
+    every joint free, when its angles are the IK's to `PROBE_TOL`; or None and why not."""
     theta, ok = pr.inverse_kinematics(model, x[None], None if R is None else R[None], mech.n)
     return _assembled(mech, theta[0] if ok[0] else None, x, R, q0)
 
@@ -76,9 +78,12 @@ def _assembled(mech: asm.Mechanism, theta: Array | None, x: Array, R: Array | No
     if theta is None:
         return None, "the IK refused the pose"
     try:
-        return asm.assemble(mech, theta, x, R, q0), ""
+        q, ik_err = asm.assemble_at_pose(mech, theta, x, R, q0)
     except HexaPinError:
-        return None, "no assembly at the IK's angles"
+        return None, "no assembly at the pose"
+    if ik_err > PROBE_TOL:
+        return None, "the IK's angles are not the assembly's"
+    return q, ""
 
 
 def _conditioning(mech: asm.Mechanism, q: Array) -> float:
@@ -161,8 +166,7 @@ def own_branch(model: Any, mech: asm.Mechanism, rng: np.random.Generator,
         f"poses about; tried {2 * len(AXIS_DISTANCES) * 3} poses on the base's axes, the "
         f"URDF's zero configuration and {START_TRIES} random ones projected onto the closures ("
         + ", ".join(f"{why}: {k}" for why, k in tally.items())
-        + "); check the IK's motor order against name_mot and that its angles are exact to "
-        f"rounding (the assembly at them closes to {asm.ASSEMBLY_TOL:g}), or give "
+        + "); check the IK's motor order against name_mot and its branch, or give "
         "sample_poses or reference_configuration")
 
 

@@ -45,7 +45,8 @@ class References:
     Attributes:
         theta: (N, n) the model's IK angles; q: (N, nq) the assemblies.
         assembled: (N,) True where the assembly at the model's angles succeeded.
-        closure: (N,) FK's pose error from the reference configuration and the loop gap.
+        closure: (N,) the worst of FK's pose error from the reference configuration, the
+            IK's angles against the assembly's at the pose, and the loop gap.
         rcond: (N,) the dependent block's reciprocal condition number (0 unassembled).
         J: (N, n, dof); M: (N, n, n); v, omega, a, alpha: (N, 3) the random motion
             (omega, alpha None for dof 3); dtheta, ddtheta: (N, n); energy: (N,) [J];
@@ -202,11 +203,11 @@ def _pose(mech: asm.Mechanism, q_ref: Array, theta: Array, x: Array, R: Array | 
         err = np.inf
     try:
         # from FK's configuration where it found the pose (it is that assembly, polished)
-        q = asm.assemble(mech, theta, x, R, q_fk if err < START_NEAR else q_ref)
+        q, ik_err = asm.assemble_at_pose(mech, theta, x, R, q_fk if err < START_NEAR else q_ref)
     except HexaPinError:
         out["closure"][k] = np.inf
         return False
-    out["closure"][k] = max(err, float(np.max(np.abs(cc.closure_residual(chain, q)))))
+    out["closure"][k] = max(err, ik_err, float(np.max(np.abs(cc.closure_residual(chain, q)))))
     twist = v if w is None else np.concatenate([v, w])
     accel = a if alpha is None else np.concatenate([a, alpha])
     try:
@@ -272,7 +273,8 @@ def model_errors(model: Any, mech: asm.Mechanism, refs: References, x: Array,
         return full
 
     out: dict[str, tuple[Array | None, str]] = {
-        "closure": (refs.closure, "IK, then FK from the reference configuration [m, rad]")}
+        "closure": (refs.closure, "IK, then FK from the reference configuration; IK vs "
+                    "Pinocchio's assembly at the pose [m, rad]")}
     N, n = len(xs), mech.n
     J = (call(model, "jacobian", (N, n, mech.dof), xs, Rs)
          if callable(getattr(model, "jacobian", None)) else None)
