@@ -30,6 +30,13 @@ def test_every_design_of_the_front_is_checked(run, capsys):
     assert out["layouts"] == sorted({d.layout for d in front.designs})
 
 
+def test_fewer_poses_than_designs_still_check_every_design(run, capsys):
+    front = load_pareto(run)
+    assert main(["verify", "--from", str(run), "--poses", "1", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["designs"] == len(front) and out["poses"] == len(front)
+
+
 def test_one_rank_is_one_design(run, capsys):
     assert main(["verify", "--from", str(run), "--rank", "1", "--poses", "4", "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["designs"] == 1

@@ -59,7 +59,9 @@ def register(sub: Any) -> None:
     p.add_argument("--designs", type=positive_int, default=DEFAULT_DESIGNS,
                    help="random designs per layout when neither --gamma nor --from is given "
                    f"(default {DEFAULT_DESIGNS})")
-    p.add_argument("--poses", type=positive_int, default=200, help="poses in all (default 200)")
+    p.add_argument("--poses", type=positive_int, default=200,
+                   help="poses in all, split over the designs (default 200; with --from RUN "
+                   "at least one per design of its front)")
     p.add_argument("--seed", type=seed_int, default=0, help="random seed (default 0)")
     p.add_argument("--orientations", type=float, default=0.0, metavar="DEG",
                    help="random platform tilts up to DEG degrees (default 0: identity)")
@@ -200,15 +202,17 @@ def run(args: argparse.Namespace) -> int:
         raise InvalidInputError("--lumped is the Delta's (--family delta)")
     rng = np.random.default_rng(args.seed)
     designs = _designs(args, rng)
+    # a front's designs are all checked: the poses are split over them, one each at least
+    poses = max(args.poses, len(designs)) if args.run is not None else args.poses
     bar = None
     if sys.stderr.isatty():
         from tqdm import tqdm
 
-        bar = tqdm(total=args.poses, file=sys.stderr, desc="verify", unit="pose", leave=False)
+        bar = tqdm(total=poses, file=sys.stderr, desc="verify", unit="pose", leave=False)
     try:
         report = verify(
             designs,
-            args.poses,
+            poses,
             rng,
             orientation_deg=args.orientations,
             motion={"speed": args.speed, "accel": args.accel},
