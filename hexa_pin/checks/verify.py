@@ -34,7 +34,6 @@ from hexa_pin.checks.dynamics import INVERSE_DYNAMICS_TOL
 from hexa_pin.checks.motion import check_move, move_summary, worst_move
 from hexa_pin.checks.mujoco_tolerances import MJCF_REL_TOL, MUJOCO_DYNAMICS_TOL
 from hexa_pin.checks.poses import FD_STEP, sample_poses
-from hexa_pin.checks.power import POWER_BALANCE_TOL
 from hexa_pin.checks.verify_mujoco import mujoco_available, mujoco_rows
 from hexa_pin.closedchain.tolerances import TOLERANCES
 from hexa_pin.errors import InvalidInputError, UnreachablePoseError
@@ -84,7 +83,7 @@ class Tolerances:
     joint_angles: float = JOINT_ANGLES_TOL
     clearances: float = CLEARANCES_TOL
     inverse_dynamics: float = INVERSE_DYNAMICS_TOL
-    power_balance: float = POWER_BALANCE_TOL
+    power_balance: float = TOLERANCES["power_balance"]
     mujoco_mass: float = MJCF_REL_TOL
     mujoco_inverse_dynamics: float = MUJOCO_DYNAMICS_TOL
 
