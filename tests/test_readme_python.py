@@ -43,3 +43,16 @@ def test_readme_python_example_runs_and_agrees(capsys):
 def test_public_names_resolve():
     for name in hexa_pin.__all__:
         assert getattr(hexa_pin, name) is not None, name
+
+
+def test_the_user_model_shown_is_the_example_file():
+    """The README's model block is examples/hexa_model.py's class, line by line (comments
+    aside), so that what a user copies is what `verify --model` runs."""
+    text = README.read_text(encoding="utf-8")
+    block = re.search(r"```python\n(class Design60:.*?)```", text, re.S)
+    assert block, "no user-model block in the README"
+    example = (README.parent / "examples" / "hexa_model.py").read_text(encoding="utf-8")
+    lines = {line.strip() for line in example.splitlines()}
+    for line in block.group(1).splitlines():
+        code = line.split("  #", 1)[0].strip()
+        assert code in lines, f"README's {code!r} is not in examples/hexa_model.py"

@@ -46,7 +46,8 @@ def _float_list(text: str) -> list[float]:
 def register(sub: Any) -> None:
     p = sub.add_parser(
         "verify",
-        help="check the analytic J and M against Pinocchio and finite differences",
+        help="the closed-chain battery: an analytic model against Pinocchio, MuJoCo and "
+        "finite differences",
         description="Sample reachable poses of one design (--gamma, or --from RUN --rank K), "
         "of every design of a run's front (--from RUN) or of random designs in the paper's "
         "ranges; run the closed-chain battery on the Hexa's analytic model there, with the "
