@@ -1,4 +1,5 @@
-"""hexa-pin: verify, optimise and export designs of the 6-DOF Hexa parallel robot."""
+"""hexa-pin: verify, optimise and export designs of closed-chain (parallel) robots: the Hexa,
+the Delta, and any closed chain whose analytic model a user brings."""
 
 from hexa_pin.closedchain import ClosedChainModel, verify_model
 from hexa_pin.cycle.task import Task, load_task

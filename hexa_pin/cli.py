@@ -65,7 +65,8 @@ class _Parser(argparse.ArgumentParser):
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="hexa-pin",
-        description="Verify, optimise and export designs of the 6-DOF Hexa parallel robot.",
+        description="Verify, optimise and export designs of closed-chain robots: the Hexa, the "
+        "Delta, and yours.",
         epilog="exit status: 0 done, 1 a check failed, 2 bad input (one line on stderr), "
         f"130 interrupted, 143 terminated, {EXIT_PIPE_CLOSED} standard output closed early",
     )
