@@ -1,0 +1,134 @@
+"""Review: defects of the closed-chain battery found by using it as a new user would.
+
+Each test states what a user expects; it fails on today's code (xfail, strict), so that a fix
+turns it into an unexpected pass and the marker must go.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+import hexa_pin as hp
+from hexa_pin.closedchain.battery import TOLERANCES
+from hexa_pin.families.hexa.battery_model import HexaBatteryModel, hexa_battery_model
+
+DESIGN = hp.Design.from_gamma(hp.PAPER_DESIGN_60)
+
+
+@pytest.fixture(scope="module")
+def hexa(tmp_path_factory) -> HexaBatteryModel:
+    return hexa_battery_model(DESIGN, tmp_path_factory.mktemp("hexa"))
+
+
+def _paper_box_poses(n: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
+    x = np.random.default_rng(seed).uniform([-0.05, -0.05, 0.25], [0.05, 0.05, 0.35], (n, 3))
+    return x, np.broadcast_to(np.eye(3), (n, 3, 3)).copy()
+
+
+@pytest.mark.xfail(strict=True, reason="zero poses checked is reported PASSED: every row "
+                   "'not run', report.passed True (exit 0 from the command)")
+def test_zero_poses_checked_is_never_a_pass(hexa):
+    try:
+        report = hp.verify_model(hexa, poses=(np.zeros((0, 3)), np.zeros((0, 3, 3))))
+    except hp.HexaPinError:
+        return  # refused in one line: what a user needs
+    assert not report.passed, report.table()
+
+
+@dataclasses.dataclass(frozen=True)
+class NoPoses(HexaBatteryModel):
+    """A user's `sample_poses` whose filter kept nothing (say, a workspace box in mm)."""
+
+    def sample_poses(self, n, seed):
+        return np.zeros((0, 3)), np.zeros((0, 3, 3))
+
+
+@pytest.mark.xfail(strict=True, reason="a model whose sample_poses returns no pose passes "
+                   "the battery with every row 'not run'")
+def test_a_sample_poses_that_returns_nothing_is_not_a_pass(hexa):
+    model = NoPoses(hexa.design, hexa.urdf, hexa.closures)
+    try:
+        report = hp.verify_model(model, n_poses=10)
+    except hp.HexaPinError:
+        return
+    assert not report.passed, report.table()
+
+
+@dataclasses.dataclass(frozen=True)
+class ZeroToTwoPi(HexaBatteryModel):
+    """The same joint angles reported in [0, 2π) (`np.mod(atan2(...), 2π)`): a revolute
+    joint's angle is defined modulo 2π, and the battery's own IK error wraps it."""
+
+    def inverse_kinematics(self, x, R):
+        return np.mod(super().inverse_kinematics(x, R), 2.0 * np.pi)
+
+
+@pytest.mark.xfail(strict=True, reason="closure is inf for a correct IK that reports its "
+                   "angles in [0, 2pi): FK continues the motors through a whole turn from "
+                   "the reference configuration instead of wrapping the target")
+def test_an_ik_reporting_angles_in_0_2pi_passes_closure(hexa):
+    x, R = _paper_box_poses(10, 0)
+    theta = hexa.inverse_kinematics(x, R)
+    assert np.any(theta < 0) and np.any(theta > 0), "the poses must straddle angle 0"
+    report = hp.verify_model(ZeroToTwoPi(hexa.design, hexa.urdf, hexa.closures), poses=(x, R))
+    assert report.row("closure").passed, report.table()
+
+
+class Protocol:
+    """The protocol's members of `model` and nothing else (no `reference_configuration`), as
+    `examples/hexa_model.py` gives them."""
+
+    def __init__(self, model):
+        self._model = model
+        self.urdf, self.closures = model.urdf, model.closures
+        self.base_frame, self.platform_frame, self.dof = "base", "platform", 6
+        self.jacobian, self.mass_matrix = model.jacobian, model.mass_matrix
+
+    def inverse_kinematics(self, x, R):
+        return self._model.inverse_kinematics(x, R)
+
+
+def _wide_poses(n: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
+    """Regular poses over a wider box with tilts up to 0.35 rad about each axis, kept where
+    the analytic IK reaches them and J exists (the kind of set a user's `sample_poses`
+    draws over a whole workspace)."""
+    rng = np.random.default_rng(seed)
+    xs, Rs = [], []
+    while len(xs) < n:
+        x = rng.uniform([-0.12, -0.12, 0.2], [0.12, 0.12, 0.42], (1, 3))
+        R = Rotation.from_rotvec(rng.uniform(-0.35, 0.35, 3)).as_matrix()[None]
+        if not hp.inverse_kinematics(DESIGN, x, R)[1][0]:
+            continue
+        try:
+            hp.jacobian(DESIGN, x, R)
+        except hp.HexaPinError:
+            continue
+        xs.append(x[0])
+        Rs.append(R[0])
+    return np.array(xs), np.array(Rs)
+
+
+@pytest.mark.xfail(strict=True, reason="closure is inf at well-conditioned reachable poses "
+                   "of a correct model: FK moves the motors on a straight line in joint space "
+                   "from the first pose's assembly, which leaves the assemblable set")
+def test_a_correct_model_passes_closure_over_its_whole_workspace(hexa):
+    x, R = _wide_poses(40, 0)
+    report = hp.verify_model(Protocol(hexa), poses=(x, R))
+    # every other row passes at every pose: each pose is reachable and regular
+    assert report.row("mass").passed and report.row("jacobian").passed, report.table()
+    assert report.row("closure").worst <= TOLERANCES["closure"], report.table()
+
+
+@pytest.mark.xfail(strict=True, reason="`hexa-pin verify --gamma <design 60> --orientations 45 "
+                   "--poses 30 --seed 2` fails closure by 0.082 on the Hexa's correct model "
+                   "(FK from the first pose's assembly lands elsewhere); J, M pass")
+def test_hexa_verify_passes_closure_at_large_tilts():
+    from hexa_pin.checks.verify import verify
+
+    report = verify([DESIGN], 30, np.random.default_rng(2), orientation_deg=45.0)
+    assert report.jacobian_max_rel_err <= TOLERANCES["jacobian"]
+    assert report.passed, report.failures
