@@ -1,0 +1,100 @@
+"""Review: `hexa-pin verify --model FILE.py:NAME` on model files as a user writes them, from a
+folder of their own (the example's URDF and robot.yaml copied beside the file)."""
+
+from __future__ import annotations
+
+import shutil
+from pathlib import Path
+
+import pytest
+
+from hexa_pin.cli import main
+
+EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
+
+#: The example's model as a frozen dataclass, in the style the project itself writes.
+DATACLASS_MODEL = '''\
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import hexa_pin as hp
+
+DESIGN = hp.Design.from_gamma(hp.PAPER_DESIGN_60)
+HERE = Path(__file__).parent / "hexa60"
+
+
+@dataclass(frozen=True)
+class Hexa:
+    urdf: Path = HERE / "hexa.urdf"
+    closures: Path = HERE / "robot.yaml"
+    base_frame: str = "base"
+    platform_frame: str = "platform"
+    dof: int = 6
+
+    def inverse_kinematics(self, x, R):
+        return hp.inverse_kinematics(DESIGN, x, R)[0]
+'''
+
+
+@pytest.fixture()
+def folder(tmp_path: Path) -> Path:
+    shutil.copytree(EXAMPLES / "hexa60", tmp_path / "hexa60")
+    shutil.copy(EXAMPLES / "hexa_model.py", tmp_path / "hexa_model.py")
+    return tmp_path
+
+
+@pytest.mark.xfail(strict=True, reason="a model file defining a dataclass under `from "
+                   "__future__ import annotations` fails to load: \"running m.py raised "
+                   "AttributeError: 'NoneType' object has no attribute '__dict__'\" (the module "
+                   "is run without being in sys.modules, which dataclasses looks up)")
+def test_a_dataclass_model_with_postponed_annotations_loads(folder, capsys):
+    (folder / "m.py").write_text(DATACLASS_MODEL)
+    code = main(["verify", "--model", f"{folder / 'm.py'}:Hexa", "--poses", "2"])
+    captured = capsys.readouterr()
+    assert code == 0, captured.err
+
+
+@pytest.mark.xfail(strict=True, reason="a model file cannot import the module beside it "
+                   "(`from hexa_model import Design60`: ModuleNotFoundError), as `python "
+                   "m.py` could; the project's own tests load the example by importlib instead")
+def test_a_model_file_can_import_its_neighbour(folder, capsys):
+    (folder / "m.py").write_text(
+        "from hexa_model import Design60\n\n\nclass Mine(Design60):\n    pass\n")
+    code = main(["verify", "--model", f"{folder / 'm.py'}:Mine", "--poses", "2"])
+    captured = capsys.readouterr()
+    assert code == 0, captured.err
+
+
+#: The Delta wrapped by a user: its closed-form IK, which raises a plain ValueError out of
+#: reach (as `math.acos` does), and no sample_poses or reference_configuration.
+VALUE_ERROR_DELTA = '''\
+import numpy as np
+from hexa_pin.families.delta.model import default_model
+
+_D = default_model()
+
+
+class Delta:
+    urdf, closures = _D.urdf, _D.closures
+    base_frame, platform_frame, dof = "base", "platform", 3
+
+    def inverse_kinematics(self, x, R):
+        try:
+            return _D.inverse_kinematics(x, R)
+        except Exception as exc:
+            raise ValueError(f"out of reach: {exc}") from None
+'''
+
+
+@pytest.mark.xfail(strict=True, reason="a correct IK that raises ValueError out of reach "
+                   "cannot be verified without sample_poses: the battery's start search asks it "
+                   "about x=[0.05, 0, 0] (its own probe) and exits 2 on the ValueError, without "
+                   "saying the protocol wants UnreachablePoseError (or NaN) there")
+def test_an_ik_raising_value_error_out_of_reach_is_verified_or_told_the_protocol(folder,
+                                                                                 capsys):
+    (folder / "d.py").write_text(VALUE_ERROR_DELTA)
+    code = main(["verify", "--model", f"{folder / 'd.py'}:Delta", "--poses", "3"])
+    err = capsys.readouterr().err
+    assert code == 0 or (code == 2 and "UnreachablePoseError" in err), err
