@@ -123,12 +123,15 @@ def test_a_correct_model_passes_closure_over_its_whole_workspace(hexa):
     assert report.row("closure").worst <= TOLERANCES["closure"], report.table()
 
 
+@pytest.mark.parametrize(("tilt_deg", "seed"), [(45.0, 2), (60.0, 0)])
 @pytest.mark.xfail(strict=True, reason="`hexa-pin verify --gamma <design 60> --orientations 45 "
-                   "--poses 30 --seed 2` fails closure by 0.082 on the Hexa's correct model "
-                   "(FK from the first pose's assembly lands elsewhere); J, M pass")
-def test_hexa_verify_passes_closure_at_large_tilts():
+                   "--poses 30 --seed 2` fails closure by 0.082, at 60 and 90 deg every seed "
+                   "tried fails closure inf, on the Hexa's correct model (FK from the first "
+                   "pose's assembly lands elsewhere or nowhere; J, M pass): the same commands "
+                   "passed before verify ran the battery")
+def test_hexa_verify_passes_closure_at_large_tilts(tilt_deg, seed):
     from hexa_pin.checks.verify import verify
 
-    report = verify([DESIGN], 30, np.random.default_rng(2), orientation_deg=45.0)
+    report = verify([DESIGN], 30, np.random.default_rng(seed), orientation_deg=tilt_deg)
     assert report.jacobian_max_rel_err <= TOLERANCES["jacobian"]
     assert report.passed, report.failures
