@@ -135,3 +135,23 @@ def test_hexa_verify_passes_closure_at_large_tilts(tilt_deg, seed):
     report = verify([DESIGN], 30, np.random.default_rng(seed), orientation_deg=tilt_deg)
     assert report.jacobian_max_rel_err <= TOLERANCES["jacobian"]
     assert report.passed, report.failures
+
+
+@dataclasses.dataclass(frozen=True)
+class OffByMilliradian(HexaBatteryModel):
+    """An IK off by 1 mrad at every motor (an iterative IK with a loose tolerance, or a
+    constant rounded in a derivation): J, M and τ are right."""
+
+    def inverse_kinematics(self, x, R):
+        return super().inverse_kinematics(x, R) + 1e-3
+
+
+@pytest.mark.xfail(strict=True, reason="an IK off by 1e-3 rad gets closure inf and every other "
+                   "row 'not run (no pose assembled)': the assembly first closes the loops at "
+                   "the IK's angles to IK_NEAR=1e-4, which a 1 mrad error cannot meet (from "
+                   "~5e-4 rad on), so neither the IK's error nor J, M are reported")
+def test_an_ik_off_by_a_milliradian_is_measured_and_the_rest_still_checked(hexa):
+    model = OffByMilliradian(hexa.design, hexa.urdf, hexa.closures)
+    report = hp.verify_model(model, n_poses=5, seed=0)
+    assert report.row("closure").worst == pytest.approx(1e-3, rel=1e-2), report.table()
+    assert report.row("mass").passed and report.row("jacobian").passed, report.table()
