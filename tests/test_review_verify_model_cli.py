@@ -98,3 +98,26 @@ def test_an_ik_raising_value_error_out_of_reach_is_verified_or_told_the_protocol
     code = main(["verify", "--model", f"{folder / 'd.py'}:Delta", "--poses", "3"])
     err = capsys.readouterr().err
     assert code == 0 or (code == 2 and "UnreachablePoseError" in err), err
+
+
+#: A link's visual and collision meshes as a CAD export writes them: ROS package URIs.
+MESHES = ('<visual><geometry><mesh filename="package://my_robot/meshes/platform.stl"/>'
+          '</geometry></visual><collision><geometry>'
+          '<mesh filename="package://my_robot/meshes/platform.stl"/></geometry></collision>')
+
+
+@pytest.mark.xfail(strict=True, reason="a URDF with a collision mesh at a package:// URI (what "
+                   "CAD exports write) stops the whole battery with exit 2 (\"MuJoCo cannot "
+                   "compile hexa.urdf ... Error opening file 'package:/my_robot/...'\"): no "
+                   "Pinocchio row is reported, though only the two MuJoCo rows need the MJCF "
+                   "and the battery's geoms never collide")
+def test_a_urdf_with_package_meshes_still_gets_its_pinocchio_rows(folder, capsys):
+    urdf = folder / "hexa60" / "hexa.urdf"
+    text = urdf.read_text()
+    start = text.index('<link name="platform"')
+    end = text.index(">", start) + 1
+    urdf.write_text(text[:end] + MESHES + text[end:])
+    code = main(["verify", "--model", f"{folder / 'hexa_model.py'}:Design60", "--poses", "2"])
+    captured = capsys.readouterr()
+    assert code == 0, captured.err
+    assert "jacobian" in captured.out and "PASSED" in captured.out
