@@ -121,3 +121,20 @@ def test_a_urdf_with_package_meshes_still_gets_its_pinocchio_rows(folder, capsys
     captured = capsys.readouterr()
     assert code == 0, captured.err
     assert "jacobian" in captured.out and "PASSED" in captured.out
+
+
+@pytest.mark.xfail(strict=True, reason="motors declared `continuous` in the URDF (Pinocchio: "
+                   "nq=2, cos and sin) make a correct model fail: closure inf and every other "
+                   "row 'not run' (exit 1), or without sample_poses exit 2 'check the IK's "
+                   "motor order' - the battery writes each angle into q at idx_q as if nq=1")
+def test_continuous_motor_joints_are_checked_or_refused_by_name(folder, capsys):
+    urdf = folder / "hexa60" / "hexa.urdf"
+    text = urdf.read_text()
+    for k in range(1, 7):
+        text = text.replace(f'<joint name="motor_{k}" type="revolute">',
+                            f'<joint name="motor_{k}" type="continuous">')
+    urdf.write_text(text)
+    code = main(["verify", "--model", f"{folder / 'hexa_model.py'}:Design60", "--poses", "2"])
+    captured = capsys.readouterr()
+    assert code == 0 or (code == 2 and "continuous" in captured.err), (captured.out,
+                                                                       captured.err)
