@@ -138,3 +138,19 @@ def test_continuous_motor_joints_are_checked_or_refused_by_name(folder, capsys):
     captured = capsys.readouterr()
     assert code == 0 or (code == 2 and "continuous" in captured.err), (captured.out,
                                                                        captured.err)
+
+
+@pytest.mark.xfail(strict=True, reason="a malformed number in the URDF gives seven lines on "
+                   "stderr: urdfdom's own 'Error: ... at line 105 in /project/urdfdom/...' "
+                   "messages, then hexa-pin's line, which does not say what is wrong ('The XML "
+                   "stream does not contain a valid URDF model')")
+def test_a_malformed_urdf_is_one_line_naming_the_fault(folder, capfd):
+    urdf = folder / "hexa60" / "hexa.urdf"
+    text = urdf.read_text()
+    start = text.index('<joint name="motor_1"')
+    at = text.index('xyz="', start) + len('xyz="')
+    urdf.write_text(text[:at] + "0.14m " + text[text.index('"', at):])
+    code = main(["verify", "--model", f"{folder / 'hexa_model.py'}:Design60", "--poses", "2"])
+    err = capfd.readouterr().err
+    assert code == 2
+    assert len(err.strip().splitlines()) == 1 and "motor_1" in err, err
