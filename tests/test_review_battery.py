@@ -155,3 +155,20 @@ def test_an_ik_off_by_a_milliradian_is_measured_and_the_rest_still_checked(hexa)
     report = hp.verify_model(model, n_poses=5, seed=0)
     assert report.row("closure").worst == pytest.approx(1e-3, rel=1e-2), report.table()
     assert report.row("mass").passed and report.row("jacobian").passed, report.table()
+
+
+@pytest.fixture(scope="module")
+def delta(tmp_path_factory):
+    from hexa_pin.families.delta.model import DeltaModel
+
+    return DeltaModel.build(folder=tmp_path_factory.mktemp("delta"))
+
+
+@pytest.mark.xfail(strict=True, reason="for a dof-3 model, rotations passed with the poses "
+                   "(or returned by its sample_poses) are dropped without a word: the user "
+                   "believes tilted poses were checked; the Delta's own methods refuse such R")
+def test_rotations_given_to_a_dof_3_model_are_refused_not_dropped(delta):
+    x, _ = delta.sample_poses(3, seed=0)
+    tilted = np.broadcast_to(Rotation.from_rotvec([0.3, 0.0, 0.0]).as_matrix(), (3, 3, 3))
+    with pytest.raises(hp.HexaPinError, match="R"):
+        hp.verify_model(delta, poses=(x, tilted))
