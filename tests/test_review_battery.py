@@ -172,3 +172,23 @@ def test_rotations_given_to_a_dof_3_model_are_refused_not_dropped(delta):
     tilted = np.broadcast_to(Rotation.from_rotvec([0.3, 0.0, 0.0]).as_matrix(), (3, 3, 3))
     with pytest.raises(hp.HexaPinError, match="R"):
         hp.verify_model(delta, poses=(x, tilted))
+
+
+@dataclasses.dataclass(frozen=True)
+class NeutralReference(HexaBatteryModel):
+    """A correct model whose `reference_configuration` is the URDF's zero configuration,
+    which does not close the loops (a natural first guess)."""
+
+    def reference_configuration(self):
+        import pinocchio as pin
+
+        return pin.neutral(pin.buildModelFromUrdf(str(self.urdf)))
+
+
+@pytest.mark.xfail(strict=True, reason="an unassembled reference_configuration is taken as "
+                   "it is: the correct model then fails closure with inf at every pose (or "
+                   "'no pose could be sampled'), and nothing says the reference is the fault")
+def test_an_unassembled_reference_configuration_is_named(hexa):
+    model = NeutralReference(hexa.design, hexa.urdf, hexa.closures)
+    with pytest.raises(hp.HexaPinError, match="reference_configuration"):
+        hp.verify_model(model, n_poses=4)
