@@ -9,6 +9,7 @@ from pathlib import Path
 import pytest
 
 from hexa_pin.cli import main
+from hexa_pin.errors import UnreachablePoseError
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 
@@ -154,3 +155,24 @@ def test_a_malformed_urdf_is_one_line_naming_the_fault(folder, capfd):
     err = capfd.readouterr().err
     assert code == 2
     assert len(err.strip().splitlines()) == 1 and "motor_1" in err, err
+
+
+@pytest.mark.xfail(strict=True, reason="the README's example model, the one users copy, returns "
+                   "finite angles (1.58 rad at every motor) for a pose 5 m away: it drops "
+                   "hp.inverse_kinematics's reachable flag, against the protocol's "
+                   "'raises UnreachablePoseError for a pose out of reach'")
+def test_the_examples_ik_says_when_a_pose_is_out_of_reach():
+    import importlib.util
+
+    import numpy as np
+
+    spec = importlib.util.spec_from_file_location("review_example", EXAMPLES / "hexa_model.py")
+    assert spec is not None and spec.loader is not None
+    example = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(example)
+    far = np.array([[0.0, 0.0, 5.0]])
+    try:
+        theta = example.Design60().inverse_kinematics(far, np.eye(3)[None])
+    except UnreachablePoseError:
+        return
+    assert not np.all(np.isfinite(theta)), theta
