@@ -192,3 +192,22 @@ def test_an_unassembled_reference_configuration_is_named(hexa):
     model = NeutralReference(hexa.design, hexa.urdf, hexa.closures)
     with pytest.raises(hp.HexaPinError, match="reference_configuration"):
         hp.verify_model(model, n_poses=4)
+
+
+@dataclasses.dataclass(frozen=True)
+class Degrees(HexaBatteryModel):
+    """The IK in degrees: no pose assembles at its angles."""
+
+    def inverse_kinematics(self, x, R):
+        return np.degrees(super().inverse_kinematics(x, R))
+
+
+@pytest.mark.xfail(strict=True, reason="poses that did not assemble get rcond 0 and are "
+                   "counted in the table's worst conditioning bin 'rcond < 1e-05' (and the "
+                   "worst pose's 'rcond 0'): a wrong IK reads as near-singular poses")
+def test_unassembled_poses_are_not_reported_as_near_singular(hexa):
+    x, R = _paper_box_poses(4, 0)
+    report = hp.verify_model(Degrees(hexa.design, hexa.urdf, hexa.closures), poses=(x, R))
+    assert not report.row("closure").passed
+    worst_bin = report.row("closure").bins[-1]
+    assert worst_bin.poses == 0, report.table()
