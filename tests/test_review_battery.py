@@ -211,3 +211,19 @@ def test_unassembled_poses_are_not_reported_as_near_singular(hexa):
     assert not report.row("closure").passed
     worst_bin = report.row("closure").bins[-1]
     assert worst_bin.poses == 0, report.table()
+
+
+@pytest.mark.xfail(strict=True, reason="verify checks only as many designs as --poses: "
+                   "`verify --from RUN --poses 100` on a 141-design front reports 100 designs "
+                   "and PASSED, the other 41 never checked, though --from checks 'every design "
+                   "of the front' and verify's doc says 'at least 1 each'")
+def test_every_design_given_is_checked_or_the_pose_count_refused():
+    from hexa_pin.checks.verify import verify
+
+    designs = [DESIGN, DESIGN.replace(layout="tangential"),
+               hp.Design.from_gamma([0.2999, 0.1499, 112.34, 0.1526, 0.3832])]
+    try:
+        report = verify(designs, 2, np.random.default_rng(0))
+    except hp.HexaPinError:
+        return
+    assert report.designs == len(designs), (report.designs, report.poses)
