@@ -227,3 +227,34 @@ def test_every_design_given_is_checked_or_the_pose_count_refused():
     except hp.HexaPinError:
         return
     assert report.designs == len(designs), (report.designs, report.poses)
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="`hexa-pin verify --poses 200 --seed 3` (no tilt, the "
+                   "default designs) fails closure inf on the Hexa's correct model: FK from a "
+                   "design's first pose's assembly misses its other poses (seed 4, tilt 5, "
+                   "design 8: 0.17 m off or no convergence, at poses where the assembly at the "
+                   "pose is the analytic one to 1e-15); it passed before verify ran the battery")
+def test_the_default_verify_passes_for_another_seed(capsys):
+    import json
+
+    from hexa_pin.cli import main
+
+    code = main(["verify", "--poses", "200", "--seed", "3", "--json"])
+    out = json.loads(capsys.readouterr().out)
+    assert code == 0, out["failures"]
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(strict=True, reason="`hexa-pin verify --orientations 5 --poses 200 --seed 5` "
+                   "(the README's command, another seed) fails power_balance by 4e-3 (seed 4: "
+                   "1.2e-4) on the Hexa's correct model, beside closure inf; it passed before "
+                   "verify ran the battery")
+def test_the_readmes_verify_keeps_the_power_balance_for_another_seed(capsys):
+    import json
+
+    from hexa_pin.cli import main
+
+    main(["verify", "--orientations", "5", "--poses", "200", "--seed", "5", "--json"])
+    out = json.loads(capsys.readouterr().out)
+    assert out["power_balance_max_rel_err"] <= TOLERANCES["power_balance"], out["failures"]
