@@ -18,7 +18,8 @@ class Design60:
     base_frame, platform_frame, dof = "base", "platform", 6
 
     def inverse_kinematics(self, x, R):
-        return hp.inverse_kinematics(DESIGN, x, R)[0]
+        theta, reachable = hp.inverse_kinematics(DESIGN, x, R)
+        return np.where(reachable[:, None], theta, np.nan)  # NaN: out of reach
 
     def jacobian(self, x, R):
         return hp.jacobian(DESIGN, x, R)

@@ -234,8 +234,9 @@ def _check_designs(
     sweep_rows: dict[float, list[Array]] = {r: [] for r in radius_sweep}
     used = 0
     for k, design in enumerate(designs):
-        # a design that reaches fewer poses leaves its share to the designs after it
-        share = math.ceil((poses - used) / (len(designs) - k))
+        # a design that reaches fewer poses leaves its share to the designs after it; each
+        # design gets one at least
+        share = max(1, math.ceil((poses - used) / (len(designs) - k)))
         x, R = sample_poses(design, share, rng, orientation_deg)
         if len(x) == 0:
             continue
@@ -244,8 +245,6 @@ def _check_designs(
         for radius in radius_sweep:
             sweep_rows[radius].append(paper_mass_errors(design.replace(link_radius=radius), x, R))
         used += len(x)
-        if used >= poses:
-            break
     if not results:
         gamma = ",".join(f"{v:.6g}" for v in designs[0].gamma)
         which = (f"the design gamma={gamma} reaches no" if len(designs) == 1

@@ -27,8 +27,13 @@ Array = NDArray[np.float64]
 ASSEMBLY_TOL = cc.PROJECTION_TOL
 ASSEMBLY_MAX_ITER = 100
 #: `assemble_at_pose` first closes the loops at the IK's angles to this gap [m, rad]: an IK
-#: off by up to about this much still gets its error measured, not a failed assembly.
-IK_NEAR = 1e-4
+#: off by a milliradian (a gap of ~1e-4 m at 0.1 m levers) still gets its error measured,
+#: and the passive joints are then within ~1e-2 rad of the IK's branch.
+IK_NEAR = 1e-3
+#: `track_pose`'s steps [m], [rad]: a few Gauss–Newton iterations each, and short enough to
+#: stay on the branch of the configuration before.
+TRACK_STEP = 0.02
+TRACK_TURN = 0.1
 #: Forward kinematics moves the actuated angles from the reference configuration to the
 #: target in steps of at most this [rad], projecting after each: every projection then
 #: starts close enough to stay on the reference configuration's branch.
@@ -64,8 +69,9 @@ def mechanism(chain: cc.ClosedChain, platform_frame: str, dof: int) -> Mechanism
     """The `Mechanism` of `chain` with its platform frame named `platform_frame`.
 
     Raises:
-        ModelFileError: no such frame; InvalidInputError: dof not 3 or 6, or not as many
-        actuated joints as dof (the battery inverts the platform's twist map).
+        ModelFileError: no such frame, or an actuated joint of more than one coordinate;
+        InvalidInputError: dof not 3 or 6, or not as many actuated joints as dof (the
+        battery inverts the platform's twist map).
     """
     m = chain.model
     if dof not in (3, 6):
@@ -75,6 +81,13 @@ def mechanism(chain: cc.ClosedChain, platform_frame: str, dof: int) -> Mechanism
     if len(chain.actuated_v) != dof:
         raise InvalidInputError(
             f"{len(chain.actuated_v)} actuated joints for dof={dof}: need as many")
+    for j in m.joints[1:]:
+        if int(j.idx_v) in set(chain.actuated_v.tolist()) and (j.nq, j.nv) != (1, 1):
+            name = m.names[int(j.id)]
+            raise ModelFileError(
+                f"actuated joint {name!r} has {j.nq} configuration coordinates (a continuous "
+                "joint is stored as cos, sin): the battery needs one angle per motor; declare "
+                "it revolute, with limits as wide as the motor turns")
     by_v = {int(j.idx_v): int(j.idx_q) for j in m.joints[1:]}
     actuated_q = np.array([by_v[int(v)] for v in chain.actuated_v], dtype=np.intp)
     return Mechanism(chain, int(m.getFrameId(platform_frame)), dof, actuated_q)
@@ -152,6 +165,27 @@ def assemble_at_pose(mech: Mechanism, theta: Array, x: Array, R: Array | None,
     q = assemble(mech, theta, x, R, near, free_actuated=True)
     gap = np.angle(np.exp(1j * (q[mech.actuated_q] - np.asarray(theta, dtype=float))))
     return q, float(np.max(np.abs(gap)))
+
+
+def track_pose(mech: Mechanism, q_ref: Array, x: Array, R: Array | None) -> Array:
+    """The configuration with the platform at (x, R) on q_ref's branch: the platform moves
+    from q_ref's pose along a straight line (and a turn about one axis) in steps of at most
+    `TRACK_STEP` [m] and `TRACK_TURN` [rad], every joint assembled at each step from the
+    step before (Pinocchio's own IK, continued). R None prescribes the position only.
+
+    Raises `ConvergenceError` when a step finds no assembly (the path leaves the reach).
+    """
+    x0, R0 = platform_pose(mech, q_ref)
+    turn = np.zeros(3) if R is None else np.asarray(pin.log3(R @ R0.T))
+    steps = max(1, math.ceil(max(float(np.linalg.norm(x - x0)) / TRACK_STEP,
+                                 float(np.linalg.norm(turn)) / TRACK_TURN)))
+    q = np.array(q_ref, dtype=float)
+    for k in range(1, steps + 1):
+        t, last = k / steps, k == steps
+        Rt = None if R is None else np.asarray(pin.exp3(t * turn)) @ R0
+        q = assemble(mech, q[mech.actuated_q], x0 + t * (x - x0), Rt, q, free_actuated=True,
+                     polished=last, tol=ASSEMBLY_TOL if last else CONTINUATION_TOL)
+    return q
 
 
 def neutral(mech: Mechanism) -> Array:

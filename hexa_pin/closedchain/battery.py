@@ -38,12 +38,13 @@ from threadpoolctl import threadpool_limits
 
 from hexa_pin.closedchain import assembly as asm
 from hexa_pin.closedchain import branch
+from hexa_pin.closedchain import constrained as cc
 from hexa_pin.closedchain import pinocchio_route as pr
 from hexa_pin.closedchain.loading import load_closed_chain
 from hexa_pin.closedchain.protocol import ClosedChainModel
 from hexa_pin.closedchain.report import NOT_GIVEN, NOT_RUN, BatteryReport, Row, make_row
 from hexa_pin.closedchain.tolerances import FD_STEP, TOLERANCES
-from hexa_pin.errors import HexaPinError, InvalidInputError
+from hexa_pin.errors import HexaPinError, InvalidInputError, ModelFileError
 
 Array = NDArray[np.float64]
 
@@ -107,17 +108,28 @@ def _sampled_poses(mech: asm.Mechanism, q_ref: Array, n: int,
     return Poses(np.array(xs), None if mech.dof == 3 else np.array(Rs))
 
 
-def _checked_poses(x: Any, R: Any, dof: int) -> Poses:
+#: A given `reference_configuration` must close every loop to this [m]; FK from it is
+#: then polished to rounding.
+REFERENCE_GAP = 1e-6
+#: A dof-3 model's poses may come with rotations only if these are the identity to this.
+IDENTITY_TOL = 1e-12
+
+
+def _checked_poses(x: Any, R: Any, dof: int, source: str = "poses") -> Poses:
     xa = np.asarray(x, dtype=float)
     if xa.ndim != 2 or xa.shape[1] != 3 or not np.all(np.isfinite(xa)):
-        raise InvalidInputError(f"poses: x must be finite with shape (N, 3), got {xa.shape}")
-    if len(xa) > MAX_POSES:
-        raise InvalidInputError(f"poses: {len(xa)} poses; at most {MAX_POSES}")
+        raise InvalidInputError(f"{source}: x must be finite with shape (N, 3), got {xa.shape}")
+    if not 1 <= len(xa) <= MAX_POSES:
+        raise InvalidInputError(f"{source}: {len(xa)} poses; need 1 to {MAX_POSES}")
     if dof == 3:
+        if R is not None and np.max(np.abs(np.asarray(R, dtype=float) - np.eye(3))) > IDENTITY_TOL:
+            raise InvalidInputError(f"{source}: rotations R given for a dof-3 model, whose "
+                                    "platform does not turn: pass R None (or identities)")
         return Poses(xa, None)
     Ra = np.asarray(R, dtype=float)
     if Ra.shape != (len(xa), 3, 3) or not np.all(np.isfinite(Ra)):
-        raise InvalidInputError(f"poses: R must be finite with shape (N, 3, 3), got {Ra.shape}")
+        raise InvalidInputError(f"{source}: R must be finite with shape (N, 3, 3), got "
+                                f"{Ra.shape}")
     return Poses(xa, Ra)
 
 
@@ -129,6 +141,11 @@ def _given_reference(model: Any, mech: asm.Mechanism) -> Array | None:
     if q.shape != (mech.chain.model.nq,):
         raise InvalidInputError(
             f"reference_configuration has shape {q.shape}; the URDF has nq={mech.chain.model.nq}")
+    gap = float(np.max(np.abs(cc.closure_residual(mech.chain, q))))
+    if not gap <= REFERENCE_GAP:
+        raise InvalidInputError(
+            f"reference_configuration does not close the loops (largest gap {gap:.3g} m > "
+            f"{REFERENCE_GAP:g} m): give an assembled configuration, or none")
     return q
 
 
@@ -141,7 +158,7 @@ def _poses_and_reference(model: Any, mech: asm.Mechanism, poses: tuple[Any, Any]
         p = _checked_poses(poses[0], poses[1], mech.dof)
     elif _has(model, "sample_poses"):
         x, R = model.sample_poses(n, seed)
-        p = _checked_poses(x, R, mech.dof)
+        p = _checked_poses(x, R, mech.dof, f"{type(model).__name__}.sample_poses")
     else:
         if q_ref is None:
             q_ref = branch.own_branch(model, mech, search, SAMPLE_MIN_RCOND, SAMPLE_SPREAD)
@@ -207,6 +224,8 @@ def _rows(model: Any, mech: asm.Mechanism, refs: pr.References, p: Poses) -> tup
     except ImportError as exc:
         mj = {n: (None, f"MuJoCo not installed ({exc})") for n in
               ("mujoco_mass", "mujoco_inverse_dynamics")}
+    except ModelFileError as exc:  # the Pinocchio rows stand without MuJoCo's
+        mj = {n: (None, f"MuJoCo: {exc}") for n in ("mujoco_mass", "mujoco_inverse_dynamics")}
     for name, (err, note) in mj.items():
         status = NOT_RUN if note.startswith("MuJoCo") else NOT_GIVEN
         rows.append(make_row(name, TOLERANCES[name], err, p.x, p.R, refs.rcond, note, status))

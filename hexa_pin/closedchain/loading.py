@@ -13,9 +13,14 @@ URDF parser): nothing in them is executed or imported.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import contextlib
+import os
+import sys
+import tempfile
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
@@ -106,16 +111,36 @@ def load_robot_yaml(path: Path) -> RobotYaml:
                             source=Path(path).name)
 
 
+@contextlib.contextmanager
+def _stderr_to(sink: Any) -> Iterator[None]:
+    """The process's file descriptor 2 (where urdfdom's C++ writes) into the file `sink`."""
+    sys.stderr.flush()
+    saved = os.dup(2)
+    os.dup2(sink.fileno(), 2)
+    try:
+        yield
+    finally:
+        os.dup2(saved, 2)
+        os.close(saved)
+
+
 def model_from_urdf_text(urdf: str) -> pin.Model:
-    """Pinocchio's tree model of URDF text (no file is written or read beside it).
+    """Pinocchio's tree model of URDF text (no file is written or read beside it); urdfdom's
+    own messages are kept from the terminal and named in the error instead.
 
     Raises:
-        ModelFileError: Pinocchio cannot parse it.
+        ModelFileError: Pinocchio cannot parse it, with urdfdom's reasons on one line.
     """
-    try:
-        return pin.buildModelFromXML(urdf)
-    except (RuntimeError, ValueError) as exc:
-        raise ModelFileError(f"Pinocchio cannot read the URDF: {exc}") from None
+    with tempfile.TemporaryFile("w+") as sink:
+        try:
+            with _stderr_to(sink):
+                return pin.buildModelFromXML(urdf)
+        except (RuntimeError, ValueError) as exc:
+            sink.seek(0)
+            why = [line.removeprefix("Error:").strip() for line in sink.read(4096).splitlines()
+                   if line.startswith("Error:")]
+            raise ModelFileError(f"Pinocchio cannot read the URDF: "
+                                 f"{'; '.join(why) or exc}") from None
 
 
 def in_base_axes(model: pin.Model, base: str = "base") -> pin.Model:

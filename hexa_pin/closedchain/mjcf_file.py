@@ -102,10 +102,33 @@ def _reprint_inertial(elem: ET.Element, body: Any) -> None:
     elem.set("fullinertia", _doubles(body.fullinertia))
 
 
+def _floats(elem: ET.Element, key: str, default: tuple[float, ...]) -> Array:
+    text = elem.get(key)
+    return np.array(default if text is None else [float(v) for v in text.split()])
+
+
+def _unwrap_frames(root: ET.Element) -> None:
+    """Replace each `<frame pos quat>` by its children, their poses composed with it
+    (`mju_mulQuat`, `mju_rotVecQuat`): Pinocchio's MJCF parser drops what a frame holds."""
+    for parent in list(root.iter()):
+        for k, frame in reversed(list(enumerate(parent))):
+            if frame.tag != "frame":
+                continue
+            pos, quat = _floats(frame, "pos", (0, 0, 0)), _floats(frame, "quat", (1, 0, 0, 0))
+            parent.remove(frame)
+            for j, child in enumerate(frame):
+                moved, turned = np.zeros(3), np.zeros(4)
+                mujoco.mju_rotVecQuat(moved, _floats(child, "pos", (0, 0, 0)), quat)
+                mujoco.mju_mulQuat(turned, quat, _floats(child, "quat", (1, 0, 0, 0)))
+                child.set("pos", _doubles(pos + moved))
+                child.set("quat", _doubles(turned))
+                parent.insert(k + j, child)
+
+
 def full_precision_xml(spec: Any) -> str:
     """`spec.to_xml()` with each number it printed from a double field of the spec object
-    the element names printed again at full precision, and `<general>` actuators that are
-    motors written `<motor>`.
+    the element names printed again at full precision, `<general>` actuators that are
+    motors written `<motor>`, and no `<frame>` (`_unwrap_frames`).
 
     Every body, joint, geom, site, frame, key and actuator must carry a name
     (`_name_unnamed`); an `<inertial>` takes its numbers from its body."""
@@ -119,6 +142,7 @@ def full_precision_xml(spec: Any) -> str:
                 _reprint_inertial(child, obj)
         if elem.tag == "general" and not _GENERAL_ONLY & set(elem.attrib):
             elem.tag = "motor"
+    _unwrap_frames(root)
     ET.indent(root, space="  ")
     return ET.tostring(root, encoding="unicode") + "\n"
 

@@ -4,10 +4,10 @@ MuJoCo's reduced mass matrix and inverse dynamics at the battery's poses and mot
 `mjcf_spec` compiles the URDF with MuJoCo (static links kept as bodies, so every closure
 frame is there), puts a site at each closure frame and closes each loop by an
 `<equality><connect site1 site2>`. Two things MuJoCo refuses are mended: a floating joint
-below a fixed chain moves to the world body (its pose composed), and a moving body without
-mass (a universal joint's cross) gets `MASSLESS_MASS` and `MASSLESS_INERTIA`.
+below a fixed chain becomes three slides and a ball on its body (`FREE_AS`), and a moving
+body without mass (a universal joint's cross) gets `MASSLESS_MASS` and `MASSLESS_INERTIA`.
 
-At a pose: qpos from Pinocchio's assembly (joints by name; a free joint's world pose),
+At a pose: qpos from Pinocchio's assembly (joints by name; a free flyer's q in order),
 MuJoCo's own closure Jacobian G from `mj_jac` at the sites, S = null space of G with the
 actuated dofs independent, Sᵀ `mj_fullM` S, and Sᵀ `mj_inverse` (constraints off, so the
 bias, gravity and inertia forces alone) at q̇ = S θ̇, q̈ = S θ̈ + the closures' drift from `mj_jacDot`.
@@ -40,39 +40,52 @@ _COMPILER = ('<mujoco><compiler fusestatic="false" discardvisual="true" '
              'balanceinertia="false"/></mujoco>')
 
 
-def _static_pose(body: Any) -> pin.SE3:
-    pose = pin.SE3.Identity()
-    while body is not None and body.name != "world":
-        w, x, y, z = body.quat
-        local = pin.SE3(pin.Quaternion(w, x, y, z).normalized().toRotationMatrix(),
-                        np.array(body.pos, dtype=float))
-        pose = local * pose
-        body = body.parent
-    return pose
+#: The suffixes of the joints a free joint becomes: three slides along its body's axes, then
+#: a ball (qpos x, y, z, then the quaternion w, x, y, z: Pinocchio's free flyer, in order).
+FREE_AS = ("_x", "_y", "_z", "_ball")
 
 
-def _free_bodies_to_world(spec: Any) -> None:
-    """Move each body on a free joint below a fixed chain to the world body, in place."""
+def _free_joints_as_slides_and_ball(spec: Any) -> None:
+    """Each free joint becomes three slides and a ball on its body, in place: MuJoCo takes a
+    free joint only on a body of the world's, and Pinocchio's MJCF parser reads only the
+    first tree under the world, so the platform stays below its parent as in the URDF."""
     for body in list(spec.bodies):
-        free = any(j.type == mujoco.mjtJoint.mjJNT_FREE for j in body.joints)
-        if free and body.parent.name != "world":
-            parent = _static_pose(body.parent)
-            wxyz = pin.Quaternion(parent.rotation).coeffs()[[3, 0, 1, 2]]
-            frame = spec.worldbody.add_frame(pos=parent.translation, quat=wxyz)
-            frame.attach_body(body, "", "")
-            spec.delete(body)
+        for joint in [j for j in body.joints if j.type == mujoco.mjtJoint.mjJNT_FREE]:
+            name = joint.name
+            spec.delete(joint)
+            for suffix, axis in zip(FREE_AS[:3], np.eye(3), strict=True):
+                body.add_joint(name=name + suffix, type=mujoco.mjtJoint.mjJNT_SLIDE, axis=axis)
+            body.add_joint(name=name + FREE_AS[3], type=mujoco.mjtJoint.mjJNT_BALL)
 
 
-def mjcf_spec(urdf: Path, closures: Path) -> Any:
+def _without_geometry(text: str) -> str:
+    """The URDF without its links' visual and collision shapes (meshes at package:// URIs
+    MuJoCo cannot open among them): the battery's rows need the inertias alone."""
+    import xml.etree.ElementTree as ET  # bounded text; expat (>= 2.4) caps entity expansion
+
+    try:
+        root = ET.fromstring(text)
+    except ET.ParseError as exc:
+        raise ModelFileError(f"the URDF is not well-formed XML: {exc}") from None
+    for link in root.iter("link"):
+        for shape in [*link.findall("visual"), *link.findall("collision")]:
+            link.remove(shape)
+    return ET.tostring(root, encoding="unicode")
+
+
+def mjcf_spec(urdf: Path, closures: Path, geometry: bool = True) -> Any:
     """A `mujoco.MjSpec` of the URDF with its loops closed (the module's doc); `.to_xml()`
-    is the MJCF text. Raises `ModelFileError` when MuJoCo cannot read or compile it."""
+    is the MJCF text; without `geometry`, of the URDF's bodies alone (`_without_geometry`).
+    Raises `ModelFileError` when MuJoCo cannot read or compile it."""
     text = read_bounded(urdf, MAX_URDF_BYTES, "URDF")
+    if not geometry:
+        text = _without_geometry(text)
     spec_yaml = load_robot_yaml(closures)
     head = text.find(">", text.find("<robot"))
     try:
         spec = mujoco.MjSpec.from_string(text[: head + 1] + _COMPILER + text[head + 1:])
         spec.copy_during_attach = True
-        _free_bodies_to_world(spec)
+        _free_joints_as_slides_and_ball(spec)
         for body in spec.bodies:
             if body.name != "world" and body.mass == 0 and len(body.joints) > 0:
                 body.explicitinertial = True
@@ -115,6 +128,13 @@ class _Mujoco:
         W = pin.SE3(self.data.xmat[self.base].reshape(3, 3).copy(),
                     self.data.xpos[self.base].copy())
         for j in range(1, pm.njoints):
+            if _has_joint(m, pm.names[j] + FREE_AS[0]):  # a free flyer as slides and ball
+                idx = pm.joints[j].idx_q
+                for k, suffix in enumerate(FREE_AS[:3]):
+                    self.data.qpos[m.jnt_qposadr[m.joint(pm.names[j] + suffix).id]] = q[idx + k]
+                adr = m.jnt_qposadr[m.joint(pm.names[j] + FREE_AS[3]).id]
+                self.data.qpos[adr:adr + 4] = [q[idx + 6], *q[idx + 3:idx + 6]]
+                continue
             jid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, pm.names[j])
             if jid < 0:
                 raise ModelFileError(f"joint {pm.names[j]!r} is not in MuJoCo's model")
@@ -142,6 +162,10 @@ def _has_body(model: Any, name: str) -> bool:
     return bool(mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_BODY, name) >= 0)
 
 
+def _has_joint(model: Any, name: str) -> bool:
+    return bool(mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_JOINT, name) >= 0)
+
+
 def _at_pose(mj: _Mujoco, q: Array, dtheta: Array, ddtheta: Array) -> tuple[Array, Array]:
     m, d = mj.model, mj.data
     mj.set_q(q)
@@ -166,8 +190,8 @@ def errors(model: Any, mech: asm.Mechanism, refs: Any, x: Array, R: Array | None
            ) -> dict[str, tuple[Array | None, str]]:
     """`mujoco_mass` and `mujoco_inverse_dynamics` per pose (NaN where not assembled)."""
     names = load_robot_yaml(Path(model.closures)).name_mot
-    mj = _Mujoco(mjcf_spec(Path(model.urdf), Path(model.closures)).compile(), mech, names,
-                 model.base_frame)
+    mj = _Mujoco(mjcf_spec(Path(model.urdf), Path(model.closures), geometry=False).compile(),
+                 mech, names, model.base_frame)
     ok = refs.assembled
     N, n = len(x), mech.n
     M_mj, tau_mj = np.full((N, n, n), np.nan), np.full((N, n), np.nan)

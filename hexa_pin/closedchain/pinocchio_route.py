@@ -29,12 +29,15 @@ SPEED, SPIN, ACCEL, SPIN_ACCEL = 0.3, 1.0, 3.0, 5.0
 #: of 200 poses of verify's 8 random Hexa designs is 1.7e-11 of the power (1e-3: 1.1e-8,
 #: truncation; 1e-4: 1.3e-11, rounding taking over).
 POWER_STEP = 2e-4
+#: ... and at most the time the fastest actuated joint takes to turn this much [rad]: near
+#: a parallel singularity the random motion turns the joints at tens of rad/s and T + V
+#: changes as fast (a Hexa at rcond 8e-4, 17 rad/s: 1.2e-6 of its 1.1 kW at a 3e-5 s step,
+#: 1.8e-9 at this turn's 6e-6 s).
+POWER_TURN = 1e-4
 #: A second gravity [m/s²] in base axes, tilted and of another size, at which the model's
 #: torques are asked again: a model that ignored its `gravity` argument would otherwise pass
 #: at the one gravity the URDF's mount gives.
 GRAVITY_PROBE = np.array([3.0, -4.0, 6.0])
-#: FK's pose within this [m, rad] of the target: the assembly starts from FK's configuration.
-START_NEAR = 1e-6
 _STENCIL = ((-2.0, 1.0), (-1.0, -8.0), (1.0, 8.0), (2.0, -1.0))  # (t / h, weight · 12)
 
 
@@ -149,15 +152,17 @@ def _power(mech: asm.Mechanism, jm: asm.JointMotion, q: Array, x: Array, R: Arra
     """d(T + V)/dt at t = 0 by the five-point difference along the short motion; each
     assembly starts from q's second-order prediction (q ⊕ (q̇ t + ½ q̈ t²))."""
     total = 0.0
+    h = min(POWER_STEP, POWER_TURN / max(float(np.max(np.abs(jm.dtheta))), 1e-300))
     for step, weight in _STENCIL:
-        t = step * POWER_STEP
+        t = step * h
         xt, Rt, twist = _pose_at(x, R, v, a, w, s, t)
         guess = pin.integrate(mech.chain.model, q, jm.dq * t + 0.5 * jm.ddq * t * t)
-        # unpolished: a 1e-13 gap moves T + V by ~1e-13 of itself, 1e-10 of the power
+        # a 1e-13 gap moves T + V by ~1e-13 of itself: 1e-10 of the power at POWER_STEP,
+        # so polished only at the shorter steps of fast motions
         qt = asm.assemble(mech, guess[mech.actuated_q], xt, Rt, guess, free_actuated=True,
-                          polished=False)
+                          polished=h < POWER_STEP)
         total += weight * _energy(mech, qt, asm.joint_velocity(mech, qt, twist))
-    return total / (12.0 * POWER_STEP)
+    return total / (12.0 * h)
 
 
 def references(model: Any, mech: asm.Mechanism, q_ref: Array, x: Array, R: Array | None,
@@ -188,26 +193,41 @@ def references(model: Any, mech: asm.Mechanism, q_ref: Array, x: Array, R: Array
                       gravity=np.array(mech.chain.model.gravity.linear), **out)
 
 
-def _pose(mech: asm.Mechanism, q_ref: Array, theta: Array, x: Array, R: Array | None,
-          v: Array, a: Array, w: Array | None, alpha: Array | None, s: float,
-          out: dict[str, Array], k: int) -> bool:
-    chain = mech.chain
-    q_fk = q_ref
+def _closure(mech: asm.Mechanism, q_ref: Array, theta: Array, x: Array,
+             R: Array | None) -> tuple[Array | None, float]:
+    """Pinocchio's configuration at the pose on q_ref's branch (`assembly.track_pose`; where
+    the platform's straight path leaves the reach, the assembly at the pose from FK along
+    the IK's angles), and the closure error: its actuated angles against the IK's (wrapped),
+    FK by projection from it at the IK's angles against the pose, and its loop gap [m, rad].
+    (None, inf) where Pinocchio finds no assembly at the pose."""
     try:
-        q_fk = asm.forward_kinematics(mech, q_ref, theta)
+        q = asm.track_pose(mech, q_ref, x, R)
+    except HexaPinError:
+        try:
+            q = asm.assemble_at_pose(mech, theta, x, R,
+                                     asm.forward_kinematics(mech, q_ref, theta))[0]
+        except HexaPinError:
+            return None, np.inf
+    gap = np.angle(np.exp(1j * (theta - q[mech.actuated_q])))
+    err = float(np.max(np.abs(gap)))
+    try:  # the IK's angles taken to the nearest turn of q's (a revolute joint's same pose)
+        q_fk = asm.forward_kinematics(mech, q, q[mech.actuated_q] + gap)
         x_fk, R_fk = asm.platform_pose(mech, q_fk)
-        err = float(np.max(np.abs(x_fk - x)))
+        err = max(err, float(np.max(np.abs(x_fk - x))))
         if R is not None:
             err = max(err, float(np.max(np.abs(R_fk - R))))
     except HexaPinError:
         err = np.inf
-    try:
-        # from FK's configuration where it found the pose (it is that assembly, polished)
-        q, ik_err = asm.assemble_at_pose(mech, theta, x, R, q_fk if err < START_NEAR else q_ref)
-    except HexaPinError:
-        out["closure"][k] = np.inf
+    return q, max(err, float(np.max(np.abs(cc.closure_residual(mech.chain, q)))))
+
+
+def _pose(mech: asm.Mechanism, q_ref: Array, theta: Array, x: Array, R: Array | None,
+          v: Array, a: Array, w: Array | None, alpha: Array | None, s: float,
+          out: dict[str, Array], k: int) -> bool:
+    chain = mech.chain
+    q, out["closure"][k] = _closure(mech, q_ref, theta, x, R)
+    if q is None:
         return False
-    out["closure"][k] = max(err, ik_err, float(np.max(np.abs(cc.closure_residual(chain, q)))))
     twist = v if w is None else np.concatenate([v, w])
     accel = a if alpha is None else np.concatenate([a, alpha])
     try:

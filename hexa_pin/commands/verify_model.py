@@ -41,11 +41,17 @@ def load_model(text: str) -> Any:
     if spec is None or spec.loader is None:
         raise InvalidInputError(f"--model={text!r}: cannot load {str(path)!r} as Python")
     module = importlib.util.module_from_spec(spec)
+    # as `python FILE.py` runs it: registered (dataclasses look their module up) and with its
+    # folder on the import path for the rest of the run (a model beside its helpers)
+    sys.modules[spec.name] = module
+    sys.path.insert(0, str(path.resolve().parent))
     try:
         spec.loader.exec_module(module)
     except HexaPinError:
+        del sys.modules[spec.name]
         raise
     except (Exception, SystemExit) as exc:  # the user's code: one line, exit 2
+        del sys.modules[spec.name]
         raise InvalidInputError(
             f"--model={text!r}: running {path.name} raised {type(exc).__name__}: {exc}"
         ) from None
@@ -112,10 +118,12 @@ def run_battery(model: Any, args: argparse.Namespace, where: str = "the model") 
     except HexaPinError:
         raise
     except (Exception, SystemExit) as exc:  # the model's code: one line, not a traceback
-        frame = traceback.extract_tb(exc.__traceback__)[-1]
+        frames = traceback.extract_tb(exc.__traceback__)
+        hint = ("; a pose out of reach: raise hexa_pin.errors.UnreachablePoseError or return "
+                "NaN angles there" if any(f.name == "inverse_kinematics" for f in frames) else "")
         raise InvalidInputError(
-            f"{where}: {type(exc).__name__}: {exc} (at {Path(frame.filename).name}:"
-            f"{frame.lineno})") from None
+            f"{where}: {type(exc).__name__}: {exc} (at {Path(frames[-1].filename).name}:"
+            f"{frames[-1].lineno}){hint}") from None
     finally:
         if bar is not None:
             bar.close()

@@ -93,7 +93,12 @@ MuJoCo (tested: `mujoco.MjModel.from_xml_path("{MJCF}")` on MuJoCo's defaults; q
 from Pinocchio's assembly, `mj_inverse` at rest reduced by the null space of the six
 `connect` rows: the torques that hold the platform agree with hexa-pin's inverse dynamics
 for this mount to 1e-8). Start a simulation from the keyframe: `mujoco.mj_resetDataKeyframe(
-model, data, model.key("home").id)`.
+model, data, model.key("home").id)`; the loop equalities are soft at MuJoCo's default
+`solref`/`solimp`, and the static torques are an equilibrium, not a controller: held open
+loop, the platform drifts (0.1 mm in 4 s ceiling-mounted, centimetres floor-mounted). The platform's
+six freedoms are three slides and a ball below the base (qpos as Pinocchio's free flyer:
+x, y, z, then the quaternion w, x, y, z), so `pinocchio.buildModelFromMJCF("{MJCF}")` reads
+the same joints (tested).
 """
 
 

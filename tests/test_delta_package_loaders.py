@@ -1,4 +1,4 @@
-"""Review: the Delta's description package as other loaders read it, as the Hexa's is read."""
+"""The Delta's description package as other loaders read it, as the Hexa's is read."""
 
 from __future__ import annotations
 
@@ -12,10 +12,6 @@ from hexa_pin.families.delta.design import DEFAULT_DELTA
 from hexa_pin.families.delta.package import MJCF, write_package
 
 
-@pytest.mark.xfail(strict=True, reason="pinocchio.buildModelFromMJCF('mjcf/delta.xml') raises "
-                   "'Keyframe size does not match model size': the platform's free joint sits "
-                   "in a <frame> (for either mount), which Pinocchio's MJCF parser "
-                   "drops (nq 15 against MuJoCo's 22); the Hexa's package MJCF loads")
 @pytest.mark.parametrize("mount", ["ceiling", "floor"])
 def test_pinocchios_mjcf_parser_reads_the_delta_package(tmp_path: Path, mount: str) -> None:
     folder = write_package(DEFAULT_DELTA, tmp_path / "delta", mount=mount)

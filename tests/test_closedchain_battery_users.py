@@ -1,8 +1,5 @@
-"""Review: defects of the closed-chain battery found by using it as a new user would.
-
-Each test states what a user expects; it fails on today's code (xfail, strict), so that a fix
-turns it into an unexpected pass and the marker must go.
-"""
+"""The closed-chain battery as a user's model meets it: zero poses, angles in [0, 2π), an
+inexact IK, wide workspaces and tilts, a reference that does not close, dof-3 rotations."""
 
 from __future__ import annotations
 
@@ -29,8 +26,6 @@ def _paper_box_poses(n: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
     return x, np.broadcast_to(np.eye(3), (n, 3, 3)).copy()
 
 
-@pytest.mark.xfail(strict=True, reason="zero poses checked is reported PASSED: every row "
-                   "'not run', report.passed True (exit 0 from the command)")
 def test_zero_poses_checked_is_never_a_pass(hexa):
     try:
         report = hp.verify_model(hexa, poses=(np.zeros((0, 3)), np.zeros((0, 3, 3))))
@@ -47,8 +42,6 @@ class NoPoses(HexaBatteryModel):
         return np.zeros((0, 3)), np.zeros((0, 3, 3))
 
 
-@pytest.mark.xfail(strict=True, reason="a model whose sample_poses returns no pose passes "
-                   "the battery with every row 'not run'")
 def test_a_sample_poses_that_returns_nothing_is_not_a_pass(hexa):
     model = NoPoses(hexa.design, hexa.urdf, hexa.closures)
     try:
@@ -67,9 +60,6 @@ class ZeroToTwoPi(HexaBatteryModel):
         return np.mod(super().inverse_kinematics(x, R), 2.0 * np.pi)
 
 
-@pytest.mark.xfail(strict=True, reason="closure is inf for a correct IK that reports its "
-                   "angles in [0, 2pi): FK continues the motors through a whole turn from "
-                   "the reference configuration instead of wrapping the target")
 def test_an_ik_reporting_angles_in_0_2pi_passes_closure(hexa):
     x, R = _paper_box_poses(10, 0)
     theta = hexa.inverse_kinematics(x, R)
@@ -112,9 +102,6 @@ def _wide_poses(n: int, seed: int) -> tuple[np.ndarray, np.ndarray]:
     return np.array(xs), np.array(Rs)
 
 
-@pytest.mark.xfail(strict=True, reason="closure is inf at well-conditioned reachable poses "
-                   "of a correct model: FK moves the motors on a straight line in joint space "
-                   "from the first pose's assembly, which leaves the assemblable set")
 def test_a_correct_model_passes_closure_over_its_whole_workspace(hexa):
     x, R = _wide_poses(40, 0)
     report = hp.verify_model(Protocol(hexa), poses=(x, R))
@@ -124,11 +111,6 @@ def test_a_correct_model_passes_closure_over_its_whole_workspace(hexa):
 
 
 @pytest.mark.parametrize(("tilt_deg", "seed"), [(45.0, 2), (60.0, 0)])
-@pytest.mark.xfail(strict=True, reason="`hexa-pin verify --gamma <design 60> --orientations 45 "
-                   "--poses 30 --seed 2` fails closure by 0.082, at 60 and 90 deg every seed "
-                   "tried fails closure inf, on the Hexa's correct model (FK from the first "
-                   "pose's assembly lands elsewhere or nowhere; J, M pass): the same commands "
-                   "passed before verify ran the battery")
 def test_hexa_verify_passes_closure_at_large_tilts(tilt_deg, seed):
     from hexa_pin.checks.verify import verify
 
@@ -146,10 +128,6 @@ class OffByMilliradian(HexaBatteryModel):
         return super().inverse_kinematics(x, R) + 1e-3
 
 
-@pytest.mark.xfail(strict=True, reason="an IK off by 1e-3 rad gets closure inf and every other "
-                   "row 'not run (no pose assembled)': the assembly first closes the loops at "
-                   "the IK's angles to IK_NEAR=1e-4, which a 1 mrad error cannot meet (from "
-                   "~5e-4 rad on), so neither the IK's error nor J, M are reported")
 def test_an_ik_off_by_a_milliradian_is_measured_and_the_rest_still_checked(hexa):
     model = OffByMilliradian(hexa.design, hexa.urdf, hexa.closures)
     report = hp.verify_model(model, n_poses=5, seed=0)
@@ -164,9 +142,6 @@ def delta(tmp_path_factory):
     return DeltaModel.build(folder=tmp_path_factory.mktemp("delta"))
 
 
-@pytest.mark.xfail(strict=True, reason="for a dof-3 model, rotations passed with the poses "
-                   "(or returned by its sample_poses) are dropped without a word: the user "
-                   "believes tilted poses were checked; the Delta's own methods refuse such R")
 def test_rotations_given_to_a_dof_3_model_are_refused_not_dropped(delta):
     x, _ = delta.sample_poses(3, seed=0)
     tilted = np.broadcast_to(Rotation.from_rotvec([0.3, 0.0, 0.0]).as_matrix(), (3, 3, 3))
@@ -185,9 +160,6 @@ class NeutralReference(HexaBatteryModel):
         return pin.neutral(pin.buildModelFromUrdf(str(self.urdf)))
 
 
-@pytest.mark.xfail(strict=True, reason="an unassembled reference_configuration is taken as "
-                   "it is: the correct model then fails closure with inf at every pose (or "
-                   "'no pose could be sampled'), and nothing says the reference is the fault")
 def test_an_unassembled_reference_configuration_is_named(hexa):
     model = NeutralReference(hexa.design, hexa.urdf, hexa.closures)
     with pytest.raises(hp.HexaPinError, match="reference_configuration"):
@@ -202,9 +174,6 @@ class Degrees(HexaBatteryModel):
         return np.degrees(super().inverse_kinematics(x, R))
 
 
-@pytest.mark.xfail(strict=True, reason="poses that did not assemble get rcond 0 and are "
-                   "counted in the table's worst conditioning bin 'rcond < 1e-05' (and the "
-                   "worst pose's 'rcond 0'): a wrong IK reads as near-singular poses")
 def test_unassembled_poses_are_not_reported_as_near_singular(hexa):
     x, R = _paper_box_poses(4, 0)
     report = hp.verify_model(Degrees(hexa.design, hexa.urdf, hexa.closures), poses=(x, R))
@@ -213,10 +182,6 @@ def test_unassembled_poses_are_not_reported_as_near_singular(hexa):
     assert worst_bin.poses == 0, report.table()
 
 
-@pytest.mark.xfail(strict=True, reason="verify checks only as many designs as --poses: "
-                   "`verify --from RUN --poses 100` on a 141-design front reports 100 designs "
-                   "and PASSED, the other 41 never checked, though --from checks 'every design "
-                   "of the front' and verify's doc says 'at least 1 each'")
 def test_every_design_given_is_checked_or_the_pose_count_refused():
     from hexa_pin.checks.verify import verify
 
@@ -230,11 +195,6 @@ def test_every_design_given_is_checked_or_the_pose_count_refused():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="`hexa-pin verify --poses 200 --seed 3` (no tilt, the "
-                   "default designs) fails closure inf on the Hexa's correct model: FK from a "
-                   "design's first pose's assembly misses its other poses (seed 4, tilt 5, "
-                   "design 8: 0.17 m off or no convergence, at poses where the assembly at the "
-                   "pose is the analytic one to 1e-15); it passed before verify ran the battery")
 def test_the_default_verify_passes_for_another_seed(capsys):
     import json
 
@@ -246,10 +206,6 @@ def test_the_default_verify_passes_for_another_seed(capsys):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="`hexa-pin verify --orientations 5 --poses 200 --seed 5` "
-                   "(the README's command, another seed) fails power_balance by 4e-3 (seed 4: "
-                   "1.2e-4) on the Hexa's correct model, beside closure inf; it passed before "
-                   "verify ran the battery")
 def test_the_readmes_verify_keeps_the_power_balance_for_another_seed(capsys):
     import json
 

@@ -1,4 +1,4 @@
-"""Review: `hexa-pin verify --model FILE.py:NAME` on model files as a user writes them, from a
+"""`hexa-pin verify --model FILE.py:NAME` on model files as a user writes them, from a
 folder of their own (the example's URDF and robot.yaml copied beside the file)."""
 
 from __future__ import annotations
@@ -46,10 +46,6 @@ def folder(tmp_path: Path) -> Path:
     return tmp_path
 
 
-@pytest.mark.xfail(strict=True, reason="a model file defining a dataclass under `from "
-                   "__future__ import annotations` fails to load: \"running m.py raised "
-                   "AttributeError: 'NoneType' object has no attribute '__dict__'\" (the module "
-                   "is run without being in sys.modules, which dataclasses looks up)")
 def test_a_dataclass_model_with_postponed_annotations_loads(folder, capsys):
     (folder / "m.py").write_text(DATACLASS_MODEL)
     code = main(["verify", "--model", f"{folder / 'm.py'}:Hexa", "--poses", "2"])
@@ -57,9 +53,6 @@ def test_a_dataclass_model_with_postponed_annotations_loads(folder, capsys):
     assert code == 0, captured.err
 
 
-@pytest.mark.xfail(strict=True, reason="a model file cannot import the module beside it "
-                   "(`from hexa_model import Design60`: ModuleNotFoundError), as `python "
-                   "m.py` could; the project's own tests load the example by importlib instead")
 def test_a_model_file_can_import_its_neighbour(folder, capsys):
     (folder / "m.py").write_text(
         "from hexa_model import Design60\n\n\nclass Mine(Design60):\n    pass\n")
@@ -89,10 +82,6 @@ class Delta:
 '''
 
 
-@pytest.mark.xfail(strict=True, reason="a correct IK that raises ValueError out of reach "
-                   "cannot be verified without sample_poses: the battery's start search asks it "
-                   "about x=[0.05, 0, 0] (its own probe) and exits 2 on the ValueError, without "
-                   "saying the protocol wants UnreachablePoseError (or NaN) there")
 def test_an_ik_raising_value_error_out_of_reach_is_verified_or_told_the_protocol(folder,
                                                                                  capsys):
     (folder / "d.py").write_text(VALUE_ERROR_DELTA)
@@ -107,11 +96,6 @@ MESHES = ('<visual><geometry><mesh filename="package://my_robot/meshes/platform.
           '<mesh filename="package://my_robot/meshes/platform.stl"/></geometry></collision>')
 
 
-@pytest.mark.xfail(strict=True, reason="a URDF with a collision mesh at a package:// URI (what "
-                   "CAD exports write) stops the whole battery with exit 2 (\"MuJoCo cannot "
-                   "compile hexa.urdf ... Error opening file 'package:/my_robot/...'\"): no "
-                   "Pinocchio row is reported, though only the two MuJoCo rows need the MJCF "
-                   "and the battery's geoms never collide")
 def test_a_urdf_with_package_meshes_still_gets_its_pinocchio_rows(folder, capsys):
     urdf = folder / "hexa60" / "hexa.urdf"
     text = urdf.read_text()
@@ -124,10 +108,6 @@ def test_a_urdf_with_package_meshes_still_gets_its_pinocchio_rows(folder, capsys
     assert "jacobian" in captured.out and "PASSED" in captured.out
 
 
-@pytest.mark.xfail(strict=True, reason="motors declared `continuous` in the URDF (Pinocchio: "
-                   "nq=2, cos and sin) make a correct model fail: closure inf and every other "
-                   "row 'not run' (exit 1), or without sample_poses exit 2 'check the IK's "
-                   "motor order' - the battery writes each angle into q at idx_q as if nq=1")
 def test_continuous_motor_joints_are_checked_or_refused_by_name(folder, capsys):
     urdf = folder / "hexa60" / "hexa.urdf"
     text = urdf.read_text()
@@ -141,10 +121,6 @@ def test_continuous_motor_joints_are_checked_or_refused_by_name(folder, capsys):
                                                                        captured.err)
 
 
-@pytest.mark.xfail(strict=True, reason="a malformed number in the URDF gives seven lines on "
-                   "stderr: urdfdom's own 'Error: ... at line 105 in /project/urdfdom/...' "
-                   "messages, then hexa-pin's line, which does not say what is wrong ('The XML "
-                   "stream does not contain a valid URDF model')")
 def test_a_malformed_urdf_is_one_line_naming_the_fault(folder, capfd):
     urdf = folder / "hexa60" / "hexa.urdf"
     text = urdf.read_text()
@@ -157,16 +133,12 @@ def test_a_malformed_urdf_is_one_line_naming_the_fault(folder, capfd):
     assert len(err.strip().splitlines()) == 1 and "motor_1" in err, err
 
 
-@pytest.mark.xfail(strict=True, reason="the README's example model, the one users copy, returns "
-                   "finite angles (1.58 rad at every motor) for a pose 5 m away: it drops "
-                   "hp.inverse_kinematics's reachable flag, against the protocol's "
-                   "'raises UnreachablePoseError for a pose out of reach'")
 def test_the_examples_ik_says_when_a_pose_is_out_of_reach():
     import importlib.util
 
     import numpy as np
 
-    spec = importlib.util.spec_from_file_location("review_example", EXAMPLES / "hexa_model.py")
+    spec = importlib.util.spec_from_file_location("user_example", EXAMPLES / "hexa_model.py")
     assert spec is not None and spec.loader is not None
     example = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(example)
