@@ -52,7 +52,7 @@ def test_the_user_model_shown_is_the_example_file():
     block = re.search(r"```python\n(class Design60:.*?)```", text, re.S)
     assert block, "no user-model block in the README"
     example = (README.parent / "examples" / "hexa_model.py").read_text(encoding="utf-8")
-    lines = {line.strip() for line in example.splitlines()}
+    lines = {line.split("  #", 1)[0].strip() for line in example.splitlines()}
     for line in block.group(1).splitlines():
         code = line.split("  #", 1)[0].strip()
         assert code in lines, f"README's {code!r} is not in examples/hexa_model.py"
