@@ -1,6 +1,7 @@
 """`hexa_pin.checks.verify`: the report of the analytic model against Pinocchio."""
 
 import numpy as np
+import pytest
 
 from hexa_pin.checks.verify import Tolerances, verify
 from hexa_pin.families.hexa.design import Design
@@ -37,3 +38,16 @@ def test_the_rows_are_the_batterys_on_the_analytic_model(monkeypatch):
     assert failed == {"mass_exact_max_rel_err", "energy_max_rel_err"}, bad.failures
     assert bad.mass_exact_max_rel_err > 1e-6
     assert bad.jacobian_max_rel_err == good.jacobian_max_rel_err
+
+
+def test_an_ik_off_by_a_microradian_fails_the_closure_row(monkeypatch):
+    """The closure row holds the model's IK against Pinocchio's own assembly at each pose,
+    which starts from the closed-form assembly but is not it."""
+    from hexa_pin.families.hexa import battery_model
+
+    original = battery_model.HexaBatteryModel.inverse_kinematics
+    monkeypatch.setattr(battery_model.HexaBatteryModel, "inverse_kinematics",
+                        lambda self, x, R: original(self, x, R) + 1e-6)
+    report = verify([Design.from_gamma(PAPER_DESIGN_60)], 6, np.random.default_rng(1))
+    assert {f.split("=")[0] for f in report.failures} == {"closure_residual_max"}
+    assert report.closure_residual_max == pytest.approx(1e-6, rel=1e-3)

@@ -96,10 +96,9 @@ def _battery(hexa: Any, x: Array, R: Array, rng: np.random.Generator,
         model = HexaBatteryModel(hexa.design, outputs[0].path, outputs[-1].path)
         chain = load_closed_chain(model.urdf, model.closures, model.base_frame)
     mech = asm.mechanism(chain, model.platform_frame, model.dof)
-    # the design's working mode at its most central pose: the branch FK must keep, and the
-    # shortest continuation to the others
-    k = int(np.argmin(np.linalg.norm(x - x.mean(axis=0), axis=1)))
-    q_ref = assemble(hexa, x[k:k + 1], R[k:k + 1])[0]
+    # the design's working mode at each pose (its closed-form assembly): the branch
+    # Pinocchio's own assembly keeps there, whatever path joins the poses
+    q_ref = assemble(hexa, x, R)
     refs = pr.references(model, mech, q_ref, x, R, rng, progress)
     errors = pr.model_errors(model, mech, refs, x, R, FD_STEP)
     out = {}

@@ -4,13 +4,12 @@ MuJoCo) built from the model's own URDF and closures, and against finite differe
 `verify_model(model)` samples poses (the model's `sample_poses`, else forward kinematics
 from random actuated angles near the reference configuration: the model's
 `reference_configuration`, else an assembly on its IK's own branch that the battery finds,
-`hexa_pin.closedchain.branch`), assembles each on Pinocchio at its pose (every joint
-free, from the model's IK angles), and compares (errors as in
-`hexa_pin.closedchain.report`):
+`hexa_pin.closedchain.branch`), assembles each on Pinocchio at its pose (every joint free,
+tracked along the platform's straight path from the reference configuration, so on its
+branch), and compares (errors as in `hexa_pin.closedchain.report`):
 
-- `closure`: IK, then FK by projection from the reference configuration, gives the pose
-  back (same branch), the assembly's actuated angles are the IK's, and it closes every
-  loop [m, rad, absolute];
+- `closure`: that assembly's actuated angles are the IK's, FK by projection from it at the
+  IK's angles gives the pose back, and it closes every loop [m, rad, absolute];
 - `jacobian`: the model's J against (twist map of the closures' null space S)⁻¹;
 - `jacobian_fd`: central differences of the model's IK against its J (Pinocchio's if the
   model gives none);

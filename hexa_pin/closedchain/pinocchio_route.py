@@ -48,8 +48,8 @@ class References:
     Attributes:
         theta: (N, n) the model's IK angles; q: (N, nq) the assemblies.
         assembled: (N,) True where the assembly at the model's angles succeeded.
-        closure: (N,) the worst of FK's pose error from the reference configuration, the
-            IK's angles against the assembly's at the pose, and the loop gap.
+        closure: (N,) the worst of the IK's angles against Pinocchio's assembly at the
+            pose, FK's pose error from it, and its loop gap (`_closure`).
         rcond: (N,) the dependent block's reciprocal condition number (0 unassembled).
         J: (N, n, dof); M: (N, n, n); v, omega, a, alpha: (N, 3) the random motion
             (omega, alpha None for dof 3); dtheta, ddtheta: (N, n); energy: (N,) [J];
@@ -168,8 +168,11 @@ def _power(mech: asm.Mechanism, jm: asm.JointMotion, q: Array, x: Array, R: Arra
 def references(model: Any, mech: asm.Mechanism, q_ref: Array, x: Array, R: Array | None,
                rng: np.random.Generator,
                progress: Callable[[int], object] | None = None) -> References:
-    """Pinocchio's side of every row at the poses (x, R) (`References`)."""
+    """Pinocchio's side of every row at the poses (x, R) (`References`); q_ref (nq,) the
+    configuration whose branch every pose keeps, or (N, nq) one per pose (a family that
+    knows its working mode's configuration at each pose)."""
     N, n, dof, nq = len(x), mech.n, mech.dof, mech.chain.model.nq
+    refs = np.broadcast_to(q_ref, (N, nq))
     theta, ok = inverse_kinematics(model, x, R, n)
     v, a = SPEED * _unit(rng, N), ACCEL * _unit(rng, N)
     omega = None if dof == 3 else SPIN * _unit(rng, N)
@@ -185,7 +188,7 @@ def references(model: Any, mech: asm.Mechanism, q_ref: Array, x: Array, R: Array
         if ok[k]:
             Rk = None if R is None else R[k]
             wk = None if omega is None else omega[k]
-            assembled[k] = _pose(mech, q_ref, theta[k], x[k], Rk, v[k], a[k], wk,
+            assembled[k] = _pose(mech, refs[k], theta[k], x[k], Rk, v[k], a[k], wk,
                                  None if alpha is None else alpha[k], float(s[k]), out, k)
         if progress is not None:
             progress(1)
@@ -293,8 +296,8 @@ def model_errors(model: Any, mech: asm.Mechanism, refs: References, x: Array,
         return full
 
     out: dict[str, tuple[Array | None, str]] = {
-        "closure": (refs.closure, "IK, then FK from the reference configuration; IK vs "
-                    "Pinocchio's assembly at the pose [m, rad]")}
+        "closure": (refs.closure, "IK vs Pinocchio's assembly at the pose on the "
+                    "reference's branch; FK from it [m, rad]")}
     N, n = len(xs), mech.n
     J = (call(model, "jacobian", (N, n, mech.dof), xs, Rs)
          if callable(getattr(model, "jacobian", None)) else None)

@@ -5,9 +5,9 @@ from __future__ import annotations
 
 #: The named tolerances, and why. Every reference is exact to rounding.
 TOLERANCES: dict[str, float] = {
-    # assemblies are polished to rounding (~1e-16 m; 2e-15 seen on the Hexa and the Delta
-    # at 200 poses); FK's pose error is that times the dependent block's condition, up to
-    # 1e5 in the last conditioning bin
+    # an exact IK against Pinocchio's assembly polished to rounding (~1e-16; 2e-15 seen on
+    # the Hexa and the Delta at 200 poses); FK's pose error is the gap times the dependent
+    # block's condition, up to 1e5 in the last conditioning bin
     "closure": 1e-9,
     # two exact routes; J from Pinocchio passes through one inverse (condition < 1e4)
     "jacobian": 1e-9,
