@@ -46,10 +46,10 @@ class ClosedChainModel(Protocol):
     a configuration q (nq,) of the URDF's Pinocchio model that closes the loops on the
     branch (working mode) the robot is meant to keep (or a function of no arguments
     returning one). Pinocchio's assembly at each pose is tracked from there, so that IK on
-    another branch fails `closure`. Without it the branch is the IK's own: the battery starts from the assembly
-    at the IK's angles at the first pose checked or, sampling poses itself, at a pose it
-    searches for (`hexa_pin.closedchain.branch`); an IK on a branch its J, M or τ are not of
-    then fails those rows.
+    another branch fails `closure`. Without it the branch is the IK's own: the battery
+    starts from the assembly at the IK's angles at the first pose checked or, sampling poses
+    itself, at a pose it searches for (`hexa_pin.closedchain.branch`); an IK on a branch its
+    J, M or τ are not of then fails those rows.
     """
 
     urdf: Path
