@@ -152,3 +152,12 @@ def test_the_command_says_so_in_one_line(tmp_path, capsys):
     assert main(["verify", "--model", f"{single}:Single", "--poses", "2"]) == 2
     err = capsys.readouterr().err
     assert "float32 angles" in err and len(err.strip().splitlines()) == 1, err
+
+
+def test_the_battery_samples_near_singular_poses_too(delta):
+    """A quarter of the poses the battery samples walk toward a singularity: the report's
+    poorly conditioned bins are not empty, and a correct model still passes there."""
+    report = hp.verify_model(Bare(delta), n_poses=80, seed=0)
+    _all_given_pass(report)
+    bins = report.row("mass").bins
+    assert sum(b.poses for b in bins if b.label.startswith(("0.0001", "1e-05"))) >= 1, bins

@@ -2,7 +2,8 @@
 MuJoCo) built from the model's own URDF and closures, and against finite differences.
 
 `verify_model(model)` samples poses (the model's `sample_poses`, else forward kinematics
-from random actuated angles near the reference configuration: the model's
+from random actuated angles near the reference configuration, a share of them walked toward
+a singularity, `hexa_pin.closedchain.sampling`; the reference is the model's
 `reference_configuration`, else an assembly on its IK's own branch that the battery finds,
 `hexa_pin.closedchain.branch`), assembles each on Pinocchio at its pose (every joint free,
 tracked along the platform's straight path from the reference configuration, so on its
@@ -42,8 +43,9 @@ from hexa_pin.closedchain import pinocchio_route as pr
 from hexa_pin.closedchain.loading import load_closed_chain
 from hexa_pin.closedchain.protocol import ClosedChainModel
 from hexa_pin.closedchain.report import NOT_GIVEN, NOT_RUN, BatteryReport, Row, make_row
+from hexa_pin.closedchain.sampling import SAMPLE_MIN_RCOND, SAMPLE_SPREAD, sampled_poses
 from hexa_pin.closedchain.tolerances import FD_STEP, TOLERANCES
-from hexa_pin.errors import HexaPinError, InvalidInputError, ModelFileError
+from hexa_pin.errors import InvalidInputError, ModelFileError
 
 Array = NDArray[np.float64]
 
@@ -53,11 +55,6 @@ Array = NDArray[np.float64]
 ONE_BLAS_THREAD = 1
 #: Poses the battery checks at most: each costs a few ms of Pinocchio.
 MAX_POSES = 20_000
-#: Spread of the random actuated angles about the reference configuration's [rad].
-SAMPLE_SPREAD = 0.1
-#: Samples whose dependent block is this badly conditioned are drawn again (FK is
-#: ill-posed there); the bins still show the conditioning of those kept.
-SAMPLE_MIN_RCOND = 1e-6
 
 
 @dataclass(frozen=True)
@@ -85,30 +82,8 @@ def _check_model(model: object) -> None:
                                 "(translations) or 6")
 
 
-def _sampled_poses(mech: asm.Mechanism, q_ref: Array, n: int,
-                   rng: np.random.Generator) -> Poses:
-    xs, Rs = [], []
-    theta_ref = q_ref[mech.actuated_q]
-    for _ in range(20 * n):
-        theta = theta_ref + rng.uniform(-SAMPLE_SPREAD, SAMPLE_SPREAD, mech.n)
-        try:
-            q = asm.forward_kinematics(mech, q_ref, theta)
-            if pr.rcond_at(mech, q) < SAMPLE_MIN_RCOND:
-                continue
-        except HexaPinError:
-            continue
-        x, R = asm.platform_pose(mech, q)
-        xs.append(x)
-        Rs.append(R)
-        if len(xs) == n:
-            break
-    if not xs:
-        raise InvalidInputError("no pose could be sampled near the reference configuration")
-    return Poses(np.array(xs), None if mech.dof == 3 else np.array(Rs))
-
-
-#: A given `reference_configuration` must close every loop to this [m]; FK from it is
-#: then polished to rounding.
+#: A given `reference_configuration` must close every loop to this [m]; the assemblies
+#: tracked from it are then polished to rounding.
 REFERENCE_GAP = 1e-6
 #: A dof-3 model's poses may come with rotations only if these are the identity to this.
 IDENTITY_TOL = 1e-12
@@ -161,7 +136,7 @@ def _poses_and_reference(model: Any, mech: asm.Mechanism, poses: tuple[Any, Any]
     else:
         if q_ref is None:
             q_ref = branch.own_branch(model, mech, search, SAMPLE_MIN_RCOND, SAMPLE_SPREAD)
-        return _sampled_poses(mech, q_ref, n, rng), q_ref
+        return Poses(*sampled_poses(model, mech, q_ref, n, rng)), q_ref
     if q_ref is None:
         # where no start assembles at the IK's angles (a wrong IK), the zero configuration:
         # FK from it then misses every pose, and the `closure` row says so
