@@ -14,10 +14,10 @@ Array = NDArray[np.float64]
 #: Halvings of a Gauss–Newton step before it counts as making no progress (2⁻³⁰ of it).
 BACKTRACK_HALVINGS = 30
 #: Full Gauss–Newton steps taken once the gaps are below a solve's tolerance, each kept only
-#: if it shrinks the residual: convergence is quadratic there, so from a 1e-8 m gap two
-#: steps reach rounding (~1e-16 m) and what is compared at a configuration is exact to
-#: rounding, not to the tolerance.
-POLISH_STEPS = 2
+#: if it shrinks the residual: convergence is quadratic there, so from the 1e-13 m the
+#: solves stop at one step reaches rounding (~1e-16 m; a second changed no row's worst
+#: error at 200 poses), and what is compared at a configuration is exact to rounding.
+POLISH_STEPS = 1
 
 
 def backtrack(model: pin.Model, q: Array, step: Array, r: Array,
