@@ -17,7 +17,7 @@ from numpy.typing import NDArray
 from scipy.linalg import lapack
 
 from hexa_pin.closedchain import constrained as cc
-from hexa_pin.closedchain.newton import backtrack, polish
+from hexa_pin.closedchain.newton import solve
 from hexa_pin.errors import ConvergenceError, InvalidInputError, ModelFileError
 
 Array = NDArray[np.float64]
@@ -141,14 +141,9 @@ def assemble(mech: Mechanism, theta: Array, x: Array, R: Array | None, q0: Array
         step[free] = np.linalg.lstsq(A, -r, rcond=None)[0]
         return step
 
-    r = residual(q)
-    for _ in range(ASSEMBLY_MAX_ITER):
-        if np.max(np.abs(r)) < tol:
-            return polish(m, q, r, step_at, residual)[0] if polished else q
-        found = backtrack(m, q, step_at(q, r), r, residual)
-        if found is None:
-            break
-        q, r = found
+    q, r, converged = solve(m, q, step_at, residual, tol, ASSEMBLY_MAX_ITER, polished)
+    if converged:
+        return q
     raise ConvergenceError(
         f"no assembly at x={np.round(x, 6).tolist()} m with the model's angles (largest "
         f"gap {np.max(np.abs(r)):.3g} > {tol:g})")

@@ -26,7 +26,7 @@ import pinocchio as pin
 from numpy.typing import NDArray
 from scipy.linalg import lapack
 
-from hexa_pin.closedchain.newton import backtrack, polish
+from hexa_pin.closedchain.newton import solve
 from hexa_pin.errors import ConvergenceError, InvalidInputError, ModelFileError, SingularPoseError
 
 Array = NDArray[np.float64]
@@ -205,15 +205,10 @@ def project(
         step[free] = -Jf.T @ np.linalg.solve(JJ + mu * np.eye(len(r)), r)
         return step
 
-    q = np.array(q0, dtype=float)
-    r = residual(q)
-    for _ in range(max_iter):
-        if np.max(np.abs(r)) < tol:
-            return polish(m, q, r, step_at, residual)[0] if polished else q
-        found = backtrack(m, q, step_at(q, r), r, residual)
-        if found is None:
-            break
-        q, r = found
+    q, r, converged = solve(m, np.array(q0, dtype=float), step_at, residual, tol, max_iter,
+                            polished)
+    if converged:
+        return q
     raise ConvergenceError(
         f"projection onto the loop closures did not converge in {max_iter} iterations "
         f"(largest gap {np.max(np.abs(r)):.3g} m > {tol:g} m); try a closer start"

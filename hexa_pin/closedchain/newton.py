@@ -1,5 +1,5 @@
-"""The backtracking line search and the final polish of the Gauss–Newton solves on a closed
-chain (projection onto the closures, assembly at a pose)."""
+"""The Gauss–Newton solve on a closed chain (projection onto the closures, assembly at a
+pose): its backtracking line search and its final polish."""
 
 from __future__ import annotations
 
@@ -46,3 +46,20 @@ def polish(model: pin.Model, q: Array, r: Array, step_at: Callable[[Array, Array
             break
         q, r = trial, r_trial
     return q, r
+
+
+def solve(model: pin.Model, q: Array, step_at: Callable[[Array, Array], Array],
+          residual: Callable[[Array], Array], tol: float, max_iter: int,
+          polished: bool = True) -> tuple[Array, Array, bool]:
+    """Gauss–Newton from q with `backtrack`ed steps `step_at(q, r)` until every entry of the
+    residual is below `tol` (then `polish`ed unless `polished` is False), or `max_iter`
+    steps, or no step shrinks it: (the last q, its residual, whether it converged)."""
+    r = residual(q)
+    for _ in range(max_iter):
+        if np.max(np.abs(r)) < tol:
+            return (*polish(model, q, r, step_at, residual), True) if polished else (q, r, True)
+        found = backtrack(model, q, step_at(q, r), r, residual)
+        if found is None:
+            break
+        q, r = found
+    return q, r, False
