@@ -16,6 +16,7 @@ from scipy.spatial.transform import Rotation
 from hexa_pin.closedchain import assembly as asm
 from hexa_pin.closedchain import constrained as cc
 from hexa_pin.closedchain.report import rel_err
+from hexa_pin.closedchain.tolerances import TOLERANCES
 from hexa_pin.errors import HexaPinError, InvalidInputError
 
 Array = NDArray[np.float64]
@@ -47,7 +48,7 @@ class References:
 
     Attributes:
         theta: (N, n) the model's IK angles; q: (N, nq) the assemblies.
-        assembled: (N,) True where the assembly at the model's angles succeeded.
+        assembled: (N,) True where Pinocchio's assembly at the pose succeeded.
         closure: (N,) the worst of the IK's angles against Pinocchio's assembly at the
             pose, FK's pose error from it, and its loop gap (`_closure`).
         rcond: (N,) the dependent block's reciprocal condition number (0 unassembled).
@@ -84,7 +85,7 @@ def _angles(model: Any, x: Array, R: Array | None, n: int) -> Array:
     """`model.inverse_kinematics(x, R)` (an array or nested lists) as a float64 array
     (len(x), n); raises `InvalidInputError` naming the method for anything else: a
     non-number, a wrong shape, or floats of fewer than 64 bits (float32 is good to ~1e-7
-    rad, so no assembly would close at its angles to `assembly.ASSEMBLY_TOL`)."""
+    rad, a hundred times the `closure` row's tolerance)."""
     if len(x) == 0:  # nothing to ask (no pose assembled); `[]` would have no columns
         return np.zeros((0, n))
     out = model.inverse_kinematics(x, R)
@@ -97,8 +98,8 @@ def _angles(model: Any, x: Array, R: Array | None, n: int) -> Array:
     if raw.dtype.kind == "f" and raw.dtype.itemsize < 8:
         raise InvalidInputError(
             f"{type(model).__name__}.inverse_kinematics returned {raw.dtype} angles, good to "
-            f"~{np.finfo(raw.dtype).eps:.0e} rad; the battery assembles the robot at the IK's "
-            f"angles to {asm.ASSEMBLY_TOL:g} [m, rad]: return float64")
+            f"~{np.finfo(raw.dtype).eps:.0e} rad; the battery holds the IK's angles to "
+            f"{TOLERANCES['closure']:g} rad: return float64")
     if theta.shape != (len(x), n):
         raise InvalidInputError(f"{type(model).__name__}.inverse_kinematics returned shape "
                                 f"{theta.shape}; expected {(len(x), n)}")
