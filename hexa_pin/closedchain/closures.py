@@ -23,7 +23,7 @@ from typing import Any
 import yaml
 
 from hexa_pin.errors import ModelFileError
-from hexa_pin.io.inputs import load_yaml, short
+from hexa_pin.io.inputs import load_yaml_mapping, short
 
 FORMAT = "hexa-pin closures 1"
 CLOSURE_TYPES: tuple[str, ...] = ("3D",)
@@ -69,9 +69,7 @@ def _string(value: object, where: str, source: str) -> str:
 
 def parse_closures(text: str, source: str = "closures file") -> ClosureSpec:
     """Read and validate a closures YAML; every fault raises `ModelFileError` naming it."""
-    doc = load_yaml(text, source)  # bounded: nesting, aliases, integers, duplicate keys
-    if not isinstance(doc, dict):
-        raise ModelFileError(f"{source}: top level must be a mapping, got {type(doc).__name__}")
+    doc = load_yaml_mapping(text, source)  # bounded: nesting, aliases, integers, duplicate keys
     if doc.get("format") != FORMAT:
         raise ModelFileError(f"{source}: format={short(doc.get('format'))}, expected {FORMAT!r}")
     raw = doc.get("closures")

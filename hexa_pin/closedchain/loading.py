@@ -27,7 +27,7 @@ import pinocchio as pin
 
 from hexa_pin.closedchain import constrained as cc
 from hexa_pin.errors import ModelFileError
-from hexa_pin.io.inputs import load_yaml, read_text
+from hexa_pin.io.inputs import load_yaml_mapping, read_text
 
 #: A URDF larger than this is refused before it is read [bytes]: the Hexa's is ~40 kB, a
 #: humanoid's with inline meshes a few MB.
@@ -80,9 +80,7 @@ def parse_robot_yaml(text: str, source: str = "robot.yaml") -> RobotYaml:
     `ModelFileError` naming it."""
     if len(text.encode("utf-8")) > MAX_ROBOT_YAML_BYTES:
         raise ModelFileError(f"{source}: larger than {MAX_ROBOT_YAML_BYTES} bytes")
-    doc = load_yaml(text, source)  # bounded: nesting, aliases, integers, duplicate keys
-    if not isinstance(doc, dict):
-        raise ModelFileError(f"{source}: top level must be a mapping, got {type(doc).__name__}")
+    doc = load_yaml_mapping(text, source)  # bounded: nesting, aliases, integers, duplicate keys
     loops = doc.get("closed_loop")
     if not isinstance(loops, list) or not loops:
         raise ModelFileError(f"{source}: 'closed_loop' must be a non-empty list of frame pairs")

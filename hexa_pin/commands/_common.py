@@ -137,13 +137,19 @@ def check_suffix(path: Path | str | None, option: str, suffixes: tuple[str, ...]
 MAX_RPY_DEG = 360.0
 
 
+def _bounded_triple(text: str, option: str, bound: float, what: str) -> np.ndarray:
+    """Three finite numbers within ±bound; `what` names one and its unit in the refusal."""
+    values = parse_vector(text, 3, option)
+    if np.any(np.abs(values) > bound):
+        name, unit = what.split()
+        raise InvalidInputError(f"{option}={text!r}: each {name} must be within "
+                                f"[-{bound:g}, {bound:g}] {unit}")
+    return values
+
+
 def parse_rpy(text: str, option: str = "--rpy") -> np.ndarray:
     """Roll, pitch, yaw [deg] as three finite numbers within ±MAX_RPY_DEG."""
-    rpy = parse_vector(text, 3, option)
-    if np.any(np.abs(rpy) > MAX_RPY_DEG):
-        raise InvalidInputError(f"{option}={text!r}: each angle must be within "
-                                f"[-{MAX_RPY_DEG:g}, {MAX_RPY_DEG:g}] deg")
-    return rpy
+    return _bounded_triple(text, option, MAX_RPY_DEG, "angle deg")
 
 
 #: Coordinates a --pose may give [m]: far beyond any Hexa (a design's lengths are at most
@@ -153,11 +159,7 @@ MAX_POSE_M = 100.0
 
 def parse_position(text: str, option: str = "--pose") -> np.ndarray:
     """A platform centre [m] as three finite numbers within ±MAX_POSE_M."""
-    xyz = parse_vector(text, 3, option)
-    if np.any(np.abs(xyz) > MAX_POSE_M):
-        raise InvalidInputError(f"{option}={text!r}: each coordinate must be within "
-                                f"[-{MAX_POSE_M:g}, {MAX_POSE_M:g}] m")
-    return xyz
+    return _bounded_triple(text, option, MAX_POSE_M, "coordinate m")
 
 
 def print_json(obj: Any) -> None:

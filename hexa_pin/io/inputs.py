@@ -257,6 +257,18 @@ def load_yaml(text: str, source: str) -> Any:
         loader.dispose()
 
 
+def load_yaml_mapping(text: str, source: str) -> dict[Any, Any]:
+    """`load_yaml` of a document whose top level must be a mapping.
+
+    Raises:
+        ModelFileError: as `load_yaml`, or a top level of another kind.
+    """
+    doc = load_yaml(text, source)
+    if not isinstance(doc, dict):
+        raise ModelFileError(f"{source}: top level must be a mapping, got {type(doc).__name__}")
+    return doc
+
+
 def _json_int(text: str) -> int:
     if len(text.lstrip("-")) > MAX_INT_DIGITS:
         raise _Refused(f"an integer of {len(text.lstrip('-'))} digits (at most "
