@@ -143,7 +143,7 @@ def verify(
     motion: dict[str, Any] | None = None,
     tolerances: Tolerances | None = None,
     radius_sweep: Sequence[float] = (),
-    progress: Callable[[int], None] | None = None,
+    progress: Callable[[int], object] | None = None,
 ) -> VerifyReport:
     """Check `designs` at `poses` sampled poses in all (split evenly, at least 1 each).
 
@@ -165,7 +165,7 @@ def verify(
 
 def _verify(designs: Sequence[Design], poses: int, rng: np.random.Generator,
             orientation_deg: float, motion: dict[str, Any] | None, tolerances: Tolerances | None,
-            radius_sweep: Sequence[float], progress: Callable[[int], None] | None,
+            radius_sweep: Sequence[float], progress: Callable[[int], object] | None,
             ) -> VerifyReport:
     results, used, sweep_rows, posed = _check_designs(designs, poses, rng, orientation_deg,
                                                       radius_sweep, progress)
@@ -225,7 +225,7 @@ def _check_arguments(designs: Sequence[Design], poses: int, orientation_deg: flo
 
 def _check_designs(
     designs: Sequence[Design], poses: int, rng: np.random.Generator, orientation_deg: float,
-    radius_sweep: Sequence[float], progress: Callable[[int], None] | None,
+    radius_sweep: Sequence[float], progress: Callable[[int], object] | None,
 ) -> tuple[list[PoseErrors], int, dict[float, list[Array]], Posed]:
     """Each design's errors at its share of the poses, the poses used, the radius sweep,
     and each checked design with its poses."""

@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import sys
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import fields, replace
 from pathlib import Path
 from typing import Any
@@ -217,3 +218,19 @@ def apply_index_options(base: IndexSettings, options: Mapping[str, Any]) -> Inde
             and base.tilt_steps == 1:
         fields["tilt_steps"] = DEFAULT_TILT_STEPS
     return replace(base, **fields)
+
+
+@contextlib.contextmanager
+def pose_bar(total: int) -> Iterator[Callable[[int], object] | None]:
+    """`verify`'s progress bar on stderr when it is a terminal: its `update`, else None;
+    closed on the way out, an error included."""
+    if not sys.stderr.isatty():
+        yield None
+        return
+    from tqdm import tqdm
+
+    bar = tqdm(total=total, file=sys.stderr, desc="verify", unit="pose", leave=False)
+    try:
+        yield bar.update
+    finally:
+        bar.close()

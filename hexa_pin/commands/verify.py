@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import sys
 import tempfile
 from pathlib import Path
 from typing import Any
@@ -16,6 +15,7 @@ from hexa_pin.checks.verify_mujoco import MUJOCO_HINT
 from hexa_pin.commands._common import (
     add_design_args,
     given_design_options,
+    pose_bar,
     positive_int,
     print_json,
     seed_int,
@@ -205,24 +205,10 @@ def run(args: argparse.Namespace) -> int:
     designs = _designs(args, rng)
     # a front's designs are all checked: the poses are split over them, one each at least
     poses = max(args.poses, len(designs)) if args.run is not None else args.poses
-    bar = None
-    if sys.stderr.isatty():
-        from tqdm import tqdm
-
-        bar = tqdm(total=poses, file=sys.stderr, desc="verify", unit="pose", leave=False)
-    try:
-        report = verify(
-            designs,
-            poses,
-            rng,
-            orientation_deg=args.orientations,
-            motion={"speed": args.speed, "accel": args.accel},
-            radius_sweep=args.radius_sweep,
-            progress=bar.update if bar is not None else None,
-        )
-    finally:
-        if bar is not None:
-            bar.close()
+    with pose_bar(poses) as progress:
+        report = verify(designs, poses, rng, orientation_deg=args.orientations,
+                        motion={"speed": args.speed, "accel": args.accel},
+                        radius_sweep=args.radius_sweep, progress=progress)
     if args.json:
         print_json(report.to_dict())
     else:

@@ -14,7 +14,7 @@ import traceback
 from pathlib import Path
 from typing import Any
 
-from hexa_pin.commands._common import given_design_options, print_json
+from hexa_pin.commands._common import given_design_options, pose_bar, print_json
 from hexa_pin.errors import HexaPinError, InvalidInputError
 
 #: The user's module is loaded under this name (and its file's stem), never as a package.
@@ -107,14 +107,9 @@ def run_battery(model: Any, args: argparse.Namespace, where: str = "the model") 
     own code raises (not a `HexaPinError`) is one line naming it, exit 2."""
     from hexa_pin.closedchain.battery import verify_model
 
-    bar = None
-    if sys.stderr.isatty():
-        from tqdm import tqdm
-
-        bar = tqdm(total=args.poses, file=sys.stderr, desc="verify", unit="pose", leave=False)
     try:
-        report = verify_model(model, n_poses=args.poses, seed=args.seed,
-                              progress=bar.update if bar is not None else None)
+        with pose_bar(args.poses) as progress:
+            report = verify_model(model, n_poses=args.poses, seed=args.seed, progress=progress)
     except HexaPinError:
         raise
     except (Exception, SystemExit) as exc:  # the model's code: one line, not a traceback
@@ -124,9 +119,6 @@ def run_battery(model: Any, args: argparse.Namespace, where: str = "the model") 
         raise InvalidInputError(
             f"{where}: {type(exc).__name__}: {exc} (at {Path(frames[-1].filename).name}:"
             f"{frames[-1].lineno}){hint}") from None
-    finally:
-        if bar is not None:
-            bar.close()
     if args.json:
         print_json(report.to_dict())
     else:
